@@ -1,0 +1,32 @@
+# The two commands of the README: `make run` (set up, run the main job on a shipped spec) and
+# `make test` (set up, run the whole test suite). Both create .venv/ and reuse it while it is
+# up to date with pyproject.toml.
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+MAIN_SPEC ?= specs/gear1-bilevel-mass.yaml
+PYTEST_ARGS ?=
+
+.PHONY: setup run test bench clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "pivotspec needs Python >= 3.11"'
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+	$(BIN)/python -m pip install -q -e '.[test]'
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+run: $(STAMP)
+	$(BIN)/pivotspec validate $(MAIN_SPEC)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -n 2 -q $(PYTEST_ARGS)
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/mpec_bench.py
+
+clean:
+	rm -rf $(VENV) *.egg-info

@@ -1,0 +1,26 @@
+"""The `pivotspec` command line: thin Typer commands over the package's public API.
+
+Exit codes: 0 success, 1 a failed solve or check, 2 bad input (spec errors, unreadable files).
+"""
+
+from __future__ import annotations
+
+import typer
+
+from .specs import schema_command, show_command, validate_command
+
+app = typer.Typer(
+    name="pivotspec",
+    help="Robust pivoting manipulation: plan, check and replay frictional-stability-robust pivots.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+app.command("validate")(validate_command)
+app.command("show")(show_command)
+app.command("schema")(schema_command)
+
+
+def main() -> None:
+    """Entry point of the `pivotspec` script and `python -m pivotspec`."""
+    app()

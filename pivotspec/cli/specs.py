@@ -1,0 +1,83 @@
+"""Spec commands: `validate`, `show`, `schema`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+import yaml
+from rich.table import Table
+
+from pivotspec.spec import Spec, SpecError, load_specs
+from pivotspec.spec.schema import json_schema_text
+
+from .console import EXIT_BAD_INPUT, err, out, print_spec_error
+
+SpecPaths = Annotated[list[Path], typer.Argument(help="spec files (YAML)", show_default=False)]
+
+
+def _size(spec: Spec) -> str:
+    obj = spec.object
+    if obj.shape == "box":
+        return f"{obj.length * 1e3:g} x {obj.width * 1e3:g} mm"
+    return " + ".join(f"{r.length * 1e3:g}x{r.width * 1e3:g}" for r in obj.rectangles) + " mm"
+
+
+def _summary(rows: list[tuple[Path, Spec, int]]) -> Table:
+    table = Table(title="valid specs", title_justify="left")
+    for col in ("name", "object", "mass", "N", "uncertainty", "K", "solver", "runs"):
+        table.add_column(col, overflow="fold")
+    for path, spec, runs in rows:
+        k = spec.robustness.margin_knots
+        table.add_row(
+            spec.name if runs == 1 else str(path), f"{spec.object.shape} {_size(spec)}", f"{spec.object.mass * 1e3:g} g",
+            str(spec.task.horizon), spec.robustness.uncertainty, f"{k.first}..{k.last}", spec.solver,
+            str(runs) if runs == 1 else f"{runs} (sweep)",
+        )  # fmt: skip
+    return table
+
+
+def validate_command(specs: SpecPaths) -> None:
+    """Check spec files; print every error of every file (file:line:col), or a summary of the valid ones."""
+    rows, failed = [], 0
+    for path in specs:
+        try:
+            variants = load_specs(path)
+        except SpecError as exc:
+            print_spec_error(exc)
+            failed += 1
+            continue
+        rows.append((path, variants[0], len(variants)))
+    if rows:
+        out.print(_summary(rows))
+    if failed:
+        err.print(f"[red]{failed} of {len(specs)} spec file(s) invalid[/]")
+        raise typer.Exit(EXIT_BAD_INPUT)
+
+
+def show_command(spec: Annotated[Path, typer.Argument(help="a spec file")]) -> None:
+    """Print the fully resolved spec in SI units (after extends and defaults); sweeps: every variant."""
+    try:
+        variants = load_specs(spec)
+    except SpecError as exc:
+        print_spec_error(exc)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    docs = [v.model_dump(mode="json", exclude={"sweep"}) for v in variants]
+    out.print(yaml.safe_dump_all(docs, sort_keys=False), end="", markup=False)
+
+
+def schema_command(
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="write the schema to this file")] = None,
+) -> None:
+    """Print (or write) the JSON Schema of the spec language."""
+    text = json_schema_text()
+    if output is None:
+        out.print(text, end="", markup=False)
+        return
+    try:
+        output.write_text(text)
+    except OSError as exc:
+        err.print(f"[red]error[/] cannot write {output}: {exc.strerror}")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    err.print(f"wrote {output}")

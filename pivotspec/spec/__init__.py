@@ -1,0 +1,23 @@
+"""The YAML spec language: models, loading with positioned errors, `extends`, sweeps, schema."""
+
+from .errors import Position, SpecError, SpecIssue
+from .loader import build_spec, field_exists, load_spec, load_specs, sweep_variants
+from .models import SPEC_VERSION, Spec
+from .physical import object_geometry, p_y_from_bottom
+from .schema import json_schema
+
+__all__ = [
+    "SPEC_VERSION",
+    "Position",
+    "Spec",
+    "SpecError",
+    "SpecIssue",
+    "build_spec",
+    "field_exists",
+    "json_schema",
+    "load_spec",
+    "load_specs",
+    "object_geometry",
+    "p_y_from_bottom",
+    "sweep_variants",
+]

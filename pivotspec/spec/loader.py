@@ -1,0 +1,235 @@
+"""Loading specs: YAML -> merged document -> validated, resolved `Spec`, with positioned errors."""
+
+from __future__ import annotations
+
+import copy
+import re
+import itertools
+import types
+import typing
+from pathlib import Path
+
+import numpy as np
+from pydantic import BaseModel, ValidationError
+
+from .errors import SpecError, SpecIssue, path_str, short_value
+from .extends import resolve_extends
+from .models import RangeSweep, Spec
+from .physical import resolve
+from .units import to_si
+from .yamlio import Document
+
+SWEEP = "sweep"
+
+
+def _data_path(data, loc: tuple) -> tuple:
+    """The path into the data that a pydantic `loc` names (union tags and validator names skipped)."""
+    path: tuple = ()
+    for part in loc:
+        if isinstance(data, dict) and part in data:
+            data = data[part]
+        elif isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data):
+            data = data[part]
+        elif isinstance(data, dict) and (part == data.get("shape") or "[" in str(part)):
+            continue  # a union tag or a validator's name, not a field
+        else:
+            if isinstance(part, str) and isinstance(data, dict):
+                path += (part,)  # a missing field: report it under its own name
+            break
+        path += (part,)
+    return path
+
+
+def _model_fields(annotation, value) -> dict | None:
+    """The pydantic fields of the model `annotation` stands for (the union member matching `value`)."""
+    models = [a for a in _flatten(annotation) if isinstance(a, type) and issubclass(a, BaseModel)]
+    for model in models:
+        shape = model.model_fields.get("shape")
+        if len(models) == 1 or (shape and isinstance(value, dict) and value.get("shape") in typing.get_args(shape.annotation)):
+            return model.model_fields
+    return None
+
+
+def _flatten(annotation) -> list:
+    """All types inside an annotation (unions, Annotated, Optional)."""
+    origin = typing.get_origin(annotation)
+    if origin in (typing.Union, types.UnionType, typing.Annotated):
+        return [t for arg in typing.get_args(annotation)[: 1 if origin is typing.Annotated else None] for t in _flatten(arg)]
+    return [annotation]
+
+
+def _list_item(annotation):
+    """The item type of a list annotation, or None."""
+    for t in _flatten(annotation):
+        if typing.get_origin(t) is list:
+            return typing.get_args(t)[0]
+    return None
+
+
+def field_exists(data: dict, path: tuple) -> bool:
+    """Whether `path` (keys and indices) names a field of the Spec model for this data."""
+    annotation, value = Spec, data
+    for part in path:
+        if isinstance(part, int):
+            annotation = _list_item(annotation)
+            if annotation is None or not isinstance(value, list) or not 0 <= part < len(value):
+                return False
+            value = value[part]
+            continue
+        fields = _model_fields(annotation, value)
+        if fields is None or part not in fields or part == SWEEP:
+            return False
+        annotation = fields[part].annotation
+        value = value.get(part) if isinstance(value, dict) else None
+    return True
+
+
+_MESSAGES = {
+    "missing": "required field is missing",
+    "union_tag_not_found": "missing 'shape'; expected 'box' or 'peg'",
+    "union_tag_invalid": "unknown shape; expected 'box' or 'peg'",
+}
+
+
+_REWORDING = [
+    ("Value error, ", ""),
+    ("Input should be greater", "expected a value greater"),
+    ("Input should be less", "expected a value less"),
+    ("Input should be ", "expected "),
+    ("String should match pattern", "expected a string matching the pattern"),
+]
+
+
+def _format(err: dict) -> str:
+    """A pydantic error message in our words: what was expected."""
+    msg = err["msg"]
+    for theirs, ours in _REWORDING:
+        msg = msg.replace(theirs, ours)
+    return _MESSAGES.get(err["type"]) or msg
+
+
+def _validation_issues(doc: Document, exc: ValidationError) -> list[SpecIssue]:
+    issues = []
+    for err in exc.errors(include_url=False):
+        path = _data_path(doc.data, err["loc"])
+        value = None if err["type"] in ("missing", "extra_forbidden") else short_value(err.get("input"))
+        message = _format(err)
+        if err["type"] == "extra_forbidden":
+            message = f"unknown field '{path[-1]}'" + _expected_keys(doc.data, path[:-1])
+        issues.append(SpecIssue(doc.position(path), path_str(path), message, value))
+    return issues
+
+
+def _expected_keys(data, parent: tuple) -> str:
+    """', expected one of: ...' listing the fields allowed beside an unknown key."""
+    annotation, value = Spec, data
+    for part in parent:
+        if isinstance(part, int):
+            annotation, value = _list_item(annotation), value[part]
+        else:
+            annotation, value = _model_fields(annotation, value)[part].annotation, value.get(part)
+    fields = _model_fields(annotation, value)
+    return f"; expected one of: {', '.join(fields)}" if fields else ""
+
+
+def build_spec(doc: Document) -> Spec:
+    """Validate a merged document into a resolved `Spec`, or raise `SpecError` listing all issues."""
+    try:
+        spec = Spec.model_validate(doc.data)
+    except ValidationError as exc:
+        raise SpecError(sorted(_validation_issues(doc, exc), key=_order)) from None
+    spec, problems = resolve(spec)
+    if problems:
+        raise SpecError(
+            [SpecIssue(doc.position(path), path_str(path), msg, str(value)) for path, msg, value in problems]
+        )
+    return spec
+
+
+def _order(issue: SpecIssue):
+    return (issue.position.file, issue.position.line, issue.position.column)
+
+
+def load_spec(path: Path | str) -> Spec:
+    """Load one spec file (with its bases) into a resolved `Spec`; a sweep is validated, not expanded."""
+    doc = resolve_extends(path)
+    spec = build_spec(doc)
+    if spec.sweep:
+        sweep_variants(doc)  # all variants must be valid for the file to be valid
+    return spec
+
+
+def load_specs(path: Path | str) -> list[Spec]:
+    """Load a spec file into the concrete specs it stands for: itself, or every sweep variant."""
+    doc = resolve_extends(path)
+    spec = build_spec(doc)
+    return sweep_variants(doc) if spec.sweep else [spec]
+
+
+def _sweep_values(values) -> list:
+    """The list of values one sweep entry stands for (a range becomes SI numbers)."""
+    if isinstance(values, list):
+        return values
+    rng = RangeSweep.model_validate(values)
+    return [float(x) for x in np.linspace(to_si(rng.start), to_si(rng.stop), rng.num)]
+
+
+def _parse_path(text: str) -> tuple:
+    """`object.rectangles[0].width` -> ('object', 'rectangles', 0, 'width')."""
+    out: list = []
+    for part in text.split("."):
+        name, *indices = part.replace("]", "").split("[")
+        out.append(name)
+        out.extend(int(i) for i in indices if i.isdigit())
+    return tuple(out)
+
+
+def sweep_variants(doc: Document) -> list[Spec]:
+    """Expand `sweep:` into one resolved Spec per combination (cartesian product, file order).
+
+    Each variant is named `<name>--<field>=<value>...`; an invalid variant's errors point at the
+    sweep entry that produced it.
+    """
+    sweep = doc.data[SWEEP]
+    issues: list[SpecIssue] = []
+    axes = []
+    for key, values in sweep.items():
+        path = _parse_path(key)
+        if not field_exists(doc.data, path):
+            issues.append(SpecIssue(doc.position((SWEEP, key)), f"{SWEEP}.{key}", "sweep over a field that does not exist in the spec language"))
+            continue
+        try:
+            vals = _sweep_values(values)
+        except ValueError as exc:
+            issues.append(SpecIssue(doc.position((SWEEP, key)), f"{SWEEP}.{key}", str(exc)))
+            continue
+        if not vals:
+            issues.append(SpecIssue(doc.position((SWEEP, key)), f"{SWEEP}.{key}", "expected at least one value"))
+        axes.append((key, path, vals))
+    if issues:
+        raise SpecError(issues)
+    variants = []
+    for combo in itertools.product(*[[(key, path, v) for v in vals] for key, path, vals in axes]):
+        data = copy.deepcopy(doc.data)
+        del data[SWEEP]
+        positions = dict(doc.positions)
+        label = []
+        for key, path, value in combo:
+            _set(data, path, value)
+            positions.update({p: doc.position((SWEEP, key)) for p in list(positions) if p[: len(path)] == path})
+            positions[path] = doc.position((SWEEP, key))
+            label.append(f"{path[-1]}={value}")
+        data["name"] = re.sub(r"[^A-Za-z0-9_.=-]", "", f"{data.get('name', 'spec')}--" + "--".join(label))
+        try:
+            variants.append(build_spec(Document(data, positions)))
+        except SpecError as exc:
+            issues.extend(exc.issues)
+    if issues:
+        raise SpecError(issues)
+    return variants
+
+
+def _set(data, path: tuple, value) -> None:
+    for part in path[:-1]:
+        data = data.setdefault(part, {}) if isinstance(data, dict) else data[part]
+    data[path[-1]] = value

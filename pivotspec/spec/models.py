@@ -1,0 +1,188 @@
+"""The spec language: pydantic models of a pivoting problem (`Spec`), SI inside.
+
+Field names follow model.md and the paper's symbols where they exist. Defaults are those of
+model.md sections 2 and 6; a default that depends on other fields (p_y at start, force limits,
+omega_max, eps_max, the last margin knot) is `None` here and filled by `resolve_defaults`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from .units import quantity
+
+SPEC_VERSION = 1
+
+
+class _Model(BaseModel):
+    """Strict base: unknown keys are errors, NaN/inf refused, values re-validated on copy."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_assignment=True)
+
+
+PositiveLength = quantity("length", "a positive length", gt=0)
+Mass = quantity("mass", "mass of the part", gt=0)
+Friction = Annotated[float, Field(ge=0, le=2, description="Coulomb friction coefficient [-]")]
+
+
+class Rectangle(_Model):
+    """One rectangle of a two-rectangle peg, in the side view."""
+
+    length: PositiveLength = Field(description="extent along the part's long axis x_B [m]")
+    width: PositiveLength = Field(description="extent across the part, along y_B [m]")
+
+
+class Box(_Model):
+    """A single l x w rectangle in the side view (a gear: l = diameter, w = thickness; model.md 1.3)."""
+
+    shape: Literal["box"] = Field(description="side-view shape")
+    mass: Mass
+    length: PositiveLength = Field(description="l: long side, from the wall face to the finger face [m]")
+    width: PositiveLength = Field(description="w: the end faces' width; A is w above B [m]")
+    depth: PositiveLength = Field(0.02, description="out-of-plane extent, used by the replay only [m]")
+
+
+class Peg(_Model):
+    """Two (or more) rectangles from the wall end to the far end (model.md 1.4)."""
+
+    shape: Literal["peg"] = Field(description="side-view shape")
+    mass: Mass
+    rectangles: list[Rectangle] = Field(
+        min_length=2, max_length=8, description="rectangles listed from the wall end to the far (finger) end"
+    )
+    align: Literal["coaxial", "bottom", "top"] = Field("coaxial", description="how narrower rectangles sit on the wall-end one")
+    com_weighting: Literal["area", "volume"] = Field(
+        "area", description="CoM from area (planar density) or l*w^2 (coaxial cylinders) weights"
+    )
+    depth: PositiveLength = Field(0.02, description="out-of-plane extent, used by the replay only [m]")
+
+
+class Contact(_Model):
+    """Friction at one contact."""
+
+    mu: Friction
+
+
+class Contacts(_Model):
+    """Friction coefficients of the three contacts (Table I: 0.3, 0.3, 0.8)."""
+
+    wall: Contact = Field(Contact(mu=0.3), description="contact A, upper near corner on the wall: mu_A")
+    floor: Contact = Field(Contact(mu=0.3), description="contact B, lower near corner on the floor: mu_B")
+    finger: Contact = Field(Contact(mu=0.8), description="contact P, finger on the far face: mu_P")
+
+
+class Start(_Model):
+    """Initial state x_s (model.md 2.3: theta_0 = 0, p_y,0 = w_F/4)."""
+
+    theta: quantity("angle", "initial angle theta_0 from flat", ge=0, le=math.pi / 2) = 0.0
+    p_y: quantity("length", "initial finger position on the far face, from the p_y origin") | None = Field(
+        None, description="default w_F/4 from the p_y origin [m; unit strings accepted]"
+    )
+
+
+class Goal(_Model):
+    """Goal state: only theta is constrained (model.md 6 #9)."""
+
+    theta: quantity("angle", "final angle theta_N", gt=0, le=math.pi / 2) = math.pi / 2
+    p_y: quantity("length", "finger position tracked by Q[1], from the p_y origin") | None = Field(
+        None, description="target of the Q[1] term of (13a); none in the paper [m; unit strings accepted]"
+    )
+
+
+class Cost(_Model):
+    """Weights of the benchmark cost (13a) in SI (rad, N): J = sum (x-x_g)'Q(x-x_g) + u'Ru."""
+
+    Q: list[Annotated[float, Field(ge=0)]] = Field([0.1, 0.0], min_length=2, max_length=2, description="diag(Q) for (theta [rad^-2], p_y [m^-2])")
+    R: list[Annotated[float, Field(ge=0)]] = Field([0.01, 0.01], min_length=2, max_length=2, description="diag(R) for (f_nP, f_tP) [N^-2]")
+
+
+class Limits(_Model):
+    """Bounds of model.md 2.3; `None` means the documented default."""
+
+    omega_max: quantity("angular velocity", "rotation-rate bound", gt=0) | None = Field(
+        None, description="omega_max, default 3 (theta_goal - theta_0) / (N dt) [rad/s]"
+    )
+    f_P_max: quantity("force", "finger force bound", gt=0) | None = Field(None, description="f_P,max, default 10 |mg| [N]")
+    f_u: quantity("force", "external normal force bound", gt=0) | None = Field(None, description="f_u bound on f_nA, f_nB, default 10 |mg| [N]")
+
+
+class Task(_Model):
+    """The pivoting task: horizon, time step, boundary states, cost and limits (eq. 13)."""
+
+    horizon: int = Field(60, ge=2, le=2000, description="N: number of intervals (knots 0..N) [-]")
+    dt: quantity("time", "time step", gt=0) = 0.1
+    start: Start = Start()
+    goal: Goal = Goal()
+    p_y_origin: Literal["bottom", "top", "centre"] = Field("bottom", description="where p_y = 0 lies on the finger face (model.md 6 #4)")
+    finger_pairing: Literal["implicit", "explicit"] = Field(
+        "implicit", description="pair interval k's slip rates with the forces of knot k+1 (implicit) or k (explicit)"
+    )
+    cost: Cost = Cost()
+    limits: Limits = Limits()
+
+
+class MarginKnots(_Model):
+    """The set K of knots where margins are maximised (model.md 3.6 item 6: default 1..N)."""
+
+    first: int = Field(1, ge=0, description="first margin knot [-]")
+    last: int | None = Field(None, ge=0, description="last margin knot, default N [-]")
+
+
+class Robustness(_Model):
+    """What the plan is robust to (eqs. 15-17); `none` is the benchmark TO (13)."""
+
+    uncertainty: Literal["none", "mass", "com", "friction"] = Field(
+        "none", description="none: benchmark (13); mass, com: bilevel (17); friction: pivotspec's extension (model.md 4)"
+    )
+    alpha: float = Field(0.001, ge=0, le=1, description="weight of the '-' margin in t+ + alpha t- [-]")
+    margin_knots: MarginKnots = MarginKnots()
+    eps_max: quantity("force", "cap of the mass LPs", gt=0) | None = Field(None, description="eps_max, default |mg| (model.md 3.6) [N]")
+    delta_max: float | None = Field(None, gt=0, description="cap of the friction LPs on delta_A, default mu_A (model.md 4) [-]")
+    reformulation: Literal["kkt", "aligned"] = Field("kkt", description="kkt: each LP by its KKT conditions (16); aligned: feasibility rows only")
+    com_bound: Literal["sum", "11b"] = Field(
+        "sum", description="(12b) from the sum (11a)+(11b) as printed (needs mu_B < 1), or f_nB from (11b) alone (docs/mechanics.md)"
+    )
+
+
+class Output(_Model):
+    """Where results go."""
+
+    dir: str = Field("runs", min_length=1, description="parent folder of run directories")
+    figures: bool = Field(False, description="write figures into the run directory")
+
+
+class RangeSweep(_Model):
+    """`num` evenly spaced values from `start` to `stop` inclusive (numbers or unit strings)."""
+
+    start: float | str
+    stop: float | str
+    num: int = Field(ge=2, le=1000)
+
+
+SweepValues = Union[list, RangeSweep]
+
+
+class Spec(_Model):
+    """A pivoting problem: object, contacts, task, robustness, solver profile, output."""
+
+    pivotspec: Literal[1] = Field(description="spec language version; must be 1")
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.=-]*$", max_length=120, description="run name (letters, digits, _ . = -)")
+    description: str = Field("", description="free text")
+    object: Box | Peg = Field(discriminator="shape", description="the part")
+    contacts: Contacts = Contacts()
+    gravity: quantity("acceleration", "signed gravity g, y up (model.md 1.2)", lt=0) = -9.81
+    task: Task = Task()
+    robustness: Robustness = Robustness()
+    solver: str = Field("default", pattern=r"^[A-Za-z0-9_-]+$", description="solver profile name in solvers/")
+    output: Output = Output()
+    sweep: dict[str, SweepValues] | None = Field(
+        None, description="field path -> values (list or range); the cartesian product is run by `batch`"
+    )
+
+    @property
+    def mg(self) -> float:
+        """Signed weight m g [N] (negative: y is up)."""
+        return self.object.mass * self.gravity

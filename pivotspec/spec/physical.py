@@ -1,0 +1,116 @@
+"""Physical validation and derived defaults of a spec (model.md 1.4, 2.3, 3.6, 6).
+
+Pydantic checks types and ranges of single fields; what needs several fields together (a peg's
+layout, an initial state with a static equilibrium, a reachable goal) is checked here, after the
+dependent defaults are filled in.
+"""
+
+from __future__ import annotations
+
+from pivotspec import mechanics
+
+from .models import Box, Peg, Spec
+
+
+def object_geometry(obj: Box | Peg) -> mechanics.Geometry:
+    """The side-view geometry of the part (body frame, origin B, SI)."""
+    if isinstance(obj, Box):
+        return mechanics.box_geometry(obj.length, obj.width)
+    rects = [(r.length, r.width) for r in obj.rectangles]
+    return mechanics.peg_geometry(rects, obj.align, obj.com_weighting)
+
+
+def p_y_from_bottom(p_y: float, origin: str, w_F: float) -> float:
+    """Finger position measured from the far face's bottom edge [m], from a spec value in `origin`."""
+    return {"bottom": p_y, "top": w_F - p_y, "centre": w_F / 2 + p_y}[origin]
+
+
+def _p_y_default(origin: str, w_F: float) -> float:
+    """The paper's x_s: the finger w_F/4 above the face's bottom edge, in the spec's origin."""
+    return {"bottom": w_F / 4, "top": 3 * w_F / 4, "centre": -w_F / 4}[origin]
+
+
+def resolve_defaults(spec: Spec) -> Spec:
+    """Fill every `None` default that depends on other fields (model.md 2.3, 3.6, 6)."""
+    geom = object_geometry(spec.object)
+    weight = abs(spec.mg)
+    task, limits, rob = spec.task, spec.task.limits, spec.robustness
+    n = task.horizon
+    start = task.start.model_copy(update={"p_y": _p_y_default(task.p_y_origin, geom.w_F) if task.start.p_y is None else task.start.p_y})
+    limits = limits.model_copy(
+        update={
+            # 3x the average rate needed: without a bound (13a) makes theta jump in one step (model.md 2.3)
+            "omega_max": limits.omega_max or 3 * (task.goal.theta - task.start.theta) / (n * task.dt),
+            "f_P_max": limits.f_P_max or 10 * weight,
+            "f_u": limits.f_u or 10 * weight,
+        }
+    )
+    knots = rob.margin_knots.model_copy(update={"last": n if rob.margin_knots.last is None else rob.margin_knots.last})
+    rob = rob.model_copy(
+        update={"margin_knots": knots, "eps_max": rob.eps_max or weight, "delta_max": rob.delta_max or spec.contacts.wall.mu}
+    )
+    task = task.model_copy(update={"start": start, "limits": limits})
+    return spec.model_copy(update={"task": task, "robustness": rob})
+
+
+Issue = tuple[tuple, str, object]  # (field path, what was expected, the bad value)
+
+
+def resolve(spec: Spec) -> tuple[Spec, list[Issue]]:
+    """Check what no single field shows and fill the dependent defaults: (resolved spec, issues)."""
+    obj = spec.object
+    if isinstance(obj, Peg):
+        rects = [(r.length, r.width) for r in obj.rectangles]
+        if not mechanics.peg_is_valid(rects, obj.align):
+            widths = ", ".join(f"{w * 1e3:g} mm" for _, w in rects)
+            why = "the wall-end (first) rectangle must be the widest so that A and B are the extreme corners (model.md 1.4)"
+            return spec, [(("object", "rectangles"), why, widths)]  # no geometry to check further
+    spec = resolve_defaults(spec)
+    return spec, _state_issues(spec)
+
+
+def _state_issues(spec: Spec) -> list[Issue]:
+    """Problems of the task on a valid geometry: friction, start and goal, limits, margin knots."""
+    issues: list[Issue] = []
+    obj, task, rob = spec.object, spec.task, spec.robustness
+    geom = object_geometry(obj)
+    mu_A, mu_B, mu_P = spec.contacts.wall.mu, spec.contacts.floor.mu, spec.contacts.finger.mu
+    if rob.uncertainty == "com" and rob.com_bound == "sum" and mu_B >= 1:
+        issues.append((("contacts", "floor", "mu"), "mu_B < 1 for CoM uncertainty: (12b) divides by 1 - mu_B (model.md 3.6 item 4)", mu_B))
+    if task.start.theta >= task.goal.theta:
+        issues.append((("task", "goal", "theta"), f"a goal angle above the start angle {task.start.theta:.4g} rad", task.goal.theta))
+    lo, hi = {"bottom": (0, geom.w_F), "top": (0, geom.w_F), "centre": (-geom.w_F / 2, geom.w_F / 2)}[task.p_y_origin]
+    p_y = task.start.p_y
+    if not lo <= p_y <= hi:
+        issues.append((("task", "start", "p_y"), f"a finger position on the far face, in [{lo * 1e3:g}, {hi * 1e3:g}] mm", f"{p_y * 1e3:g} mm"))
+    else:
+        _check_start_equilibrium(spec, geom, issues)
+    if task.cost.Q[1] > 0 and task.goal.p_y is None:
+        issues.append((("task", "cost", "Q"), "Q[1] > 0 weighs p_y: also set task.goal.p_y, its target", task.cost.Q))
+    if task.goal.p_y is not None and not lo <= task.goal.p_y <= hi:
+        issues.append((("task", "goal", "p_y"), f"a finger position on the far face, in [{lo * 1e3:g}, {hi * 1e3:g}] mm", f"{task.goal.p_y * 1e3:g} mm"))
+    reach = task.limits.omega_max * task.dt * task.horizon
+    if reach < task.goal.theta - task.start.theta - 1e-12:
+        issues.append(
+            (("task", "limits", "omega_max"), f"omega_max * dt * N >= {task.goal.theta - task.start.theta:.4g} rad so that the goal is reachable", f"{reach:.4g} rad")
+        )
+    knots = rob.margin_knots
+    if not knots.first <= knots.last <= task.horizon:
+        issues.append((("robustness", "margin_knots"), f"0 <= first <= last <= N = {task.horizon}", f"first={knots.first}, last={knots.last}"))
+    return issues
+
+
+def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list) -> None:
+    """The initial state must admit a static equilibrium within the force limits (model.md 2.3)."""
+    task = spec.task
+    p_y = p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
+    interval = mechanics.static_force_interval(
+        geom, task.start.theta, p_y, spec.contacts.wall.mu, spec.contacts.floor.mu, spec.contacts.finger.mu,
+        spec.mg, task.limits.f_u, task.limits.f_P_max,
+    )  # fmt: skip
+    if interval is None:
+        h_min = mechanics.h_min(geom, spec.contacts.wall.mu, spec.contacts.finger.mu)
+        hint = f"; at theta = 0 the finger must be at least {h_min * 1e3:.3g} mm above B" if task.start.theta == 0 else ""
+        issues.append(
+            (("task", "start", "p_y"), f"an initial state with a static equilibrium within the force limits{hint} (model.md 2.3)", f"{(geom.y_F + p_y) * 1e3:.3g} mm above B")
+        )

@@ -1,0 +1,164 @@
+"""Reading YAML into plain data while remembering where every key and item stands.
+
+PyYAML's composer gives nodes with marks; we convert them ourselves so that duplicate keys are an
+error (not last-wins), alias expansion is bounded (no "billion laughs"), nesting depth is bounded
+before the recursive composer sees it, and every field path maps to its line and column.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import Position, SpecError, SpecIssue, file_position, path_str
+
+MAX_BYTES = 1 << 20
+MAX_DEPTH = 32
+MAX_NODES = 20_000
+
+Path_ = tuple  # a field path: keys (str) and list indices (int)
+
+
+@dataclass
+class Document:
+    """Plain data of one (merged) spec plus the position of every path in it.
+
+    `positions[path]` is the position of the key (for mapping entries) or the item (for list
+    items) at `path`; `positions[()]` is the start of the document.
+    """
+
+    data: Any
+    positions: dict[Path_, Position] = field(default_factory=dict)
+
+    def position(self, path: Path_) -> Position:
+        """The position of `path`, or of its nearest ancestor that has one."""
+        path = tuple(path)
+        while path and path not in self.positions:
+            path = path[:-1]
+        return self.positions.get(path) or next(iter(self.positions.values()))
+
+
+def _issue(pos: Position, message: str, fieldpath: Path_ = ()) -> SpecError:
+    return SpecError([SpecIssue(pos, path_str(fieldpath), message)])
+
+
+def _mark_position(name: str, mark) -> Position:
+    return Position(name, mark.line + 1, mark.column + 1)
+
+
+def _decode(name: str, raw: bytes) -> str:
+    """Bytes -> text, refusing binary content with the line where it starts."""
+    if len(raw) > MAX_BYTES:
+        raise _issue(file_position(name), f"file is larger than {MAX_BYTES} bytes; a spec is a short YAML file")
+    nul = raw.find(b"\x00")
+    if nul >= 0:
+        line = raw[:nul].count(b"\n") + 1
+        raise _issue(file_position(name, line), "file contains binary data (a NUL byte); expected UTF-8 YAML text")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise _issue(file_position(name, line), "file is not UTF-8 text; expected a YAML spec") from None
+
+
+def _prescan(name: str, text: str) -> None:
+    """Bound nesting depth and event count with the iterative parser, before composing."""
+    depth = 0
+    for count, event in enumerate(yaml.parse(text, Loader=yaml.SafeLoader)):
+        if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise _issue(_mark_position(name, event.start_mark), f"nesting deeper than {MAX_DEPTH} levels; a spec is shallow")
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            depth -= 1
+        if count > MAX_NODES:
+            raise _issue(_mark_position(name, event.start_mark), f"more than {MAX_NODES} YAML nodes; a spec is short")
+
+
+_PLAIN_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
+
+
+class _Converter:
+    """Node graph -> plain data with positions; aliases expanded under a node budget."""
+
+    def __init__(self, name: str, loader: yaml.SafeLoader):
+        self.name = name
+        self.loader = loader
+        self.budget = MAX_NODES
+        self.positions: dict[Path_, Position] = {}
+
+    def pos(self, node) -> Position:
+        return _mark_position(self.name, node.start_mark)
+
+    def convert(self, node, path: Path_) -> Any:
+        self.budget -= 1
+        if self.budget < 0:  # blame the top-level entry whose aliases blew up
+            raise _issue(self.positions.get(path[:1], self.pos(node)), "YAML aliases expand to too many nodes (alias bomb?); write the data out", path[:1])
+        if not isinstance(node, yaml.ScalarNode) and node.tag not in _PLAIN_TAGS:
+            raise _issue(self.pos(node), f"unsupported YAML tag {node.tag!r}; a spec holds plain data", path)
+        if isinstance(node, yaml.MappingNode):
+            return self._mapping(node, path)
+        if isinstance(node, yaml.SequenceNode):
+            items = []
+            for i, child in enumerate(node.value):
+                self.positions.setdefault(path + (i,), self.pos(child))
+                items.append(self.convert(child, path + (i,)))
+            return items
+        return self.loader.construct_object(node, deep=True)
+
+    def _mapping(self, node, path: Path_) -> dict:
+        if any(k.tag == "tag:yaml.org,2002:merge" for k, _ in node.value):
+            raise _issue(self.pos(node), "YAML merge keys ('<<') are not supported; use 'extends:'", path)
+        out: dict = {}
+        for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise _issue(self.pos(key_node), "mapping keys must be plain names", path)
+            key = self.loader.construct_object(key_node)
+            if not isinstance(key, str):
+                key = str(key)
+            if key in out:
+                first = self.positions[path + (key,)]
+                raise _issue(self.pos(key_node), f"duplicate key '{key}' (first defined at line {first.line})", path + (key,))
+            self.positions[path + (key,)] = self.pos(key_node)
+            out[key] = self.convert(value_node, path + (key,))
+        return out
+
+
+def read_yaml(path: Path | str) -> Document:
+    """Read one YAML file into a `Document`; any problem becomes a `SpecError` with its line."""
+    name = str(path)
+    try:
+        raw = Path(path).read_bytes()
+    except FileNotFoundError:
+        raise _issue(file_position(name), "file not found") from None
+    except OSError as exc:
+        raise _issue(file_position(name), f"cannot read file: {exc.strerror}") from None
+    text = _decode(name, raw)
+    if not text.strip() or all(not ln.strip() or ln.lstrip().startswith("#") for ln in text.splitlines()):
+        raise _issue(file_position(name), "file is empty; expected a mapping starting with 'pivotspec: 1'")
+    try:
+        _prescan(name, text)
+        loader = yaml.SafeLoader(text)
+        try:
+            node = loader.get_single_node()
+            converter = _Converter(name, loader)
+            converter.positions[()] = file_position(name)
+            data = converter.convert(node, ())
+        finally:
+            loader.dispose()
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        pos = _mark_position(name, mark) if mark else file_position(name)
+        problem = ", ".join(filter(None, (exc.context, exc.problem))) or "invalid YAML"
+        raise _issue(pos, f"YAML syntax error: {problem}") from None
+    except yaml.reader.ReaderError as exc:
+        line = text[: exc.position].count("\n") + 1
+        raise _issue(file_position(name, line), f"unprintable character {exc.character!r}; expected YAML text") from None
+    except yaml.YAMLError as exc:  # any other parser complaint, still reported with the file
+        raise _issue(file_position(name), f"YAML error: {exc}") from None
+    if not isinstance(data, dict):
+        raise _issue(file_position(name), f"the document is a {type(data).__name__}; expected a mapping starting with 'pivotspec: 1'")
+    return Document(data, converter.positions)

@@ -1,0 +1,3 @@
+pivotspec: 1
+extends: extends-cycle-b.yaml
+name: cycle-a

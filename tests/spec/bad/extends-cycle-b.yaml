@@ -1,0 +1,3 @@
+pivotspec: 1
+extends: extends-cycle-a.yaml
+name: cycle-b

@@ -1,0 +1,3 @@
+pivotspec: 1
+name: extends-missing
+extends: base/no-such-base.yaml

@@ -1,0 +1,2 @@
+extends: ../../../specs/base/gear1.yaml
+name: missing-version

@@ -1,0 +1,2 @@
+- pivotspec: 1
+- name: list

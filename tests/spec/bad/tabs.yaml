@@ -1,0 +1,4 @@
+pivotspec: 1
+name: tabs
+task:
+	horizon: 60

@@ -1,0 +1,3 @@
+pivotspec: 2
+extends: ../../../specs/base/gear1.yaml
+name: wrong-version
