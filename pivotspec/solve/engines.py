@@ -1,0 +1,197 @@
+"""Stage runners: one IPOPT solve of the relaxed NLP at a given eps, warm-started from the last.
+
+An engine is compiled once per ``solve_mpec`` call; a stage changes only the eps. Every engine
+keeps its own warm-start state and reports each stage as a ``StageRecord``.
+"""
+
+from __future__ import annotations
+
+import re
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import casadi as ca
+import numpy as np
+import pyomo.environ as pe
+from pyomo.opt import TerminationCondition
+
+from .nlp import CasadiNLP
+from .reformulation import MPECReformulation
+
+Outcome = Literal["success", "infeasible", "time_limit", "failed"]
+
+_IPOPT_SUCCESS = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
+_IPOPT_INFEASIBLE = {"Infeasible_Problem_Detected"}
+_IPOPT_TIME = {"Maximum_WallTime_Exceeded", "Maximum_CpuTime_Exceeded"}
+
+
+@dataclass
+class StageRecord:
+    """One relaxation stage: its eps, IPOPT's effort and verdict."""
+
+    eps: float
+    iterations: int
+    time: float
+    return_status: str
+    outcome: Outcome
+
+
+def classify_ipopt(status: str) -> Outcome:
+    """Map an IPOPT ApplicationReturnStatus name onto the four outcomes."""
+    if status in _IPOPT_SUCCESS:
+        return "success"
+    if status in _IPOPT_INFEASIBLE:
+        return "infeasible"
+    if status in _IPOPT_TIME:
+        return "time_limit"
+    return "failed"
+
+
+class CasadiEngine:
+    """IPOPT in process through ``casadi.nlpsol``, built once for all stages.
+
+    Stages differ only in the product rows' bounds (``CasadiNLP.row_bounds``); primal point *and*
+    multipliers (``lam_x0``, ``lam_g0``) carry over, with IPOPT's ``warm_start_init_point`` so
+    it actually uses them.
+    """
+
+    def __init__(self, nlp: CasadiNLP, ipopt_options: dict[str, Any], time_limit: float, x0: np.ndarray):
+        self.nlp = nlp
+        opts = {f"ipopt.{k}": v for k, v in ipopt_options.items()}
+        opts.setdefault("ipopt.warm_start_init_point", "yes")
+        opts["ipopt.max_wall_time"] = float(time_limit)
+        # import_nl builds MX graphs; expanding to SX makes every function and Hessian evaluation
+        # several times faster (measured: docs/mpec-engine.md)
+        opts.update(print_time=False, error_on_fail=False, expand=True)
+        self.solver = ca.nlpsol(
+            "pivotspec_mpec", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts
+        )
+        self.x = x0
+        self.lam_x = np.zeros(len(x0))
+        self.lam_g = np.zeros(nlp.g.shape[0])
+        # IPOPT widens every inequality bound b by min(constr_viol_tol, bound_relax_factor *
+        # max(1, |b|)) before it starts; the product rows are pre-tightened by that amount so the
+        # relaxation really is a*b <= eps (otherwise eps < 1e-8 would be meaningless).
+        self._relax = (
+            float(ipopt_options.get("bound_relax_factor", 1e-8)),
+            float(ipopt_options.get("constr_viol_tol", 1e-4)),
+        )
+
+    @property
+    def backend(self) -> str:
+        return self.nlp.backend
+
+    def run_stage(self, eps: float) -> StageRecord:
+        """Solve at ``eps`` from the last iterate and multipliers."""
+        lbg, ubg = self._compensated(*self.nlp.row_bounds(eps))
+        start = time.perf_counter()
+        sol = self.solver(
+            x0=self.x, lam_x0=self.lam_x, lam_g0=self.lam_g,
+            lbx=self.nlp.lbx, ubx=self.nlp.ubx, lbg=lbg, ubg=ubg,
+        )
+        elapsed = time.perf_counter() - start
+        stats = self.solver.stats()
+        self.x = np.array(sol["x"]).ravel()
+        self.lam_x = np.array(sol["lam_x"]).ravel()
+        self.lam_g = np.array(sol["lam_g"]).ravel()
+        status = stats.get("return_status", "unknown")
+        return StageRecord(eps, int(stats.get("iter_count", 0)), elapsed, status, classify_ipopt(status))
+
+    def _compensated(self, lbg: np.ndarray, ubg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Product-row bounds pre-tightened by IPOPT's own bound relaxation."""
+        factor, cap = self._relax
+        rows = self.nlp.product_rows
+        up = np.isfinite(ubg[rows])
+        ubg[rows[up]] -= np.minimum(cap, factor * np.maximum(1.0, np.abs(ubg[rows[up]])))
+        lo = ~up & np.isfinite(lbg[rows])
+        lbg[rows[lo]] += np.minimum(cap, factor * np.maximum(1.0, np.abs(lbg[rows[lo]])))
+        return lbg, ubg
+
+    def snapshot(self) -> tuple:
+        return self.x.copy(), self.lam_x.copy(), self.lam_g.copy()
+
+    def restore(self, state: tuple) -> None:
+        self.x, self.lam_x, self.lam_g = (a.copy() for a in state)
+
+    def load(self) -> None:
+        """Last iterate -> the clone's variables (unscaled, eliminated ones back-substituted)."""
+        self.nlp.load(self.x)
+
+    def shadow_prices(self) -> dict[int, tuple[Any, float]]:
+        """{id(clone row): (clone row, shadow price)} of the last iterate."""
+        prices = self.nlp.shadow_prices(self.lam_g)
+        return {id(c): (c, float(p)) for c, p in zip(self.nlp.constraints, prices)}
+
+
+class AmplEngine:
+    """A real AMPL ``ipopt`` executable through ``SolverFactory('ipopt', executable=...)``.
+
+    Each stage re-writes the NL file (the executable reads nothing else) with the new eps and
+    passes the last iterate and its bound/row multipliers through the ``ipopt_zL_in``,
+    ``ipopt_zU_in`` and ``dual`` suffixes with ``warm_start_init_point``.
+    """
+
+    backend = "ampl"
+
+    def __init__(self, reform: MPECReformulation, executable: str, ipopt_options: dict[str, Any],
+                 time_limit: float):
+        self.reform = reform
+        self.solver = pe.SolverFactory("ipopt", executable=executable)
+        self.options = {**ipopt_options, "max_wall_time": float(time_limit)}
+        self.options.pop("sb", None)  # a command-line flag of the executable, not an option
+        model = reform.clone
+        for name in ("ipopt_zL_out", "ipopt_zU_out"):
+            model.add_component(name, pe.Suffix(direction=pe.Suffix.IMPORT))
+        for name in ("ipopt_zL_in", "ipopt_zU_in"):
+            model.add_component(name, pe.Suffix(direction=pe.Suffix.EXPORT))
+        model.add_component("dual", pe.Suffix(direction=pe.Suffix.IMPORT_EXPORT))
+        self._warm = False
+
+    def run_stage(self, eps: float) -> StageRecord:
+        model = self.reform.clone
+        self.reform.set_eps(eps)
+        options = dict(self.options)
+        if self._warm:
+            model.ipopt_zL_in.update(model.ipopt_zL_out)
+            model.ipopt_zU_in.update(model.ipopt_zU_out)
+            options.update(warm_start_init_point="yes", warm_start_bound_push=1e-9,
+                           warm_start_mult_bound_push=1e-9)
+        with tempfile.TemporaryDirectory(prefix="pivotspec-ampl-") as tmp:
+            log = Path(tmp) / "ipopt.log"
+            start = time.perf_counter()
+            results = self.solver.solve(model, options=options, logfile=str(log),
+                                        load_solutions=False)
+            elapsed = time.perf_counter() - start
+            text = log.read_text(errors="replace") if log.exists() else ""
+        term = results.solver.termination_condition
+        if term in (TerminationCondition.optimal, TerminationCondition.locallyOptimal):
+            outcome: Outcome = "success"
+        elif term in (TerminationCondition.infeasible, TerminationCondition.locallyInfeasible):
+            outcome = "infeasible"
+        elif term == TerminationCondition.maxTimeLimit:
+            outcome = "time_limit"
+        else:
+            outcome = "failed"
+        if len(results.solution) > 0:
+            model.solutions.load_from(results)
+            self._warm = True
+        match = re.search(r"Number of Iterations\.*:\s*(\d+)", text)
+        return StageRecord(eps, int(match.group(1)) if match else 0, elapsed, str(term), outcome)
+
+    def snapshot(self) -> dict:
+        return {id(v): (v, v.value) for v in self.reform.clone.component_data_objects(pe.Var)}
+
+    def restore(self, state: dict) -> None:
+        for var, val in state.values():
+            var.set_value(val, skip_validation=True)
+
+    def load(self) -> None:
+        """Pyomo already loaded the executable's solution into the clone."""
+
+    def shadow_prices(self) -> dict[int, tuple[Any, float]]:
+        """{id(clone row): (row, shadow price)}; ASL duals are already d objective/d bound."""
+        duals = self.reform.clone.dual
+        return {id(c): (c, float(v)) for c, v in duals.items()}

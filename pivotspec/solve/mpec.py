@@ -1,0 +1,139 @@
+"""``solve_mpec``: the public entry point of the MPEC engine.
+
+    model --MPECReformulation--> relaxed clone --backend--> CasADi/AMPL IPOPT engine
+          --stages (homotopy | direct)--> point --load back--> model --certify--> MPECResult
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pyomo.environ as pe
+from pyomo.common.collections import ComponentMap
+
+from .backends import build_engine
+from .certify import Certificate, certify
+from .engines import Outcome, StageRecord
+from .homotopy import run_stages
+from .profiles import SolverProfile, load_profile
+from .reformulation import MPECReformulation
+
+
+@dataclass
+class MPECResult:
+    """What a solve returned, and whether the point is certified.
+
+    ``status`` is ``optimal`` only when IPOPT's last stage succeeded *and* the point meets the
+    profile's certification tolerances on the original model; ``infeasible`` when IPOPT proved
+    (local) infeasibility; ``time_limit``; otherwise ``failed`` (``message`` says why).
+    ``duals`` maps the model's own constraints to shadow prices d(objective)/d(bound), in the
+    objective's own sense (so a max problem's binding ``<=`` row has a positive price).
+    """
+
+    status: str
+    message: str
+    objective: float | None
+    backend: str
+    history: list[StageRecord]
+    iterations: int
+    compile_time: float
+    solve_time: float
+    max_constraint_violation: float
+    worst_constraint: str | None
+    max_complementarity: float
+    worst_pair: str | None
+    max_bound_violation: float
+    worst_bound: str | None
+    profile: SolverProfile
+    duals: ComponentMap = field(default_factory=ComponentMap, repr=False)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "optimal"
+
+
+def _decide(outcome: Outcome, history: list[StageRecord], cert: Certificate) -> tuple[str, str]:
+    """(status, message) from the last stage's outcome and the certificate."""
+    kept = [h for h in history if not h.return_status.endswith("(polish dropped)")]
+    last = kept[-1] if kept else None
+    said = f"IPOPT: {last.return_status} at eps={last.eps:g}" if last else "no stage ran"
+    if outcome == "infeasible":
+        return "infeasible", f"{said} (relaxed problem locally infeasible)"
+    if outcome == "time_limit":
+        return "time_limit", f"time limit reached; {said}"
+    if outcome != "success":
+        extra = f"; certificate: {'; '.join(cert.failures)}" if cert.failures else ""
+        return "failed", f"{said}{extra}"
+    if not cert.ok:
+        return "failed", f"{said}, but certification failed: {'; '.join(cert.failures)}"
+    return "optimal", f"{said}; certified"
+
+
+def solve_mpec(model: pe.Block, profile: str | Path | SolverProfile = "default", **overrides: Any) -> MPECResult:
+    """Solve an MPEC (a Pyomo model with ``pyomo.mpec`` Complementarity components).
+
+    ``profile`` is a profile name in ``solvers/``, a YAML path or a ``SolverProfile``;
+    ``overrides`` replace its fields (nested dicts merge, e.g. ``schedule={"eps_end": 1e-2}``).
+    The model is not transformed: a clone is. The final point is loaded into the model's own
+    variables (presolve-eliminated ones included) whatever the status, and by default the
+    variables' current values are the start point (``warm_start=False`` starts from 0).
+    """
+    prof = load_profile(profile, **overrides)
+    start = time.perf_counter()
+    reform = MPECReformulation(model)
+    # Without pairs the eps does nothing: one stage is the whole solve.
+    stages = prof.stages() if reform.product_rows else prof.stages()[-1:]
+    reform.set_eps(stages[0])
+    built = build_engine(reform, prof, stages[0])
+    compile_time = time.perf_counter() - start
+
+    start = time.perf_counter()
+    polish = prof.strategy == "homotopy" and prof.schedule.polish and len(stages) > 1
+    history, outcome = run_stages(built.engine, stages, prof.time_limit, polish=polish)
+    solve_time = time.perf_counter() - start
+
+    built.engine.load()
+    reform.load_back()
+    cert = certify(model, reform.pairs, prof.tolerances)
+    status, message = _decide(outcome, history, cert)
+    if built.note:
+        message = f"{message} [{built.note}]"
+    return MPECResult(
+        status=status,
+        message=message,
+        objective=_objective_value(model),
+        backend=built.backend,
+        history=history,
+        iterations=sum(h.iterations for h in history),
+        compile_time=compile_time,
+        solve_time=solve_time,
+        max_constraint_violation=cert.max_constraint_violation,
+        worst_constraint=cert.worst_constraint,
+        max_complementarity=cert.max_complementarity,
+        worst_pair=cert.worst_pair,
+        max_bound_violation=cert.max_bound_violation,
+        worst_bound=cert.worst_bound,
+        profile=prof,
+        duals=_original_duals(reform, built.engine.shadow_prices()),
+    )
+
+
+def _objective_value(model: pe.Block) -> float | None:
+    objectives = list(model.component_data_objects(pe.Objective, active=True, descend_into=True))
+    if not objectives:
+        return None
+    val = pe.value(objectives[0], exception=False)
+    return None if val is None else float(val)
+
+
+def _original_duals(reform: MPECReformulation, prices: dict[int, tuple[Any, float]]) -> ComponentMap:
+    """Shadow prices keyed by the user's constraints (rows the transformation added are left out)."""
+    duals = ComponentMap()
+    for clone_con, price in prices.values():
+        orig = reform.original_constraint(clone_con)
+        if orig is not None:
+            duals[orig] = price
+    return duals

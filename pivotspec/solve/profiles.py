@@ -1,0 +1,137 @@
+"""Solver profiles: declarative YAML files in ``solvers/`` validated by a pydantic schema.
+
+A profile says *how* an MPEC is solved (backend, IPOPT options, strategy, relaxation schedule,
+time limit) and *when a point counts as a solution* (certification tolerances).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+import pivotspec
+
+#: Profiles shipped with the repository (``<repo>/solvers``), found relative to the package.
+PROFILE_DIR = Path(pivotspec.__file__).resolve().parents[1] / "solvers"
+
+
+class Schedule(BaseModel):
+    """Relaxation schedule: products ``a*b <= eps``, eps_start, eps_start*eps_factor, ... down to eps_end."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    eps_start: float = Field(1e-1, gt=0)
+    eps_factor: float = Field(0.1, gt=0, lt=1)
+    eps_end: float = Field(1e-10, gt=0)
+    #: After eps_end, one more stage with the products <= 0 from the relaxed solution; it turns
+    #: the sqrt(eps) of degenerate pairs into ~0 and is dropped (previous point kept) if it fails.
+    polish: bool = True
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "Schedule":
+        if self.eps_end > self.eps_start:
+            raise ValueError(f"eps_end ({self.eps_end}) must not exceed eps_start ({self.eps_start})")
+        return self
+
+    def values(self) -> list[float]:
+        """The eps of every stage, eps_end included exactly once."""
+        out, k = [], 0
+        # The 1e-9 relative slack keeps eps_end itself from appearing twice.
+        while self.eps_start * self.eps_factor**k > self.eps_end * (1 + 1e-9):
+            out.append(self.eps_start * self.eps_factor**k)
+            k += 1
+        return out + [self.eps_end]
+
+
+class Tolerances(BaseModel):
+    """Certification tolerances, checked on the unscaled original model after the last stage.
+
+    * ``constraint_violation`` 1e-7 (absolute): IPOPT stops at a scaled error of ``tol`` = 1e-8 and
+      relaxes inequality bounds by ``bound_relax_factor`` = 1e-8 * max(1, |bound|), so rows with
+      O(1-10) data legitimately end a few 1e-8 outside; 1e-7 keeps a margin without hiding errors.
+    * ``complementarity`` 1e-5 on min(a, b): the relaxation ``a*b <= eps`` only guarantees about
+      sqrt(eps) on each factor of a degenerate pair (both factors want to be positive); with the
+      default eps_end = 1e-10 that is 1e-5. Non-degenerate pairs end near eps itself.
+    * ``bound_violation`` 1e-8: IPOPT projects the final point back into the original bounds
+      (``honor_original_bounds``); anything larger means a mapping error.
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    constraint_violation: float = Field(1e-7, gt=0)
+    complementarity: float = Field(1e-5, gt=0)
+    bound_violation: float = Field(1e-8, gt=0)
+
+
+class SolverProfile(BaseModel):
+    """How to solve an MPEC and when to trust the answer."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str = "custom"
+    description: str = ""
+    backend: Literal["auto", "nl", "translator", "ampl"] = "auto"
+    #: With backend ``auto``: use an AMPL ``ipopt`` executable when one is found.
+    prefer_ampl: bool = False
+    strategy: Literal["homotopy", "direct"] = "homotopy"
+    schedule: Schedule = Field(default_factory=Schedule)
+    ipopt: dict[str, Any] = Field(default_factory=lambda: {"print_level": 0, "sb": "yes"})
+    #: Wall-clock limit for all stages together (seconds).
+    time_limit: float = Field(300.0, gt=0)
+    tolerances: Tolerances = Field(default_factory=Tolerances)
+    #: Start from the current values of the model's variables (otherwise from the backend's
+    #: default, the projection of 0 onto the bounds).
+    warm_start: bool = True
+
+    def stages(self) -> list[float]:
+        """The eps of every stage: the schedule for a homotopy, one stage at 0 for a direct solve.
+
+        A polish stage is the trailing 0.0 of a homotopy (see ``Schedule.polish``).
+        """
+        if self.strategy == "direct":
+            return [0.0]
+        return self.schedule.values() + ([0.0] if self.schedule.polish else [])
+
+
+def load_profile(profile: "str | Path | SolverProfile" = "default", **overrides: Any) -> SolverProfile:
+    """Return a validated profile from a name in ``solvers/``, a YAML path or a profile object.
+
+    ``overrides`` replace top-level fields; a dict for a nested field (``schedule``,
+    ``tolerances``, ``ipopt``) is merged into the profile's value rather than replacing it.
+    """
+    if isinstance(profile, SolverProfile):
+        data = profile.model_dump()
+    else:
+        data = _read_yaml(_profile_path(profile))
+    for key, value in overrides.items():
+        if isinstance(value, BaseModel):
+            value = value.model_dump()
+        if isinstance(value, dict) and isinstance(data.get(key), dict):
+            data[key] = {**data[key], **value}
+        else:
+            data[key] = value
+    return SolverProfile.model_validate(data)
+
+
+def _profile_path(profile: "str | Path") -> Path:
+    """A path as given, or the shipped profile of that name."""
+    path = Path(profile)
+    if path.suffix in (".yaml", ".yml") or path.exists():
+        return path
+    candidate = PROFILE_DIR / f"{profile}.yaml"
+    if not candidate.exists():
+        known = sorted(p.stem for p in PROFILE_DIR.glob("*.yaml"))
+        raise FileNotFoundError(f"no solver profile {profile!r} in {PROFILE_DIR} (known: {known})")
+    return candidate
+
+
+def _read_yaml(path: Path) -> dict[str, Any]:
+    with open(path, encoding="utf-8") as fh:
+        data = yaml.safe_load(fh) or {}
+    if not isinstance(data, dict):
+        raise ValueError(f"solver profile {path} must be a mapping, got {type(data).__name__}")
+    data.setdefault("name", path.stem)
+    return data

@@ -1,0 +1,18 @@
+"""MacMPEC problems, written by hand from their mathematics, solved by every available backend."""
+
+import pytest
+from conftest import BACKENDS
+from helpers import assert_literature
+from mpec_problems import MPECS
+
+from pivotspec.solve import solve_mpec
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("problem", MPECS, ids=lambda p: p.name)
+def test_macmpec_optimum(problem, backend):
+    model = problem.build().model
+    result = solve_mpec(model, "default", backend=backend)
+    assert_literature(problem, model, result, backend)
+    assert result.max_complementarity <= result.profile.tolerances.complementarity
+    assert [h.eps for h in result.history][:2] == pytest.approx([0.1, 0.01])
