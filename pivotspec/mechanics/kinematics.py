@@ -17,6 +17,8 @@ __all__ = [
     "WorldPositions",
     "rotate",
     "fk",
+    "fk_cs",
+    "finger_force_cs",
     "fk_world",
     "world_positions",
     "body_to_world",
@@ -63,7 +65,12 @@ def fk(geom: Geometry, theta: Any, p_y: Any) -> Positions:
     p_y (m): finger coordinate along the far face from its bottom edge, P = (L, y_F + p_y) in F_B.
     A = (-w s, w c), C = R (c_x, c_y), P = R (L, y_F + p_y), B_Wx = w s with w = w_wall.
     """
-    c, s = cos(theta), sin(theta)
+    return fk_cs(geom, cos(theta), sin(theta), p_y)
+
+
+def fk_cs(geom: Geometry, c: Any, s: Any, p_y: Any) -> Positions:
+    """`fk` from c = cos(theta), s = sin(theta): polynomial in (c, s, p_y), which keeps a compiled
+    model's expressions (and their Hessians) small when c and s are decision variables."""
     A_x, A_y = rotate(c, s, 0.0, geom.w_wall)
     C_x, C_y = rotate(c, s, geom.c_x, geom.c_y)
     P_x, P_y = rotate(c, s, geom.L, geom.finger_height(p_y))
@@ -94,7 +101,12 @@ def finger_force(theta: Any, f_nP: Any, f_tP: Any) -> tuple[Any, Any]:
     [f_x; f_y] = R(theta) [-f_nP; f_tP]: f_nP >= 0 presses along n_P = -x_B (toward the wall),
     f_tP acts along t_P = +y_B (the direction in which p_y grows).
     """
-    return rotate(cos(theta), sin(theta), -f_nP, f_tP)
+    return finger_force_cs(cos(theta), sin(theta), f_nP, f_tP)
+
+
+def finger_force_cs(c: Any, s: Any, f_nP: Any, f_tP: Any) -> tuple[Any, Any]:
+    """`finger_force` from c = cos(theta), s = sin(theta) (N)."""
+    return rotate(c, s, -f_nP, f_tP)
 
 
 def D(pos: Positions, mu_A: Any) -> Any:

@@ -176,7 +176,7 @@ class Spec(_Model):
     gravity: quantity("acceleration", "signed gravity g, y up (model.md 1.2)", lt=0) = -9.81
     task: Task = Task()
     robustness: Robustness = Robustness()
-    solver: str = Field("default", pattern=r"^[A-Za-z0-9_-]+$", description="solver profile name in solvers/")
+    solver: str = Field("pivoting", pattern=r"^[A-Za-z0-9_-]+$", description="solver profile name in solvers/")
     output: Output = Output()
     sweep: dict[str, SweepValues] | None = Field(
         None, description="field path -> values (list or range); the cartesian product is run by `batch`"

@@ -14,4 +14,4 @@ task:
 robustness:
   alpha: 0.001
   margin_knots: {first: 1}
-solver: default
+solver: pivoting
