@@ -20,13 +20,14 @@ $(STAMP): pyproject.toml
 setup: $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/pivotspec validate $(MAIN_SPEC)
+	$(BIN)/pivotspec compile-solve $(MAIN_SPEC)
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -n 2 -q $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -n 2 --dist loadfile -q $(PYTEST_ARGS)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/mpec_bench.py
+	$(BIN)/python benchmarks/solve_bench.py
 
 clean:
 	rm -rf $(VENV) *.egg-info

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import typer
 
+from .check import check_command
+from .plan import compile_command, compile_solve_command
 from .specs import schema_command, show_command, validate_command
 
 app = typer.Typer(
@@ -19,6 +21,9 @@ app = typer.Typer(
 app.command("validate")(validate_command)
 app.command("show")(show_command)
 app.command("schema")(schema_command)
+app.command("compile-solve")(compile_solve_command)
+app.command("compile")(compile_command)
+app.command("check")(check_command)
 
 
 def main() -> None:

@@ -108,9 +108,17 @@ def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list)
         geom, task.start.theta, p_y, spec.contacts.wall.mu, spec.contacts.floor.mu, spec.contacts.finger.mu,
         spec.mg, task.limits.f_u, task.limits.f_P_max,
     )  # fmt: skip
-    if interval is None:
-        h_min = mechanics.h_min(geom, spec.contacts.wall.mu, spec.contacts.finger.mu)
-        hint = f"; at theta = 0 the finger must be at least {h_min * 1e3:.3g} mm above B" if task.start.theta == 0 else ""
-        issues.append(
-            (("task", "start", "p_y"), f"an initial state with a static equilibrium within the force limits{hint} (model.md 2.3)", f"{(geom.y_F + p_y) * 1e3:.3g} mm above B")
-        )
+    if interval is not None:
+        return
+    mu_A, mu_B, mu_P = spec.contacts.wall.mu, spec.contacts.floor.mu, spec.contacts.finger.mu
+    huge = 1e6 * abs(spec.mg)  # "no force limit"; inf would turn the interval arithmetic into nan
+    unlimited = mechanics.static_force_interval(geom, task.start.theta, p_y, mu_A, mu_B, mu_P, spec.mg, huge, huge)
+    if unlimited is not None:  # the geometry allows it: the force limits are what forbids it
+        limits = f"f_u = {task.limits.f_u:.4g} N, f_P_max = {task.limits.f_P_max:.4g} N"
+        issues.append((("task", "limits"), "force limits that admit a static equilibrium at the start state (model.md 2.3)", limits))
+        return
+    h_min = mechanics.h_min(geom, mu_A, mu_P)
+    hint = f"; at theta = 0 the finger must be at least {h_min * 1e3:.3g} mm above B" if task.start.theta == 0 else ""
+    issues.append(
+        (("task", "start", "p_y"), f"an initial state with a static equilibrium{hint} (model.md 2.3)", f"{(geom.y_F + p_y) * 1e3:.3g} mm above B")
+    )

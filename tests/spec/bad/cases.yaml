@@ -39,3 +39,4 @@ p-y-off-face.yaml: {line: 6, field: task.start.p_y, message: "a finger position 
 extends-bad-base.yaml: {line: 3, file: bad-base.base.yaml, field: object.depth, message: "greater than 0"}
 merge-key.yaml: {line: 6, message: "merge keys"}
 quantity-wrong-type.yaml: {line: 6, field: object.mass, message: "expected a mass"}
+start-force-limits.yaml: {line: 5, field: task.limits, message: "force limits that admit a static equilibrium at the start state"}

@@ -1,0 +1,139 @@
+"""The public pipeline: spec -> compile -> solve -> Plan -> check -> run directory.
+
+The bilevel problem is warm-started from the benchmark plan (model.md 2.5): the benchmark's
+trajectory is feasible for the bilevel constraints, so the bilevel solve starts where the
+benchmark ends and can only improve the worst-case margin from there.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import platform
+import time
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+
+from pivotspec.check import CERTIFICATE_FILE, PLAN_FILE, Certificate, certify_plan
+from pivotspec.compile import Plan, Problem, compile_problem, plan_from_model, problem_from_spec
+from pivotspec.compile.initial import trajectory_values
+from pivotspec.solve import MPECResult, solve_mpec
+from pivotspec.rundir import RUN_FILE, run_path, spec_yaml, write_run
+from pivotspec.spec import Spec
+
+VERSIONED = ("pivotspec", "pyomo", "casadi", "numpy", "scipy", "cvxpy", "osqp", "clarabel", "highspy", "pydantic", "pybullet")
+
+
+def versions() -> dict[str, str]:
+    """Python and the versions of the packages results depend on."""
+    found = {"python": platform.python_version()}
+    for name in VERSIONED:
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            found[name] = "not installed"
+    return found
+
+
+@dataclass
+class Solved:
+    """A plan with the MPEC results behind it: `stages` is (name, problem, result) per solve."""
+
+    plan: Plan
+    problem: Problem
+    stages: list[tuple[str, Problem, MPECResult]]
+    wall_time: float
+
+
+def _record(name: str, r: MPECResult) -> dict:
+    """What plan.json keeps of one MPEC solve."""
+    return {
+        "stage": name,
+        "status": r.status,
+        "message": r.message,
+        "objective": r.objective,
+        "backend": r.backend,
+        "profile": r.profile.name,
+        "iterations": r.iterations,
+        "compile_time": r.compile_time,
+        "solve_time": r.solve_time,
+        "history": [dataclasses.asdict(h) for h in r.history],
+        "residuals": {
+            "max_constraint_violation": r.max_constraint_violation,
+            "worst_constraint": r.worst_constraint,
+            "max_complementarity": r.max_complementarity,
+            "worst_pair": r.worst_pair,
+            "max_bound_violation": r.max_bound_violation,
+            "worst_bound": r.worst_bound,
+        },
+        "tolerances": r.profile.tolerances.model_dump(),
+    }
+
+
+def solve_spec(spec: Spec, profile: str | None = None) -> Solved:
+    """Compile and solve a resolved spec into a Plan; a failed solve is a Plan with its status."""
+    start = time.perf_counter()
+    prob = problem_from_spec(spec)
+    profile = profile or spec.solver
+    bench = dataclasses.replace(prob, uncertainty="none")
+    m = compile_problem(bench)
+    stages = [("benchmark", bench, solve_mpec(m, profile))]
+    if prob.uncertainty != "none":
+        # warm start from the benchmark plan when it is certified, else from the quasi-static sweep
+        warm = trajectory_values(m) if stages[0][2].ok else None
+        m = compile_problem(prob, start=warm)
+        stages.append(("bilevel", prob, solve_mpec(m, profile)))
+    final = stages[-1][2]
+    solver = {
+        "status": final.status,
+        "backend": final.backend,
+        "profile": final.profile.name,
+        "iterations": sum(r.iterations for _, _, r in stages),
+        "compile_time": sum(r.compile_time for _, _, r in stages),
+        "solve_time": sum(r.solve_time for _, _, r in stages),
+        "stages": [_record(name, r) for name, _, r in stages],
+    }
+    plan = plan_from_model(
+        m, prob, status=final.status, message=final.message, spec=spec.model_dump(mode="json"), solver=solver, versions=versions()
+    )
+    return Solved(plan, prob, stages, time.perf_counter() - start)
+
+
+@dataclass
+class Run:
+    """A finished compile-solve(-check): where it was written and what it holds."""
+
+    path: Path
+    solved: Solved
+    certificate: Certificate | None
+
+    @property
+    def ok(self) -> bool:
+        """A certified plan: the solve is optimal and the independent check passed."""
+        return self.solved.plan.status == "optimal" and self.certificate is not None and self.certificate.verdict == "certified"
+
+
+def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: bool = True) -> Run:
+    """Compile, solve and (by default) check `spec`; write its run directory atomically."""
+    profile = profile or spec.solver
+    solved = solve_spec(spec, profile)
+    certificate = certify_plan(solved.plan) if check else None
+    path = run_path(spec, profile, out)
+    status = solved.plan.status
+    if status == "optimal" and certificate is not None and certificate.verdict != "certified":
+        status = "check_failed"
+    record = {
+        "complete": True,
+        "status": status,
+        "solve_status": solved.plan.status,
+        "verdict": None if certificate is None else certificate.verdict,
+        "profile": profile,
+        "wall_time": solved.wall_time,
+    }
+    files = {"spec.yaml": spec_yaml(spec), PLAN_FILE: solved.plan.model_dump_json(indent=1)}
+    if certificate is not None:
+        files[CERTIFICATE_FILE] = certificate.model_dump_json(indent=1)
+    files[RUN_FILE] = json.dumps(record, indent=1)
+    write_run(path, files)
+    return Run(path, solved, certificate)

@@ -1,0 +1,70 @@
+"""`certify_plan`: every check of a plan -> one `Certificate`; `write_certificate` writes it atomically."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Sequence
+
+from pivotspec.compile import Plan
+
+from . import lp
+from .inputs import PlanInputError, plan_problem
+from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
+from .models import Certificate
+from .residuals import residual_checks
+from .tolerances import residual_tolerances
+
+CERTIFICATE_FILE = "certificate.json"
+
+
+def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] = lp.SOLVERS) -> Certificate:
+    """Check ``plan`` independently of the solver that made it.
+
+    Tolerances come from the solver profile ``profile`` (default: the one named in
+    ``plan.solver["profile"]``, else "default"); LPs are re-solved with ``solvers`` (CVXPY names,
+    the first one is compared with every other). Verdict: ``certified`` iff no check fails
+    (warnings do not fail). Raises `PlanInputError` for a plan that cannot be checked.
+    """
+    prob = plan_problem(plan, where=f"plan {plan.spec.get('name', '?')!r}")
+    name = profile or plan.solver.get("profile") or "default"
+    try:
+        tol = residual_tolerances(name)
+    except (FileNotFoundError, ValueError) as exc:
+        raise PlanInputError(f"plan {prob.name!r}", [f"solver profile {name!r}: {exc}"]) from None
+    table = lp_table(plan, prob, solvers)
+    checks = (
+        residual_checks(plan, prob, tol)
+        + lp_checks(table, solvers)
+        + plan_margin_checks(plan, table, solvers)
+        + mpec_checks(plan, table, solvers)
+    )
+    failures = [c.line() for c in checks if c.verdict == "fail"]
+    return Certificate(
+        verdict="failed" if failures else "certified",
+        plan=prob.name,
+        plan_status=plan.status,
+        uncertainty=prob.uncertainty,
+        profile=str(name),
+        failures=failures,
+        warnings=[c.line() for c in checks if c.verdict == "warn"],
+        checks=checks,
+        lp=table,
+        solver_options={s.lower(): lp.SOLVER_OPTIONS[s] for s in solvers},
+        versions=lp.solver_versions(),
+    )
+
+
+def write_certificate(cert: Certificate, path: Path | str) -> Path:
+    """Write certificate.json atomically (temporary file in the same folder, then os.replace)."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(cert.model_dump_json(indent=1))
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path

@@ -1,0 +1,120 @@
+"""Independent re-solve of one-dimensional lower-level LPs with CVXPY and several solvers.
+
+An LP here is ``maximise y s.t. a_j y <= b_j`` (rows from ``mechanics.margin_rows``, the shared
+physics; non-negativity is one of the rows, so y itself is a free variable). Each row count gets
+one parametrised CVXPY problem (DPP), so re-solving at the next knot only changes parameter
+values. Statuses are CVXPY's (``optimal``, ``infeasible``, ``unbounded``, ``*_inaccurate``,
+``user_limit``) plus ``solver_error``; an infeasible or unbounded LP never has a value.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import os
+import warnings
+from dataclasses import dataclass
+from importlib import metadata
+from typing import Sequence
+
+import cvxpy as cp
+import numpy as np
+
+from pivotspec import mechanics
+
+#: The solvers, by CVXPY name, and their settings. OSQP is a first-order QP method: an LP is a QP
+#: with P = 0; tight eps with polishing (an active-set refinement) gives vertex accuracy, and its
+#: infeasibility certificates are mapped to CVXPY's statuses. Its default rho update interval is
+#: timed from the setup time, which on these tiny problems is noise: some CoM LPs then stall at
+#: max_iter with a dual residual of 1 (docs/certificate.md), a fixed interval converges in a few
+#: hundred iterations and makes the result deterministic. Clarabel is an interior-point method,
+#: HiGHS a simplex code: three different algorithms.
+_POLISH = "polishing" if int(metadata.version("osqp").split(".")[0]) >= 1 else "polish"  # renamed in OSQP 1.0
+SOLVER_OPTIONS: dict[str, dict] = {
+    "OSQP": {"eps_abs": 1e-10, "eps_rel": 1e-10, _POLISH: True, "max_iter": 200_000, "adaptive_rho_interval": 25},
+    # 1e-10, not tighter: at the degenerate vertices a bilevel optimum creates (two rows active at
+    # once, e.g. the cap and contact A), 1e-11 and 1e-12 end "almost solved" (optimal_inaccurate)
+    "CLARABEL": {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10},
+    "HIGHS": {},
+}
+SOLVERS = tuple(SOLVER_OPTIONS)
+OPTIMAL = "optimal"
+
+#: Python distributions whose versions a certificate records.
+VERSIONED = ("cvxpy", "osqp", "clarabel", "highspy", "numpy")
+
+
+@dataclass(frozen=True)
+class LPSolution:
+    """Outcome of one LP: status, optimum (None unless optimal; unit of y), solver iterations and,
+    for OSQP, whether polishing succeeded (None for other solvers)."""
+
+    status: str
+    value: float | None
+    iterations: int | None = None
+    polished: bool | None = None
+
+
+def closed_form(value: float) -> LPSolution:
+    """A closed-form optimum as an LP outcome: nan means infeasible, inf unbounded (mechanics' convention)."""
+    if np.isnan(value):
+        return LPSolution("infeasible", None)
+    if np.isinf(value):
+        return LPSolution("unbounded", None)
+    return LPSolution(OPTIMAL, float(value))
+
+
+@functools.lru_cache(maxsize=None)
+def _parametrised(m: int) -> tuple[cp.Problem, cp.Parameter, cp.Parameter, cp.Variable]:
+    """max y s.t. a * y <= b with m rows, a and b parameters (built once per row count)."""
+    a, b, y = cp.Parameter(m), cp.Parameter(m), cp.Variable()
+    return cp.Problem(cp.Maximize(y), [cp.multiply(a, y) <= b]), a, b, y
+
+
+@functools.lru_cache(maxsize=None)
+def _quiet_highs() -> None:
+    """HiGHS prints a banner to fd 1 when its first instance is created: create it once silently."""
+    import highspy
+
+    with open(os.devnull, "w") as null, contextlib.ExitStack() as stack:
+        saved = os.dup(1)
+        stack.callback(os.close, saved)
+        os.dup2(null.fileno(), 1)
+        stack.callback(os.dup2, saved, 1)
+        highspy.Highs()
+
+
+def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolution:
+    """Solve ``max y s.t. a_j y <= b_j`` (float rows) with the CVXPY solver ``solver``."""
+    if solver == "HIGHS":
+        _quiet_highs()
+    problem, a, b, y = _parametrised(len(rows))
+    a.value = np.array([float(r.a) for r in rows])
+    b.value = np.array([float(r.b) for r in rows])
+    try:
+        with warnings.catch_warnings():  # an inaccurate solution is reported by its status instead
+            warnings.simplefilter("ignore", UserWarning)
+            problem.solve(solver=solver, **SOLVER_OPTIONS[solver])
+    except cp.error.SolverError:
+        return LPSolution("solver_error", None)
+    stats = problem.solver_stats
+    iters = None if stats is None or stats.num_iters is None else int(stats.num_iters)
+    value = float(y.value) if problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) and y.value is not None else None
+    return LPSolution(str(problem.status), value, iters, _polished(solver, stats))
+
+
+def _polished(solver: str, stats) -> bool | None:
+    """OSQP's polish outcome (status_polish 1 = success); None for other solvers."""
+    info = getattr(getattr(stats, "extra_stats", None), "info", None)
+    return None if solver != "OSQP" or info is None else bool(getattr(info, "status_polish", 0) == 1)
+
+
+def solver_versions() -> dict[str, str]:
+    """Versions of CVXPY and the LP solvers behind a certificate."""
+    found = {}
+    for dist in VERSIONED:
+        try:
+            found[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            found[dist] = "not installed"
+    return found

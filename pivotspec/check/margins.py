@@ -1,0 +1,219 @@
+"""Margin checks: every lower-level LP of every type re-solved, compared with everything that claims it.
+
+For each margin knot k in K, each uncertainty type (mass eps in N, com r in m, friction delta) and
+both directions, the LP rows come from ``mechanics.margin_rows`` at the plan's own angle, finger
+position and finger force (the shared physics); the optimum is computed by several CVXPY solvers
+and by the closed form, and compared with the margins stored in plan.json and, for bilevel plans,
+with the MPEC's own values t+, t-, y+_k, y-_k (model.md 3.3, 3.6 item 7).
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from pivotspec import mechanics
+from pivotspec.compile import Plan, Problem
+from pivotspec.compile.plan import MARGIN_FIELDS
+
+from . import lp
+from .models import Check, LPRecord, LPSolve
+from .tolerances import MARGIN_UNIT, Tolerance, margin_tolerance
+
+SIGNS = {"+": 0, "-": 1}  # position of each direction in MARGIN_FIELDS and the closed forms' pair
+UNDEFINED = "undefined"  # status of an LP that does not exist for the task (CoM with mu_B >= 1)
+PLAN_NULL = "null"  # status of a margin stored as null: no finite margin (infeasible, or undefined)
+Pair = tuple[int, str, LPSolve, LPSolve]  # (knot, sign, reference, candidate)
+
+
+def _closed_forms(kind: str, pos, f_x, f_y, prob: Problem):
+    """(plus, minus) closed-form margins of ``kind`` over the knots (nan: infeasible LP)."""
+    if kind == "mass":
+        return mechanics.mass_margins(pos, f_x, f_y, prob.mu_A, prob.mg, prob.caps["mass"])
+    if kind == "com":
+        return mechanics.com_margins(pos, f_x, f_y, prob.mu_A, prob.mu_B, prob.mg, prob.com_variant, prob.caps["com"])
+    return mechanics.friction_margins(pos, f_x, f_y, prob.mu_A, prob.mg, prob.caps["friction"])
+
+
+def _solve(sol: lp.LPSolution) -> LPSolve:
+    return LPSolve(status=sol.status, value=sol.value, iterations=sol.iterations, polished=sol.polished)
+
+
+def lp_table(plan: Plan, prob: Problem, solvers: Sequence[str]) -> list[LPRecord]:
+    """Every LP at every knot of K, type and direction: closed form, each solver, plan and MPEC values."""
+    K = list(prob.margin_knots)
+    kn = plan.knots
+    theta, p_y = np.asarray(kn.theta)[K], np.asarray(kn.p_y)[K]
+    f_x, f_y = mechanics.finger_force(theta, np.asarray(kn.f_nP)[K], np.asarray(kn.f_tP)[K])
+    pos = mechanics.fk(prob.geom, theta, p_y)
+    planned = plan.mpec.get("uncertainty")
+    records = []
+    for kind in mechanics.UNCERTAINTY_KINDS:
+        defined = _defined(kind, prob)
+        closed = [np.atleast_1d(v) for v in _closed_forms(kind, pos, f_x, f_y, prob)] if defined else None
+        for i, k in enumerate(K):
+            pos_k = mechanics.Positions(*(float(np.atleast_1d(v)[i]) for v in pos))
+            rows = mechanics.margin_rows(kind, pos_k, float(f_x[i]), float(f_y[i]), prob.mu_A, prob.mu_B, prob.mg,
+                                         prob.caps[kind], prob.com_variant) if defined else None  # fmt: skip
+            for sign, j in SIGNS.items():
+                outcome = _solved(rows, sign, closed[j][i], solvers) if defined else _undefined(solvers)
+                mpec_y = plan.mpec.get(("y_plus", "y_minus")[j]) if kind == planned else None
+                records.append(LPRecord(
+                    knot=k, kind=kind, sign=sign, **outcome,
+                    plan=getattr(plan.margins, MARGIN_FIELDS[kind][j])[i],
+                    mpec=None if mpec_y is None else mpec_y[i],
+                ))  # fmt: skip
+    return records
+
+
+def _defined(kind: str, prob: Problem) -> bool:
+    """False for the CoM bound (12b) as printed with mu_B >= 1 (model.md 3.6 item 4): no LP exists."""
+    return not (kind == "com" and prob.com_variant == "sum" and prob.mu_B >= 1)
+
+
+def _solved(rows: mechanics.MarginLP, sign: str, closed: float, solvers: Sequence[str]) -> dict:
+    """Closed form, binding row and every solver's outcome of one LP."""
+    exact = _solve(lp.closed_form(closed))
+    binding = mechanics.binding_row(rows.rows(sign))
+    return dict(
+        closed_form=exact,
+        binding=rows.rows(sign)[binding].name if exact.status == lp.OPTIMAL and binding >= 0 else None,
+        solvers={s.lower(): _solve(lp.solve_lp(rows.rows(sign), s)) for s in solvers},
+    )
+
+
+def _undefined(solvers: Sequence[str]) -> dict:
+    """An LP that does not exist for this task: every source says so."""
+    none = LPSolve(status=UNDEFINED, value=None)
+    return dict(closed_form=none, binding=None, solvers={s.lower(): none for s in solvers})
+
+
+def _stored(value: float | None) -> LPSolve:
+    """A margin stored in the plan as an LP outcome (null: no finite margin)."""
+    return LPSolve(status=PLAN_NULL if value is None else lp.OPTIMAL, value=value)
+
+
+def _same_status(a: LPSolve, b: LPSolve) -> bool:
+    """Statuses agree; a stored null agrees with every non-optimal status."""
+    if PLAN_NULL in (a.status, b.status):
+        return (a.status == lp.OPTIMAL) == (b.status == lp.OPTIMAL)
+    return a.status == b.status
+
+
+def _describe(s: LPSolve) -> str:
+    return f"{s.value:.10g}" if s.status == lp.OPTIMAL else s.status
+
+
+def agreement_check(name: str, pairs: Sequence[Pair], tol: Tolerance, unit: str, what: str) -> Check:
+    """Two sources agree on every LP: same status and, when optimal, |difference| <= tol.
+
+    A status disagreement (say ``infeasible`` against a number) makes the value null and fails.
+    """
+    base = dict(name=name, tolerance=tol.value, unit=unit, source=tol.source, at="knot")
+    for k, sign, a, b in pairs:
+        if not _same_status(a, b):
+            return Check(**base, value=None, verdict="fail", knot=k,
+                         detail=f"{what}: status differs at knot {k} '{sign}': {_describe(a)} vs {_describe(b)}")  # fmt: skip
+    diffs = [(abs(a.value - b.value), k, sign) for k, sign, a, b in pairs if a.status == lp.OPTIMAL]
+    if not diffs:
+        return Check(**base, value=0.0, verdict="pass", knot=None, detail=f"{what}: no optimal LP to compare")
+    worst, k, sign = max(diffs)
+    return Check(**base, value=worst, verdict="pass" if worst <= tol.value else "fail", knot=k,
+                 detail=f"{what}; worst at '{sign}'")  # fmt: skip
+
+
+def _records(table: Sequence[LPRecord], kind: str) -> list[LPRecord]:
+    return [r for r in table if r.kind == kind]
+
+
+def lp_checks(table: Sequence[LPRecord], solvers: Sequence[str]) -> list[Check]:
+    """Each solver against the closed form, and the first solver against each other one, per type."""
+    checks = []
+    names = [s.lower() for s in solvers]
+    for kind in mechanics.UNCERTAINTY_KINDS:
+        recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]
+        for s in names:
+            pairs = [(r.knot, r.sign, r.closed_form, r.solvers[s]) for r in recs]
+            checks.append(agreement_check(f"lp.{kind}.{s}", pairs, tol, unit, f"{s} vs closed form"))
+        for s in names[1:]:
+            pairs = [(r.knot, r.sign, r.solvers[names[0]], r.solvers[s]) for r in recs]
+            checks.append(agreement_check(f"lp.{kind}.{names[0]}_vs_{s}", pairs, tol, unit, f"{names[0]} vs {s}"))
+    return checks
+
+
+def _lp_worst(recs: Sequence[LPRecord], solver: str, sign: str) -> tuple[LPSolve, dict[int, LPSolve]]:
+    """The worst case over K of one solver and direction (null if some LP has no optimum), and each knot's outcome."""
+    by_knot = {r.knot: r.solvers[solver] for r in recs if r.sign == sign}
+    if any(s.status != lp.OPTIMAL for s in by_knot.values()):
+        return LPSolve(status=PLAN_NULL, value=None), by_knot
+    return LPSolve(status=lp.OPTIMAL, value=min(s.value for s in by_knot.values())), by_knot
+
+
+def plan_margin_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[str]) -> list[Check]:
+    """plan.margins (per knot and worst case with its knot) against every solver's LP optimum."""
+    checks = []
+    names = [s.lower() for s in solvers]
+    for kind in mechanics.UNCERTAINTY_KINDS:
+        recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]
+        pairs = [(r.knot, r.sign, r.solvers[s], _stored(r.plan)) for r in recs for s in names]
+        checks.append(agreement_check(f"margins.{kind}.plan", pairs, tol, unit, "plan.margins vs LP re-solves"))
+        worst_pairs = []
+        for sign, j in SIGNS.items():
+            stored = plan.margins.worst[MARGIN_FIELDS[kind][j]]
+            for s in names:
+                lp_worst, by_knot = _lp_worst(recs, s, sign)
+                worst_pairs.append((stored.knot, sign, lp_worst, _stored(stored.value)))
+                if stored.value is not None and stored.knot in by_knot:  # the stored knot attains the LP worst case
+                    worst_pairs.append((stored.knot, sign, lp_worst, by_knot[stored.knot]))
+        checks.append(agreement_check(f"margins.{kind}.worst", worst_pairs, tol, unit,
+                                      "plan.margins.worst (value, knot) vs LP worst case over K"))  # fmt: skip
+    return checks
+
+
+def claim_check(name: str, claims: Sequence[tuple[int | None, float | None, LPSolve]], tol: Tolerance, unit: str,
+                *, warn_below: bool, what: str) -> Check:  # fmt: skip
+    """An MPEC value against the LP optimum it stands for.
+
+    Claiming more than the LP optimum (+ tol), or a value where the LP has none, fails: the MPEC
+    believes in a margin the plan does not have. Claiming less by more than tol is a gap (model.md
+    3.6 item 7: report both, flag a gap): a warning when ``warn_below``, else allowed.
+    """
+    base = dict(name=name, tolerance=tol.value, unit=unit, source=tol.source, at="knot")
+    for k, claimed, sol in claims:
+        if claimed is None or sol.status != lp.OPTIMAL:
+            return Check(**base, value=None, verdict="fail", knot=k,
+                         detail=f"{what}: MPEC {claimed} vs LP {_describe(sol)}")  # fmt: skip
+    signed = [(claimed - sol.value, k) for k, claimed, sol in claims]  # > 0: the MPEC claims more
+    over, k_over = max(signed, default=(0.0, None))
+    under, k_under = min(signed, default=(0.0, None))
+    if over > tol.value:
+        return Check(**base, value=over, verdict="fail", knot=k_over, detail=f"{what}: MPEC above the LP optimum")
+    if not warn_below:  # only the excess counts
+        return Check(**base, value=max(over, 0.0), verdict="pass", knot=k_over, detail=what)
+    value, k = max((over, k_over), (-under, k_under), key=lambda vk: vk[0])
+    if value > tol.value:
+        return Check(**base, value=value, verdict="warn", knot=k, detail=f"{what}: MPEC below the LP optimum (conservative gap)")
+    return Check(**base, value=value, verdict="pass", knot=k, detail=what)
+
+
+def mpec_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[str]) -> list[Check]:
+    """The MPEC's own t+, t- (worst cases) and y+_k, y-_k (lower-level values) against the LP re-solves."""
+    kind = plan.mpec.get("uncertainty")
+    if kind not in mechanics.UNCERTAINTY_KINDS:
+        return []
+    recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]
+    # the KKT form makes every y_k the LP optimum; the aligned form only keeps y_k feasible (y_k <= y*_k)
+    kkt = plan.mpec.get("reformulation") == "kkt"
+    checks = []
+    for sign, side in (("+", "plus"), ("-", "minus")):
+        t_claims, y_claims = [], []
+        for s in (s.lower() for s in solvers):
+            lp_worst, by_knot = _lp_worst(recs, s, sign)
+            t_claims.append((None, plan.mpec.get(f"t_{side}"), lp_worst))
+            y_claims += [(r.knot, r.mpec, by_knot[r.knot]) for r in recs if r.sign == sign]
+        checks.append(claim_check(f"mpec.t_{side}", t_claims, tol, unit, warn_below=True,
+                                  what=f"MPEC t{sign} vs LP worst case over K"))  # fmt: skip
+        checks.append(claim_check(f"mpec.y_{side}", y_claims, tol, unit, warn_below=kkt,
+                                  what=f"MPEC y{sign}_k vs LP optimum ({plan.mpec.get('reformulation')} reformulation)"))  # fmt: skip
+    return checks

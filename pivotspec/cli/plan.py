@@ -1,0 +1,129 @@
+"""Planning commands: `compile-solve` (the main job) and `compile` (inspect the MPEC)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+from pivotspec.spec import Spec, SpecError, load_spec
+
+from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out, print_spec_error
+
+SpecPath = Annotated[Path, typer.Argument(help="a spec file (YAML)", show_default=False)]
+ProfileOption = Annotated[str | None, typer.Option("--profile", "-p", help="solver profile in solvers/ (default: the spec's)")]
+
+# worst-case columns: plan.json name -> (label, unit, factor from SI)
+WORST = {
+    "eps_plus": ("eps+*", "N", 1.0),
+    "eps_minus": ("eps-*", "N", 1.0),
+    "r_plus": ("r+*", "mm", 1e3),
+    "r_minus": ("r-*", "mm", 1e3),
+    "delta_plus": ("delta+* (ours)", "-", 1.0),
+    "delta_minus": ("delta-* (ours)", "-", 1.0),
+}
+
+
+def _load(path: Path) -> Spec:
+    try:
+        spec = load_spec(path)
+    except SpecError as exc:
+        print_spec_error(exc)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    if spec.sweep:
+        err.print(f"[red]error[/] {path}: has a sweep of several specs; run it with `pivotspec batch`, or pick one with `pivotspec show`")
+        raise typer.Exit(EXIT_BAD_INPUT)
+    return spec
+
+
+def _profile(name: str):
+    """The solver profile, or exit 2 naming the known ones."""
+    from pivotspec.solve import load_profile
+
+    try:
+        return load_profile(name)
+    except (FileNotFoundError, ValueError) as exc:
+        err.print(f"[red]error[/] solver profile: {exc}")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
+def margins_table(plan) -> Table:
+    """The worst-case margins over K with the knot where each occurs."""
+    K = plan.margins.knots
+    table = Table(title=f"{plan.spec['name']}: worst cases over K = {K[0]}..{K[-1]}", title_justify="left")
+    for col in ("margin", "value", "unit", "knot"):
+        table.add_column(col, justify="right" if col in ("value", "knot") else "left")
+    for name, (label, unit, factor) in WORST.items():
+        worst = plan.margins.worst[name]
+        value = "infeasible" if worst.value is None else f"{worst.value * factor:.6g}"
+        table.add_row(label, value, unit, "-" if worst.knot is None else str(worst.knot))
+    return table
+
+
+def solver_table(plan) -> Table:
+    """Per solve stage: status, backend, IPOPT iterations, compile and solve times."""
+    table = Table(title="solver", title_justify="left")
+    for col in ("stage", "status", "backend", "profile", "iterations", "compile [s]", "solve [s]"):
+        table.add_column(col)
+    for st in plan.solver["stages"]:
+        table.add_row(st["stage"], st["status"], st["backend"], st["profile"], str(st["iterations"]), f"{st['compile_time']:.2f}", f"{st['solve_time']:.2f}")
+    return table
+
+
+def compile_solve_command(
+    spec: SpecPath,
+    out_dir: Annotated[Path | None, typer.Option("--out", "-o", help="parent folder of the run directory (default: the spec's output.dir)")] = None,
+    profile: ProfileOption = None,
+    check: Annotated[bool, typer.Option(help="certify the plan independently (CVXPY LP re-solves, residuals)")] = True,
+) -> None:
+    """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""
+    from pivotspec.api import run
+
+    resolved = _load(spec)
+    _profile(profile or resolved.solver)
+    result = run(resolved, profile, out_dir, check=check)
+    plan = result.solved.plan
+    if plan.status == "optimal":  # a failed solve's last iterate is no plan: no margins shown
+        out.print(margins_table(plan))
+    out.print(solver_table(plan))
+    cert = result.certificate
+    if cert is not None:
+        style = "green" if cert.verdict == "certified" else "bold red"
+        out.print(f"check: [{style}]{cert.verdict}[/] ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves with {', '.join(cert.solver_options)})")
+        for line in cert.failures:
+            err.print(f"[bold red]FAILED[/] {escape(line)}")
+    out.print(f"run directory: {result.path}")
+    if plan.status != "optimal":
+        err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")
+    if plan.status != "optimal" or (cert is not None and cert.verdict != "certified"):
+        raise typer.Exit(EXIT_FAILED)
+
+
+def compile_command(
+    spec: SpecPath,
+    nl: Annotated[Path | None, typer.Option("--nl", help="also write the relaxed NLP (mpec.simple_nonlinear) as an AMPL NL file")] = None,
+) -> None:
+    """Compile a spec and print the size of its MPEC: variables, constraints, complementarity pairs."""
+    import pyomo.environ as pyo
+    from pyomo.mpec import Complementarity
+
+    from pivotspec.compile import compile_problem, problem_from_spec
+
+    model = compile_problem(problem_from_spec(_load(spec)))
+    pairs = sum(len(c) for c in model.component_objects(Complementarity, active=True))
+    n_vars = sum(1 for v in model.component_data_objects(pyo.Var, descend_into=True) if not v.fixed)
+    n_cons = sum(1 for _ in model.component_data_objects(pyo.Constraint, active=True, descend_into=True))
+    table = Table(title=f"{model.name}: compiled MPEC", title_justify="left")
+    table.add_column("what")
+    table.add_column("count", justify="right")
+    for what, count in (("free variables", n_vars), ("constraints (without pairs)", n_cons), ("complementarity pairs", pairs)):
+        table.add_row(what, str(count))
+    out.print(table)
+    if nl is not None:
+        relaxed = model.clone()
+        pyo.TransformationFactory("mpec.simple_nonlinear").apply_to(relaxed)
+        relaxed.write(str(nl), format="nl")
+        out.print(f"wrote {nl}")

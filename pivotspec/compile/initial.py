@@ -1,0 +1,87 @@
+"""Initial points: a feasible quasi-static sweep (model.md 2.5: good starts are part of compiling).
+
+The sweep turns theta linearly from start to goal and, at every knot, picks a static equilibrium
+from the exact one-parameter family of force splits (`mechanics.static_force_interval`), moving
+the finger only where the current position admits no equilibrium.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pyomo.environ as pyo
+
+from pivotspec import mechanics
+
+from .problem import Problem
+
+KNOT_VARS = ("theta", "cos_theta", "sin_theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB")
+INTERVAL_VARS = ("omega", "p_dot_plus", "p_dot_minus")
+
+
+def _equilibrium_at(prob: Problem, theta: float, p_y: float):
+    """(f_nA, f_nB, f_nP, f_tP) [N] in the middle of the equilibrium family at (theta, p_y), or None."""
+    interval = mechanics.static_force_interval(
+        prob.geom, theta, p_y, prob.mu_A, prob.mu_B, prob.mu_P, prob.mg, prob.f_u, prob.f_P_max
+    )
+    if interval is None:
+        return None
+    f_nB = 0.5 * (interval[0] + interval[1])
+    f_nA, f_nP, f_tP = mechanics.static_forces_at(prob.geom, theta, p_y, f_nB, prob.mu_A, prob.mu_B, prob.mg)
+    return f_nA, f_nB, f_nP, f_tP
+
+
+def quasi_static_sweep(prob: Problem) -> dict[str, np.ndarray]:
+    """Per-knot and per-interval arrays of a quasi-static pivot; knots without any equilibrium on the
+    finger face keep the previous forces (IPOPT repairs them)."""
+    theta = np.linspace(prob.theta_start, prob.theta_goal, prob.N + 1)
+    candidates = np.linspace(0.0, prob.geom.w_F, 41)
+    p_y = np.empty_like(theta)
+    forces = np.zeros((prob.N + 1, 4))
+    current = prob.p_y_start
+    for k, th in enumerate(theta):
+        # prefer the current finger position, then the nearest one that admits an equilibrium
+        order = [current] + sorted(candidates, key=lambda c: abs(c - current)) if k else [current]
+        found = next(((c, f) for c in order if (f := _equilibrium_at(prob, th, c)) is not None), None)
+        if found is not None:
+            current, forces[k] = found[0], found[1]
+        elif k:
+            forces[k] = forces[k - 1]
+        p_y[k] = current
+    dp = np.diff(p_y) / prob.dt
+    return {
+        "theta": theta,
+        "cos_theta": np.cos(theta),
+        "sin_theta": np.sin(theta),
+        "p_y": p_y,
+        "f_nA": forces[:, 0],
+        "f_nB": forces[:, 1],
+        "f_nP": forces[:, 2],
+        "f_tP": forces[:, 3],
+        "omega": np.diff(theta) / prob.dt,
+        "p_dot_plus": np.maximum(dp, 0.0),
+        "p_dot_minus": np.maximum(-dp, 0.0),
+    }
+
+
+def trajectory_values(m: pyo.ConcreteModel) -> dict[str, np.ndarray]:
+    """The trajectory variables of a solved (or initialised) model as arrays."""
+    return {name: np.array([pyo.value(v) for v in getattr(m, name).values()]) for name in KNOT_VARS + INTERVAL_VARS}
+
+
+def set_trajectory(m: pyo.ConcreteModel, values: dict[str, np.ndarray]) -> None:
+    """Initialise the trajectory variables from arrays (fixed variables keep their value), clipped
+    into the variables' bounds so IPOPT starts from an interior-consistent point."""
+    for name in KNOT_VARS + INTERVAL_VARS:
+        for var, value in zip(getattr(m, name).values(), values[name], strict=True):
+            if not var.fixed:
+                lo, hi = var.bounds
+                var.set_value(float(np.clip(value, -np.inf if lo is None else lo, np.inf if hi is None else hi)))
+
+
+def trajectory_from_plan(plan) -> dict[str, np.ndarray]:
+    """The trajectory arrays of a `Plan` (e.g. to warm-start another formulation from it)."""
+    knots, intervals = plan.knots, plan.intervals
+    theta = np.asarray(knots.theta, dtype=float)
+    values = {name: np.asarray(getattr(knots, name), dtype=float) for name in ("p_y", "f_nP", "f_tP", "f_nA", "f_nB")}
+    values.update({name: np.asarray(getattr(intervals, name), dtype=float) for name in INTERVAL_VARS})
+    return {"theta": theta, "cos_theta": np.cos(theta), "sin_theta": np.sin(theta), **values}

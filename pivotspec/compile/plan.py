@@ -1,0 +1,159 @@
+"""`Plan`: a solved pivoting trajectory in SI units, the content of `plan.json` (docs/plan-format.md).
+
+The compiler maps a solved Pyomo model back to a Plan (the inverse of compiling). Margins of
+every uncertainty type are computed from the plan's own angles and forces by the closed forms of
+`mechanics`, whatever the formulation that produced the plan; the MPEC's own lower-level values
+are kept apart under `mpec`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from pivotspec import mechanics
+
+from .problem import Problem
+
+PLAN_FORMAT = "pivotspec-plan/1"
+KNOT_FIELDS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB")
+MARGIN_FIELDS = {
+    "mass": ("eps_plus", "eps_minus"),
+    "com": ("r_plus", "r_minus"),
+    "friction": ("delta_plus", "delta_minus"),
+}
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Knots(_Strict):
+    """Per-knot arrays k = 0..N. Angles in rad, p_y in m from the far face's bottom edge, forces in N,
+    world positions [x, y] in m (origin at the wall/floor corner, y up)."""
+
+    t: list[float] = Field(description="time of each knot [s]")
+    theta: list[float]
+    p_y: list[float]
+    f_nP: list[float]
+    f_tP: list[float]
+    f_nA: list[float]
+    f_nB: list[float]
+    f_tA: list[float] = Field(description="wall friction, mu_A f_nA by the slipping law (4) [N]")
+    f_tB: list[float] = Field(description="floor friction, -mu_B f_nB by the slipping law (4) [N]")
+    A: list[tuple[float, float]]
+    B: list[tuple[float, float]]
+    C: list[tuple[float, float]]
+    P: list[tuple[float, float]]
+
+
+class Intervals(_Strict):
+    """Per-interval rates k = 0..N-1: rotation [rad/s] and finger slip [m/s]."""
+
+    omega: list[float]
+    p_dot_plus: list[float]
+    p_dot_minus: list[float]
+
+
+class Worst(_Strict):
+    """A worst case over K: its value (null if some LP is infeasible) and the knot where it occurs."""
+
+    value: float | None
+    knot: int | None
+
+
+class Margins(_Strict):
+    """Closed-form margins on K for every type (model.md 3.3, 4): eps in N, r in m, delta unitless.
+
+    null marks an infeasible lower level (a lost contact at the nominal point), never 0.
+    """
+
+    knots: list[int]
+    eps_plus: list[float | None]
+    eps_minus: list[float | None]
+    r_plus: list[float | None]
+    r_minus: list[float | None]
+    delta_plus: list[float | None]
+    delta_minus: list[float | None]
+    eps_cap_active: list[bool] = Field(description="the eps_max row sets eps+ or eps- (model.md 3.6 item 1)")
+    worst: dict[str, Worst]
+
+
+class Plan(_Strict):
+    """A plan: status, the resolved spec, trajectory, margins, solver record and versions."""
+
+    format: str = PLAN_FORMAT
+    status: str = Field(description="optimal (certified by the solver stage), infeasible, failed or time_limit")
+    message: str = ""
+    spec: dict
+    knots: Knots
+    intervals: Intervals
+    margins: Margins
+    mpec: dict = Field(default_factory=dict, description="the MPEC's own t+, t-, lower-level values")
+    solver: dict = Field(default_factory=dict)
+    versions: dict = Field(default_factory=dict)
+
+
+def _clean(values) -> list[float | None]:
+    """Floats for JSON: nan (infeasible LP) becomes None; inf cannot occur with the caps."""
+    return [None if not math.isfinite(v) else float(v) for v in np.asarray(values, dtype=float)]
+
+
+def _worst(values: list[float | None], knots: list[int]) -> Worst:
+    if not values or any(v is None for v in values):
+        bad = next((k for k, v in zip(knots, values) if v is None), None)
+        return Worst(value=None, knot=bad)
+    i = int(np.argmin(values))
+    return Worst(value=values[i], knot=knots[i])
+
+
+def closed_form_margins(prob: Problem, knots: Knots) -> Margins:
+    """Margins of all types at the knots of K from the plan's own angles, positions and forces."""
+    K = list(prob.margin_knots)
+    theta, p_y = np.asarray(knots.theta)[K], np.asarray(knots.p_y)[K]
+    f_x, f_y = mechanics.finger_force(theta, np.asarray(knots.f_nP)[K], np.asarray(knots.f_tP)[K])
+    pos = mechanics.fk(prob.geom, theta, p_y)
+    args = (pos, f_x, f_y, prob.mu_A)
+    columns = {}
+    columns["eps_plus"], columns["eps_minus"] = mechanics.mass_margins(*args, prob.mg, prob.caps["mass"])
+    if prob.com_variant == "sum" and prob.mu_B >= 1:
+        columns["r_plus"] = columns["r_minus"] = np.full(len(K), np.nan)  # (12b) undefined for mu_B >= 1
+    else:
+        columns["r_plus"], columns["r_minus"] = mechanics.com_margins(*args, prob.mu_B, prob.mg, prob.com_variant)
+    columns["delta_plus"], columns["delta_minus"] = mechanics.friction_margins(*args, prob.mg, prob.caps["friction"])
+    lp = mechanics.mass_rows(*args, prob.mg, prob.caps["mass"])
+    cap = np.atleast_1d(mechanics.cap_active(lp.plus)) | np.atleast_1d(mechanics.cap_active(lp.minus))
+    cleaned = {name: _clean(np.atleast_1d(v)) for name, v in columns.items()}
+    return Margins(
+        knots=K,
+        **cleaned,
+        eps_cap_active=[bool(c) for c in cap],
+        worst={name: _worst(values, K) for name, values in cleaned.items()},
+    )
+
+
+def knots_from_arrays(prob: Problem, values: dict[str, np.ndarray]) -> Knots:
+    """Per-knot record from trajectory arrays: frictions by the slipping law, world positions by FK."""
+    theta, p_y = np.asarray(values["theta"], dtype=float), np.asarray(values["p_y"], dtype=float)
+    world = mechanics.world_positions(prob.geom, theta, p_y)
+
+    def points(xy):
+        return [(float(x), float(y)) for x, y in zip(np.broadcast_to(xy[0], theta.shape), np.broadcast_to(xy[1], theta.shape))]
+
+    return Knots(
+        t=[k * prob.dt for k in prob.knots],
+        theta=theta.tolist(),
+        p_y=p_y.tolist(),
+        f_nP=values["f_nP"].tolist(),
+        f_tP=values["f_tP"].tolist(),
+        f_nA=values["f_nA"].tolist(),
+        f_nB=values["f_nB"].tolist(),
+        f_tA=(prob.mu_A * values["f_nA"]).tolist(),  # eq. (4): A slides down, friction up
+        f_tB=(-prob.mu_B * values["f_nB"]).tolist(),  # eq. (4): B slides away, friction toward the wall
+        A=points(world.A),
+        B=points(world.B),
+        C=points(world.C),
+        P=points(world.P),
+    )

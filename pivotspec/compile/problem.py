@@ -1,0 +1,94 @@
+"""`Problem`: the numbers a spec compiles to (MuJoCo's spec -> model split).
+
+A `Spec` is what the user wrote; a `Problem` is the same pivoting task as plain SI numbers with
+every default resolved, the geometry built and the p_y origin folded away (p_y is measured from
+the far face's bottom edge from here on). The Pyomo builders and the plan extraction read only
+this object.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from pivotspec import mechanics
+from pivotspec.spec import Spec, object_geometry, p_y_from_bottom
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A pivoting task in SI units (model.md 2 and 3); see the field comments for meaning."""
+
+    name: str
+    geom: mechanics.Geometry
+    mu_A: float  # wall friction (contact A)
+    mu_B: float  # floor friction (contact B)
+    mu_P: float  # finger friction (contact P)
+    mg: float  # signed weight m g [N], < 0
+    N: int  # intervals; knots 0..N
+    dt: float  # time step [s]
+    theta_start: float  # [rad]
+    theta_goal: float  # [rad]
+    p_y_start: float  # finger position from the far face's bottom edge [m]
+    p_y_goal: float | None  # target of the Q[1] term, same origin [m]; None: untracked
+    Q: tuple[float, float]  # diag Q of (13a) [rad^-2, m^-2]
+    R: tuple[float, float]  # diag R of (13a) [N^-2]
+    omega_max: float  # rotation-rate bound [rad/s]
+    f_P_max: float  # finger force bound [N]
+    f_u: float  # bound on f_nA, f_nB [N]
+    implicit_pairing: bool  # finger slip of interval k pairs with knot k+1 (True) or k
+    uncertainty: str  # none | mass | com | friction
+    alpha: float  # weight of the "-" margin
+    margin_knots: tuple[int, ...]  # K
+    reformulation: str  # kkt | aligned
+    caps: dict  # uncertainty kind -> cap of its LPs (eps_max N, r_max m or None, delta_max -)
+    com_variant: str  # "sum" (12b as printed) or "11b"
+
+    @property
+    def knots(self) -> range:
+        return range(self.N + 1)
+
+    @property
+    def intervals(self) -> range:
+        return range(self.N)
+
+    def paired_knot(self, k: int) -> int:
+        """The knot whose finger forces interval k's slip rates complement (model.md 2.3)."""
+        return k + 1 if self.implicit_pairing else k
+
+    @property
+    def unpaired_knot(self) -> int:
+        """The one knot no interval pairs with; it gets the plain friction cone."""
+        return 0 if self.implicit_pairing else self.N
+
+
+def problem_from_spec(spec: Spec) -> Problem:
+    """Compile a resolved `Spec` into a `Problem` (all defaults already filled by the spec loader)."""
+    geom = object_geometry(spec.object)
+    task, rob = spec.task, spec.robustness
+    knots = rob.margin_knots
+    return Problem(
+        name=spec.name,
+        geom=geom,
+        mu_A=spec.contacts.wall.mu,
+        mu_B=spec.contacts.floor.mu,
+        mu_P=spec.contacts.finger.mu,
+        mg=spec.mg,
+        N=task.horizon,
+        dt=task.dt,
+        theta_start=task.start.theta,
+        theta_goal=task.goal.theta,
+        p_y_start=p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F),
+        p_y_goal=None if task.goal.p_y is None else p_y_from_bottom(task.goal.p_y, task.p_y_origin, geom.w_F),
+        Q=tuple(task.cost.Q),
+        R=tuple(task.cost.R),
+        omega_max=task.limits.omega_max,
+        f_P_max=task.limits.f_P_max,
+        f_u=task.limits.f_u,
+        implicit_pairing=task.finger_pairing == "implicit",
+        uncertainty=rob.uncertainty,
+        alpha=rob.alpha,
+        margin_knots=tuple(range(knots.first, knots.last + 1)),
+        reformulation=rob.reformulation,
+        caps={"mass": rob.eps_max, "com": None, "friction": rob.delta_max},
+        com_variant=rob.com_bound,
+    )

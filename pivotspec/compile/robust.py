@@ -1,0 +1,83 @@
+"""The robust bilevel formulation (eqs. 15-17, model.md 3.3-3.5) on top of the trajectory.
+
+For every margin knot k in K and both directions, a lower-level LP `max y s.t. a_j y <= b_j`
+whose rows come from `mechanics.margin_rows` (the same rows the checker re-solves). Two
+reformulations:
+
+- `kkt` (the paper's, eq. 16): each LP replaced by its KKT conditions via `LowerLevelLP`;
+- `aligned`: the rows of every knot's LP imposed on the worst case t itself. Each LP's feasible
+  set is the interval [0, y*_k(x)] (0 is feasible at every equilibrium with f_nA, f_nB >= 0), so
+  t <= y*_k for all k is the same as t satisfying every row, and maximising t+ + alpha t- gives
+  the same optimal worst case with no lower-level variables at all (docs/reformulations.md).
+"""
+
+from __future__ import annotations
+
+import pyomo.environ as pyo
+
+from pivotspec import mechanics
+
+from .lowerlevel import LowerLevelLP
+from .problem import Problem
+from .trajectory import finger_force, positions
+
+SIGNS = {"plus": "+", "minus": "-"}
+
+
+def margin_lp(m: pyo.ConcreteModel, prob: Problem, kind: str, k: int) -> mechanics.MarginLP:
+    """The "+" and "-" lower-level LPs of type `kind` at knot k as Pyomo expressions (eqs. 15c, d)."""
+    f_x, f_y = finger_force(m, k)
+    pos = positions(m, prob, k)
+    return mechanics.margin_rows(kind, pos, f_x, f_y, prob.mu_A, prob.mu_B, prob.mg, prob.caps[kind], prob.com_variant)
+
+
+def _aligned(m: pyo.ConcreteModel, side: str, lps: dict) -> None:
+    # every row of every knot's LP holds at y = t: t <= y*_k for all k, since 0 is always feasible
+    def rule(m, k, j):
+        row = lps[k].rows(SIGNS[side])[j]
+        return pyo.Constraint.Skip if row.name == "nonneg" else row.a * m.t[side] <= row.b
+
+    n_rows = len(next(iter(lps.values())).rows(SIGNS[side]))
+    m.add_component(f"lp_{side}", pyo.Constraint(list(lps), range(n_rows), rule=rule))
+
+
+def _kkt(m: pyo.ConcreteModel, side: str, lps: dict) -> None:
+    # eq. (16): y_k with stationarity -1 + sum_j w_j a_j = 0 and w_j complementing b_j - a_j y >= 0,
+    # and the epigraph t <= y_k (17c); y >= 0 is the row (-1, 0) with its own multiplier
+    K = list(lps)
+    y = pyo.Var(K, initialize=0.0, doc=f"lower-level optimum y{SIGNS[side]}_k (N, m or -, by type)")
+    m.add_component(f"y_{side}", y)
+    blocks = pyo.Block(K)
+    m.add_component(f"lp_{side}_kkt", blocks)
+    for k in K:
+        rows = lps[k].rows(SIGNS[side])
+        LowerLevelLP(blocks[k], "lp", [y[k]], [1.0], "max", rows=[([r.a], r.b) for r in rows], bounds_from_vars=False)
+    m.add_component(f"epigraph_{side}", pyo.Constraint(K, rule=lambda m, k: m.t[side] <= y[k]))
+
+
+def add_robust_objective(m: pyo.ConcreteModel, prob: Problem) -> None:
+    """Lower levels for every k in K, epigraph variables t+, t- and `max t+ + alpha t-` (eq. 17)."""
+    lps = {k: margin_lp(m, prob, prob.uncertainty, k) for k in prob.margin_knots}
+    build = {"aligned": _aligned, "kkt": _kkt}[prob.reformulation]
+    m.t = pyo.Var(list(SIGNS), bounds=(0.0, None), doc="worst-case margins t+ and t- over K (N, m or -, by type)")
+    for side in SIGNS:
+        build(m, side, lps)
+    m.objective = pyo.Objective(expr=m.t["plus"] + prob.alpha * m.t["minus"], sense=pyo.maximize)
+    _scale_margins(m, prob)
+
+
+def margin_unit(prob: Problem) -> float:
+    """A typical size of the margins of `prob`'s type: |mg| [N], w_wall [m] or 1 [-]."""
+    return {"mass": abs(prob.mg), "com": prob.geom.w_wall, "friction": 1.0}[prob.uncertainty]
+
+
+def _scale_margins(m: pyo.ConcreteModel, prob: Problem) -> None:
+    # CoM margins are O(1e-3) m: without scaling IPOPT's stopping test sees a flat objective and
+    # the last homotopy stages stall; the NL writer applies these factors and the engine undoes them
+    unit = margin_unit(prob)
+    m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
+    m.scaling_factor[m.objective] = 1.0 / unit
+    for comp in [m.t, *(getattr(m, f"{prefix}_{side}", None) for side in SIGNS for prefix in ("y", "lp"))]:
+        if comp is not None:
+            for data in comp.values():
+                m.scaling_factor[data] = 1.0 / unit

@@ -1,0 +1,52 @@
+"""The LP re-solve on textbook one-dimensional LPs with known optima and statuses."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pivotspec import mechanics
+from pivotspec.check import SOLVERS, solve_lp
+from pivotspec.check.lp import closed_form
+
+Row = mechanics.Row
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_bounded_lp_optimum(solver):
+    # max y s.t. 2 y <= 3, -y <= 0.5, y <= 10, -y <= 0  ->  y* = 1.5 (row 1 binds)
+    rows = [Row(2.0, 3.0, "A"), Row(-1.0, 0.5, "B"), Row(1.0, 10.0, "cap"), Row(-1.0, 0.0, "nonneg")]
+    sol = solve_lp(rows, solver)
+    assert sol.status == "optimal" and abs(sol.value - 1.5) <= 1e-9
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+@pytest.mark.parametrize("rows", [
+    [Row(1.0, -1e-3, "B"), Row(-1.0, 0.0, "nonneg")],  # y <= -1e-3 and y >= 0
+    [Row(0.0, -1.0, "A"), Row(1.0, 1.0, "cap"), Row(-1.0, 0.0, "nonneg")],  # 0 y <= -1
+])  # fmt: skip
+def test_infeasible_lp_is_reported_as_infeasible_not_zero(solver, rows):
+    sol = solve_lp(rows, solver)
+    assert sol.status == "infeasible" and sol.value is None
+    assert math.isnan(mechanics.lp1d_max(rows))
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_unbounded_mass_minus_lp_without_cap(solver):
+    # model.md 3.6 item 1: with C_x < 0 (theta = 85 deg) and no cap the "-" mass LP is unbounded
+    geom = mechanics.box_geometry(0.084, 0.02)
+    theta = np.deg2rad(85.0)
+    pos = mechanics.fk(geom, theta, 0.005)
+    f_x, f_y = mechanics.finger_force(theta, 1.0, 0.2)
+    rows = mechanics.mass_rows(pos, f_x, f_y, 0.3, -1.3734, eps_max=math.inf).rows("-")
+    assert pos.C_x < 0
+    assert solve_lp(rows, solver).status == "unbounded"
+    assert closed_form(mechanics.mass_margins(pos, f_x, f_y, 0.3, -1.3734, math.inf)[1]).status == "unbounded"
+
+
+def test_closed_form_statuses():
+    assert closed_form(math.nan).status == "infeasible" and closed_form(math.nan).value is None
+    assert closed_form(math.inf).status == "unbounded"
+    assert closed_form(0.25).status == "optimal" and closed_form(0.25).value == 0.25
