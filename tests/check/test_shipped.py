@@ -22,7 +22,7 @@ def test_shipped_plan_is_certified(shipped, name):
     assert plan.status == "optimal"
     assert cert.verdict == "certified", cert.failures
     assert cert.failures == [] and all(c.verdict != "fail" for c in cert.checks)
-    assert cert.profile == plan.solver["profile"] == "default"
+    assert cert.profile == plan.solver["profile"] == "pivoting"
     assert {"cvxpy", "osqp", "clarabel", "highspy"} <= set(cert.versions)
 
 
