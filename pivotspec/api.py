@@ -12,7 +12,6 @@ import json
 import platform
 import time
 from dataclasses import dataclass
-from importlib import metadata
 from pathlib import Path
 
 from pivotspec.check import CERTIFICATE_FILE, PLAN_FILE, Certificate, certify_plan
@@ -21,19 +20,14 @@ from pivotspec.compile.initial import trajectory_values
 from pivotspec.solve import MPECResult, solve_mpec
 from pivotspec.rundir import RUN_FILE, run_path, spec_yaml, write_run
 from pivotspec.spec import Spec
+from pivotspec.versions import package_versions
 
 VERSIONED = ("pivotspec", "pyomo", "casadi", "numpy", "scipy", "cvxpy", "osqp", "clarabel", "highspy", "pydantic", "pybullet")
 
 
 def versions() -> dict[str, str]:
     """Python and the versions of the packages results depend on."""
-    found = {"python": platform.python_version()}
-    for name in VERSIONED:
-        try:
-            found[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            found[name] = "not installed"
-    return found
+    return {"python": platform.python_version(), **package_versions(VERSIONED)}
 
 
 @dataclass

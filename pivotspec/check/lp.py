@@ -21,6 +21,7 @@ import cvxpy as cp
 import numpy as np
 
 from pivotspec import mechanics
+from pivotspec.versions import package_versions
 
 #: The solvers, by CVXPY name, and their settings. OSQP is a first-order QP method: an LP is a QP
 #: with P = 0; tight eps with polishing (an active-set refinement) gives vertex accuracy, and its
@@ -111,10 +112,4 @@ def _polished(solver: str, stats) -> bool | None:
 
 def solver_versions() -> dict[str, str]:
     """Versions of CVXPY and the LP solvers behind a certificate."""
-    found = {}
-    for dist in VERSIONED:
-        try:
-            found[dist] = metadata.version(dist)
-        except metadata.PackageNotFoundError:
-            found[dist] = "not installed"
-    return found
+    return package_versions(VERSIONED)

@@ -6,9 +6,9 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-import yaml
 from rich.table import Table
 
+from pivotspec.rundir import spec_yaml
 from pivotspec.spec import Spec, SpecError, load_specs
 from pivotspec.spec.schema import json_schema_text
 
@@ -63,8 +63,7 @@ def show_command(spec: Annotated[Path, typer.Argument(help="a spec file")]) -> N
     except SpecError as exc:
         print_spec_error(exc)
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    docs = [v.model_dump(mode="json", exclude={"sweep"}) for v in variants]
-    out.print(yaml.safe_dump_all(docs, sort_keys=False), end="", markup=False)
+    out.print("---\n".join(spec_yaml(v) for v in variants), end="", markup=False)
 
 
 def schema_command(

@@ -151,7 +151,6 @@ class Output(_Model):
     """Where results go."""
 
     dir: str = Field("runs", min_length=1, description="parent folder of run directories")
-    figures: bool = Field(False, description="write figures into the run directory")
 
 
 class RangeSweep(_Model):
