@@ -4,7 +4,10 @@ What a researcher would otherwise write: the same eq. (13) trajectory and, for t
 problem, the same `aligned` robust rows (docs/reformulations.md), the same Scholtes relaxation
 homotopy with primal and dual warm starts, and the same IPOPT (CasADi's) with the same options.
 Only the modelling layer differs: CasADi expressions written directly instead of Pyomo -> NL.
-It deliberately uses no pivotspec code except the Problem numbers, so it cannot share a bug with it.
+It uses no pivotspec code but the Problem numbers. Its start is the simple one a hand-written
+script uses (theta linear, finger still, forces zero): measured, it converges better from there
+than from pivotspec's quasi-static sweep (3879 iterations, Maximum_Iterations_Exceeded, for the
+gear-1 benchmark), so the comparison gives the baseline its better start.
 """
 
 from __future__ import annotations
@@ -74,31 +77,32 @@ def build(p, robust: bool):
     else:
         objective = sum(p.Q[0] * (theta[k] - p.theta_goal) ** 2 + p.R[0] * f_nP[k] ** 2 + p.R[1] * f_tP[k] ** 2 for k in range(N))
     opti.minimize(objective)
-    # a quasi-static start like pivotspec's: theta linear, finger still, forces zero
-    opti.set_initial(theta, np.linspace(p.theta_start, p.theta_goal, N + 1))
-    opti.set_initial(p_y, p.p_y_start)
-    opti.set_initial(omega, (p.theta_goal - p.theta_start) / (N * p.dt))
     return opti, eps, objective, traj
 
 
-def solve(p, robust: bool, ipopt: dict, schedule: list[float], warm: dict | None = None) -> dict:
-    """Build and solve with the homotopy; `warm` is a previous result's trajectory (its "values")."""
-    start = time.perf_counter()
+def solve(p, robust: bool, ipopt: dict, schedule: list[float], start: dict | None = None) -> dict:
+    """Build and solve with the homotopy, from `start` (trajectory arrays by pivotspec's names,
+    e.g. the benchmark result's "values") or the simple start."""
+    began = time.perf_counter()
     opti, eps, objective, traj = build(p, robust)
-    for name, value in (warm or {}).items():
+    if start is None:
+        opti.set_initial(traj["theta"], np.linspace(p.theta_start, p.theta_goal, p.N + 1))
+        opti.set_initial(traj["p_y"], p.p_y_start)
+        opti.set_initial(traj["omega"], (p.theta_goal - p.theta_start) / (p.N * p.dt))
+    for name, value in (start or {}).items():
         opti.set_initial(traj[name], value)
     opti.solver("ipopt", {"expand": True, "print_time": False, "error_on_fail": False}, dict(ipopt))
     iterations, status = 0, "not run"
     for e in schedule:
         opti.set_value(eps, e)
-        sol = opti.solve()
+        sol = opti.solve_limited()  # a failed stage is recorded, the next starts from its iterate
         stats = sol.stats()
         iterations += stats["iter_count"]
         status = stats["return_status"]
         opti.set_initial(opti.x, sol.value(opti.x))
         opti.set_initial(opti.lam_g, sol.value(opti.lam_g))
     return {
-        "time": time.perf_counter() - start,
+        "time": time.perf_counter() - began,
         "iterations": iterations,
         "status": status,
         "objective": float(-sol.value(objective) if robust else sol.value(objective)),

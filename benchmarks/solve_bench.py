@@ -80,10 +80,11 @@ def one_baseline(path: str) -> dict:
     profile = load_profile(spec.solver)
     ipopt = {k: v for k, v in profile.ipopt.items()}
     schedule = profile.schedule.values() + ([0.0] if profile.schedule.polish else [])
-    bench = opti_baseline.solve(dataclasses.replace(prob, uncertainty="none"), False, ipopt, schedule)
+    bench_prob = dataclasses.replace(prob, uncertainty="none")
+    bench = opti_baseline.solve(bench_prob, False, ipopt, schedule)
     out = {"spec": spec.name, "status": bench["status"], "iterations": bench["iterations"], "wall": bench["time"], "objective": bench["objective"]}
     if prob.uncertainty != "none":
-        bil = opti_baseline.solve(prob, True, ipopt, schedule, warm=bench["values"])
+        bil = opti_baseline.solve(prob, True, ipopt, schedule, start=bench["values"])
         out.update(status=bil["status"], iterations=out["iterations"] + bil["iterations"], wall=out["wall"] + bil["time"], objective=bil["objective"])
     return out
 
@@ -154,11 +155,12 @@ def main(write: bool) -> None:
     for name in ("gear1-benchmark", "gear1-bilevel-mass"):
         path = ROOT / "specs" / f"{name}.yaml"
         ours = child("pivotspec", path, 0, "aligned")
+        default = child("pivotspec", path, 0, "")
         base = child("baseline", path)
-        ours_t = ours["compile"] + ours["solve"]
-        rows.append([name, ours["status"], fmt(ours_t), ours["iterations"], fmt(ours["objective"], 8), base["status"], fmt(base["wall"]), base["iterations"], fmt(base["objective"], 8), fmt(ours_t / base["wall"])])
+        ours_t, default_t = (r["compile"] + r["solve"] for r in (ours, default))
+        rows.append([name, ours["status"], fmt(ours_t), ours["iterations"], fmt(ours["objective"], 8), base["status"], fmt(base["wall"]), base["iterations"], fmt(base["objective"], 8), fmt(ours_t / base["wall"]), f"{default['reformulation']}: {fmt(default_t)} s, ratio {fmt(default_t / base['wall'])}"])
         print(_row(rows[-1]), flush=True)
-    lines += table(["problem", "pivotspec status", "compile+solve", "it", "objective", "Opti status", "build+solve", "it", "objective", "ratio (<= 1 is faster)"], rows)
+    lines += table(["problem", "pivotspec (aligned) status", "compile+solve", "it", "objective", "Opti status", "build+solve", "it", "objective", "ratio (<= 1: pivotspec faster)", "pivotspec default"], rows)
     text = "\n".join(lines) + "\n"
     print(text)
     if write:
