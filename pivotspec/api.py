@@ -53,14 +53,7 @@ def _record(name: str, r: MPECResult) -> dict:
         "compile_time": r.compile_time,
         "solve_time": r.solve_time,
         "history": [dataclasses.asdict(h) for h in r.history],
-        "residuals": {
-            "max_constraint_violation": r.max_constraint_violation,
-            "worst_constraint": r.worst_constraint,
-            "max_complementarity": r.max_complementarity,
-            "worst_pair": r.worst_pair,
-            "max_bound_violation": r.max_bound_violation,
-            "worst_bound": r.worst_bound,
-        },
+        "residuals": dataclasses.asdict(r.residuals),
         "tolerances": r.profile.tolerances.model_dump(),
     }
 

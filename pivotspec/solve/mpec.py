@@ -41,12 +41,7 @@ class MPECResult:
     iterations: int
     compile_time: float
     solve_time: float
-    max_constraint_violation: float
-    worst_constraint: str | None
-    max_complementarity: float
-    worst_pair: str | None
-    max_bound_violation: float
-    worst_bound: str | None
+    residuals: Certificate
     profile: SolverProfile
     duals: ComponentMap = field(default_factory=ComponentMap, repr=False)
 
@@ -110,12 +105,7 @@ def solve_mpec(model: pe.Block, profile: str | Path | SolverProfile = "default",
         iterations=sum(h.iterations for h in history),
         compile_time=compile_time,
         solve_time=solve_time,
-        max_constraint_violation=cert.max_constraint_violation,
-        worst_constraint=cert.worst_constraint,
-        max_complementarity=cert.max_complementarity,
-        worst_pair=cert.worst_pair,
-        max_bound_violation=cert.max_bound_violation,
-        worst_bound=cert.worst_bound,
+        residuals=cert,
         profile=prof,
         duals=_original_duals(reform, built.engine.shadow_prices()),
     )

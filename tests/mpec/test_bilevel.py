@@ -6,8 +6,7 @@ returned upper-level point must reach the same lower-level objective, and y must
 
 import numpy as np
 import pytest
-from conftest import BACKENDS
-from helpers import assert_literature
+from mpec_support import BACKENDS, assert_literature
 from mpec_problems import BILEVELS, INFEASIBLE_BILEVEL
 from scipy.optimize import linprog
 

@@ -4,7 +4,7 @@ import numpy as np
 import pydantic
 import pyomo.environ as pe
 import pytest
-from conftest import AMPL
+from mpec_support import AMPL
 from pyomo.mpec import Complementarity, complements
 from scipy.optimize import linprog
 
@@ -122,8 +122,8 @@ def test_certification_rejects_relaxed_point():
                         tolerances={"complementarity": 1e-6})
     assert result.history[-1].return_status == "Solve_Succeeded"
     assert result.status == "failed"
-    assert result.worst_pair == "compl" and "pair compl" in result.message
-    assert result.max_complementarity == pytest.approx(0.1, rel=1e-3)
+    assert result.residuals.worst_pair == "compl" and "pair compl" in result.message
+    assert result.residuals.max_complementarity == pytest.approx(0.1, rel=1e-3)
 
 
 def test_refuses_untransformed_complementarity():

@@ -1,8 +1,7 @@
 """MacMPEC problems, written by hand from their mathematics, solved by every available backend."""
 
 import pytest
-from conftest import BACKENDS
-from helpers import assert_literature
+from mpec_support import BACKENDS, assert_literature
 from mpec_problems import MPECS
 
 from pivotspec.solve import solve_mpec
@@ -14,5 +13,5 @@ def test_macmpec_optimum(problem, backend):
     model = problem.build().model
     result = solve_mpec(model, "default", backend=backend)
     assert_literature(problem, model, result, backend)
-    assert result.max_complementarity <= result.profile.tolerances.complementarity
+    assert result.residuals.max_complementarity <= result.profile.tolerances.complementarity
     assert [h.eps for h in result.history][:2] == pytest.approx([0.1, 0.01])
