@@ -13,7 +13,7 @@ from .specs import schema_command, show_command, validate_command
 
 app = typer.Typer(
     name="pivotspec",
-    help="Robust pivoting manipulation: plan, check and replay frictional-stability-robust pivots.",
+    help="Robust pivoting manipulation: plan frictional-stability-robust pivots and check them.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,

@@ -12,10 +12,9 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-import pivotspec
+from pivotspec.paths import PROFILE_DIR
 
 #: Profiles shipped with the repository (``<repo>/solvers``), found relative to the package.
-PROFILE_DIR = Path(pivotspec.__file__).resolve().parents[1] / "solvers"
 
 
 class Schedule(BaseModel):

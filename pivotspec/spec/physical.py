@@ -8,6 +8,7 @@ dependent defaults are filled in.
 from __future__ import annotations
 
 from pivotspec import mechanics
+from pivotspec.paths import PROFILE_DIR
 
 from .models import Box, Peg, Spec
 
@@ -94,6 +95,9 @@ def _state_issues(spec: Spec) -> list[Issue]:
         issues.append(
             (("task", "limits", "omega_max"), f"omega_max * dt * N >= {task.goal.theta - task.start.theta:.4g} rad so that the goal is reachable", f"{reach:.4g} rad")
         )
+    if not (PROFILE_DIR / f"{spec.solver}.yaml").is_file():
+        known = ", ".join(sorted(p.stem for p in PROFILE_DIR.glob("*.yaml")))
+        issues.append((("solver",), f"the name of a solver profile in solvers/ ({known})", spec.solver))
     knots = rob.margin_knots
     if not knots.first <= knots.last <= task.horizon:
         issues.append((("robustness", "margin_knots"), f"0 <= first <= last <= N = {task.horizon}", f"first={knots.first}, last={knots.last}"))

@@ -40,3 +40,4 @@ extends-bad-base.yaml: {line: 3, file: bad-base.base.yaml, field: object.depth, 
 merge-key.yaml: {line: 6, message: "merge keys"}
 quantity-wrong-type.yaml: {line: 6, field: object.mass, message: "expected a mass"}
 start-force-limits.yaml: {line: 5, field: task.limits, message: "force limits that admit a static equilibrium at the start state"}
+unknown-solver.yaml: {line: 4, field: solver, message: "the name of a solver profile in solvers/"}
