@@ -96,9 +96,11 @@ class Run:
     certificate: Certificate | None
 
     @property
-    def ok(self) -> bool:
-        """A certified plan: the solve is optimal and the independent check passed."""
-        return self.solved.plan.status == "optimal" and self.certificate is not None and self.certificate.verdict == "certified"
+    def status(self) -> str:
+        """`optimal` (solved and, if checked, certified), `check_failed`, or the failed solve's status."""
+        if self.solved.plan.status == "optimal" and self.certificate is not None and self.certificate.verdict != "certified":
+            return "check_failed"
+        return self.solved.plan.status
 
 
 def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: bool = True) -> Run:
@@ -106,13 +108,10 @@ def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: 
     profile = profile or spec.solver
     solved = solve_spec(spec, profile)
     certificate = certify_plan(solved.plan) if check else None
-    path = run_path(spec, profile, out)
-    status = solved.plan.status
-    if status == "optimal" and certificate is not None and certificate.verdict != "certified":
-        status = "check_failed"
+    result = Run(run_path(spec, profile, out), solved, certificate)
     record = {
         "complete": True,
-        "status": status,
+        "status": result.status,
         "solve_status": solved.plan.status,
         "verdict": None if certificate is None else certificate.verdict,
         "profile": profile,
@@ -122,5 +121,5 @@ def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: 
     if certificate is not None:
         files[CERTIFICATE_FILE] = certificate.model_dump_json(indent=1)
     files[RUN_FILE] = json.dumps(record, indent=1)
-    write_run(path, files)
-    return Run(path, solved, certificate)
+    write_run(result.path, files)
+    return result

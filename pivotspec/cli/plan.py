@@ -5,10 +5,15 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated
 
+import pyomo.environ as pyo
 import typer
+from pyomo.mpec import Complementarity
 from rich.markup import escape
 from rich.table import Table
 
+from pivotspec.api import run
+from pivotspec.compile import compile_problem, problem_from_spec
+from pivotspec.solve import load_profile
 from pivotspec.spec import Spec, SpecError, load_spec
 
 from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out, print_spec_error
@@ -41,8 +46,6 @@ def _load(path: Path) -> Spec:
 
 def _profile(name: str):
     """The solver profile, or exit 2 naming the known ones."""
-    from pivotspec.solve import load_profile
-
     try:
         return load_profile(name)
     except (FileNotFoundError, ValueError) as exc:
@@ -80,8 +83,6 @@ def compile_solve_command(
     check: Annotated[bool, typer.Option(help="certify the plan independently (CVXPY LP re-solves, residuals)")] = True,
 ) -> None:
     """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""
-    from pivotspec.api import run
-
     resolved = _load(spec)
     _profile(profile or resolved.solver)
     result = run(resolved, profile, out_dir, check=check)
@@ -98,7 +99,7 @@ def compile_solve_command(
     out.print(f"run directory: {result.path}")
     if plan.status != "optimal":
         err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")
-    if plan.status != "optimal" or (cert is not None and cert.verdict != "certified"):
+    if result.status != "optimal":
         raise typer.Exit(EXIT_FAILED)
 
 
@@ -107,11 +108,6 @@ def compile_command(
     nl: Annotated[Path | None, typer.Option("--nl", help="also write the relaxed NLP (mpec.simple_nonlinear) as an AMPL NL file")] = None,
 ) -> None:
     """Compile a spec and print the size of its MPEC: variables, constraints, complementarity pairs."""
-    import pyomo.environ as pyo
-    from pyomo.mpec import Complementarity
-
-    from pivotspec.compile import compile_problem, problem_from_spec
-
     model = compile_problem(problem_from_spec(_load(spec)))
     pairs = sum(len(c) for c in model.component_objects(Complementarity, active=True))
     n_vars = sum(1 for v in model.component_data_objects(pyo.Var, descend_into=True) if not v.fixed)
