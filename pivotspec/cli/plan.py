@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Annotated
 
@@ -53,6 +54,18 @@ def _profile(name: str):
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
+def _writable(folder: Path) -> None:
+    """Refuse, before any solving, a run folder that cannot be created or written (exit 2)."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        err.print(f"[bold red]error[/] --out / output.dir {escape(str(folder))}: cannot create it ({escape(exc.strerror or str(exc))})")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        err.print(f"[bold red]error[/] --out / output.dir {escape(str(folder))}: not writable")
+        raise typer.Exit(EXIT_BAD_INPUT)
+
+
 def margins_table(plan) -> Table:
     """The worst-case margins over K with the knot where each occurs."""
     K = plan.margins.knots
@@ -85,7 +98,12 @@ def compile_solve_command(
     """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""
     resolved = _load(spec)
     _profile(profile or resolved.solver)
-    result = run(resolved, profile, out_dir, check=check)
+    _writable(out_dir if out_dir is not None else Path(resolved.output.dir))
+    try:
+        result = run(resolved, profile, out_dir, check=check)
+    except OSError as exc:  # the disk filled up or the folder vanished while solving
+        err.print(f"[bold red]error[/] cannot write the run directory: {escape(str(exc))}")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
     plan = result.solved.plan
     if plan.status == "optimal":  # a failed solve's last iterate is no plan: no margins shown
         out.print(margins_table(plan))
@@ -121,5 +139,9 @@ def compile_command(
     if nl is not None:
         relaxed = model.clone()
         pyo.TransformationFactory("mpec.simple_nonlinear").apply_to(relaxed)
-        relaxed.write(str(nl), format="nl")
+        try:
+            relaxed.write(str(nl), format="nl")
+        except OSError as exc:
+            err.print(f"[bold red]error[/] --nl {escape(str(nl))}: {escape(exc.strerror or str(exc))}")
+            raise typer.Exit(EXIT_BAD_INPUT) from None
         out.print(f"wrote {nl}")

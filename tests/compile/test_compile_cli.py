@@ -57,6 +57,13 @@ def test_bad_spec_and_bad_profile_exit_2(tmp_path):
     assert result.exit_code == 2 and "sweep" in result.output
 
 
+def test_unwritable_output_folder_exits_2_before_solving(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    result = runner.invoke(app, ["compile-solve", str(ROOT / "specs/peg1-benchmark.yaml"), "--out", str(blocker / "runs")])
+    assert result.exit_code == 2 and "cannot create it" in result.output and "solver" not in result.output
+
+
 def test_compile_counts_and_writes_nl(tmp_path):
     nl = tmp_path / "peg1.nl"
     result = runner.invoke(app, ["compile", str(ROOT / "specs/peg1-bilevel-mass.yaml"), "--nl", str(nl)])
