@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import copy
-import re
 import itertools
+import re
 import types
 import typing
 from pathlib import Path
@@ -66,22 +66,27 @@ def _list_item(annotation):
     return None
 
 
-def field_exists(data: dict, path: tuple) -> bool:
-    """Whether `path` (keys and indices) names a field of the Spec model for this data."""
+def _walk(data, path: tuple):
+    """(annotation, value) of the Spec-model field at `path` for this data, or None if none is there."""
     annotation, value = Spec, data
     for part in path:
         if isinstance(part, int):
             annotation = _list_item(annotation)
             if annotation is None or not isinstance(value, list) or not 0 <= part < len(value):
-                return False
+                return None
             value = value[part]
             continue
         fields = _model_fields(annotation, value)
-        if fields is None or part not in fields or part == SWEEP:
-            return False
+        if fields is None or part not in fields:
+            return None
         annotation = fields[part].annotation
         value = value.get(part) if isinstance(value, dict) else None
-    return True
+    return annotation, value
+
+
+def field_exists(data: dict, path: tuple) -> bool:
+    """Whether `path` (keys and indices) names a field of the Spec model for this data (not `sweep`)."""
+    return path[:1] != (SWEEP,) and _walk(data, path) is not None
 
 
 _MESSAGES = {
@@ -122,13 +127,8 @@ def _validation_issues(doc: Document, exc: ValidationError) -> list[SpecIssue]:
 
 def _expected_keys(data, parent: tuple) -> str:
     """', expected one of: ...' listing the fields allowed beside an unknown key."""
-    annotation, value = Spec, data
-    for part in parent:
-        if isinstance(part, int):
-            annotation, value = _list_item(annotation), value[part]
-        else:
-            annotation, value = _model_fields(annotation, value)[part].annotation, value.get(part)
-    fields = _model_fields(annotation, value)
+    found = _walk(data, parent)
+    fields = _model_fields(*found) if found else None
     return f"; expected one of: {', '.join(fields)}" if fields else ""
 
 

@@ -75,21 +75,20 @@ def _state_issues(spec: Spec) -> list[Issue]:
     issues: list[Issue] = []
     obj, task, rob = spec.object, spec.task, spec.robustness
     geom = object_geometry(obj)
-    mu_A, mu_B, mu_P = spec.contacts.wall.mu, spec.contacts.floor.mu, spec.contacts.finger.mu
+    mu_B = spec.contacts.floor.mu
     if rob.uncertainty == "com" and rob.com_bound == "sum" and mu_B >= 1:
         issues.append((("contacts", "floor", "mu"), "mu_B < 1 for CoM uncertainty: (12b) divides by 1 - mu_B (model.md 3.6 item 4)", mu_B))
     if task.start.theta >= task.goal.theta:
         issues.append((("task", "goal", "theta"), f"a goal angle above the start angle {task.start.theta:.4g} rad", task.goal.theta))
-    lo, hi = {"bottom": (0, geom.w_F), "top": (0, geom.w_F), "centre": (-geom.w_F / 2, geom.w_F / 2)}[task.p_y_origin]
-    p_y = task.start.p_y
-    if not lo <= p_y <= hi:
-        issues.append((("task", "start", "p_y"), f"a finger position on the far face, in [{lo * 1e3:g}, {hi * 1e3:g}] mm", f"{p_y * 1e3:g} mm"))
+    off_face = _on_face_issue(("task", "start", "p_y"), task.start.p_y, task.p_y_origin, geom.w_F)
+    if off_face:
+        issues.append(off_face)
     else:
         _check_start_equilibrium(spec, geom, issues)
     if task.cost.Q[1] > 0 and task.goal.p_y is None:
         issues.append((("task", "cost", "Q"), "Q[1] > 0 weighs p_y: also set task.goal.p_y, its target", task.cost.Q))
-    if task.goal.p_y is not None and not lo <= task.goal.p_y <= hi:
-        issues.append((("task", "goal", "p_y"), f"a finger position on the far face, in [{lo * 1e3:g}, {hi * 1e3:g}] mm", f"{task.goal.p_y * 1e3:g} mm"))
+    if task.goal.p_y is not None and (off_face := _on_face_issue(("task", "goal", "p_y"), task.goal.p_y, task.p_y_origin, geom.w_F)):
+        issues.append(off_face)
     reach = task.limits.omega_max * task.dt * task.horizon
     if reach < task.goal.theta - task.start.theta - 1e-12:
         issues.append(
@@ -102,6 +101,18 @@ def _state_issues(spec: Spec) -> list[Issue]:
     if not knots.first <= knots.last <= task.horizon:
         issues.append((("robustness", "margin_knots"), f"0 <= first <= last <= N = {task.horizon}", f"first={knots.first}, last={knots.last}"))
     return issues
+
+
+#: the far face's extent in each p_y origin, in units of its width w_F
+_FACE = {"bottom": (0.0, 1.0), "top": (0.0, 1.0), "centre": (-0.5, 0.5)}
+
+
+def _on_face_issue(path: tuple, p_y: float, origin: str, w_F: float) -> Issue | None:
+    """An issue if the finger position `p_y` (given in the spec's origin) is off the far face."""
+    lo, hi = (f * w_F for f in _FACE[origin])
+    if lo <= p_y <= hi:
+        return None
+    return (path, f"a finger position on the far face, in [{lo * 1e3:g}, {hi * 1e3:g}] mm", f"{p_y * 1e3:g} mm")
 
 
 def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list) -> None:
