@@ -72,7 +72,7 @@ def one_baseline(path: str) -> dict:
     """Child: the same spec written by hand with CasADi Opti (benchmark, then bilevel warm-started)."""
     sys.path.insert(0, str(ROOT / "benchmarks"))
     import opti_baseline
-    from pivotspec.compile import problem_from_spec
+    from pivotspec.model import problem_from_spec
     from pivotspec.solve import load_profile
 
     spec = _spec(path, None, "aligned")

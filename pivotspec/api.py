@@ -15,11 +15,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pivotspec.check import CERTIFICATE_FILE, PLAN_FILE, Certificate, certify_plan
-from pivotspec.compile import Plan, Problem, compile_problem, plan_from_model, problem_from_spec
+from pivotspec.compile import compile_problem, plan_from_model
+from pivotspec.model import Plan, Problem, problem_from_spec
 from pivotspec.compile.initial import trajectory_values
 from pivotspec.solve import MPECResult, solve_mpec
 from pivotspec.rundir import RUN_FILE, run_path, spec_yaml, write_run
-from pivotspec.spec import Spec
+from pivotspec.spec import Spec, with_defaults
 from pivotspec.versions import package_versions
 
 VERSIONED = ("pivotspec", "pyomo", "casadi", "numpy", "scipy", "cvxpy", "osqp", "clarabel", "highspy", "pydantic", "pybullet")
@@ -82,7 +83,7 @@ def solve_spec(spec: Spec, profile: str | None = None) -> Solved:
         "stages": [_record(name, r) for name, _, r in stages],
     }
     plan = plan_from_model(
-        m, prob, status=final.status, message=final.message, spec=spec.model_dump(mode="json"), solver=solver, versions=versions()
+        m, prob, status=final.status, message=final.message, spec=with_defaults(spec).model_dump(mode="json"), solver=solver, versions=versions()
     )
     return Solved(plan, prob, stages, time.perf_counter() - start)
 

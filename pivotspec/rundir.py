@@ -17,14 +17,14 @@ from pathlib import Path
 
 import yaml
 
-from pivotspec.spec import Spec
+from pivotspec.spec import Spec, with_defaults
 
 RUN_FILE = "run.json"
 
 
 def run_key(spec: Spec, profile: str) -> str:
     """`<name>-<10 hex>`: the hash covers the resolved spec and the profile, not the file it came from."""
-    payload = json.dumps({"spec": spec.model_dump(mode="json"), "profile": profile}, sort_keys=True)
+    payload = json.dumps({"spec": with_defaults(spec).model_dump(mode="json"), "profile": profile}, sort_keys=True)
     return f"{spec.name}-{hashlib.sha256(payload.encode()).hexdigest()[:10]}"
 
 
@@ -62,4 +62,4 @@ def write_run(path: Path, files: dict[str, str]) -> Path:
 
 def spec_yaml(spec: Spec) -> str:
     """The resolved spec as YAML in SI units (what `pivotspec show` prints)."""
-    return yaml.safe_dump(spec.model_dump(mode="json", exclude={"sweep"}), sort_keys=False)
+    return yaml.safe_dump(with_defaults(spec).model_dump(mode="json", exclude={"sweep"}), sort_keys=False)

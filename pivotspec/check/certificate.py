@@ -7,12 +7,11 @@ import tempfile
 from pathlib import Path
 from typing import Sequence
 
-from pivotspec.compile import Plan
+from pivotspec.model import Certificate, Plan
 
 from . import lp
 from .inputs import PlanInputError, plan_problem
 from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
-from .models import Certificate
 from .residuals import residual_checks
 from .tolerances import residual_tolerances
 

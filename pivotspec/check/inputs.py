@@ -14,8 +14,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from pivotspec.compile import Plan, Problem, problem_from_spec
-from pivotspec.compile.plan import MARGIN_FIELDS
+from pivotspec.model import MARGIN_FIELDS, Plan, Problem, problem_from_spec
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
 

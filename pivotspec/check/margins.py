@@ -14,11 +14,9 @@ from typing import Sequence
 import numpy as np
 
 from pivotspec import mechanics
-from pivotspec.compile import Plan, Problem
-from pivotspec.compile.plan import MARGIN_FIELDS
+from pivotspec.model import MARGIN_FIELDS, Check, LPRecord, LPSolve, Plan, Problem
 
 from . import lp
-from .models import Check, LPRecord, LPSolve
 from .tolerances import MARGIN_UNIT, Tolerance, margin_tolerance
 
 SIGNS = {"+": 0, "-": 1}  # position of each direction in MARGIN_FIELDS and the closed forms' pair

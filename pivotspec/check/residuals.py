@@ -12,9 +12,11 @@ import math
 import numpy as np
 
 from pivotspec import mechanics
-from pivotspec.compile import Plan, Problem
+from pivotspec.model import Plan, Problem
 
-from .models import Check, worst_check
+from pivotspec.model import Check
+
+from .worst import worst_check
 from .tolerances import Tolerance
 
 

@@ -13,7 +13,8 @@ from rich.markup import escape
 from rich.table import Table
 
 from pivotspec.api import run
-from pivotspec.compile import compile_problem, problem_from_spec
+from pivotspec.compile import compile_problem
+from pivotspec.model import problem_from_spec
 from pivotspec.solve import load_profile
 from pivotspec.spec import Spec, SpecError, load_spec
 

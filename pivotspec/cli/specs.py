@@ -9,7 +9,7 @@ import typer
 from rich.table import Table
 
 from pivotspec.rundir import spec_yaml
-from pivotspec.spec import Spec, SpecError, load_specs
+from pivotspec.spec import Spec, SpecError, load_specs, with_defaults
 from pivotspec.spec.schema import json_schema_text
 
 from .console import EXIT_BAD_INPUT, err, out, print_spec_error
@@ -29,7 +29,7 @@ def _summary(rows: list[tuple[Path, Spec, int]]) -> Table:
     for col in ("name", "object", "mass", "N", "uncertainty", "K", "solver", "runs"):
         table.add_column(col, overflow="fold")
     for path, spec, runs in rows:
-        k = spec.robustness.margin_knots
+        k = with_defaults(spec).robustness.margin_knots
         table.add_row(
             spec.name if runs == 1 else str(path), f"{spec.object.shape} {_size(spec)}", f"{spec.object.mass * 1e3:g} g",
             str(spec.task.horizon), spec.robustness.uncertainty, f"{k.first}..{k.last}", spec.solver,

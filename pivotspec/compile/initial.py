@@ -12,7 +12,7 @@ import pyomo.environ as pyo
 
 from pivotspec import mechanics
 
-from .problem import Problem
+from pivotspec.model import Problem
 
 KNOT_VARS = ("theta", "cos_theta", "sin_theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB")
 INTERVAL_VARS = ("omega", "p_dot_plus", "p_dot_minus")

@@ -8,8 +8,7 @@ import pyomo.environ as pyo
 from pivotspec import mechanics
 
 from .initial import quasi_static_sweep, set_trajectory, trajectory_values
-from .plan import Intervals, Plan, closed_form_margins, knots_from_arrays
-from .problem import Problem
+from pivotspec.model import Intervals, Plan, Problem, closed_form_margins, knots_from_arrays
 from .robust import SIGNS, add_robust_objective, margin_lp
 from .trajectory import build_trajectory, tracking_cost
 

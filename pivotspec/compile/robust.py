@@ -18,7 +18,7 @@ import pyomo.environ as pyo
 from pivotspec import mechanics
 
 from .lowerlevel import LowerLevelLP
-from .problem import Problem
+from pivotspec.model import Problem
 from .trajectory import finger_force, positions
 
 SIGNS = {"plus": "+", "minus": "-"}

@@ -14,7 +14,7 @@ from pyomo.mpec import Complementarity, complements
 
 from pivotspec import mechanics
 
-from .problem import Problem
+from pivotspec.model import Problem
 
 
 def finger_force(m: pyo.ConcreteModel, k: int):

@@ -3,7 +3,7 @@
 from .errors import Position, SpecError, SpecIssue
 from .loader import build_spec, field_exists, load_spec, load_specs, sweep_variants
 from .models import SPEC_VERSION, Spec
-from .physical import object_geometry, p_y_from_bottom
+from .physical import object_geometry, p_y_from_bottom, with_defaults
 from .schema import json_schema
 
 __all__ = [
@@ -20,4 +20,5 @@ __all__ = [
     "object_geometry",
     "p_y_from_bottom",
     "sweep_variants",
+    "with_defaults",
 ]

@@ -31,8 +31,11 @@ def _p_y_default(origin: str, w_F: float) -> float:
     return {"bottom": w_F / 4, "top": 3 * w_F / 4, "centre": -w_F / 4}[origin]
 
 
-def resolve_defaults(spec: Spec) -> Spec:
-    """Fill every `None` default that depends on other fields (model.md 2.3, 3.6, 6)."""
+def with_defaults(spec: Spec) -> Spec:
+    """A copy of `spec` with every `None` default that depends on other fields filled (model.md 2.3,
+    3.6, 6): the one place these defaults are computed. A loaded spec keeps `None` where the user
+    wrote nothing, so that editing a field (say the mass) moves the defaults that depend on it;
+    `Problem`, `show`, plan.json and run directories read this resolved copy."""
     geom = object_geometry(spec.object)
     weight = abs(spec.mg)
     task, limits, rob = spec.task, spec.task.limits, spec.robustness
@@ -58,7 +61,7 @@ Issue = tuple[tuple, str, object]  # (field path, what was expected, the bad val
 
 
 def resolve(spec: Spec) -> tuple[Spec, list[Issue]]:
-    """Check what no single field shows and fill the dependent defaults: (resolved spec, issues)."""
+    """Check what no single field shows, with the dependent defaults filled: (`spec` unchanged, issues)."""
     obj = spec.object
     if isinstance(obj, Peg):
         rects = [(r.length, r.width) for r in obj.rectangles]
@@ -66,8 +69,7 @@ def resolve(spec: Spec) -> tuple[Spec, list[Issue]]:
             widths = ", ".join(f"{w * 1e3:g} mm" for _, w in rects)
             why = "the wall-end (first) rectangle must be the widest so that A and B are the extreme corners (model.md 1.4)"
             return spec, [(("object", "rectangles"), why, widths)]  # no geometry to check further
-    spec = resolve_defaults(spec)
-    return spec, _state_issues(spec)
+    return spec, _state_issues(with_defaults(spec))
 
 
 def _state_issues(spec: Spec) -> list[Issue]:

@@ -10,7 +10,7 @@ import pytest
 from check_support import SHIPPED, solve_all
 
 from pivotspec.check import Certificate
-from pivotspec.compile import Plan
+from pivotspec.model import Plan
 from pivotspec.solve import load_profile
 
 

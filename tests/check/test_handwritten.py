@@ -10,9 +10,9 @@ import pytest
 from check_support import ROOT
 
 from pivotspec.check import certify_plan, load_plan
-from pivotspec.compile import Plan, problem_from_spec
+from pivotspec.model import Plan, problem_from_spec
 from pivotspec.compile.initial import quasi_static_sweep
-from pivotspec.compile.plan import Intervals, closed_form_margins, knots_from_arrays
+from pivotspec.model import Intervals, closed_form_margins, knots_from_arrays
 from pivotspec.spec import load_spec
 
 

@@ -6,7 +6,7 @@ import pytest
 from check_support import SHIPPED
 
 from pivotspec.check import MARGIN_TOLERANCE, SOLVERS
-from pivotspec.compile.plan import MARGIN_FIELDS
+from pivotspec.model import MARGIN_FIELDS
 
 NAMES = [p.stem for p in SHIPPED]
 SOLVER_KEYS = [s.lower() for s in SOLVERS]

@@ -7,8 +7,8 @@ import pytest
 
 from pivotspec import mechanics
 from pivotspec.check import PlanInputError, certify_plan, plan_problem
-from pivotspec.compile import Plan, problem_from_spec
-from pivotspec.compile.plan import closed_form_margins
+from pivotspec.model import Plan, problem_from_spec
+from pivotspec.model import closed_form_margins
 from pivotspec.spec import Spec
 
 FORCES = ("f_nP", "f_tP", "f_nA", "f_nB")

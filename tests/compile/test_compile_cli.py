@@ -9,7 +9,7 @@ from pathlib import Path
 from typer.testing import CliRunner
 
 from pivotspec.cli import app
-from pivotspec.compile import Plan
+from pivotspec.model import Plan
 
 ROOT = Path(__file__).resolve().parents[2]
 runner = CliRunner()

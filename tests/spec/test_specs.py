@@ -11,7 +11,8 @@ import yaml
 from typer.testing import CliRunner
 
 from pivotspec.cli import app
-from pivotspec.spec import SpecError, field_exists, load_spec, load_specs
+from pivotspec.model import problem_from_spec
+from pivotspec.spec import SpecError, field_exists, load_spec, load_specs, with_defaults
 from pivotspec.spec.schema import json_schema_text
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -41,7 +42,7 @@ def test_shipped_spec_matches_table_one(path):
 
 
 def test_units_and_dependent_defaults_are_si():
-    spec = load_spec(ROOT / "specs/gear1-bilevel-mass.yaml")
+    spec = with_defaults(load_spec(ROOT / "specs/gear1-bilevel-mass.yaml"))
     assert (spec.object.length, spec.object.width) == pytest.approx((0.084, 0.020))
     assert spec.mg == pytest.approx(-1.3734)
     assert spec.task.start.p_y == pytest.approx(0.005)  # w/4 (model.md 2.3)
@@ -49,6 +50,20 @@ def test_units_and_dependent_defaults_are_si():
     assert spec.task.limits.omega_max == pytest.approx(3 * (math.pi / 2) / 6.0)
     assert spec.robustness.eps_max == pytest.approx(1.3734)
     assert (spec.robustness.margin_knots.first, spec.robustness.margin_knots.last) == (1, 60)
+
+
+def test_a_spec_keeps_what_the_user_wrote_and_defaults_follow_edits():
+    spec = load_spec(ROOT / "specs/gear1-bilevel-mass.yaml")
+    assert spec.task.limits.f_u is None and spec.robustness.eps_max is None  # not written: not baked in
+    spec.object.mass = 0.5
+    prob = problem_from_spec(spec)
+    weight = 0.5 * 9.81
+    assert prob.mg == pytest.approx(-weight)
+    assert (prob.f_u, prob.f_P_max) == pytest.approx((10 * weight, 10 * weight))
+    assert prob.caps["mass"] == pytest.approx(weight)  # eps_max = |mg| for the new mass
+    spec.task.horizon = 30
+    prob = problem_from_spec(spec)
+    assert prob.margin_knots == tuple(range(1, 31)) and prob.omega_max == pytest.approx(3 * (math.pi / 2) / 3.0)
 
 
 def write(tmp_path: Path, name: str, text: str) -> Path:
@@ -87,7 +102,7 @@ def test_sweep_expands_cartesian_product_in_order():
     ]
     assert len({v.name for v in variants}) == 8
     # dependent defaults follow the swept mass
-    assert variants[0].task.limits.f_P_max == pytest.approx(10 * 0.100 * 9.81)
+    assert with_defaults(variants[0]).task.limits.f_P_max == pytest.approx(10 * 0.100 * 9.81)
 
 
 def test_sweep_range(tmp_path):

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pivotspec import mechanics
-from pivotspec.spec import Spec, object_geometry, p_y_from_bottom
+from pivotspec.spec import Spec, object_geometry, p_y_from_bottom, with_defaults
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,9 @@ class Problem:
 
 
 def problem_from_spec(spec: Spec) -> Problem:
-    """Compile a resolved `Spec` into a `Problem` (all defaults already filled by the spec loader)."""
+    """Compile a `Spec` into a `Problem`, with the defaults that depend on other fields filled from
+    the spec's current values (`with_defaults`)."""
+    spec = with_defaults(spec)
     geom = object_geometry(spec.object)
     task, rob = spec.task, spec.robustness
     knots = rob.margin_knots

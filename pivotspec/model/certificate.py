@@ -2,13 +2,9 @@
 
 from __future__ import annotations
 
-import math
-from typing import Literal, Sequence
+from typing import Literal
 
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
-
-from .tolerances import Tolerance
 
 CERTIFICATE_FORMAT = "pivotspec-certificate/1"
 Verdict = Literal["pass", "warn", "fail"]
@@ -80,23 +76,3 @@ class Certificate(_Strict):
     def check(self, name: str) -> Check:
         """The check called ``name``."""
         return next(c for c in self.checks if c.name == name)
-
-
-def worst_check(name: str, violation: Sequence[float], tol: Tolerance, unit: str, *,
-                at: Literal["knot", "interval"], index: Sequence[int] | None = None, detail: str = "") -> Check:  # fmt: skip
-    """A check from non-negative violations per knot or interval: fails where the largest exceeds tol.
-
-    NaN counts as the worst possible value (a residual that cannot be evaluated never passes).
-    """
-    v = np.asarray(violation, dtype=float)
-    index = list(range(len(v))) if index is None else list(index)
-    if v.size == 0:
-        return Check(name=name, value=0.0, tolerance=tol.value, unit=unit, verdict="pass", knot=None, at=None,
-                     source=tol.source, detail=detail)  # fmt: skip
-    i = int(np.argmax(np.where(np.isnan(v), np.inf, v)))
-    value = float(v[i])
-    ok = math.isfinite(value) and value <= tol.value
-    where = index[i] if value != 0 else None  # an exact zero everywhere has no worst place
-    return Check(name=name, value=value if math.isfinite(value) else None, tolerance=tol.value, unit=unit,
-                 verdict="pass" if ok else "fail", knot=where, at=None if where is None else at, source=tol.source,
-                 detail=detail if math.isfinite(value) else f"{detail}; value is {value}".lstrip("; "))  # fmt: skip

@@ -1,0 +1,16 @@
+"""pivotspec.model: what every stage reads and writes, without Pyomo, CasADi or CVXPY.
+
+`Problem` (a spec as plain SI numbers, the one place derived defaults are computed), the `Plan`
+and `Certificate` file formats, and the registry of uncertainty sets. It imports only `mechanics`,
+`spec`, pydantic and numpy, so check, replay, report and batch read plans without the compiler.
+"""
+
+from .certificate import CERTIFICATE_FORMAT, Certificate, Check, LPRecord, LPSolve, Verdict
+from .plan import KNOT_FIELDS, MARGIN_FIELDS, PLAN_FORMAT, Intervals, Knots, Margins, Plan, Worst, closed_form_margins, knots_from_arrays
+from .problem import Problem, problem_from_spec
+
+__all__ = [
+    "CERTIFICATE_FORMAT", "Certificate", "Check", "Intervals", "KNOT_FIELDS", "Knots", "LPRecord", "LPSolve", "MARGIN_FIELDS",
+    "Margins", "PLAN_FORMAT", "Plan", "Problem", "Verdict", "Worst", "closed_form_margins", "knots_from_arrays",
+    "problem_from_spec",
+]
