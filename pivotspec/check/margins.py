@@ -1,7 +1,8 @@
-"""Margin checks: every lower-level LP of every type re-solved, compared with everything that claims it.
+"""Margin checks: every lower-level LP of every kind re-solved, compared with everything that claims it.
 
-For each margin knot k in K, each uncertainty type (mass eps in N, com r in m, friction delta) and
-both directions, the LP rows come from ``mechanics.margin_rows`` at the plan's own angle, finger
+For each margin knot k in K, each registered uncertainty kind (mass eps in N, com r in m, friction
+delta, and any kind added to the registry) and both directions, the LP rows come from the kind's
+``rows`` (the shared physics of ``mechanics``) at the plan's own angle, finger
 position and finger force (the shared physics); the optimum is computed by several CVXPY solvers
 and by the closed form, and compared with the margins stored in plan.json and, for bilevel plans,
 with the MPEC's own values t+, t-, y+_k, y-_k (model.md 3.3, 3.6 item 7).
@@ -14,7 +15,7 @@ from typing import Sequence
 import numpy as np
 
 from pivotspec import mechanics
-from pivotspec.model import MARGIN_FIELDS, Check, LPRecord, LPSolve, Plan, Problem
+from pivotspec.model import MARGIN_FIELDS, Check, LPRecord, LPSolve, Plan, Problem, uncertainty_sets
 
 from . import lp
 from .tolerances import MARGIN_UNIT, Tolerance, margin_tolerance
@@ -25,21 +26,12 @@ PLAN_NULL = "null"  # status of a margin stored as null: no finite margin (infea
 Pair = tuple[int, str, LPSolve, LPSolve]  # (knot, sign, reference, candidate)
 
 
-def _closed_forms(kind: str, pos, f_x, f_y, prob: Problem):
-    """(plus, minus) closed-form margins of ``kind`` over the knots (nan: infeasible LP)."""
-    if kind == "mass":
-        return mechanics.mass_margins(pos, f_x, f_y, prob.mu_A, prob.mg, prob.caps["mass"])
-    if kind == "com":
-        return mechanics.com_margins(pos, f_x, f_y, prob.mu_A, prob.mu_B, prob.mg, prob.com_variant, prob.caps["com"])
-    return mechanics.friction_margins(pos, f_x, f_y, prob.mu_A, prob.mg, prob.caps["friction"])
-
-
 def _solve(sol: lp.LPSolution) -> LPSolve:
     return LPSolve(status=sol.status, value=sol.value, iterations=sol.iterations, polished=sol.polished)
 
 
 def lp_table(plan: Plan, prob: Problem, solvers: Sequence[str]) -> list[LPRecord]:
-    """Every LP at every knot of K, type and direction: closed form, each solver, plan and MPEC values."""
+    """Every LP at every knot of K, kind and direction: closed form, each solver, plan and MPEC values."""
     K = list(prob.margin_knots)
     kn = plan.knots
     theta, p_y = np.asarray(kn.theta)[K], np.asarray(kn.p_y)[K]
@@ -47,27 +39,21 @@ def lp_table(plan: Plan, prob: Problem, solvers: Sequence[str]) -> list[LPRecord
     pos = mechanics.fk(prob.geom, theta, p_y)
     planned = plan.mpec.get("uncertainty")
     records = []
-    for kind in mechanics.UNCERTAINTY_KINDS:
-        defined = _defined(kind, prob)
-        closed = [np.atleast_1d(v) for v in _closed_forms(kind, pos, f_x, f_y, prob)] if defined else None
+    for u in uncertainty_sets():
+        defined = not u.undefined(prob)  # e.g. CoM (12b) with mu_B >= 1: no LP exists
+        closed = [np.atleast_1d(v) for v in u.closed_forms(prob, pos, f_x, f_y)] if defined else None
         for i, k in enumerate(K):
             pos_k = mechanics.Positions(*(float(np.atleast_1d(v)[i]) for v in pos))
-            rows = mechanics.margin_rows(kind, pos_k, float(f_x[i]), float(f_y[i]), prob.mu_A, prob.mu_B, prob.mg,
-                                         prob.caps[kind], prob.com_variant) if defined else None  # fmt: skip
+            rows = u.rows(prob, pos_k, float(f_x[i]), float(f_y[i])) if defined else None
             for sign, j in SIGNS.items():
                 outcome = _solved(rows, sign, closed[j][i], solvers) if defined else _undefined(solvers)
-                mpec_y = plan.mpec.get(("y_plus", "y_minus")[j]) if kind == planned else None
+                mpec_y = plan.mpec.get(("y_plus", "y_minus")[j]) if u.name == planned else None
                 records.append(LPRecord(
-                    knot=k, kind=kind, sign=sign, **outcome,
-                    plan=getattr(plan.margins, MARGIN_FIELDS[kind][j])[i],
+                    knot=k, kind=u.name, sign=sign, **outcome,
+                    plan=plan.margins.of(u.margins[j].field)[i],
                     mpec=None if mpec_y is None else mpec_y[i],
                 ))  # fmt: skip
     return records
-
-
-def _defined(kind: str, prob: Problem) -> bool:
-    """False for the CoM bound (12b) as printed with mu_B >= 1 (model.md 3.6 item 4): no LP exists."""
-    return not (kind == "com" and prob.com_variant == "sum" and prob.mu_B >= 1)
 
 
 def _solved(rows: mechanics.MarginLP, sign: str, closed: float, solvers: Sequence[str]) -> dict:
@@ -129,7 +115,7 @@ def lp_checks(table: Sequence[LPRecord], solvers: Sequence[str]) -> list[Check]:
     """Each solver against the closed form, and the first solver against each other one, per type."""
     checks = []
     names = [s.lower() for s in solvers]
-    for kind in mechanics.UNCERTAINTY_KINDS:
+    for kind in MARGIN_FIELDS:
         recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]
         for s in names:
             pairs = [(r.knot, r.sign, r.closed_form, r.solvers[s]) for r in recs]
@@ -152,7 +138,7 @@ def plan_margin_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[
     """plan.margins (per knot and worst case with its knot) against every solver's LP optimum."""
     checks = []
     names = [s.lower() for s in solvers]
-    for kind in mechanics.UNCERTAINTY_KINDS:
+    for kind in MARGIN_FIELDS:
         recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]
         pairs = [(r.knot, r.sign, r.solvers[s], _stored(r.plan)) for r in recs for s in names]
         checks.append(agreement_check(f"margins.{kind}.plan", pairs, tol, unit, "plan.margins vs LP re-solves"))
@@ -198,7 +184,7 @@ def claim_check(name: str, claims: Sequence[tuple[int | None, float | None, LPSo
 def mpec_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[str]) -> list[Check]:
     """The MPEC's own t+, t- (worst cases) and y+_k, y-_k (lower-level values) against the LP re-solves."""
     kind = plan.mpec.get("uncertainty")
-    if kind not in mechanics.UNCERTAINTY_KINDS:
+    if kind not in MARGIN_FIELDS:
         return []
     recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]
     # the KKT form makes every y_k the LP optimum; the aligned form only keeps y_k feasible (y_k <= y*_k)

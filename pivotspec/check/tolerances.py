@@ -8,8 +8,10 @@ eps, 1e-6 mm for r, 1e-6 for delta.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
+from pivotspec.model import uncertainty_set, uncertainty_sets
 from pivotspec.solve import SolverProfile, load_profile
 
 #: Residual family -> the profile tolerance it is held to.
@@ -24,10 +26,28 @@ PROFILE_FIELD = {
     "consistency": "bound_violation",  # recomputed fields (t = k dt, world positions by FK)
 }
 
-#: Agreement required between margins of one uncertainty type (issue 5): eps in N, r in m, delta in 1.
-MARGIN_TOLERANCE = {"mass": 1e-6, "com": 1e-9, "friction": 1e-6}
-MARGIN_UNIT = {"mass": "N", "com": "m", "friction": "1"}
 MARGIN_SOURCE = "issue 5: margins agree to 1e-6 N (eps), 1e-6 mm (r), 1e-6 (delta)"
+
+
+class _PerKind(Mapping):
+    """Registered uncertainty kind -> one of its class attributes, read live from the registry."""
+
+    def __init__(self, attribute: str):
+        self._attribute = attribute
+
+    def __getitem__(self, kind: str):
+        return getattr(uncertainty_set(kind), self._attribute)
+
+    def __iter__(self):
+        return (u.name for u in uncertainty_sets())
+
+    def __len__(self) -> int:
+        return len(uncertainty_sets())
+
+
+#: Agreement required between margins of one kind (issue 5): eps in N, r in m, delta in 1.
+MARGIN_TOLERANCE = _PerKind("tolerance")
+MARGIN_UNIT = _PerKind("si_unit")
 
 
 @dataclass(frozen=True)
@@ -52,5 +72,6 @@ def residual_tolerances(profile: str | SolverProfile) -> dict[str, Tolerance]:
 
 
 def margin_tolerance(kind: str) -> Tolerance:
-    """Agreement tolerance for margins of uncertainty type ``kind`` (mass N, com m, friction -)."""
-    return Tolerance(MARGIN_TOLERANCE[kind], MARGIN_SOURCE)
+    """Agreement tolerance for margins of the registered kind ``kind`` (mass N, com m, friction -)."""
+    u = uncertainty_set(kind)
+    return Tolerance(u.tolerance, u.tolerance_source)

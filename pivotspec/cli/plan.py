@@ -14,7 +14,7 @@ from rich.table import Table
 
 from pivotspec.api import run
 from pivotspec.compile import compile_problem
-from pivotspec.model import problem_from_spec
+from pivotspec.model import problem_from_spec, uncertainty_sets
 from pivotspec.solve import load_profile
 from pivotspec.spec import Spec, SpecError, load_spec
 
@@ -22,17 +22,6 @@ from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out, print_spec_error
 
 SpecPath = Annotated[Path, typer.Argument(help="a spec file (YAML)", show_default=False)]
 ProfileOption = Annotated[str | None, typer.Option("--profile", "-p", help="solver profile in solvers/ (default: the spec's)")]
-
-# worst-case columns: plan.json name -> (label, unit, factor from SI)
-WORST = {
-    "eps_plus": ("eps+*", "N", 1.0),
-    "eps_minus": ("eps-*", "N", 1.0),
-    "r_plus": ("r+*", "mm", 1e3),
-    "r_minus": ("r-*", "mm", 1e3),
-    "delta_plus": ("delta+* (ours)", "-", 1.0),
-    "delta_minus": ("delta-* (ours)", "-", 1.0),
-}
-
 
 def _load(path: Path) -> Spec:
     try:
@@ -68,15 +57,18 @@ def _writable(folder: Path) -> None:
 
 
 def margins_table(plan) -> Table:
-    """The worst-case margins over K with the knot where each occurs."""
+    """The worst-case margins over K of every registered kind, with the knot where each occurs; a
+    margin that the LP's cap sets (not a contact) is marked "capped": it is a bound, not a measurement."""
     K = plan.margins.knots
     table = Table(title=f"{plan.spec['name']}: worst cases over K = {K[0]}..{K[-1]}", title_justify="left")
-    for col in ("margin", "value", "unit", "knot"):
+    for col in ("margin", "value", "unit", "knot", "note"):
         table.add_column(col, justify="right" if col in ("value", "knot") else "left")
-    for name, (label, unit, factor) in WORST.items():
-        worst = plan.margins.worst[name]
-        value = "infeasible" if worst.value is None else f"{worst.value * factor:.6g}"
-        table.add_row(label, value, unit, "-" if worst.knot is None else str(worst.knot))
+    for u in uncertainty_sets():
+        for m in u.margins:
+            worst = plan.margins.worst[m.field]
+            value = "infeasible" if worst.value is None else f"{worst.value * m.factor:.6g}"
+            note = f"capped ({u.cap_field or 'cap'})" if worst.capped else ""
+            table.add_row(m.label, value, m.unit, "-" if worst.knot is None else str(worst.knot), note)
     return table
 
 

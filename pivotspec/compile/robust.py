@@ -19,16 +19,15 @@ from pivotspec import mechanics
 
 from .lowerlevel import LowerLevelLP
 from pivotspec.model import Problem
+from pivotspec.model.uncertainty import uncertainty_set
 from .trajectory import finger_force, positions
 
 SIGNS = {"plus": "+", "minus": "-"}
 
 
 def margin_lp(m: pyo.ConcreteModel, prob: Problem, kind: str, k: int) -> mechanics.MarginLP:
-    """The "+" and "-" lower-level LPs of type `kind` at knot k as Pyomo expressions (eqs. 15c, d)."""
-    f_x, f_y = finger_force(m, k)
-    pos = positions(m, prob, k)
-    return mechanics.margin_rows(kind, pos, f_x, f_y, prob.mu_A, prob.mu_B, prob.mg, prob.caps[kind], prob.com_variant)
+    """The "+" and "-" lower-level LPs of the registered kind `kind` at knot k as Pyomo expressions (eqs. 15c, d)."""
+    return uncertainty_set(kind).rows(prob, positions(m, prob, k), *finger_force(m, k))
 
 
 def _aligned(m: pyo.ConcreteModel, side: str, lps: dict) -> None:
@@ -66,15 +65,10 @@ def add_robust_objective(m: pyo.ConcreteModel, prob: Problem) -> None:
     _scale_margins(m, prob)
 
 
-def margin_unit(prob: Problem) -> float:
-    """A typical size of the margins of `prob`'s type: |mg| [N], w_wall [m] or 1 [-]."""
-    return {"mass": abs(prob.mg), "com": prob.geom.w_wall, "friction": 1.0}[prob.uncertainty]
-
-
 def _scale_margins(m: pyo.ConcreteModel, prob: Problem) -> None:
     # CoM margins are O(1e-3) m: without scaling IPOPT's stopping test sees a flat objective and
     # the last homotopy stages stall; the NL writer applies these factors and the engine undoes them
-    unit = margin_unit(prob)
+    unit = uncertainty_set(prob.uncertainty).scale(prob)
     m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
     m.scaling_factor[m.objective] = 1.0 / unit
     for comp in [m.t, *(getattr(m, f"{prefix}_{side}", None) for side in SIGNS for prefix in ("y", "lp"))]:

@@ -48,7 +48,7 @@ class LPRecord(_Strict):
     """The lower-level LP of one type, direction and knot, solved every way (per-knot table)."""
 
     knot: int
-    kind: Literal["mass", "com", "friction"]
+    kind: str = Field(description="the registered uncertainty kind (pivotspec.model.uncertainty)")
     sign: Literal["+", "-"]
     closed_form: LPSolve
     binding: str | None = Field(description="row that attains the closed-form optimum: A, B, cap (null: none)")

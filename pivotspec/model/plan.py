@@ -9,21 +9,35 @@ are kept apart under `mpec`.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, model_validator
 
 from pivotspec import mechanics
 
 from .problem import Problem
+from .uncertainty import uncertainty_set, uncertainty_sets
 
 PLAN_FORMAT = "pivotspec-plan/1"
 KNOT_FIELDS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB")
-MARGIN_FIELDS = {
-    "mass": ("eps_plus", "eps_minus"),
-    "com": ("r_plus", "r_minus"),
-    "friction": ("delta_plus", "delta_minus"),
-}
+
+
+class _MarginFields(Mapping):
+    """Registered kind -> its ("+", "-") margin field names in plan.json, read live from the registry."""
+
+    def __getitem__(self, kind: str) -> tuple[str, str]:
+        return tuple(m.field for m in uncertainty_set(kind).margins)
+
+    def __iter__(self):
+        return (u.name for u in uncertainty_sets())
+
+    def __len__(self) -> int:
+        return len(uncertainty_sets())
+
+
+MARGIN_FIELDS = _MarginFields()
+_MARGIN_VALUES = TypeAdapter(list[float | None])
 
 
 class _Strict(BaseModel):
@@ -58,17 +72,23 @@ class Intervals(_Strict):
 
 
 class Worst(_Strict):
-    """A worst case over K: its value (null if some LP is infeasible) and the knot where it occurs."""
+    """A worst case over K: its value (null if some LP is infeasible), the knot where it occurs, and
+    whether the LP's cap (not a contact) sets it there: a capped margin is a bound, not a measurement."""
 
     value: float | None
     knot: int | None
+    capped: bool = False
 
 
-class Margins(_Strict):
-    """Closed-form margins on K for every type (model.md 3.3, 4): eps in N, r in m, delta unitless.
+class Margins(BaseModel):
+    """Closed-form margins on K of every registered kind (model.md 3.3, 4), SI: eps in N, r in m,
+    delta unitless; one list per margin field (`MARGIN_FIELDS`), in the order of `knots`.
 
-    null marks an infeasible lower level (a lost contact at the nominal point), never 0.
+    null marks an infeasible lower level (a lost contact at the nominal point), never 0. The fields
+    of the shipped kinds are declared; a kind registered later adds its fields as extra keys.
     """
+
+    model_config = ConfigDict(extra="allow")
 
     knots: list[int]
     eps_plus: list[float | None]
@@ -78,7 +98,21 @@ class Margins(_Strict):
     delta_plus: list[float | None]
     delta_minus: list[float | None]
     eps_cap_active: list[bool] = Field(description="the eps_max row sets eps+ or eps- (model.md 3.6 item 1)")
+    capped: dict[str, list[bool]] = Field(default_factory=dict, description="margin field -> the cap row sets it, per knot")
     worst: dict[str, Worst]
+
+    @model_validator(mode="after")
+    def _known_extra_fields(self) -> Margins:
+        known = {f for fields in MARGIN_FIELDS.values() for f in fields}
+        for name, values in (self.model_extra or {}).items():
+            if name not in known:
+                raise ValueError(f"unknown margin field {name!r} (registered: {', '.join(sorted(known))})")
+            setattr(self, name, _MARGIN_VALUES.validate_python(values, strict=True))
+        return self
+
+    def of(self, field: str) -> list[float | None]:
+        """The per-knot values of margin `field` (e.g. "eps_plus")."""
+        return getattr(self, field)
 
 
 class Plan(_Strict):
@@ -101,37 +135,33 @@ def _clean(values) -> list[float | None]:
     return [None if not math.isfinite(v) else float(v) for v in np.asarray(values, dtype=float)]
 
 
-def _worst(values: list[float | None], knots: list[int]) -> Worst:
+def _worst(values: list[float | None], knots: list[int], capped: list[bool]) -> Worst:
     if not values or any(v is None for v in values):
         bad = next((k for k, v in zip(knots, values) if v is None), None)
         return Worst(value=None, knot=bad)
     i = int(np.argmin(values))
-    return Worst(value=values[i], knot=knots[i])
+    return Worst(value=values[i], knot=knots[i], capped=capped[i])
 
 
 def closed_form_margins(prob: Problem, knots: Knots) -> Margins:
-    """Margins of all types at the knots of K from the plan's own angles, positions and forces."""
+    """Margins of every registered kind at the knots of K from the plan's own angles, positions and forces."""
     K = list(prob.margin_knots)
     theta, p_y = np.asarray(knots.theta)[K], np.asarray(knots.p_y)[K]
     f_x, f_y = mechanics.finger_force(theta, np.asarray(knots.f_nP)[K], np.asarray(knots.f_tP)[K])
     pos = mechanics.fk(prob.geom, theta, p_y)
-    args = (pos, f_x, f_y, prob.mu_A)
-    columns = {}
-    columns["eps_plus"], columns["eps_minus"] = mechanics.mass_margins(*args, prob.mg, prob.caps["mass"])
-    if prob.com_variant == "sum" and prob.mu_B >= 1:
-        columns["r_plus"] = columns["r_minus"] = np.full(len(K), np.nan)  # (12b) undefined for mu_B >= 1
-    else:
-        columns["r_plus"], columns["r_minus"] = mechanics.com_margins(*args, prob.mu_B, prob.mg, prob.com_variant)
-    columns["delta_plus"], columns["delta_minus"] = mechanics.friction_margins(*args, prob.mg, prob.caps["friction"])
-    lp = mechanics.mass_rows(*args, prob.mg, prob.caps["mass"])
-    cap = np.atleast_1d(mechanics.cap_active(lp.plus)) | np.atleast_1d(mechanics.cap_active(lp.minus))
-    cleaned = {name: _clean(np.atleast_1d(v)) for name, v in columns.items()}
-    return Margins(
-        knots=K,
-        **cleaned,
-        eps_cap_active=[bool(c) for c in cap],
-        worst={name: _worst(values, K) for name, values in cleaned.items()},
-    )
+    values, capped = {}, {}
+    for u in uncertainty_sets():
+        fields = [m.field for m in u.margins]
+        if u.undefined(prob):  # no LP exists for this task: null, like an infeasible one
+            pair, caps = (np.full(len(K), np.nan),) * 2, (np.zeros(len(K), dtype=bool),) * 2
+        else:
+            pair, caps = u.closed_forms(prob, pos, f_x, f_y), u.capped(prob, pos, f_x, f_y)
+        for field, v, c in zip(fields, pair, caps):
+            values[field] = _clean(np.atleast_1d(v))
+            capped[field] = [bool(x) for x in np.broadcast_to(c, (len(K),))]
+    worst = {field: _worst(v, K, capped[field]) for field, v in values.items()}
+    cap = np.array(capped["eps_plus"]) | np.array(capped["eps_minus"])
+    return Margins(knots=K, **values, eps_cap_active=[bool(c) for c in cap], capped=capped, worst=worst)
 
 
 def knots_from_arrays(prob: Problem, values: dict[str, np.ndarray]) -> Knots:

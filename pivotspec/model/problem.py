@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pivotspec import mechanics
+from pivotspec.model.uncertainty import uncertainty_sets
 from pivotspec.spec import Spec, object_geometry, p_y_from_bottom, with_defaults
 
 
@@ -36,11 +37,11 @@ class Problem:
     f_P_max: float  # finger force bound [N]
     f_u: float  # bound on f_nA, f_nB [N]
     implicit_pairing: bool  # finger slip of interval k pairs with knot k+1 (True) or k
-    uncertainty: str  # none | mass | com | friction
+    uncertainty: str  # none, or a registered uncertainty kind (pivotspec.model.uncertainty)
     alpha: float  # weight of the "-" margin
     margin_knots: tuple[int, ...]  # K
     reformulation: str  # kkt | aligned
-    caps: dict  # uncertainty kind -> cap of its LPs (eps_max N, r_max m or None, delta_max -)
+    caps: dict  # registered kind -> cap of its LPs (eps_max N, delta_max -; None: no cap row)
     com_variant: str  # "sum" (12b as printed) or "11b"
 
     @property
@@ -91,6 +92,6 @@ def problem_from_spec(spec: Spec) -> Problem:
         alpha=rob.alpha,
         margin_knots=tuple(range(knots.first, knots.last + 1)),
         reformulation=rob.reformulation,
-        caps={"mass": rob.eps_max, "com": None, "friction": rob.delta_max},
+        caps={u.name: getattr(rob, u.cap_field) if u.cap_field else None for u in uncertainty_sets()},
         com_variant=rob.com_bound,
     )

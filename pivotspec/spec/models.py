@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from .units import quantity
 
@@ -134,8 +134,11 @@ class MarginKnots(_Model):
 class Robustness(_Model):
     """What the plan is robust to (eqs. 15-17); `none` is the benchmark TO (13)."""
 
-    uncertainty: Literal["none", "mass", "com", "friction"] = Field(
-        "none", description="none: benchmark (13); mass, com: bilevel (17); friction: pivotspec's extension (model.md 4)"
+    uncertainty: str = Field(
+        "none",
+        description="none: benchmark (13); mass, com: bilevel (17); friction: pivotspec's extension (model.md 4); "
+        "or any kind registered in pivotspec.model.uncertainty",
+        json_schema_extra=lambda schema: schema.update(enum=uncertainty_names()),
     )
     alpha: float = Field(0.001, ge=0, le=1, description="weight of the '-' margin in t+ + alpha t- [-]")
     margin_knots: MarginKnots = MarginKnots()
@@ -145,6 +148,23 @@ class Robustness(_Model):
     com_bound: Literal["sum", "11b"] = Field(
         "sum", description="(12b) from the sum (11a)+(11b) as printed (needs mu_B < 1), or f_nB from (11b) alone (docs/mechanics.md)"
     )
+
+
+    @field_validator("uncertainty")
+    @classmethod
+    def _registered(cls, value: str) -> str:
+        names = uncertainty_names()
+        if value not in names:
+            raise ValueError("expected " + ", ".join(f"'{n}'" for n in names[:-1]) + f" or '{names[-1]}'")
+        return value
+
+
+def uncertainty_names() -> list[str]:
+    """`none` and every kind in the registry of uncertainty sets (pivotspec.model.uncertainty)."""
+    # imported here, not at the top: pivotspec.model builds on the spec, so it loads after it
+    from pivotspec.model.uncertainty import uncertainty_sets
+
+    return ["none", *(u.name for u in uncertainty_sets())]
 
 
 class Output(_Model):

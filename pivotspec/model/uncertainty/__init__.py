@@ -1,0 +1,19 @@
+"""The registry of uncertainty sets, in the spirit of Pyomo's `TransformationFactory`.
+
+An uncertainty set is one small module that declares everything the stages need to know about
+one kind of model error: its margin names, units and labels, its lower-level LP rows, its closed
+forms, its cap and whether it is defined for a task. The compiler (lower levels), the plan
+extraction (closed-form margins), the checker (LP re-solves), the CLI tables and the report all
+iterate over `uncertainty_sets()`, so a new kind is one new module with `@register` on a subclass of
+`UncertaintySet` (docs/architecture.md, "Adding an uncertainty kind").
+"""
+
+from __future__ import annotations
+
+from ._base import MarginInfo, UncertaintySet, register, uncertainty_set, uncertainty_sets, unregister
+# importing a kind's module registers it; this order is the order of every table
+from . import mass  # noqa: E402,F401  isort: skip
+from . import com  # noqa: E402,F401  isort: skip
+from . import friction  # noqa: E402,F401  isort: skip
+
+__all__ = ["MarginInfo", "UncertaintySet", "register", "uncertainty_set", "uncertainty_sets", "unregister"]

@@ -1,0 +1,101 @@
+"""`UncertaintySet`, `MarginInfo` and the registry itself (no kind is defined here)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+
+from pivotspec import mechanics
+
+if TYPE_CHECKING:  # Problem imports the spec; the registry must not (the spec validates names with it)
+    from pivotspec.model.problem import Problem
+
+
+@dataclass(frozen=True)
+class MarginInfo:
+    """One margin of a kind as tables and figures show it.
+
+    `field` names it in plan.json (`margins.<field>`, SI); `label` is the column header ("eps+*");
+    `unit` the display unit and `factor` the multiplier from SI to it; `meaning` one phrase.
+    """
+
+    field: str
+    label: str
+    unit: str
+    factor: float
+    meaning: str
+
+
+class UncertaintySet:
+    """One kind of model error and its one-dimensional lower-level LPs (model.md 3.3, 4).
+
+    Each margin knot k has a "+" and a "-" LP `max y s.t. a_j y <= b_j`; y >= 0 is its last row.
+    Subclasses set the class attributes and implement `rows` and `closed_forms`.
+    """
+
+    name: ClassVar[str]  # the spec's `robustness.uncertainty` value
+    si_unit: ClassVar[str]  # unit of y in plan.json: "N", "m" or "1"
+    tolerance: ClassVar[float]  # agreement required between two solutions of one LP, in si_unit
+    tolerance_source: ClassVar[str]  # where that tolerance comes from
+    margins: ClassVar[tuple[MarginInfo, MarginInfo]]  # ("+" margin, "-" margin)
+    cap_field: ClassVar[str | None] = None  # the `robustness` field holding the cap (defaults: spec.with_defaults)
+    extension: ClassVar[bool] = False  # pivotspec's own kind, not the paper's
+
+    def cap(self, prob: Problem) -> float | None:
+        """The cap row y <= cap of both LPs (unit si_unit), or None for no cap row."""
+        return prob.caps[self.name]
+
+    def undefined(self, prob: Problem) -> str | None:
+        """Why this kind has no LP for `prob` (a sentence), or None when it is defined."""
+        return None
+
+    def scale(self, prob: Problem) -> float:
+        """A typical size of the margins for `prob` (si_unit): the compiler scales the MPEC by it."""
+        raise NotImplementedError
+
+    def rows(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> mechanics.MarginLP:
+        """Both LPs at positions `pos` (m, relative to B) and world finger force (f_x, f_y) (N).
+
+        Evaluates on floats, numpy arrays and Pyomo expressions (the compiler's KKT rows, eq. 16)."""
+        raise NotImplementedError
+
+    def closed_forms(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[Any, Any]:
+        """The two LP optima (y+*, y-*) in si_unit, float/numpy: nan infeasible, inf unbounded."""
+        plus, minus = self.rows(prob, pos, f_x, f_y).plus, self.rows(prob, pos, f_x, f_y).minus
+        return mechanics.lp1d_max(plus), mechanics.lp1d_max(minus)
+
+    def capped(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
+        """Where the cap row sets the "+" and the "-" optimum (model.md 3.6 item 1 asks to report it)."""
+        lp = self.rows(prob, pos, f_x, f_y)
+        return tuple(np.atleast_1d(mechanics.cap_active(side)) for side in (lp.plus, lp.minus))
+
+
+_REGISTRY: dict[str, UncertaintySet] = {}
+
+
+def register(cls: type[UncertaintySet]) -> type[UncertaintySet]:
+    """Class decorator: make the kind `cls.name` known to every stage (a name is registered once)."""
+    if cls.name in _REGISTRY or cls.name == "none":
+        raise ValueError(f"uncertainty kind {cls.name!r} is already registered")
+    _REGISTRY[cls.name] = cls()
+    return cls
+
+
+def unregister(name: str) -> None:
+    """Forget the kind `name` (tests that register a kind of their own clean up with it)."""
+    del _REGISTRY[name]
+
+
+def uncertainty_sets() -> tuple[UncertaintySet, ...]:
+    """Every registered kind, in registration order (mass, com, friction, then any added)."""
+    return tuple(_REGISTRY.values())
+
+
+def uncertainty_set(name: str) -> UncertaintySet:
+    """The registered kind `name`; KeyError naming the known ones otherwise."""
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        raise KeyError(f"unknown uncertainty kind {name!r}; registered: {', '.join(_REGISTRY)}") from None
