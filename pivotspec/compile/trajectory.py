@@ -1,4 +1,5 @@
-"""The contact-implicit trajectory of eq. (13) as a Pyomo model (model.md 2).
+"""The contact-implicit trajectory of eq. (13) as a Pyomo model, built from the constraint table
+`pivotspec.model.constraints` (model.md 2).
 
 Knots k = 0..N carry the state (theta, p_y), the finger force (f_nP, f_tP) and the external
 normal forces (f_nA, f_nB; the frictions are eliminated by the slipping law (4)). Intervals
@@ -7,88 +8,87 @@ k = 0..N-1 carry the rotation rate omega and the finger slip rates p_dot+ and p_
 
 from __future__ import annotations
 
-import math
+from dataclasses import dataclass
 
 import pyomo.environ as pyo
 from pyomo.mpec import Complementarity, complements
 
 from pivotspec import mechanics
-
 from pivotspec.model import Problem
+from pivotspec.model import constraints as eq13
+
+
+@dataclass(frozen=True)
+class _Eliminated:
+    """f_tA or f_tB as the expression the slipping law (4) defines: coefficient * the normal force."""
+
+    coefficient: float
+    normal: pyo.Var
+
+    def __getitem__(self, k):
+        return self.coefficient * self.normal[k]
+
+
+class ModelVars:
+    """The trajectory quantities of a Pyomo model by name, as the constraint table reads them."""
+
+    def __init__(self, m: pyo.ConcreteModel, prob: Problem):
+        self._m = m
+        self.f_tA = _Eliminated(prob.mu_A, m.f_nA)  # eq. (4): A slides down, friction up
+        self.f_tB = _Eliminated(-prob.mu_B, m.f_nB)  # eq. (4): B slides away, friction toward the wall
+
+    def __getattr__(self, name: str):
+        return getattr(self._m, name)
 
 
 def finger_force(m: pyo.ConcreteModel, k: int):
     """World finger force (f_x, f_y) [N] at knot k as Pyomo expressions (model.md 1.5)."""
-    return mechanics.finger_force_cs(m.cos_theta[k], m.sin_theta[k], m.f_nP[k], m.f_tP[k])
+    return eq13.finger_force(m, k)
 
 
 def positions(m: pyo.ConcreteModel, prob: Problem, k: int) -> mechanics.Positions:
     """FK positions relative to B [m] at knot k as Pyomo expressions (model.md 1.3, eq. 13b)."""
-    return mechanics.fk_cs(prob.geom, m.cos_theta[k], m.sin_theta[k], m.p_y[k])
+    return eq13.positions(m, prob, k)
 
 
 def _variables(m: pyo.ConcreteModel, prob: Problem) -> None:
     m.K = pyo.Set(initialize=list(prob.knots), ordered=True)
     m.I = pyo.Set(initialize=list(prob.intervals), ordered=True)
-    # state polytope X (model.md 2.3)
-    m.theta = pyo.Var(m.K, bounds=(0.0, math.pi / 2), doc="angle of the part from flat [rad]")
-    # cos and sin of theta as variables tied by one equation each (the "i_k in FK(x_k)" of 13b):
+    # cos and sin of theta are variables tied by one equation each (the "i_k in FK(x_k)" of 13b):
     # every other row becomes a polynomial, so its derivatives stay small and cheap
-    m.cos_theta = pyo.Var(m.K, bounds=(0.0, 1.0), initialize=1.0, doc="cos(theta) [-]")
-    m.sin_theta = pyo.Var(m.K, bounds=(0.0, 1.0), initialize=0.0, doc="sin(theta) [-]")
-    m.p_y = pyo.Var(m.K, bounds=(0.0, prob.geom.w_F), doc="finger position from the far face's bottom edge [m]")
-    # input polytope U and the external normal force bounds
-    m.f_nP = pyo.Var(m.K, bounds=(0.0, prob.f_P_max), doc="finger normal force [N]")
-    m.f_tP = pyo.Var(m.K, bounds=(-prob.f_P_max, prob.f_P_max), doc="finger tangential force [N]")
-    m.f_nA = pyo.Var(m.K, bounds=(0.0, prob.f_u), doc="wall normal force at A [N]")
-    m.f_nB = pyo.Var(m.K, bounds=(0.0, prob.f_u), doc="floor normal force at B [N]")
-    m.omega = pyo.Var(m.I, bounds=(0.0, prob.omega_max), doc="rotation rate [rad/s]; >= 0 by (4)")
-    m.p_dot_plus = pyo.Var(m.I, bounds=(0.0, None), doc="finger slip rate toward +t_P [m/s]")
-    m.p_dot_minus = pyo.Var(m.I, bounds=(0.0, None), doc="finger slip rate toward -t_P [m/s]")
+    initial = {"cos_theta": 1.0, "sin_theta": 0.0}
+    for b in eq13.bounds(prob):
+        index = m.K if b.over == "knot" else m.I
+        hi = None if b.hi == float("inf") else b.hi
+        m.add_component(b.var, pyo.Var(index, bounds=(b.lo, hi), initialize=initial.get(b.var), doc=b.doc))
 
 
-def _equilibrium(m: pyo.ConcreteModel, prob: Problem) -> None:
-    m.cos_link = pyo.Constraint(m.K, rule=lambda m, k: m.cos_theta[k] == pyo.cos(m.theta[k]))
-    m.sin_link = pyo.Constraint(m.K, rule=lambda m, k: m.sin_theta[k] == pyo.sin(m.theta[k]))
-
-    # eq. (1) with the slipping law (4) substituted, at every knot including k = N (model.md 2.1)
-    def rule(m, k, i):
-        f_x, f_y = finger_force(m, k)
-        res = mechanics.equilibrium_residuals_pos(positions(m, prob, k), m.f_nA[k], m.f_nB[k], f_x, f_y, prob.mu_A, prob.mu_B, prob.mg)
-        return res[i] == 0
-
-    m.equilibrium = pyo.Constraint(m.K, [0, 1, 2], rule=rule)
+def _rule(row: eq13.Row, v: ModelVars, prob: Problem):
+    if row.sense == "==":
+        return lambda m, k: row.expr(v, prob, k) == 0
+    if row.sense == ">=":
+        return lambda m, k: row.expr(v, prob, k) >= 0
+    return lambda m, k: complements(row.expr(v, prob, k) >= 0, row.right(v, prob, k) >= 0)
 
 
-def _kinematics(m: pyo.ConcreteModel, prob: Problem) -> None:
-    # theta_{k+1} = theta_k + dt omega_k and p_y,k+1 = p_y,k + dt (p_dot+ - p_dot-) (model.md 2.3)
-    m.theta_step = pyo.Constraint(m.I, rule=lambda m, k: m.theta[k + 1] == m.theta[k] + prob.dt * m.omega[k])
-    m.p_y_step = pyo.Constraint(
-        m.I, rule=lambda m, k: m.p_y[k + 1] == m.p_y[k] + prob.dt * (m.p_dot_plus[k] - m.p_dot_minus[k])
-    )
-
-
-def _finger(m: pyo.ConcreteModel, prob: Problem) -> None:
-    # eq. (5): sliding toward +t_P forces f_tP = +mu_P f_nP and vice versa; cone at the unpaired knot
-    def plus(m, k):
-        j = prob.paired_knot(k)
-        return complements(m.p_dot_plus[k] >= 0, prob.mu_P * m.f_nP[j] - m.f_tP[j] >= 0)
-
-    def minus(m, k):
-        j = prob.paired_knot(k)
-        return complements(m.p_dot_minus[k] >= 0, prob.mu_P * m.f_nP[j] + m.f_tP[j] >= 0)
-
-    m.finger_plus = Complementarity(m.I, rule=plus)
-    m.finger_minus = Complementarity(m.I, rule=minus)
-    k0 = prob.unpaired_knot
-    m.cone = pyo.Constraint([1, -1], rule=lambda m, s: prob.mu_P * m.f_nP[k0] - s * m.f_tP[k0] >= 0)
+def _constraints(m: pyo.ConcreteModel, prob: Problem) -> None:
+    v = ModelVars(m, prob)
+    for group in eq13.EQ13:
+        rows = [r for r in group.rows if r.compiled and r.sense != "defines"]
+        if not rows:
+            continue
+        index = list(group.index(prob))
+        kind = Complementarity if rows[0].sense == "perp" else pyo.Constraint
+        if len(rows) == 1:
+            m.add_component(group.component, kind(index, rule=_rule(rows[0], v, prob)))
+        else:
+            rules = [_rule(r, v, prob) for r in rows]
+            m.add_component(group.component, kind(index, range(len(rows)), rule=lambda m, k, i: rules[i](m, k)))
 
 
 def _boundary(m: pyo.ConcreteModel, prob: Problem) -> None:
-    # x_s = [theta_0, p_y,0] and theta_N = theta_goal; p_y,N free (model.md 2.3)
-    m.theta[0].fix(prob.theta_start)
-    m.p_y[0].fix(prob.p_y_start)
-    m.theta[prob.N].fix(prob.theta_goal)
+    for fixed in eq13.boundary(prob):
+        getattr(m, fixed.var)[fixed.knot].fix(fixed.value)
 
 
 def tracking_cost(m: pyo.ConcreteModel, prob: Problem):
@@ -105,8 +105,6 @@ def build_trajectory(prob: Problem) -> pyo.ConcreteModel:
     """A Pyomo model with every constraint of (13b), (13c): FK, equilibrium, finger, bounds, boundary."""
     m = pyo.ConcreteModel(name=prob.name)
     _variables(m, prob)
-    _equilibrium(m, prob)
-    _kinematics(m, prob)
-    _finger(m, prob)
+    _constraints(m, prob)
     _boundary(m, prob)
     return m

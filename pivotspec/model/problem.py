@@ -52,8 +52,9 @@ class Problem:
     def intervals(self) -> range:
         return range(self.N)
 
-    def paired_knot(self, k: int) -> int:
-        """The knot whose finger forces interval k's slip rates complement (model.md 2.3)."""
+    def paired_knot(self, k):
+        """The knot whose finger forces interval k's slip rates complement (model.md 2.3); k may be
+        an index array."""
         return k + 1 if self.implicit_pairing else k
 
     @property
