@@ -65,13 +65,13 @@ def solve_spec(spec: Spec, profile: str | None = None) -> Solved:
     prob = problem_from_spec(spec)
     profile = profile or spec.solver
     bench = dataclasses.replace(prob, uncertainty="none")
-    m = compile_problem(bench)
-    stages = [("benchmark", bench, solve_mpec(m, profile))]
+    compiled = compile_problem(bench)
+    stages = [("benchmark", bench, solve_mpec(compiled.model, profile))]
     if prob.uncertainty != "none":
         # warm start from the benchmark plan when it is certified, else from the quasi-static sweep
-        warm = trajectory_values(m) if stages[0][2].ok else None
-        m = compile_problem(prob, start=warm)
-        stages.append(("bilevel", prob, solve_mpec(m, profile)))
+        warm = trajectory_values(compiled.trajectory) if stages[0][2].ok else None
+        compiled = compile_problem(prob, start=warm)
+        stages.append(("bilevel", prob, solve_mpec(compiled.model, profile)))
     final = stages[-1][2]
     solver = {
         "status": final.status,
@@ -83,7 +83,7 @@ def solve_spec(spec: Spec, profile: str | None = None) -> Solved:
         "stages": [_record(name, r) for name, _, r in stages],
     }
     plan = plan_from_model(
-        m, prob, status=final.status, message=final.message, spec=with_defaults(spec).model_dump(mode="json"), solver=solver, versions=versions()
+        compiled, status=final.status, message=final.message, spec=with_defaults(spec).model_dump(mode="json"), solver=solver, versions=versions()
     )
     return Solved(plan, prob, stages, time.perf_counter() - start)
 

@@ -119,7 +119,7 @@ def compile_command(
     nl: Annotated[Path | None, typer.Option("--nl", help="also write the relaxed NLP (mpec.simple_nonlinear) as an AMPL NL file")] = None,
 ) -> None:
     """Compile a spec and print the size of its MPEC: variables, constraints, complementarity pairs."""
-    model = compile_problem(problem_from_spec(_load(spec)))
+    model = compile_problem(problem_from_spec(_load(spec))).model
     pairs = sum(len(c) for c in model.component_objects(Complementarity, active=True))
     n_vars = sum(1 for v in model.component_data_objects(pyo.Var, descend_into=True) if not v.fixed)
     n_cons = sum(1 for _ in model.component_data_objects(pyo.Constraint, active=True, descend_into=True))

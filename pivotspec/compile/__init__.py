@@ -2,6 +2,6 @@
 initial points, and the map back from a solved model to a `Plan` (pivotspec.model)."""
 
 from .lowerlevel import LowerLevelLP
-from .model import compile_problem, plan_from_model
+from .model import CompiledMPEC, compile_problem, plan_from_model
 
-__all__ = ["LowerLevelLP", "compile_problem", "plan_from_model"]
+__all__ = ["CompiledMPEC", "LowerLevelLP", "compile_problem", "plan_from_model"]

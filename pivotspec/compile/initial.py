@@ -63,16 +63,21 @@ def quasi_static_sweep(prob: Problem) -> dict[str, np.ndarray]:
     }
 
 
-def trajectory_values(m: pyo.ConcreteModel) -> dict[str, np.ndarray]:
-    """The trajectory variables of a solved (or initialised) model as arrays."""
-    return {name: np.array([pyo.value(v) for v in getattr(m, name).values()]) for name in KNOT_VARS + INTERVAL_VARS}
+def trajectory_vars(m: pyo.ConcreteModel) -> dict[str, pyo.Var]:
+    """The trajectory variables of a model built by `build_trajectory`, by name."""
+    return {name: m.component(name) for name in KNOT_VARS + INTERVAL_VARS}
 
 
-def set_trajectory(m: pyo.ConcreteModel, values: dict[str, np.ndarray]) -> None:
+def trajectory_values(trajectory: dict[str, pyo.Var]) -> dict[str, np.ndarray]:
+    """The values of trajectory variables (a solved or initialised model's) as arrays."""
+    return {name: np.array([pyo.value(v) for v in var.values()]) for name, var in trajectory.items()}
+
+
+def set_trajectory(trajectory: dict[str, pyo.Var], values: dict[str, np.ndarray]) -> None:
     """Initialise the trajectory variables from arrays (fixed variables keep their value), clipped
     into the variables' bounds so IPOPT starts from an interior-consistent point."""
-    for name in KNOT_VARS + INTERVAL_VARS:
-        for var, value in zip(getattr(m, name).values(), values[name], strict=True):
+    for name, var_ in trajectory.items():
+        for var, value in zip(var_.values(), values[name], strict=True):
             if not var.fixed:
                 lo, hi = var.bounds
                 var.set_value(float(np.clip(value, -np.inf if lo is None else lo, np.inf if hi is None else hi)))

@@ -13,6 +13,8 @@ reformulations:
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import pyomo.environ as pyo
 
 from pivotspec import mechanics
@@ -30,17 +32,33 @@ def margin_lp(m: pyo.ConcreteModel, prob: Problem, kind: str, k: int) -> mechani
     return uncertainty_set(kind).rows(prob, positions(m, prob, k), *finger_force(m, k))
 
 
-def _aligned(m: pyo.ConcreteModel, side: str, lps: dict) -> None:
+@dataclass(frozen=True)
+class RobustComponents:
+    """The Pyomo components of the robust objective, by role (no look-up by name needed).
+
+    `t`: worst-case margins t["plus"], t["minus"] over K (N, m or -, by kind); for `kkt`, `y[side][k]`
+    the lower-level optimum at knot k and `w[side][k]` the multipliers of its LP rows; for `aligned`,
+    `rows[side]` the LP rows imposed on t.
+    """
+
+    t: pyo.Var
+    y: dict[str, pyo.Var] = field(default_factory=dict)
+    w: dict[str, dict[int, pyo.Var]] = field(default_factory=dict)
+    rows: dict[str, pyo.Constraint] = field(default_factory=dict)
+
+
+def _aligned(m: pyo.ConcreteModel, side: str, lps: dict, parts: RobustComponents) -> None:
     # every row of every knot's LP holds at y = t: t <= y*_k for all k, since 0 is always feasible
     def rule(m, k, j):
         row = lps[k].rows(SIGNS[side])[j]
         return pyo.Constraint.Skip if row.name == "nonneg" else row.a * m.t[side] <= row.b
 
     n_rows = len(next(iter(lps.values())).rows(SIGNS[side]))
-    m.add_component(f"lp_{side}", pyo.Constraint(list(lps), range(n_rows), rule=rule))
+    parts.rows[side] = pyo.Constraint(list(lps), range(n_rows), rule=rule)
+    m.add_component(f"lp_{side}", parts.rows[side])
 
 
-def _kkt(m: pyo.ConcreteModel, side: str, lps: dict) -> None:
+def _kkt(m: pyo.ConcreteModel, side: str, lps: dict, parts: RobustComponents) -> None:
     # eq. (16): y_k with stationarity -1 + sum_j w_j a_j = 0 and w_j complementing b_j - a_j y >= 0,
     # and the epigraph t <= y_k (17c); y >= 0 is the row (-1, 0) with its own multiplier
     K = list(lps)
@@ -52,26 +70,29 @@ def _kkt(m: pyo.ConcreteModel, side: str, lps: dict) -> None:
         rows = lps[k].rows(SIGNS[side])
         LowerLevelLP(blocks[k], "lp", [y[k]], [1.0], "max", rows=[([r.a], r.b) for r in rows], bounds_from_vars=False)
     m.add_component(f"epigraph_{side}", pyo.Constraint(K, rule=lambda m, k: m.t[side] <= y[k]))
+    parts.y[side], parts.w[side] = y, {k: blocks[k].lp.w for k in K}
 
 
-def add_robust_objective(m: pyo.ConcreteModel, prob: Problem) -> None:
+def add_robust_objective(m: pyo.ConcreteModel, prob: Problem) -> RobustComponents:
     """Lower levels for every k in K, epigraph variables t+, t- and `max t+ + alpha t-` (eq. 17)."""
     lps = {k: margin_lp(m, prob, prob.uncertainty, k) for k in prob.margin_knots}
     build = {"aligned": _aligned, "kkt": _kkt}[prob.reformulation]
     m.t = pyo.Var(list(SIGNS), bounds=(0.0, None), doc="worst-case margins t+ and t- over K (N, m or -, by type)")
+    parts = RobustComponents(m.t)
     for side in SIGNS:
-        build(m, side, lps)
+        build(m, side, lps, parts)
     m.objective = pyo.Objective(expr=m.t["plus"] + prob.alpha * m.t["minus"], sense=pyo.maximize)
-    _scale_margins(m, prob)
+    _scale_margins(m, prob, parts)
+    return parts
 
 
-def _scale_margins(m: pyo.ConcreteModel, prob: Problem) -> None:
+def _scale_margins(m: pyo.ConcreteModel, prob: Problem, parts: RobustComponents) -> None:
     # CoM margins are O(1e-3) m: without scaling IPOPT's stopping test sees a flat objective and
     # the last homotopy stages stall; the NL writer applies these factors and the engine undoes them
     unit = uncertainty_set(prob.uncertainty).scale(prob)
     m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
     m.scaling_factor[m.objective] = 1.0 / unit
-    for comp in [m.t, *(getattr(m, f"{prefix}_{side}", None) for side in SIGNS for prefix in ("y", "lp"))]:
+    for comp in [parts.t, *(role.get(side) for side in SIGNS for role in (parts.y, parts.rows))]:
         if comp is not None:
             for data in comp.values():
                 m.scaling_factor[data] = 1.0 / unit

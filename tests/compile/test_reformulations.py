@@ -21,12 +21,12 @@ def test_aligned_keeps_the_kkt_optimum(solved, stem):
     kkt = solved[stem]
     assert kkt.problem.reformulation == "kkt" and kkt.plan.status == "optimal"
     prob = dataclasses.replace(kkt.problem, reformulation="aligned")
-    model = compile_problem(prob, start=trajectory_from_plan(kkt.plan))
+    compiled = compile_problem(prob, start=trajectory_from_plan(kkt.plan))
     # start the homotopy where the kkt solve ended: the point must already be optimal
     profile = load_profile("pivoting", schedule={"eps_start": 1e-10, "eps_end": 1e-10})
-    result = solve_mpec(model, profile)
+    result = solve_mpec(compiled.model, profile)
     assert result.status == "optimal", result.message
-    aligned = plan_from_model(model, prob, status=result.status, message="", spec={}, solver={}, versions={})
+    aligned = plan_from_model(compiled, status=result.status, message="", spec={}, solver={}, versions={})
     unit = UNIT[prob.uncertainty]
     first, second = (aligned.margins.worst[n].value for n in PRIMARY[prob.uncertainty])
     kkt_first, kkt_second = (kkt.plan.margins.worst[n].value for n in PRIMARY[prob.uncertainty])
