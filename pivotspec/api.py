@@ -14,12 +14,11 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from pivotspec.check import CERTIFICATE_FILE, PLAN_FILE, Certificate, certify_plan
 from pivotspec.compile import compile_problem, plan_from_model
-from pivotspec.model import Plan, Problem, problem_from_spec
 from pivotspec.compile.initial import trajectory_values
-from pivotspec.solve import MPECResult, solve_mpec
+from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan, Problem, problem_from_spec
 from pivotspec.rundir import RUN_FILE, run_path, spec_yaml, write_run
+from pivotspec.solve import MPECResult, solve_mpec
 from pivotspec.spec import Spec, with_defaults
 from pivotspec.versions import package_versions
 
@@ -108,7 +107,11 @@ def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: 
     """Compile, solve and (by default) check `spec`; write its run directory atomically."""
     profile = profile or spec.solver
     solved = solve_spec(spec, profile)
-    certificate = certify_plan(solved.plan) if check else None
+    certificate = None
+    if check:  # CVXPY and the LP solvers load only when a plan is checked
+        from pivotspec.check import certify_plan
+
+        certificate = certify_plan(solved.plan)
     result = Run(run_path(spec, profile, out), solved, certificate)
     record = {
         "complete": True,

@@ -1,6 +1,11 @@
-"""Where the repository's declarative files live, relative to the package (a leaf module)."""
+"""Where the package's declarative files live (a leaf module).
+
+The solver profiles ship inside the package (`pivotspec/solvers/*.yaml`, package data), so an
+installed pivotspec finds them wherever it runs; the repository's top-level `solvers` is a link
+to that folder.
+"""
 
 from pathlib import Path
 
-#: Solver profiles shipped with the repository (`<repo>/solvers/*.yaml`).
-PROFILE_DIR = Path(__file__).resolve().parents[1] / "solvers"
+#: Solver profiles shipped with the package.
+PROFILE_DIR = Path(__file__).resolve().parent / "solvers"

@@ -9,9 +9,8 @@ values. Statuses are CVXPY's (``optimal``, ``infeasible``, ``unbounded``, ``*_in
 
 from __future__ import annotations
 
-import contextlib
-import functools
-import os
+import copy
+import threading
 import warnings
 from dataclasses import dataclass
 from importlib import metadata
@@ -23,26 +22,29 @@ import numpy as np
 from pivotspec import mechanics
 from pivotspec.versions import package_versions
 
-#: The solvers, by CVXPY name, and their settings. OSQP is a first-order QP method: an LP is a QP
-#: with P = 0; tight eps with polishing (an active-set refinement) gives vertex accuracy, and its
-#: infeasibility certificates are mapped to CVXPY's statuses. Its default rho update interval is
-#: timed from the setup time, which on these tiny problems is noise: some CoM LPs then stall at
-#: max_iter with a dual residual of 1 (docs/certificate.md), a fixed interval converges in a few
-#: hundred iterations and makes the result deterministic. Clarabel is an interior-point method,
-#: HiGHS a simplex code: three different algorithms.
+#: The solvers and their settings, by our name (the certificate's key, lower-cased). OSQP is a
+#: first-order QP method: an LP is a QP with P = 0; tight eps with polishing (an active-set
+#: refinement) gives vertex accuracy, and its infeasibility certificates are mapped to CVXPY's
+#: statuses. Its default rho update interval is timed from the setup time, which on these tiny
+#: problems is noise: some CoM LPs then stall at max_iter with a dual residual of 1
+#: (docs/certificate.md), a fixed interval converges in a few hundred iterations and makes the
+#: result deterministic. Clarabel is an interior-point method, HiGHS a simplex code (its dual
+#: simplex, through SciPy: CVXPY's own HiGHS interface prints a banner to file descriptor 1 when
+#: the first instance is made, and silencing it needs a redirection every thread would see).
 _POLISH = "polishing" if int(metadata.version("osqp").split(".")[0]) >= 1 else "polish"  # renamed in OSQP 1.0
 SOLVER_OPTIONS: dict[str, dict] = {
     "OSQP": {"eps_abs": 1e-10, "eps_rel": 1e-10, _POLISH: True, "max_iter": 200_000, "adaptive_rho_interval": 25},
     # 1e-10, not tighter: at the degenerate vertices a bilevel optimum creates (two rows active at
     # once, e.g. the cap and contact A), 1e-11 and 1e-12 end "almost solved" (optimal_inaccurate)
     "CLARABEL": {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10},
-    "HIGHS": {},
+    "HIGHS": {"scipy_options": {"method": "highs-ds"}},
 }
 SOLVERS = tuple(SOLVER_OPTIONS)
+CVXPY_SOLVER = {"OSQP": "OSQP", "CLARABEL": "CLARABEL", "HIGHS": "SCIPY"}
 OPTIMAL = "optimal"
 
 #: Python distributions whose versions a certificate records.
-VERSIONED = ("cvxpy", "osqp", "clarabel", "highspy", "numpy")
+VERSIONED = ("cvxpy", "osqp", "clarabel", "scipy", "highspy", "numpy")
 
 
 @dataclass(frozen=True)
@@ -65,37 +67,31 @@ def closed_form(value: float) -> LPSolution:
     return LPSolution(OPTIMAL, float(value))
 
 
-@functools.lru_cache(maxsize=None)
+# an inaccurate solution is reported by its status instead; one filter set at import, since
+# warnings.catch_warnings around each solve is not thread-safe
+warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
+_local = threading.local()  # one set of CVXPY problems per thread: a solve mutates its problem
+
+
 def _parametrised(m: int) -> tuple[cp.Problem, cp.Parameter, cp.Parameter, cp.Variable]:
-    """max y s.t. a * y <= b with m rows, a and b parameters (built once per row count)."""
-    a, b, y = cp.Parameter(m), cp.Parameter(m), cp.Variable()
-    return cp.Problem(cp.Maximize(y), [cp.multiply(a, y) <= b]), a, b, y
-
-
-@functools.lru_cache(maxsize=None)
-def _quiet_highs() -> None:
-    """HiGHS prints a banner to fd 1 when its first instance is created: create it once silently."""
-    import highspy
-
-    with open(os.devnull, "w") as null, contextlib.ExitStack() as stack:
-        saved = os.dup(1)
-        stack.callback(os.close, saved)
-        os.dup2(null.fileno(), 1)
-        stack.callback(os.dup2, saved, 1)
-        highspy.Highs()
+    """max y s.t. a * y <= b with m rows, a and b parameters (built once per row count and thread)."""
+    cache = _local.__dict__.setdefault("problems", {})
+    if m not in cache:
+        a, b, y = cp.Parameter(m), cp.Parameter(m), cp.Variable()
+        cache[m] = cp.Problem(cp.Maximize(y), [cp.multiply(a, y) <= b]), a, b, y
+    return cache[m]
 
 
 def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolution:
-    """Solve ``max y s.t. a_j y <= b_j`` (float rows) with the CVXPY solver ``solver``."""
-    if solver == "HIGHS":
-        _quiet_highs()
+    """Solve ``max y s.t. a_j y <= b_j`` (float rows) with the solver ``solver`` (a key of SOLVER_OPTIONS).
+
+    Thread-safe: each thread solves its own CVXPY problems."""
     problem, a, b, y = _parametrised(len(rows))
     a.value = np.array([float(r.a) for r in rows])
     b.value = np.array([float(r.b) for r in rows])
     try:
-        with warnings.catch_warnings():  # an inaccurate solution is reported by its status instead
-            warnings.simplefilter("ignore", UserWarning)
-            problem.solve(solver=solver, **SOLVER_OPTIONS[solver])
+        # a copy: CVXPY's SciPy interface pops entries of the options it is given
+        problem.solve(solver=CVXPY_SOLVER[solver], **copy.deepcopy(SOLVER_OPTIONS[solver]))
     except cp.error.SolverError:
         return LPSolution("solver_error", None)
     stats = problem.solver_stats

@@ -9,8 +9,6 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from pivotspec.check import CERTIFICATE_FILE, PLAN_FILE, Certificate, PlanInputError, certify_plan, load_plan, write_certificate
-
 from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out
 
 VERDICT_STYLE = {"pass": "green", "warn": "yellow", "fail": "bold red"}
@@ -18,11 +16,14 @@ VERDICT_STYLE = {"pass": "green", "warn": "yellow", "fail": "bold red"}
 
 def certificate_path(plan_file: Path) -> Path:
     """certificate.json next to a run directory's plan.json; <stem>.certificate.json next to any other file."""
+    from pivotspec.check import CERTIFICATE_FILE, PLAN_FILE
+
     name = CERTIFICATE_FILE if plan_file.name == PLAN_FILE else f"{plan_file.stem}.{CERTIFICATE_FILE}"
     return plan_file.parent / name
 
 
-def _table(cert: Certificate) -> Table:
+def _table(cert) -> Table:
+    """Every check of a `Certificate`: worst value, tolerance, where, verdict."""
     table = Table(title=f"checks of {cert.plan} ({cert.uncertainty}, profile {cert.profile})", title_justify="left")
     table.add_column("check", no_wrap=True)
     for col in ("worst", "tolerance", "where", "verdict"):
@@ -42,6 +43,8 @@ def check_command(
     write: Annotated[bool, typer.Option("--write/--no-write", help="write the certificate file")] = True,
 ) -> None:
     """Independently certify a plan: LP re-solves of every margin and residuals of every constraint."""
+    from pivotspec.check import PlanInputError, certify_plan, load_plan, write_certificate
+
     try:
         plan, plan_file = load_plan(target)
         cert = certify_plan(plan, profile=profile)

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from rich.console import Console
 from rich.markup import escape
 
-from pivotspec.spec import SpecError
+if TYPE_CHECKING:  # the spec language loads pydantic and pint: not needed to print help
+    from pivotspec.spec import SpecError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 

@@ -6,24 +6,19 @@ import os
 from pathlib import Path
 from typing import Annotated
 
-import pyomo.environ as pyo
 import typer
-from pyomo.mpec import Complementarity
 from rich.markup import escape
 from rich.table import Table
-
-from pivotspec.api import run
-from pivotspec.compile import compile_problem
-from pivotspec.model import problem_from_spec, uncertainty_sets
-from pivotspec.solve import load_profile
-from pivotspec.spec import Spec, SpecError, load_spec
 
 from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out, print_spec_error
 
 SpecPath = Annotated[Path, typer.Argument(help="a spec file (YAML)", show_default=False)]
 ProfileOption = Annotated[str | None, typer.Option("--profile", "-p", help="solver profile in solvers/ (default: the spec's)")]
 
-def _load(path: Path) -> Spec:
+def _load(path: Path):
+    """The spec at `path` (exit 2 on a spec error or a sweep)."""
+    from pivotspec.spec import SpecError, load_spec
+
     try:
         spec = load_spec(path)
     except SpecError as exc:
@@ -37,6 +32,8 @@ def _load(path: Path) -> Spec:
 
 def _profile(name: str):
     """The solver profile, or exit 2 naming the known ones."""
+    from pivotspec.solve.profiles import load_profile
+
     try:
         return load_profile(name)
     except (FileNotFoundError, ValueError) as exc:
@@ -59,6 +56,8 @@ def _writable(folder: Path) -> None:
 def margins_table(plan) -> Table:
     """The worst-case margins over K of every registered kind, with the knot where each occurs; a
     margin that the LP's cap sets (not a contact) is marked "capped": it is a bound, not a measurement."""
+    from pivotspec.model import uncertainty_sets
+
     K = plan.margins.knots
     table = Table(title=f"{plan.spec['name']}: worst cases over K = {K[0]}..{K[-1]}", title_justify="left")
     for col in ("margin", "value", "unit", "knot", "note"):
@@ -89,6 +88,8 @@ def compile_solve_command(
     check: Annotated[bool, typer.Option(help="certify the plan independently (CVXPY LP re-solves, residuals)")] = True,
 ) -> None:
     """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""
+    from pivotspec.api import run
+
     resolved = _load(spec)
     _profile(profile or resolved.solver)
     _writable(out_dir if out_dir is not None else Path(resolved.output.dir))
@@ -119,6 +120,12 @@ def compile_command(
     nl: Annotated[Path | None, typer.Option("--nl", help="also write the relaxed NLP (mpec.simple_nonlinear) as an AMPL NL file")] = None,
 ) -> None:
     """Compile a spec and print the size of its MPEC: variables, constraints, complementarity pairs."""
+    import pyomo.environ as pyo
+    from pyomo.mpec import Complementarity
+
+    from pivotspec.compile import compile_problem
+    from pivotspec.model import problem_from_spec
+
     model = compile_problem(problem_from_spec(_load(spec))).model
     pairs = sum(len(c) for c in model.component_objects(Complementarity, active=True))
     n_vars = sum(1 for v in model.component_data_objects(pyo.Var, descend_into=True) if not v.fixed)

@@ -8,23 +8,22 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from pivotspec.rundir import spec_yaml
-from pivotspec.spec import Spec, SpecError, load_specs, with_defaults
-from pivotspec.spec.schema import json_schema_text
-
 from .console import EXIT_BAD_INPUT, err, out, print_spec_error
 
 SpecPaths = Annotated[list[Path], typer.Argument(help="spec files (YAML)", show_default=False)]
 
 
-def _size(spec: Spec) -> str:
+def _size(spec) -> str:
     obj = spec.object
     if obj.shape == "box":
         return f"{obj.length * 1e3:g} x {obj.width * 1e3:g} mm"
     return " + ".join(f"{r.length * 1e3:g}x{r.width * 1e3:g}" for r in obj.rectangles) + " mm"
 
 
-def _summary(rows: list[tuple[Path, Spec, int]]) -> Table:
+def _summary(rows: list) -> Table:
+    """(path, spec, number of runs) per valid file, as a table."""
+    from pivotspec.spec import with_defaults
+
     table = Table(title="valid specs", title_justify="left")
     for col in ("name", "object", "mass", "N", "uncertainty", "K", "solver", "runs"):
         table.add_column(col, overflow="fold")
@@ -40,6 +39,8 @@ def _summary(rows: list[tuple[Path, Spec, int]]) -> Table:
 
 def validate_command(specs: SpecPaths) -> None:
     """Check spec files; print every error of every file (file:line:col), or a summary of the valid ones."""
+    from pivotspec.spec import SpecError, load_specs
+
     rows, failed = [], 0
     for path in specs:
         try:
@@ -58,6 +59,9 @@ def validate_command(specs: SpecPaths) -> None:
 
 def show_command(spec: Annotated[Path, typer.Argument(help="a spec file")]) -> None:
     """Print the fully resolved spec in SI units (after extends and defaults); sweeps: every variant."""
+    from pivotspec.rundir import spec_yaml
+    from pivotspec.spec import SpecError, load_specs
+
     try:
         variants = load_specs(spec)
     except SpecError as exc:
@@ -70,6 +74,8 @@ def schema_command(
     output: Annotated[Path | None, typer.Option("-o", "--output", help="write the schema to this file")] = None,
 ) -> None:
     """Print (or write) the JSON Schema of the spec language."""
+    from pivotspec.spec.schema import json_schema_text
+
     text = json_schema_text()
     if output is None:
         out.print(text, end="", markup=False)

@@ -5,13 +5,13 @@ and `Certificate` file formats, and the registry of uncertainty sets. It imports
 `spec`, pydantic and numpy, so check, replay, report and batch read plans without the compiler.
 """
 
-from .certificate import CERTIFICATE_FORMAT, Certificate, Check, LPRecord, LPSolve, Verdict
-from .plan import KNOT_FIELDS, MARGIN_FIELDS, PLAN_FORMAT, Intervals, Knots, Margins, Plan, Worst, closed_form_margins, knots_from_arrays
+from .certificate import CERTIFICATE_FILE, CERTIFICATE_FORMAT, Certificate, Check, LPRecord, LPSolve, Verdict
+from .plan import KNOT_FIELDS, MARGIN_FIELDS, PLAN_FILE, PLAN_FORMAT, Intervals, Knots, Margins, Plan, Worst, closed_form_margins, knots_from_arrays
 from .problem import Problem, problem_from_spec
 from .uncertainty import MarginInfo, UncertaintySet, register, uncertainty_set, uncertainty_sets, unregister
 
 __all__ = [
-    "CERTIFICATE_FORMAT", "Certificate", "Check", "Intervals", "KNOT_FIELDS", "Knots", "LPRecord", "LPSolve", "MARGIN_FIELDS",
+    "CERTIFICATE_FILE", "CERTIFICATE_FORMAT", "PLAN_FILE", "Certificate", "Check", "Intervals", "KNOT_FIELDS", "Knots", "LPRecord", "LPSolve", "MARGIN_FIELDS",
     "Margins", "PLAN_FORMAT", "Plan", "Problem", "Verdict", "Worst", "closed_form_margins", "knots_from_arrays",
     "problem_from_spec", "MarginInfo", "UncertaintySet", "register", "uncertainty_set", "uncertainty_sets", "unregister",
 ]

@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 CERTIFICATE_FORMAT = "pivotspec-certificate/1"
+CERTIFICATE_FILE = "certificate.json"  # a certificate's name in a run directory
 Verdict = Literal["pass", "warn", "fail"]
 
 

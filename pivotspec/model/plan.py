@@ -20,6 +20,7 @@ from .problem import Problem
 from .uncertainty import uncertainty_set, uncertainty_sets
 
 PLAN_FORMAT = "pivotspec-plan/1"
+PLAN_FILE = "plan.json"  # a plan's name in a run directory
 KNOT_FIELDS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB")
 
 

@@ -1,0 +1,73 @@
+"""Lazy, layered imports and an installed (not editable) package (issue 8, items 5 and 7)."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import venv
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+HEAVY = ("pyomo", "casadi", "cvxpy")
+
+
+def imported(args: list[str], cwd: Path = ROOT) -> set[str]:
+    """Top-level modules a fresh interpreter imports to run `python -X importtime ARGS`."""
+    done = subprocess.run([sys.executable, "-X", "importtime", *args], capture_output=True, text=True, cwd=cwd, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return {m.group(1).split(".")[0] for m in re.finditer(r"\|\s+([\w.]+)\s*$", done.stderr, re.M)}
+
+
+def test_the_model_imports_no_solver():
+    assert not imported(["-c", "import pivotspec.model"]) & set(HEAVY)
+
+
+def test_the_checker_imports_no_compiler():
+    assert not imported(["-c", "import pivotspec.check"]) & {"pyomo", "casadi"}
+
+
+@pytest.mark.parametrize("command", [["--help"], ["validate", "specs/gear1-bilevel-mass.yaml"],
+                                     ["show", "specs/gear1-bilevel-mass.yaml"], ["schema"]])  # fmt: skip
+def test_spec_commands_import_no_solver(command):
+    assert not imported(["-m", "pivotspec", *command]) & set(HEAVY)
+
+
+def test_compile_solve_without_check_imports_no_cvxpy(tmp_path):
+    modules = imported(["-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml", "--no-check", "--out", str(tmp_path)])
+    assert "cvxpy" not in modules and {"pyomo", "casadi"} <= modules
+
+
+def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path):
+    """Build the wheel, install it (no deps: they come from this venv) into a scratch venv whose
+    path sees this venv's packages but not its editable pivotspec, and solve a shipped spec from
+    a folder that is not the repository: the solver profiles must ship inside the package."""
+    wheels = tmp_path / "wheels"
+    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(wheels), str(ROOT)],
+                           capture_output=True, text=True, timeout=600)  # fmt: skip
+    assert build.returncode == 0, build.stderr[-2000:]
+    (wheel,) = wheels.glob("pivotspec-*.whl")
+    scratch = tmp_path / "venv"
+    venv.create(scratch, with_pip=False)
+    site = next(scratch.glob("lib/python*/site-packages"))
+    ours = next(Path(sys.prefix).glob("lib/python*/site-packages"))
+    (site / "deps.pth").write_text(f"{ours}\n")  # a plain path line: the editable install's own .pth is not run
+    python = scratch / "bin" / "python"
+    install = subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--no-deps", str(wheel)],
+                             capture_output=True, text=True, timeout=600)  # fmt: skip
+    assert install.returncode == 0, install.stderr[-2000:]
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    env = {**os.environ, "PYTHONPATH": ""}
+    where = subprocess.run([str(python), "-c", "import pivotspec, pivotspec.paths as p; print(pivotspec.__file__); print(p.PROFILE_DIR)"],
+                           capture_output=True, text=True, cwd=elsewhere, env=env, timeout=60)  # fmt: skip
+    package_file, profile_dir = where.stdout.split()
+    assert str(site) in package_file and Path(profile_dir, "pivoting.yaml").is_file()
+    run = subprocess.run([str(python), "-m", "pivotspec", "compile-solve", str(ROOT / "specs/peg2-bilevel-mass.yaml"), "--out", "runs"],
+                         capture_output=True, text=True, cwd=elsewhere, env=env, timeout=600)  # fmt: skip
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    assert "check: certified" in run.stdout
+    assert len(list((elsewhere / "runs").glob("peg2-bilevel-mass-*/plan.json"))) == 1
