@@ -1,7 +1,7 @@
 """Independent verification of a `Plan` (docs/certificate.md).
 
 Every lower-level LP of every uncertainty type is rebuilt from the plan's own angles, positions
-and forces (``mechanics.margin_rows``, the shared physics) and re-solved with CVXPY (OSQP,
+and forces (each registered kind's ``rows``, built on ``mechanics``) and re-solved with CVXPY (OSQP,
 Clarabel, HiGHS); the plan's constraints of eq. (13) are re-evaluated as residuals. Nothing the
 MPEC computed is used as evidence: its own values are only compared against the re-solves.
 """

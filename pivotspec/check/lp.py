@@ -1,6 +1,6 @@
 """Independent re-solve of one-dimensional lower-level LPs with CVXPY and several solvers.
 
-An LP here is ``maximise y s.t. a_j y <= b_j`` (rows from ``mechanics.margin_rows``, the shared
+An LP here is ``maximise y s.t. a_j y <= b_j`` (rows from the registered kinds' ``rows``, the shared
 physics; non-negativity is one of the rows, so y itself is a free variable). Each row count gets
 one parametrised CVXPY problem (DPP), so re-solving at the next knot only changes parameter
 values. Statuses are CVXPY's (``optimal``, ``infeasible``, ``unbounded``, ``*_inaccurate``,

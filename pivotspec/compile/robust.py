@@ -1,7 +1,7 @@
 """The robust bilevel formulation (eqs. 15-17, model.md 3.3-3.5) on top of the trajectory.
 
 For every margin knot k in K and both directions, a lower-level LP `max y s.t. a_j y <= b_j`
-whose rows come from `mechanics.margin_rows` (the same rows the checker re-solves). Two
+whose rows come from the registered kind's `rows` (the same rows the checker re-solves). Two
 reformulations:
 
 - `kkt` (the paper's, eq. 16): each LP replaced by its KKT conditions via `LowerLevelLP`;
