@@ -12,7 +12,8 @@ from pivotspec.model import CERTIFICATE_FILE, Certificate, Plan
 from . import lp
 from .inputs import PlanInputError, plan_problem
 from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
-from .residuals import residual_checks
+from .executability import executability_checks
+from .residuals import plan_arrays, residual_checks
 from .tolerances import residual_tolerances
 
 
@@ -38,7 +39,8 @@ def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] 
         + plan_margin_checks(plan, table, solvers)
         + mpec_checks(plan, table, solvers)
     )
-    failures = [c.line() for c in checks if c.verdict == "fail"]
+    executable = executability_checks(plan, prob, plan_arrays(plan), tol)
+    failures = [c.line() for c in checks + executable if c.verdict == "fail"]
     return Certificate(
         verdict="failed" if failures else "certified",
         plan=prob.name,
@@ -46,8 +48,9 @@ def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] 
         uncertainty=prob.uncertainty,
         profile=str(name),
         failures=failures,
-        warnings=[c.line() for c in checks if c.verdict == "warn"],
+        warnings=[c.line() for c in checks + executable if c.verdict == "warn"],
         checks=checks,
+        executability=executable,
         lp=table,
         solver_options={s.lower(): lp.SOLVER_OPTIONS[s] for s in solvers},
         versions=lp.solver_versions(),

@@ -18,7 +18,7 @@ from .tolerances import Tolerance
 from .worst import worst_check
 
 
-def _arrays(plan: Plan) -> dict[str, np.ndarray]:
+def plan_arrays(plan: Plan) -> dict[str, np.ndarray]:
     """Every knot and interval field of the plan as a float array."""
     groups = (plan.knots, plan.intervals)
     return {name: np.asarray(getattr(g, name), dtype=float) for g in groups for name in type(g).model_fields}
@@ -53,6 +53,8 @@ def table_checks(x: dict, prob: Problem, tol: dict[str, Tolerance]) -> list[Chec
     pairing = eq13.pairing(prob)
     for group in eq13.EQ13:
         k = np.asarray(list(group.index(prob)), dtype=int)
+        if k.size == 0:  # e.g. an execution limit the spec does not set
+            continue
         for row in group.rows:
             if row.checked:
                 detail = f"{row.detail}, {pairing}" if row.sense == "perp" else row.detail
@@ -92,6 +94,6 @@ def consistency_checks(x: dict, prob: Problem, tol: dict[str, Tolerance]) -> lis
 
 def residual_checks(plan: Plan, prob: Problem, tol: dict[str, Tolerance]) -> list[Check]:
     """Every residual check of the plan (see the functions above), in a fixed order."""
-    x = _arrays(plan)
+    x = plan_arrays(plan)
     families = (table_checks, bound_checks, boundary_checks, consistency_checks)
     return [check for family in families for check in family(x, prob, tol)]

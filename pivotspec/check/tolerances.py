@@ -24,6 +24,8 @@ PROFILE_FIELD = {
     "bounds": "bound_violation",  # variable bounds (state, input, contact forces, rates)
     "boundary": "bound_violation",  # fixed variables theta_0, p_y,0, theta_N
     "consistency": "bound_violation",  # recomputed fields (t = k dt, world positions by FK)
+    "execution": "constraint_violation",  # force and rotation-rate limits (docs/execution.md)
+    "constraint": "constraint_violation",  # a measured quantity against a limit of the spec
 }
 
 MARGIN_SOURCE = "issue 5: margins agree to 1e-6 N (eps), 1e-6 mm (r), 1e-6 (delta)"

@@ -68,6 +68,10 @@ def margins_table(plan) -> Table:
             value = "infeasible" if worst.value is None else f"{worst.value * m.factor:.6g}"
             note = f"capped ({u.cap_field or 'cap'})" if worst.capped else ""
             table.add_row(m.label, value, m.unit, "-" if worst.knot is None else str(worst.knot), note)
+    finger = plan.margins.worst.get("finger_margin")  # docs/execution.md E6; absent in older plans
+    if finger is not None:
+        value = "undefined" if finger.value is None else f"{finger.value:.6g}"
+        table.add_row("finger margin*", value, "-", "-" if finger.knot is None else str(finger.knot), "1 - |f_tP|/(mu_P f_nP)")
     return table
 
 
@@ -108,6 +112,8 @@ def compile_solve_command(
         out.print(f"check: [{style}]{cert.verdict}[/] ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves with {', '.join(cert.solver_options)})")
         for line in cert.failures:
             err.print(f"[bold red]FAILED[/] {escape(line)}")
+        for line in cert.warnings:
+            err.print(f"[yellow]warning[/] {escape(line)}")
     out.print(f"run directory: {result.path}")
     if plan.status != "optimal":
         err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")

@@ -21,7 +21,7 @@ INTERVAL_VARS = ("omega", "p_dot_plus", "p_dot_minus")
 def _equilibrium_at(prob: Problem, theta: float, p_y: float):
     """(f_nA, f_nB, f_nP, f_tP) [N] in the middle of the equilibrium family at (theta, p_y), or None."""
     interval = mechanics.static_force_interval(
-        prob.geom, theta, p_y, prob.mu_A, prob.mu_B, prob.mu_P, prob.mg, prob.f_u, prob.f_P_max
+        prob.geom, theta, p_y, prob.mu_A, prob.mu_B, prob.mu_P_plan, prob.mg, prob.f_u, prob.f_P_max
     )
     if interval is None:
         return None
@@ -34,7 +34,8 @@ def quasi_static_sweep(prob: Problem) -> dict[str, np.ndarray]:
     """Per-knot and per-interval arrays of a quasi-static pivot; knots without any equilibrium on the
     finger face keep the previous forces (IPOPT repairs them)."""
     theta = np.linspace(prob.theta_start, prob.theta_goal, prob.N + 1)
-    candidates = np.linspace(0.0, prob.geom.w_F, 41)
+    d = prob.edge_distance or 0.0  # finger positions the plan may use (docs/execution.md E2)
+    candidates = np.linspace(d, prob.geom.w_F - d, 41)
     p_y = np.empty_like(theta)
     forces = np.zeros((prob.N + 1, 4))
     current = prob.p_y_start

@@ -75,9 +75,9 @@ def _constraints(m: pyo.ConcreteModel, prob: Problem) -> None:
     v = ModelVars(m, prob)
     for group in eq13.EQ13:
         rows = [r for r in group.rows if r.compiled and r.sense != "defines"]
-        if not rows:
-            continue
         index = list(group.index(prob))
+        if not rows or not index:  # e.g. an execution limit the spec does not set
+            continue
         kind = Complementarity if rows[0].sense == "perp" else pyo.Constraint
         if len(rows) == 1:
             m.add_component(group.component, kind(index, rule=_rule(rows[0], v, prob)))

@@ -48,6 +48,7 @@ __all__ = [
     "cap_active",
     "stationarity",
     "slacks",
+    "finger_margin",
 ]
 
 UNCERTAINTY_KINDS = ("mass", "com", "friction")
@@ -279,6 +280,21 @@ def friction_margins(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any,
         plus = np.minimum.reduce([ratio(b2, -fx, fx < 0), ratio(absD, Ax, Ax > 0), cap])
         minus = np.minimum.reduce([ratio(b2, fx, fx > 0), ratio(absD, -Ax, Ax < 0), cap])
     return _mask_infeasible(plus, lp.plus), _mask_infeasible(minus, lp.minus)
+
+
+# --------------------------------------------------------------------------------------------
+# The finger's own friction margin (pivotspec's execution extension, docs/execution.md E6)
+# --------------------------------------------------------------------------------------------
+
+def finger_margin(f_nP: Any, f_tP: Any, mu_P: Any) -> Any:
+    """Tolerable relative decrease of the finger friction, 1 - |f_tP| / (mu_P f_nP) [-].
+
+    0 means the finger force sits on its friction cone (the finger slides, or is about to); 1 a
+    purely normal push. nan where f_nP = 0 (no contact force: no cone to measure). Float/numpy.
+    """
+    n, t = as_array(f_nP, f_tP)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return out(np.where(n > 0, 1.0 - np.abs(t) / (mu_P * np.where(n > 0, n, 1.0)), np.nan))
 
 
 # --------------------------------------------------------------------------------------------

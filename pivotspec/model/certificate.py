@@ -70,6 +70,7 @@ class Certificate(_Strict):
     failures: list[str] = Field(description="one line per failed check")
     warnings: list[str] = Field(description="one line per warning (does not fail the certificate)")
     checks: list[Check]
+    executability: list[Check] = Field(default_factory=list, description="can a real finger execute the plan (docs/execution.md)")
     lp: list[LPRecord]
     solver_options: dict[str, dict]
     versions: dict[str, str]

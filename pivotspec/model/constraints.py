@@ -120,23 +120,41 @@ EQ13: tuple[Group, ...] = (
         Row("kinematics.theta_nondecreasing", "(4), model.md 1.3", ">=", lambda v, p, k: v.theta[k + 1] - v.theta[k],
             "rad", "kinematics", detail="slipping law (4) needs theta non-decreasing (model.md 1.3)", compiled=False),
     ), _intervals),
-    # eq. (5): sliding toward +t_P forces f_tP = +mu_P f_nP and vice versa; cone at the unpaired knot
+    # eq. (5): sliding toward +t_P forces f_tP = +mu_P f_nP and vice versa; cone at the unpaired knot.
+    # With a finger margin m_P the law is planned with (1 - m_P) mu_P (mu_P_plan, docs/execution.md E1)
     Group("finger_plus", "interval", (
         Row("finger.complementarity_plus", "(5)", "perp", lambda v, p, k: v.p_dot_plus[k], "m/s | N", "complementarity",
-            right=lambda v, p, k: p.mu_P * v.f_nP[p.paired_knot(k)] - v.f_tP[p.paired_knot(k)],
+            right=lambda v, p, k: p.mu_P_plan * v.f_nP[p.paired_knot(k)] - v.f_tP[p.paired_knot(k)],
             detail="|min(p_dot+, mu_P f_nP - f_tP)|"),
     ), _intervals),
     Group("finger_minus", "interval", (
         Row("finger.complementarity_minus", "(5)", "perp", lambda v, p, k: v.p_dot_minus[k], "m/s | N", "complementarity",
-            right=lambda v, p, k: p.mu_P * v.f_nP[p.paired_knot(k)] + v.f_tP[p.paired_knot(k)],
+            right=lambda v, p, k: p.mu_P_plan * v.f_nP[p.paired_knot(k)] + v.f_tP[p.paired_knot(k)],
             detail="|min(p_dot-, mu_P f_nP + f_tP)|"),
     ), _intervals),
     Group("cone", "knot", (
-        Row("finger.cone_plus", "(5)", ">=", lambda v, p, k: p.mu_P * v.f_nP[k] - v.f_tP[k], "N", "cone",
+        Row("finger.cone_plus", "(5)", ">=", lambda v, p, k: p.mu_P_plan * v.f_nP[k] - v.f_tP[k], "N", "cone",
             detail="f_tP <= mu_P f_nP at the unpaired knot"),
-        Row("finger.cone_minus", "(5)", ">=", lambda v, p, k: p.mu_P * v.f_nP[k] + v.f_tP[k], "N", "cone",
+        Row("finger.cone_minus", "(5)", ">=", lambda v, p, k: p.mu_P_plan * v.f_nP[k] + v.f_tP[k], "N", "cone",
             detail="-f_tP <= mu_P f_nP at the unpaired knot"),
     ), _unpaired),
+    # execution limits (docs/execution.md E4, E5); no rows when the spec sets no limit
+    Group("force_rate", "interval", (
+        Row("limits.force_rate_f_nP", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max - (v.f_nP[k + 1] - v.f_nP[k]),
+            "N", "execution", detail="f_nP,k+1 - f_nP,k <= dt force_rate_max"),
+        Row("limits.force_rate_f_nP_down", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max + (v.f_nP[k + 1] - v.f_nP[k]),
+            "N", "execution", detail="f_nP,k - f_nP,k+1 <= dt force_rate_max"),
+        Row("limits.force_rate_f_tP", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max - (v.f_tP[k + 1] - v.f_tP[k]),
+            "N", "execution", detail="f_tP,k+1 - f_tP,k <= dt force_rate_max"),
+        Row("limits.force_rate_f_tP_down", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max + (v.f_tP[k + 1] - v.f_tP[k]),
+            "N", "execution", detail="f_tP,k - f_tP,k+1 <= dt force_rate_max"),
+    ), lambda p: p.intervals if p.force_rate_max is not None else ()),
+    Group("omega_rate", "interval", (
+        Row("limits.omega_rate", "E5", ">=", lambda v, p, k: p.dt * p.omega_rate_max - (v.omega[k + 1] - v.omega[k]),
+            "rad/s", "execution", detail="omega_k+1 - omega_k <= dt omega_rate_max"),
+        Row("limits.omega_rate_down", "E5", ">=", lambda v, p, k: p.dt * p.omega_rate_max + (v.omega[k + 1] - v.omega[k]),
+            "rad/s", "execution", detail="omega_k - omega_k+1 <= dt omega_rate_max"),
+    ), lambda p: range(p.N - 1) if p.omega_rate_max is not None else ()),
 )
 
 
@@ -154,20 +172,23 @@ class Bound:
 
 
 def bounds(prob: Problem) -> tuple[Bound, ...]:
-    """Every trajectory variable's bounds, in the compiled model's declaration order."""
+    """Every trajectory variable's bounds, in the compiled model's declaration order; the execution
+    limits d (edge distance, E2) and the slide rate (E3) tighten those of p_y and p_dot."""
     inf = math.inf
+    d = prob.edge_distance or 0.0
+    slide = inf if prob.slide_rate_max is None else prob.slide_rate_max
     return (
         Bound("theta", 0.0, math.pi / 2, "rad", "knot", "angle of the part from flat [rad]"),  # state polytope X
         Bound("cos_theta", 0.0, 1.0, "-", "knot", "cos(theta) [-]", checked=False),
         Bound("sin_theta", 0.0, 1.0, "-", "knot", "sin(theta) [-]", checked=False),
-        Bound("p_y", 0.0, prob.geom.w_F, "m", "knot", "finger position from the far face's bottom edge [m]"),
+        Bound("p_y", d, prob.geom.w_F - d, "m", "knot", "finger position from the far face's bottom edge [m]"),
         Bound("f_nP", 0.0, prob.f_P_max, "N", "knot", "finger normal force [N]"),  # input polytope U
         Bound("f_tP", -prob.f_P_max, prob.f_P_max, "N", "knot", "finger tangential force [N]"),
         Bound("f_nA", 0.0, prob.f_u, "N", "knot", "wall normal force at A [N]"),
         Bound("f_nB", 0.0, prob.f_u, "N", "knot", "floor normal force at B [N]"),
         Bound("omega", 0.0, prob.omega_max, "rad/s", "interval", "rotation rate [rad/s]; >= 0 by (4)"),
-        Bound("p_dot_plus", 0.0, inf, "m/s", "interval", "finger slip rate toward +t_P [m/s]"),
-        Bound("p_dot_minus", 0.0, inf, "m/s", "interval", "finger slip rate toward -t_P [m/s]"),
+        Bound("p_dot_plus", 0.0, slide, "m/s", "interval", "finger slip rate toward +t_P [m/s]"),
+        Bound("p_dot_minus", 0.0, slide, "m/s", "interval", "finger slip rate toward -t_P [m/s]"),
     )
 
 

@@ -98,6 +98,9 @@ class Margins(BaseModel):
     r_minus: list[float | None]
     delta_plus: list[float | None]
     delta_minus: list[float | None]
+    finger_margin: list[float | None] = Field(
+        default_factory=list, description="1 - |f_tP| / (mu_P f_nP): tolerable relative decrease of the finger friction [-]"
+    )
     eps_cap_active: list[bool] = Field(description="the eps_max row sets eps+ or eps- (model.md 3.6 item 1)")
     capped: dict[str, list[bool]] = Field(default_factory=dict, description="margin field -> the cap row sets it, per knot")
     worst: dict[str, Worst]
@@ -161,8 +164,11 @@ def closed_form_margins(prob: Problem, knots: Knots) -> Margins:
             values[field] = _clean(np.atleast_1d(v))
             capped[field] = [bool(x) for x in np.broadcast_to(c, (len(K),))]
     worst = {field: _worst(v, K, capped[field]) for field, v in values.items()}
+    # the finger's own margin with the real mu_P (docs/execution.md E6); no cap: never capped
+    finger = _clean(np.atleast_1d(mechanics.finger_margin(np.asarray(knots.f_nP)[K], np.asarray(knots.f_tP)[K], prob.mu_P)))
+    worst["finger_margin"] = _worst(finger, K, [False] * len(K))
     cap = np.array(capped["eps_plus"]) | np.array(capped["eps_minus"])
-    return Margins(knots=K, **values, eps_cap_active=[bool(c) for c in cap], capped=capped, worst=worst)
+    return Margins(knots=K, **values, finger_margin=finger, eps_cap_active=[bool(c) for c in cap], capped=capped, worst=worst)
 
 
 def knots_from_arrays(prob: Problem, values: dict[str, np.ndarray]) -> Knots:

@@ -43,6 +43,18 @@ class Problem:
     reformulation: str  # kkt | aligned
     caps: dict  # registered kind -> cap of its LPs (eps_max N, delta_max -; None: no cap row)
     com_variant: str  # "sum" (12b as printed) or "11b"
+    # execution limits (docs/execution.md); None: off
+    finger_margin: float | None = None  # m_P: the finger law (5) is planned with (1 - m_P) mu_P [-]
+    edge_distance: float | None = None  # d: d <= p_y <= w_F - d [m]
+    slide_rate_max: float | None = None  # bound on p_dot+, p_dot- [m/s]
+    force_rate_max: float | None = None  # bound on |f_nP,k+1 - f_nP,k| / dt and the same for f_tP [N/s]
+    omega_rate_max: float | None = None  # bound on |omega_k+1 - omega_k| / dt [rad/s^2]
+
+    @property
+    def mu_P_plan(self) -> float:
+        """The finger friction the plan's slip law and cone (5) use: (1 - m_P) mu_P, so that the
+        real finger keeps the relative friction margin m_P (docs/execution.md, eq. E1)."""
+        return self.mu_P if self.finger_margin is None else (1.0 - self.finger_margin) * self.mu_P
 
     @property
     def knots(self) -> range:
@@ -95,4 +107,5 @@ def problem_from_spec(spec: Spec) -> Problem:
         reformulation=rob.reformulation,
         caps={u.name: getattr(rob, u.cap_field) if u.cap_field else None for u in uncertainty_sets()},
         com_variant=rob.com_bound,
+        **task.execution.model_dump(),
     )

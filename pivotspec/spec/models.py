@@ -109,6 +109,27 @@ class Limits(_Model):
     f_u: quantity("force", "external normal force bound", gt=0) | None = Field(None, description="f_u bound on f_nA, f_nB, default 10 |mg| [N]")
 
 
+class Execution(_Model):
+    """Limits that make a plan executable by a real finger (docs/execution.md); each is off when
+    left out, so a spec without them is the paper's problem unchanged."""
+
+    finger_margin: float | None = Field(
+        None, ge=0, lt=1, description="m_P: plan the finger's slip law and cone (5) with (1 - m_P) mu_P [-]"
+    )
+    edge_distance: quantity("length", "least distance of the finger contact from both edges of the far face", ge=0) | None = Field(
+        None, description="d: d <= p_y <= w_F - d (e.g. the fingertip's radius) [m; unit strings accepted]"
+    )
+    slide_rate_max: quantity("velocity", "bound on the finger's slide rate along the face", gt=0) | None = Field(
+        None, description="p_dot+, p_dot- <= this [m/s; unit strings accepted]"
+    )
+    force_rate_max: quantity("force rate", "bound on the change of each finger force component per second", gt=0) | None = Field(
+        None, description="|f_nP,k+1 - f_nP,k|, |f_tP,k+1 - f_tP,k| <= dt * this [N/s; unit strings accepted]"
+    )
+    omega_rate_max: quantity("angular acceleration", "bound on the change of the rotation rate per second", gt=0) | None = Field(
+        None, description="|omega_k+1 - omega_k| <= dt * this: no jump onto the goal [rad/s^2; unit strings accepted]"
+    )
+
+
 class Task(_Model):
     """The pivoting task: horizon, time step, boundary states, cost and limits (eq. 13)."""
 
@@ -122,6 +143,7 @@ class Task(_Model):
     )
     cost: Cost = Cost()
     limits: Limits = Limits()
+    execution: Execution = Execution()
 
 
 class MarginKnots(_Model):

@@ -82,7 +82,7 @@ def _state_issues(spec: Spec) -> list[Issue]:
         issues.append((("contacts", "floor", "mu"), "mu_B < 1 for CoM uncertainty: (12b) divides by 1 - mu_B (model.md 3.6 item 4)", mu_B))
     if task.start.theta >= task.goal.theta:
         issues.append((("task", "goal", "theta"), f"a goal angle above the start angle {task.start.theta:.4g} rad", task.goal.theta))
-    off_face = _on_face_issue(("task", "start", "p_y"), task.start.p_y, task.p_y_origin, geom.w_F)
+    off_face = _on_face_issue(("task", "start", "p_y"), task.start.p_y, task.p_y_origin, geom.w_F, task.execution.edge_distance)
     if off_face:
         issues.append(off_face)
     else:
@@ -109,12 +109,21 @@ def _state_issues(spec: Spec) -> list[Issue]:
 _FACE = {"bottom": (0.0, 1.0), "top": (0.0, 1.0), "centre": (-0.5, 0.5)}
 
 
-def _on_face_issue(path: tuple, p_y: float, origin: str, w_F: float) -> Issue | None:
-    """An issue if the finger position `p_y` (given in the spec's origin) is off the far face."""
+def _on_face_issue(path: tuple, p_y: float, origin: str, w_F: float, edge: float | None = None) -> Issue | None:
+    """An issue if the finger position `p_y` (given in the spec's origin) is off the far face, or
+    nearer to one of its edges than `edge` (task.execution.edge_distance)."""
+    d = edge or 0.0
     lo, hi = (f * w_F for f in _FACE[origin])
+    lo, hi = lo + d, hi - d
     if lo <= p_y <= hi:
         return None
-    return (path, f"a finger position on the far face, in [{lo * 1e3:g}, {hi * 1e3:g}] mm", f"{p_y * 1e3:g} mm")
+    where = f" at least {d * 1e3:g} mm from its edges (task.execution.edge_distance)" if d else ""
+    return (path, f"a finger position on the far face{where}, in [{lo * 1e3:g}, {hi * 1e3:g}] mm", f"{p_y * 1e3:g} mm")
+
+
+def planned_finger_mu(spec: Spec) -> float:
+    """The finger friction a plan is made with: (1 - m_P) mu_P with an execution margin m_P."""
+    return spec.contacts.finger.mu * (1.0 - (spec.task.execution.finger_margin or 0.0))
 
 
 def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list) -> None:
@@ -122,12 +131,12 @@ def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list)
     task = spec.task
     p_y = p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
     interval = mechanics.static_force_interval(
-        geom, task.start.theta, p_y, spec.contacts.wall.mu, spec.contacts.floor.mu, spec.contacts.finger.mu,
+        geom, task.start.theta, p_y, spec.contacts.wall.mu, spec.contacts.floor.mu, planned_finger_mu(spec),
         spec.mg, task.limits.f_u, task.limits.f_P_max,
     )  # fmt: skip
     if interval is not None:
         return
-    mu_A, mu_B, mu_P = spec.contacts.wall.mu, spec.contacts.floor.mu, spec.contacts.finger.mu
+    mu_A, mu_B, mu_P = spec.contacts.wall.mu, spec.contacts.floor.mu, planned_finger_mu(spec)
     huge = 1e6 * abs(spec.mg)  # "no force limit"; inf would turn the interval arithmetic into nan
     unlimited = mechanics.static_force_interval(geom, task.start.theta, p_y, mu_A, mu_B, mu_P, spec.mg, huge, huge)
     if unlimited is not None:  # the geometry allows it: the force limits are what forbids it

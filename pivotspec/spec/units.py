@@ -28,6 +28,9 @@ DIMENSIONS = {
     "angular velocity": ("1/[time]", "rad/s", "45 deg/s"),
     "force": ("[force]", "N", "2 N"),
     "acceleration": ("[acceleration]", "m/s^2", "-9.81 m/s^2"),
+    "velocity": ("[velocity]", "m/s", "20 mm/s"),
+    "force rate": ("[force]/[time]", "N/s", "20 N/s"),
+    "angular acceleration": ("1/[time]**2", "rad/s^2", "2 rad/s^2"),
 }
 
 
