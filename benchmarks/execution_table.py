@@ -4,8 +4,7 @@ of all four objects against the same specs with the execution limits of specs/ex
     python benchmarks/execution_table.py [--write]   # --write: also docs/execution-table.md
 
 The execution-ready variant of every shipped spec extends it and specs/exec/limits.yaml, with the
-finger starting at the middle of its face (with 0.75 mu_P the paper's w_F/4 start has no static
-equilibrium for gear 1 and peg 1). Runs in two processes; prints a Markdown table.
+finger starting at the middle of its face (see MIDDLE). Runs in two processes; prints a Markdown table.
 """
 
 from __future__ import annotations
@@ -19,6 +18,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 OBJECTS = ("gear1", "gear2", "peg1", "peg2")
 KINDS = ("benchmark", "bilevel-mass", "bilevel-com")
+# the middle of each far face: with 0.75 mu_P and a 3 mm edge distance the paper's w_F/4 start is
+# infeasible for gear 1 and peg 1 (no static equilibrium) and for gear 2 and peg 2 (within 3 mm of the edge)
+MIDDLE = {"gear1": "10 mm", "gear2": "4.75 mm", "peg1": "10 mm", "peg2": "5 mm"}
 COLUMNS = (("eps_plus", 1.0), ("eps_minus", 1.0), ("r_plus", 1e3), ("r_minus", 1e3), ("finger_margin", 1.0))
 
 
@@ -30,8 +32,7 @@ def solve(stem: str, executable: bool) -> tuple[str, bool, str, dict]:
     path = ROOT / "specs" / f"{stem}.yaml"
     with tempfile.TemporaryDirectory() as tmp:
         if executable:
-            face = "10 mm" if stem.startswith(("gear1", "peg1")) else None  # the middle of a 20 mm face
-            start = f"\ntask: {{start: {{p_y: {face}}}}}" if face else ""
+            start = f"\ntask: {{start: {{p_y: {MIDDLE[stem.split('-')[0]]}}}}}"
             spec = Path(tmp) / f"{stem}.yaml"
             spec.write_text(f"pivotspec: 1\nextends: [{path.as_posix()}, {(ROOT / 'specs/exec/limits.yaml').as_posix()}]"
                             f"\nname: exec-{stem}{start}\n")  # fmt: skip
