@@ -14,11 +14,14 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
+from pivotspec.inputfiles import InputFileError, read_bytes_bounded
 from pivotspec.model import MARGIN_FIELDS, Plan, Problem, problem_from_spec
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
 
 PLAN_FILE = "plan.json"
+#: plan.json read cap: a horizon-2000 plan is about 3 MB; 64 MiB leaves room for hand-made ones
+MAX_PLAN_BYTES = 64 << 20
 
 
 class PlanInputError(Exception):
@@ -61,8 +64,8 @@ def _validation_lines(exc: ValidationError, prefix: str = "") -> list[str]:
 def read_plan(path: Path) -> Plan:
     """Parse and type-check a plan.json (strict types: a number written as a string is an error)."""
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
+        text = read_bytes_bounded(path, MAX_PLAN_BYTES, "plan.json").decode("utf-8")
+    except (InputFileError, UnicodeDecodeError) as exc:
         raise PlanInputError(str(path), [f"cannot read: {exc}"]) from None
     try:
         data = json.loads(text)

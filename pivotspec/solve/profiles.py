@@ -12,6 +12,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from pivotspec.inputfiles import InputFileError, read_bytes_bounded
 from pivotspec.paths import PROFILE_DIR
 
 #: Profiles shipped with the repository (``<repo>/solvers``), found relative to the package.
@@ -127,9 +128,16 @@ def _profile_path(profile: "str | Path") -> Path:
     return candidate
 
 
+#: solver profile read cap: a profile is a few dozen lines
+MAX_PROFILE_BYTES = 1 << 20
+
+
 def _read_yaml(path: Path) -> dict[str, Any]:
-    with open(path, encoding="utf-8") as fh:
-        data = yaml.safe_load(fh) or {}
+    try:
+        text = read_bytes_bounded(path, MAX_PROFILE_BYTES, "solver profile (YAML)").decode("utf-8")
+    except (InputFileError, UnicodeDecodeError) as exc:
+        raise ValueError(f"solver profile {path}: {exc}") from None
+    data = yaml.safe_load(text) or {}
     if not isinstance(data, dict):
         raise ValueError(f"solver profile {path} must be a mapping, got {type(data).__name__}")
     data.setdefault("name", path.stem)

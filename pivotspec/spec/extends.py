@@ -61,7 +61,7 @@ def resolve_extends(path: Path | str, _chain: tuple[Path, ...] = ()) -> Document
         if base_path in chain:
             cycle = " -> ".join(p.name for p in chain + (base_path,))
             raise SpecError([SpecIssue(where, EXTENDS, f"'extends' cycle: {cycle}")])
-        if not base_path.is_file():
+        if not base_path.exists():  # a base that is no regular file is refused by read_yaml
             raise SpecError([SpecIssue(where, EXTENDS, f"base spec {base_path} not found")])
         base = resolve_extends(base_path, chain)
         if merged is None:

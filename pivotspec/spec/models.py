@@ -18,9 +18,10 @@ SPEC_VERSION = 1
 
 
 class _Model(BaseModel):
-    """Strict base: unknown keys are errors, NaN/inf refused, values re-validated on copy."""
+    """Strict base: unknown keys are errors, NaN/inf refused, values re-validated on copy, no type
+    coercion (an integer is an integer, not the string '60'; a number is not a string)."""
 
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_assignment=True)
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_assignment=True, strict=True)
 
 
 PositiveLength = quantity("length", "a positive length", gt=0)

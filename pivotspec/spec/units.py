@@ -1,11 +1,14 @@
 """Quantities in specs: SI numbers or unit strings (`"140 g"`, `"84 mm"`, `"90 deg"`), via pint.
 
 Everything inside pivotspec is SI (m, kg, s, rad, N); conversion happens here, on load, once.
+A unit string is exactly one number and one unit (`QUANTITY`); pint only converts the unit, so
+that expressions (`2**3 g`, `140 g + 10 g`) and bare units (`g`) are refused, not evaluated.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 from typing import Annotated
 
@@ -31,6 +34,23 @@ DIMENSIONS = {
 }
 
 
+_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
+_FACTOR = r"[A-Za-z\u00b0\u00b5\u03bc\u03a9_]+(?:\s*(?:\^|\*\*)\s*-?\d+)?"  # a unit name, maybe ^n
+_UNIT = rf"{_FACTOR}(?:\s*[*/]\s*{_FACTOR}|\s+{_FACTOR})*"
+#: a unit string: one number, then one unit (names with integer powers, joined by * / or spaces)
+QUANTITY = rf"^\s*({_NUMBER})\s*({_UNIT})\s*$"
+
+
+def _parse(text: str, si: str | None) -> float:
+    """The SI magnitude of a `QUANTITY` string (ValueError for anything else or a wrong dimension)."""
+    match = re.match(QUANTITY, text)
+    if match is None:
+        raise ValueError(text)
+    registry = _registry()
+    quantity = registry.Quantity(float(match[1]), registry.Unit(match[2]))
+    return float((quantity.to(si) if si else quantity.to_base_units()).magnitude)
+
+
 def to_si(value: object, dimension: str | None = None) -> float:
     """Convert a number (already SI) or a unit string to the SI magnitude of `dimension`.
 
@@ -38,13 +58,12 @@ def to_si(value: object, dimension: str | None = None) -> float:
     dimension is checked later by the field they set). Raises ValueError saying what was expected.
     """
     _, si, example = DIMENSIONS[dimension] if dimension else ("", None, "140 g")
-    expected = f"a {dimension}: a number in {si} or a string such as '{example}'" if dimension else "a number or a quantity such as '140 g'"
+    expected = f"a {dimension}: a number in {si} or a number with a unit such as '{example}'" if dimension else "a number or a quantity such as '140 g'"
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise ValueError(f"expected {expected}")
     if isinstance(value, str):
         try:
-            quantity = _registry().Quantity(value.strip())
-            magnitude = float((quantity.to(si) if si else quantity.to_base_units()).magnitude)
+            magnitude = _parse(value, si)
         except Exception:  # pint raises many types (undefined unit, dimensionality, syntax)
             raise ValueError(f"cannot read {value!r}; expected {expected}") from None
     else:
@@ -62,7 +81,16 @@ def quantity(dimension: str, description: str, **constraints):
     si = DIMENSIONS[dimension][1]
     return Annotated[
         float,
-        BeforeValidator(lambda v: to_si(v, dimension), json_schema_input_type=float | str),
+        BeforeValidator(lambda v: _bare_angle(v, constraints) if dimension == "angle" else to_si(v, dimension), json_schema_input_type=float | str),
         Field(description=f"{description} [{si}; unit strings accepted]", **constraints),
     ]
 
+
+
+def _bare_angle(value: object, constraints: dict) -> float:
+    """An angle; a bare number above the field's bound was most likely meant in degrees: say so."""
+    radians = to_si(value, "angle")
+    bound = constraints.get("le", constraints.get("lt"))
+    if isinstance(value, (int, float)) and bound is not None and radians > bound:
+        raise ValueError(f"expected at most {bound:.4g} rad ({math.degrees(bound):g} deg); bare numbers are radians: write {value:g} deg")
+    return radians

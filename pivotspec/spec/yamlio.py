@@ -13,6 +13,8 @@ from typing import Any
 
 import yaml
 
+from pivotspec.inputfiles import InputFileError, read_bytes_bounded
+
 from .errors import Position, SpecError, SpecIssue, file_position, path_str
 
 MAX_BYTES = 1 << 20
@@ -51,8 +53,6 @@ def _mark_position(name: str, mark) -> Position:
 
 def _decode(name: str, raw: bytes) -> str:
     """Bytes -> text, refusing binary content with the line where it starts."""
-    if len(raw) > MAX_BYTES:
-        raise _issue(file_position(name), f"file is larger than {MAX_BYTES} bytes; a spec is a short YAML file")
     nul = raw.find(b"\x00")
     if nul >= 0:
         line = raw[:nul].count(b"\n") + 1
@@ -131,11 +131,9 @@ def read_yaml(path: Path | str) -> Document:
     """Read one YAML file into a `Document`; any problem becomes a `SpecError` with its line."""
     name = str(path)
     try:
-        raw = Path(path).read_bytes()
-    except FileNotFoundError:
-        raise _issue(file_position(name), "file not found") from None
-    except OSError as exc:
-        raise _issue(file_position(name), f"cannot read file: {exc.strerror}") from None
+        raw = read_bytes_bounded(path, MAX_BYTES, "spec (a short YAML file)")
+    except InputFileError as exc:
+        raise _issue(file_position(name), str(exc)) from None
     text = _decode(name, raw)
     if not text.strip() or all(not ln.strip() or ln.lstrip().startswith("#") for ln in text.splitlines()):
         raise _issue(file_position(name), "file is empty; expected a mapping starting with 'pivotspec: 1'")

@@ -41,3 +41,9 @@ merge-key.yaml: {line: 6, message: "merge keys"}
 quantity-wrong-type.yaml: {line: 6, field: object.mass, message: "expected a mass"}
 start-force-limits.yaml: {line: 5, field: task.limits, message: "force limits that admit a static equilibrium at the start state"}
 unknown-solver.yaml: {line: 4, field: solver, message: "the name of a solver profile in solvers/"}
+unit-power-expression.yaml: {line: 5, field: object.mass, message: "cannot read '2**3 g'; expected a mass"}
+unit-sum-expression.yaml: {line: 5, field: object.mass, message: "cannot read '140 g + 10 g'; expected a mass"}
+bare-unit.yaml: {line: 5, field: object.mass, message: "cannot read 'g'; expected a mass"}
+string-integer.yaml: {line: 5, field: task.horizon, message: "expected a valid integer"}
+theta-bare-degrees.yaml: {line: 5, field: task.goal.theta, message: "bare numbers are radians: write 90 deg"}
+string-number-no-unit.yaml: {line: 5, field: contacts.wall.mu, message: "expected a valid number"}
