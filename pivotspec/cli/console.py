@@ -1,6 +1,14 @@
-"""Consoles and the one way spec errors are printed."""
+"""Consoles, machine-readable output and the one way spec errors are printed.
+
+On a terminal, tables are drawn by rich at the terminal's width. When stdout is not a terminal (a
+pipe, a file, a log), nothing is wrapped at 80 columns and no styles are written: tables are
+plain text as wide as their content (rows never split), and machine-readable output (`schema`, `show`) bypasses rich
+altogether (`print_data`), so that it parses whatever the line length.
+"""
 
 from __future__ import annotations
+
+import sys
 
 from rich.console import Console
 from rich.markup import escape
@@ -8,10 +16,28 @@ from rich.markup import escape
 from pivotspec.spec import SpecError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+#: the exit codes of a run stopped by SIGINT (Ctrl-C) and SIGTERM: 128 + signal number, as shells report
+EXIT_SIGNAL = {2: 130, 15: 143}
 
-out = Console(highlight=False)
+#: a width no table reaches: off a terminal, rich must not wrap or fold anything
+_UNWRAPPED = 1_000_000
+
+
+def _stdout_console() -> Console:
+    if sys.stdout.isatty():
+        return Console(highlight=False)
+    return Console(highlight=False, width=_UNWRAPPED, color_system=None, soft_wrap=True)
+
+
+out = _stdout_console()
 # soft wrap: an error line stays one line, whatever the terminal width, so editors and greps can parse it
 err = Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+def print_data(text: str) -> None:
+    """Machine-readable text (JSON, YAML) to stdout exactly as given: never wrapped, styled or highlighted."""
+    sys.stdout.write(text)
+    sys.stdout.flush()
 
 
 def print_spec_error(exc: SpecError) -> None:

@@ -12,7 +12,7 @@ from pivotspec.rundir import spec_yaml
 from pivotspec.spec import Spec, SpecError, load_specs, with_defaults
 from pivotspec.spec.schema import json_schema_text
 
-from .console import EXIT_BAD_INPUT, err, out, print_spec_error
+from .console import EXIT_BAD_INPUT, err, out, print_data, print_spec_error
 
 SpecPaths = Annotated[list[Path], typer.Argument(help="spec files (YAML)", show_default=False)]
 
@@ -63,7 +63,7 @@ def show_command(spec: Annotated[Path, typer.Argument(help="a spec file")]) -> N
     except SpecError as exc:
         print_spec_error(exc)
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    out.print("---\n".join(spec_yaml(v) for v in variants), end="", markup=False)
+    print_data("---\n".join(spec_yaml(v) for v in variants))
 
 
 def schema_command(
@@ -72,7 +72,7 @@ def schema_command(
     """Print (or write) the JSON Schema of the spec language."""
     text = json_schema_text()
     if output is None:
-        out.print(text, end="", markup=False)
+        print_data(text)
         return
     try:
         output.write_text(text)

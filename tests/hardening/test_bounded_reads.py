@@ -1,0 +1,73 @@
+"""Issue 9 item 2: every input file is read bounded and typed (regular files only), exit 2, no traceback."""
+
+from __future__ import annotations
+
+import os
+import resource
+import time
+
+import pytest
+from hardening_support import ROOT, run_cli
+
+#: address-space limit of the child: enough to import pivotspec, far too little to read /dev/zero for long
+MEMORY_LIMIT = 1 << 30
+
+
+def _limit_memory() -> None:
+    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
+
+
+def test_validate_works_under_the_memory_limit():
+    """The limit itself leaves room for a normal validate (else the next test would prove nothing)."""
+    result = run_cli("validate", "specs/gear1-benchmark.yaml", preexec_fn=_limit_memory)
+    assert result.returncode == 0, result.stderr
+
+
+def test_validate_dev_zero_under_a_memory_limit_exits_2_quickly():
+    start = time.perf_counter()
+    result = run_cli("validate", "/dev/zero", preexec_fn=_limit_memory, timeout=60)
+    elapsed = time.perf_counter() - start
+    assert result.returncode == 2, result.stderr
+    assert "/dev/zero:1:1: is a character device; expected a regular spec" in result.stderr
+    assert "Traceback" not in result.stderr and "MemoryError" not in result.stderr
+    assert elapsed < 30
+
+
+@pytest.mark.parametrize("command", [["validate"], ["show"], ["check"], ["compile-solve", "--no-check"]])
+def test_fifo_is_refused_without_blocking(tmp_path, command):
+    fifo = tmp_path / "plan.json"
+    os.mkfifo(fifo)  # no writer: a blocking open would hang forever
+    result = run_cli(*command, str(fifo), timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert "FIFO" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_directory_and_oversized_spec(tmp_path):
+    result = run_cli("validate", str(tmp_path))
+    assert result.returncode == 2 and "is a directory; expected a regular spec" in result.stderr
+    big = tmp_path / "big.yaml"
+    big.write_text("pivotspec: 1\n" + "# padding\n" * 200_000)
+    result = run_cli("validate", str(big))
+    assert result.returncode == 2 and "file is larger than 1048576 bytes" in result.stderr
+
+
+def test_base_that_is_a_device(tmp_path):
+    spec = tmp_path / "dev-base.yaml"
+    spec.write_text("pivotspec: 1\nextends: /dev/zero\nname: dev-base\n")
+    result = run_cli("validate", str(spec), preexec_fn=_limit_memory)
+    assert result.returncode == 2 and "/dev/zero:1:1: is a character device" in result.stderr, result.stderr
+
+
+def test_check_reads_plans_bounded(tmp_path):
+    result = run_cli("check", "/dev/zero", preexec_fn=_limit_memory, timeout=60)
+    assert result.returncode == 2 and "character device" in result.stderr, result.stderr
+    big = tmp_path / "plan.json"
+    with open(big, "wb") as fh:  # a sparse file larger than the 64 MiB cap: costs no disk
+        fh.truncate((64 << 20) + 1)
+    result = run_cli("check", str(big), preexec_fn=_limit_memory, timeout=60)
+    assert result.returncode == 2 and "larger than" in result.stderr, result.stderr
+
+
+def test_profile_that_is_a_device():
+    result = run_cli("compile-solve", str(ROOT / "specs/gear1-benchmark.yaml"), "--profile", "/dev/zero", preexec_fn=_limit_memory)
+    assert result.returncode == 2 and "character device" in result.stderr, result.stderr

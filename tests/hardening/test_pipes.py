@@ -1,0 +1,40 @@
+"""Issue 9 item 3: off a terminal, machine-readable output is exact and tables are never wrapped."""
+
+from __future__ import annotations
+
+import json
+
+import yaml
+from hardening_support import run_cli, spec_over
+
+from pivotspec.spec import load_spec, with_defaults
+from pivotspec.spec.schema import json_schema
+
+LONG_NAME = "gear1-benchmark-with-a-name-much-longer-than-eighty-columns-of-a-terminal-would-show-whole"
+
+
+def test_schema_through_a_pipe_is_json():
+    result = run_cli("schema")
+    assert result.returncode == 0
+    assert json.loads(result.stdout) == json_schema()
+
+
+def test_show_of_a_long_description_is_the_resolved_spec(tmp_path):
+    description = "a description: with colons, #hashes and 'quotes' " * 10
+    path = spec_over(tmp_path, "long", "specs/gear1-benchmark.yaml", f"description: {json.dumps(description)}\n")
+    result = run_cli("show", str(path))
+    assert result.returncode == 0, result.stderr
+    shown = yaml.safe_load(result.stdout)
+    assert shown == with_defaults(load_spec(path)).model_dump(mode="json", exclude={"sweep"})
+    assert shown["description"] == description
+    assert "\x1b[" not in result.stdout  # no styles
+
+
+def test_validate_table_keeps_names_whole(tmp_path):
+    path = spec_over(tmp_path, LONG_NAME, "specs/gear1-benchmark.yaml", "")
+    result = run_cli("validate", str(path), "specs/gear1-bilevel-mass.yaml")
+    assert result.returncode == 0, result.stderr
+    rows = [line for line in result.stdout.splitlines() if "140 g" in line]
+    assert len(rows) == 2, result.stdout  # one line per spec: no row split over lines
+    assert LONG_NAME in rows[0] and "gear1-bilevel-mass" in rows[1]
+    assert "\x1b[" not in result.stdout
