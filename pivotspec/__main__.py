@@ -1,5 +1,5 @@
 """`python -m pivotspec` is the `pivotspec` command."""
 
-from pivotspec.cli import main
+from pivotspec.launch import main
 
 main()

@@ -19,7 +19,7 @@ from pivotspec.compile import compile_problem, plan_from_model
 from pivotspec.model import Plan, Problem, problem_from_spec
 from pivotspec.compile.initial import trajectory_values
 from pivotspec.solve import MPECResult, solve_mpec
-from pivotspec.rundir import RUN_FILE, run_path, spec_yaml, write_run
+from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_run
 from pivotspec.spec import Spec, with_defaults
 from pivotspec.versions import package_versions
 
@@ -99,9 +99,7 @@ class Run:
     @property
     def status(self) -> str:
         """`optimal` (solved and, if checked, certified), `check_failed`, or the failed solve's status."""
-        if self.solved.plan.status == "optimal" and self.certificate is not None and self.certificate.verdict != "certified":
-            return "check_failed"
-        return self.solved.plan.status
+        return run_status(self.solved.plan.status, None if self.certificate is None else self.certificate.verdict)
 
 
 def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: bool = True) -> Run:
@@ -122,5 +120,5 @@ def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: 
     if certificate is not None:
         files[CERTIFICATE_FILE] = certificate.model_dump_json(indent=1)
     files[RUN_FILE] = json.dumps(record, indent=1)
-    write_run(result.path, files)
+    result.path = write_run(result.path, files, certified=result.status == "optimal" and certificate is not None)
     return result

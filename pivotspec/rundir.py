@@ -4,6 +4,11 @@
 and `run.json` (status, verdict, times). The whole directory is written under a temporary name
 and renamed into place, so an interrupted run never leaves a half result, and `run.json`'s
 `complete` flag tells a batch that the run need not be repeated.
+
+A certified run is only ever replaced by a certified one: a rerun that is not certified (a failed
+solve or check, or `--no-check`) is written beside it as `<name>-<hash>.uncertified/`, and the
+certified run stays. run.json's `verdict` follows the run's certificate.json (`record_verdict`,
+called by `pivotspec check` when it rewrites that certificate).
 """
 
 from __future__ import annotations
@@ -17,9 +22,14 @@ from pathlib import Path
 
 import yaml
 
+from pivotspec import interrupt
+from pivotspec.inputfiles import InputFileError, read_bytes_bounded
+from pivotspec.outputfiles import umask_mode, write_text_atomic
 from pivotspec.spec import Spec, with_defaults
 
 RUN_FILE = "run.json"
+#: suffix of a rerun that did not replace the certified run of the same key
+UNCERTIFIED = ".uncertified"
 
 
 def run_key(spec: Spec, profile: str) -> str:
@@ -33,31 +43,77 @@ def run_path(spec: Spec, profile: str, out: Path | None = None) -> Path:
     return Path(out if out is not None else spec.output.dir) / run_key(spec, profile)
 
 
+def run_status(solve_status: str, verdict: str | None) -> str:
+    """A run's status: `optimal` (solved and, if checked, certified), `check_failed`, or the failed solve's status."""
+    if solve_status == "optimal" and verdict is not None and verdict != "certified":
+        return "check_failed"
+    return solve_status
+
+
+def _record(path: Path) -> dict:
+    """run.json of a run directory ({} if there is none or it is unreadable)."""
+    try:
+        data = json.loads(read_bytes_bounded(path / RUN_FILE, 1 << 20, "run.json"))
+    except (InputFileError, ValueError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
 def is_complete(path: Path) -> bool:
     """Whether a run directory holds a finished result (successful or failed)."""
-    try:
-        return json.loads((path / RUN_FILE).read_text()).get("complete") is True
-    except (OSError, ValueError, AttributeError):
-        return False
+    return _record(path).get("complete") is True
 
 
-def write_run(path: Path, files: dict[str, str]) -> Path:
-    """Write `files` (name -> text) as the run directory `path`, atomically replacing an old one."""
+def is_certified(path: Path) -> bool:
+    """Whether a run directory holds a complete, solved and certified run."""
+    record = _record(path)
+    return record.get("complete") is True and record.get("status") == "optimal" and record.get("verdict") == "certified"
+
+
+def write_run(path: Path, files: dict[str, str], certified: bool = True) -> Path:
+    """Write `files` (name -> text) as the run directory `path`, atomically replacing an old one;
+    return where it went: `path`, or `path` + UNCERTIFIED when `path` holds a certified run and
+    this one is not `certified` (the certified run is kept).
+
+    A signal (pivotspec/interrupt.py) before the swap leaves `path` as it was; the swap itself is
+    not interrupted halfway.
+    """
+    if not certified and is_certified(path):
+        path = path.with_name(path.name + UNCERTIFIED)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
     try:
         for name, text in files.items():
             (tmp / name).write_text(text)
-        if path.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{path.name}.old.", dir=path.parent))
-            os.replace(path, old / path.name)
-            os.replace(tmp, path)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, path)
+        os.chmod(tmp, umask_mode(directory=True))  # mkdtemp made it 0700
+        interrupt.check()
+        with interrupt.deferred(raise_after=False):
+            _swap(tmp, path)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return path
+
+
+def _swap(tmp: Path, path: Path) -> None:
+    """Put the folder `tmp` in place of `path` (moved aside first, removed after)."""
+    if not path.exists():
+        os.replace(tmp, path)
+        return
+    old = Path(tempfile.mkdtemp(prefix=f".{path.name}.old.", dir=path.parent))
+    os.replace(path, old / path.name)
+    os.replace(tmp, path)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def record_verdict(run_dir: Path, verdict: str) -> bool:
+    """Make run.json of `run_dir` say `verdict` (and the status that follows) after its certificate.json
+    was rewritten; False if `run_dir` has no run.json (a plan outside a run directory)."""
+    record = _record(run_dir)
+    if not record:
+        return False
+    record.update(verdict=verdict, status=run_status(record.get("solve_status", "failed"), verdict))
+    write_text_atomic(run_dir / RUN_FILE, json.dumps(record, indent=1))
+    return True
 
 
 def spec_yaml(spec: Spec) -> str:

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
+import logging
 from pathlib import Path
 from typing import Sequence
 
 from pivotspec.model import Certificate, Plan
+from pivotspec.outputfiles import write_text_atomic
 
 from . import lp
 from .inputs import PlanInputError, plan_problem
@@ -16,6 +16,7 @@ from .residuals import residual_checks
 from .tolerances import residual_tolerances
 
 CERTIFICATE_FILE = "certificate.json"
+log = logging.getLogger(__name__)
 
 
 def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] = lp.SOLVERS) -> Certificate:
@@ -27,6 +28,7 @@ def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] 
     (warnings do not fail). Raises `PlanInputError` for a plan that cannot be checked.
     """
     prob = plan_problem(plan, where=f"plan {plan.spec.get('name', '?')!r}")
+    log.info("check: re-solving the lower-level LPs of %s", prob.name)
     name = profile or plan.solver.get("profile") or "default"
     try:
         tol = residual_tolerances(name)
@@ -56,14 +58,6 @@ def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] 
 
 
 def write_certificate(cert: Certificate, path: Path | str) -> Path:
-    """Write certificate.json atomically (temporary file in the same folder, then os.replace)."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(cert.model_dump_json(indent=1))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    """Write certificate.json atomically (temporary file in the same folder, then os.replace), with
+    the umask's mode (0644 by default)."""
+    return write_text_atomic(path, cert.model_dump_json(indent=1))

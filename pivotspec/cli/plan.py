@@ -15,6 +15,7 @@ from rich.table import Table
 from pivotspec.api import run
 from pivotspec.compile import compile_problem
 from pivotspec.model import problem_from_spec
+from pivotspec.rundir import UNCERTIFIED
 from pivotspec.solve import load_profile
 from pivotspec.spec import Spec, SpecError, load_spec
 
@@ -109,6 +110,8 @@ def compile_solve_command(
     if plan.status == "optimal":  # a failed solve's last iterate is no plan: no margins shown
         out.print(margins_table(plan))
     out.print(solver_table(plan))
+    if plan.status != "optimal":  # before the check's verdict: the order things happened
+        err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")
     cert = result.certificate
     if cert is not None:
         style = "green" if cert.verdict == "certified" else "bold red"
@@ -116,8 +119,9 @@ def compile_solve_command(
         for line in cert.failures:
             err.print(f"[bold red]FAILED[/] {escape(line)}")
     out.print(f"run directory: {result.path}")
-    if plan.status != "optimal":
-        err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")
+    if result.path.name.endswith(UNCERTIFIED):
+        kept = result.path.with_name(result.path.name.removesuffix(UNCERTIFIED))
+        err.print(f"[yellow]kept[/] the certified run {escape(str(kept))}: this run ({result.status}) is not certified and was written beside it")
     if result.status != "optimal":
         raise typer.Exit(EXIT_FAILED)
 

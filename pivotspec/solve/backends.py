@@ -15,6 +15,7 @@ import shutil
 import subprocess
 from dataclasses import dataclass
 
+from pivotspec import interrupt
 
 from .engines import AmplEngine, CasadiEngine
 from .nl_backend import compile_nl
@@ -73,6 +74,7 @@ def build_engine(reform: MPECReformulation, profile: SolverProfile, eps0: float)
     except MPECError:
         raise
     except Exception as exc:  # noqa: BLE001 - any NL write/import failure falls back
+        interrupt.check()  # CasADi turns a signal into its own error: that is no reason to fall back
         if choice == "nl":
             raise
         note = f"nl route failed ({type(exc).__name__}: {exc}); used the SX translator"

@@ -6,6 +6,7 @@ keeps its own warm-start state and reports each stage as a ``StageRecord``.
 
 from __future__ import annotations
 
+import logging
 import re
 import tempfile
 import time
@@ -18,8 +19,12 @@ import numpy as np
 import pyomo.environ as pe
 from pyomo.opt import TerminationCondition
 
+from pivotspec import interrupt
+
 from .nlp import CasadiNLP
 from .reformulation import MPECReformulation
+
+log = logging.getLogger(__name__)
 
 Outcome = Literal["success", "infeasible", "time_limit", "failed"]
 
@@ -50,6 +55,39 @@ def classify_ipopt(status: str) -> Outcome:
     return "failed"
 
 
+class _StopCallback(ca.Callback):
+    """IPOPT's intermediate callback: ends the solve (User_Requested_Stop) once SIGINT/SIGTERM came.
+
+    Python signal handlers run while IPOPT is inside native code only when control comes back to
+    Python; this callback brings it back every iteration, and `interrupt.deferred()` around the
+    solve turns the stopped solve into `Interrupted` instead of a failed stage.
+    """
+
+    def __init__(self, nx: int, ng: int):
+        ca.Callback.__init__(self)
+        self._dims = {"x": nx, "lam_x": nx, "g": ng, "lam_g": ng, "f": 1}
+        self.construct("pivotspec_stop", {})
+
+    def get_n_in(self) -> int:
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_name_in(self, i: int) -> str:
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i: int) -> str:
+        return "stop"
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        n = self._dims.get(ca.nlpsol_out(i))
+        return ca.Sparsity(0, 0) if n is None else ca.Sparsity.dense(n)
+
+    def eval(self, arg) -> list[int]:
+        return [1 if interrupt.stop_requested() else 0]
+
+
 class CasadiEngine:
     """IPOPT in process through ``casadi.nlpsol``, built once for all stages.
 
@@ -66,6 +104,8 @@ class CasadiEngine:
         # import_nl builds MX graphs; expanding to SX makes every function and Hessian evaluation
         # several times faster (measured: docs/mpec-engine.md)
         opts.update(print_time=False, error_on_fail=False, expand=True)
+        self._stop = _StopCallback(len(x0), nlp.g.shape[0])  # kept: CasADi holds only a reference
+        opts["iteration_callback"] = self._stop
         self.solver = ca.nlpsol(
             "pivotspec_mpec", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts
         )
@@ -88,10 +128,16 @@ class CasadiEngine:
         """Solve at ``eps`` from the last iterate and multipliers."""
         lbg, ubg = self._compensated(*self.nlp.row_bounds(eps))
         start = time.perf_counter()
-        sol = self.solver(
-            x0=self.x, lam_x0=self.lam_x, lam_g0=self.lam_g,
-            lbx=self.nlp.lbx, ubx=self.nlp.ubx, lbg=lbg, ubg=ubg,
-        )
+        try:
+            with interrupt.deferred():  # a signal ends IPOPT through _StopCallback, then raises here
+                sol = self.solver(
+                    x0=self.x, lam_x0=self.lam_x, lam_g0=self.lam_g,
+                    lbx=self.nlp.lbx, ubx=self.nlp.ubx, lbg=lbg, ubg=ubg,
+                )
+        except interrupt.Interrupted:
+            stats = self.solver.stats()
+            log.info("IPOPT stopped by the signal: %s after %s iterations", stats.get("return_status"), stats.get("iter_count"))
+            raise
         elapsed = time.perf_counter() - start
         stats = self.solver.stats()
         self.x = np.array(sol["x"]).ravel()

@@ -7,9 +7,12 @@ on the time limit.
 
 from __future__ import annotations
 
+import logging
 import time
 
 from .engines import Outcome, StageRecord
+
+log = logging.getLogger(__name__)
 
 
 def run_stages(
@@ -30,6 +33,7 @@ def run_stages(
     for i, eps in enumerate(stages):
         if time.perf_counter() > deadline:
             return history, "time_limit"
+        log.info("IPOPT stage %d/%d: eps=%g", i + 1, len(stages), eps)
         if polish and i == len(stages) - 1 and history:
             return history, _polish(engine, eps, history)
         record = engine.run_stage(eps)

@@ -1,0 +1,92 @@
+"""Issue 9 item 1: SIGINT/SIGTERM stop a real `pivotspec compile-solve` at any stage, exit 130/143,
+write nothing and leave an existing run directory byte-identical; an uncertified rerun never
+replaces a certified run."""
+
+from __future__ import annotations
+
+import os
+import queue
+import signal
+import subprocess
+import threading
+import time
+
+import pytest
+from hardening_support import PIVOTSPEC, ROOT, run_cli, tree_digest
+
+SPEC = str(ROOT / "specs/gear1-bilevel-mass.yaml")
+#: "about a second" from the signal to the process's exit, with room for a loaded two-core machine
+LATENCY = 3.0
+
+
+@pytest.fixture(scope="module")
+def certified_run(tmp_path_factory):
+    """A parent folder holding one complete, certified run of SPEC (the run the interrupts must not touch)."""
+    out = tmp_path_factory.mktemp("runs")
+    result = run_cli("compile-solve", SPEC, "--out", str(out), timeout=600)
+    assert result.returncode == 0, result.stderr
+    return out
+
+
+def _lines(stream, sink: queue.Queue) -> None:
+    for line in stream:
+        sink.put(line)
+    sink.put(None)
+
+
+def interrupt_run(out, sig: int, marker: str | None, occurrence: int = 1, delay: float = 0.0):
+    """Start `compile-solve SPEC --out out`, wait for the `occurrence`-th progress line holding
+    `marker` (PIVOTSPEC_LOG=info) and `delay` s more, send `sig`; (exit code, stderr, seconds to exit)."""
+    env = {**os.environ, "PIVOTSPEC_LOG": "info"}
+    proc = subprocess.Popen([*PIVOTSPEC, "compile-solve", SPEC, "--out", str(out)], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    lines: queue.Queue = queue.Queue()
+    threading.Thread(target=_lines, args=(proc.stderr, lines), daemon=True).start()
+    seen, stderr = 0, []
+    deadline = time.monotonic() + 300
+    while marker is not None and seen < occurrence:
+        line = lines.get(timeout=max(deadline - time.monotonic(), 0.1))
+        assert line is not None, f"process ended before {marker!r}:\n{''.join(stderr)}"
+        stderr.append(line)
+        seen += marker in line
+    time.sleep(delay)
+    sent = time.monotonic()
+    proc.send_signal(sig)
+    code = proc.wait(timeout=60)
+    elapsed = time.monotonic() - sent
+    while (line := lines.get(timeout=10)) is not None:
+        stderr.append(line)
+    return code, "".join(stderr), elapsed
+
+
+@pytest.mark.parametrize(
+    "moment, sig, marker, occurrence, delay, code",
+    [
+        ("start-up", signal.SIGINT, None, 1, 0.3, 130),
+        ("benchmark IPOPT", signal.SIGTERM, "IPOPT stage 2/", 1, 0.0, 143),
+        ("bilevel IPOPT", signal.SIGINT, "IPOPT stage 8/", 2, 0.05, 130),
+        ("check", signal.SIGINT, "check: re-solving", 1, 1.0, 130),
+    ],
+)
+def test_signal_stops_the_run_and_writes_nothing(certified_run, moment, sig, marker, occurrence, delay, code):
+    before = tree_digest(certified_run)
+    exit_code, stderr, elapsed = interrupt_run(certified_run, sig, marker, occurrence, delay)
+    assert exit_code == code, stderr
+    assert f"interrupted by {signal.Signals(sig).name}: stopped, nothing written" in stderr
+    assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr
+    print(f"{moment}: {elapsed:.2f} s from the signal to the exit")
+    assert elapsed < LATENCY, f"{moment}: {elapsed:.2f} s from the signal to the exit"
+    assert tree_digest(certified_run) == before  # same files, bytes and modes; no temporaries left
+    if "IPOPT" in moment:  # the solve was cut by the intermediate callback, not run on to a plan
+        assert "IPOPT stopped by the signal: User_Requested_Stop" in stderr, stderr
+
+
+def test_uncertified_rerun_is_written_beside_the_certified_run(certified_run, tmp_path):
+    (run_dir,) = [p for p in certified_run.iterdir() if not p.name.startswith(".")]
+    before = tree_digest(run_dir)
+    result = run_cli("compile-solve", SPEC, "--out", str(certified_run), "--no-check", timeout=600)
+    assert result.returncode == 0, result.stderr
+    assert f"kept the certified run {run_dir}" in result.stderr
+    beside = run_dir.with_name(run_dir.name + ".uncertified")
+    assert beside.is_dir() and (beside / "plan.json").is_file() and not (beside / "certificate.json").exists()
+    assert tree_digest(run_dir) == before
