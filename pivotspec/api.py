@@ -51,6 +51,7 @@ def _record(name: str, r: MPECResult) -> dict:
         "backend": r.backend,
         "profile": r.profile.name,
         "iterations": r.iterations,
+        "final_relaxation": r.final_relaxation,
         "compile_time": r.compile_time,
         "solve_time": r.solve_time,
         "history": [dataclasses.asdict(h) for h in r.history],

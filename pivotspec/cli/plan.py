@@ -82,12 +82,13 @@ def margins_table(plan) -> Table:
 
 
 def solver_table(plan) -> Table:
-    """Per solve stage: status, backend, IPOPT iterations, compile and solve times."""
+    """Per solve stage: status, the relaxation eps of the point kept, backend, IPOPT iterations, compile and solve times."""
     table = Table(title="solver", title_justify="left")
-    for col in ("stage", "status", "backend", "profile", "iterations", "compile [s]", "solve [s]"):
+    for col in ("stage", "status", "final eps", "backend", "profile", "iterations", "compile [s]", "solve [s]"):
         table.add_column(col)
     for st in plan.solver["stages"]:
-        table.add_row(st["stage"], st["status"], st["backend"], st["profile"], str(st["iterations"]), f"{st['compile_time']:.2f}", f"{st['solve_time']:.2f}")
+        eps = "-" if st.get("final_relaxation") is None else f"{st['final_relaxation']:g}"
+        table.add_row(st["stage"], st["status"], eps, st["backend"], st["profile"], str(st["iterations"]), f"{st['compile_time']:.2f}", f"{st['solve_time']:.2f}")
     return table
 
 

@@ -2,7 +2,8 @@
 
 Both are just a list of eps values run on one compiled engine; ``run_stages`` stops early on
 infeasibility (the relaxed feasible sets shrink with eps, so no later stage can be feasible) and
-on the time limit.
+on the time limit. It keeps a snapshot of every successful stage's point, so that the solve can
+fall back to the last one that certifies when a later stage fails (``solve_mpec``).
 """
 
 from __future__ import annotations
@@ -15,10 +16,14 @@ from .engines import Outcome, StageRecord
 log = logging.getLogger(__name__)
 
 
+Kept = list[tuple[StageRecord, object]]  # (successful stage, engine snapshot of its point), in order
+
+
 def run_stages(
     engine, stages: list[float], time_limit: float, polish: bool = False
-) -> tuple[list[StageRecord], Outcome]:
-    """Run ``engine.run_stage`` for every eps; return the history and the final outcome.
+) -> tuple[list[StageRecord], Outcome, Kept]:
+    """Run ``engine.run_stage`` for every eps; return the history, the final outcome and the
+    snapshots of the successful stages.
 
     With ``polish`` the last stage is optional: if it does not succeed, the engine goes back to
     the previous stage's point and that stage's outcome stands.
@@ -29,24 +34,27 @@ def run_stages(
     the limit is also checked between stages.
     """
     history: list[StageRecord] = []
+    kept: Kept = []
     deadline = time.perf_counter() + time_limit
     for i, eps in enumerate(stages):
         if time.perf_counter() > deadline:
-            return history, "time_limit"
+            return history, "time_limit", kept
         log.info("IPOPT stage %d/%d: eps=%g", i + 1, len(stages), eps)
         if polish and i == len(stages) - 1 and history:
-            return history, _polish(engine, eps, history)
+            return history, _polish(engine, eps, history, kept), kept
         record = engine.run_stage(eps)
         history.append(record)
+        if record.outcome == "success":
+            kept.append((record, engine.snapshot()))
         if record.outcome in ("infeasible", "time_limit"):
-            return history, record.outcome
+            return history, record.outcome, kept
     outcome = history[-1].outcome if history else "failed"
     if outcome == "success" and time.perf_counter() > deadline:
         outcome = "time_limit"
-    return history, outcome
+    return history, outcome, kept
 
 
-def _polish(engine, eps: float, history: list[StageRecord]) -> Outcome:
+def _polish(engine, eps: float, history: list[StageRecord], kept: Kept) -> Outcome:
     """Try the final stage; keep the previous point unless it succeeds."""
     previous = history[-1].outcome
     if previous != "success":
@@ -59,4 +67,5 @@ def _polish(engine, eps: float, history: list[StageRecord]) -> Outcome:
         record.outcome = "failed"
         record.return_status += " (polish dropped)"
         return previous
+    kept.append((record, engine.snapshot()))
     return "success"

@@ -31,6 +31,12 @@ class MPECResult:
     (local) infeasibility; ``time_limit``; otherwise ``failed`` (``message`` says why).
     ``duals`` maps the model's own constraints to shadow prices d(objective)/d(bound), in the
     objective's own sense (so a max problem's binding ``<=`` row has a positive price).
+
+    ``final_relaxation`` is the eps of the stage whose point was returned (0.0: the polish
+    stage), None when no stage's point is certified. When a later stage fails or ends at a point
+    that does not certify, the point of the last successful stage that does certify is returned,
+    ``optimal`` (it meets the same tolerances), with a larger ``final_relaxation`` and a message
+    saying which stage failed and which one was kept.
     """
 
     status: str
@@ -44,6 +50,7 @@ class MPECResult:
     residuals: Certificate
     profile: SolverProfile
     duals: ComponentMap = field(default_factory=ComponentMap, repr=False)
+    final_relaxation: float | None = None
 
     @property
     def ok(self) -> bool:
@@ -87,13 +94,18 @@ def solve_mpec(model: pe.Block, profile: str | Path | SolverProfile = "default",
 
     start = time.perf_counter()
     polish = prof.strategy == "homotopy" and prof.schedule.polish and len(stages) > 1
-    history, outcome = run_stages(built.engine, stages, prof.time_limit, polish=polish)
+    history, outcome, kept = run_stages(built.engine, stages, prof.time_limit, polish=polish)
     solve_time = time.perf_counter() - start
 
-    built.engine.load()
-    reform.load_back()
-    cert = certify(model, reform.pairs, prof.tolerances)
+    cert = _load_and_certify(built.engine, reform, model, prof)
     status, message = _decide(outcome, history, cert)
+    final_relaxation = kept[-1][0].eps if status == "optimal" else None
+    if outcome in ("success", "failed", "infeasible") and status != "optimal":
+        fallback = _last_certified(built.engine, reform, model, prof, kept[:-1] if outcome == "success" else kept)
+        if fallback is not None:
+            record, cert = fallback
+            status, final_relaxation = "optimal", record.eps
+            message = f"{message}; kept the certified point of the stage at eps={record.eps:g}"
     if built.note:
         message = f"{message} [{built.note}]"
     return MPECResult(
@@ -108,7 +120,29 @@ def solve_mpec(model: pe.Block, profile: str | Path | SolverProfile = "default",
         residuals=cert,
         profile=prof,
         duals=_original_duals(reform, built.engine.shadow_prices()),
+        final_relaxation=final_relaxation,
     )
+
+
+def _load_and_certify(engine, reform: MPECReformulation, model: pe.Block, prof: SolverProfile) -> Certificate:
+    """The engine's current point -> the model's variables, and its certificate on the original model."""
+    engine.load()
+    reform.load_back()
+    return certify(model, reform.pairs, prof.tolerances)
+
+
+def _last_certified(engine, reform, model, prof, kept) -> tuple[StageRecord, Certificate] | None:
+    """The newest successful stage whose point certifies, loaded into the model; else None, with
+    the engine's final point loaded back as it was."""
+    final = engine.snapshot()
+    for record, state in reversed(kept):
+        engine.restore(state)
+        cert = _load_and_certify(engine, reform, model, prof)
+        if cert.ok:
+            return record, cert
+    engine.restore(final)
+    _load_and_certify(engine, reform, model, prof)
+    return None
 
 
 def _objective_value(model: pe.Block) -> float | None:

@@ -138,12 +138,23 @@ def build_spec(doc: Document) -> Spec:
         spec = Spec.model_validate(doc.data)
     except ValidationError as exc:
         raise SpecError(sorted(_validation_issues(doc, exc), key=_order)) from None
-    spec, problems = resolve(spec)
+    spec, problems = resolve(spec, written=lambda path: _in_user_file(doc, path))
     if problems:
-        raise SpecError(
-            [SpecIssue(doc.position(path), path_str(path), msg, str(value)) for path, msg, value in problems]
-        )
+        raise SpecError([_physical_issue(doc, path, msg, value) for path, msg, value in problems])
     return spec
+
+
+def _in_user_file(doc: Document, path: tuple) -> bool:
+    """Whether the user's own file (not a base) sets `path` (a sweep entry counts as the user's)."""
+    return path in doc.positions and doc.positions[path].file == doc.positions[()].file
+
+
+def _physical_issue(doc: Document, path: tuple, msg: str, value) -> SpecIssue:
+    """A physical-check issue at the line that set `path`; a field no file sets is a default: the
+    issue then points at the user's file and says so (not at an unrelated line of a base)."""
+    if path in doc.positions:
+        return SpecIssue(doc.position(path), path_str(path), msg, str(value))
+    return SpecIssue(doc.positions[()], path_str(path), f"{msg}; {path_str(path)} is not set in the spec, so its default applies", str(value))
 
 
 def _order(issue: SpecIssue):

@@ -25,7 +25,9 @@ class _Model(BaseModel):
 
 
 PositiveLength = quantity("length", "a positive length", gt=0)
-Mass = quantity("mass", "mass of the part", gt=0)
+#: at most 1000 kg: every solver and check tolerance is absolute (1e-7 N), which forces of 1e4 N
+#: still resolve in double precision and forces of 1e21 N (a 1e20 kg part) do not
+Mass = quantity("mass", "mass of the part, at most 1000 kg", gt=0, le=1000)
 Friction = Annotated[float, Field(ge=0, le=2, description="Coulomb friction coefficient [-]")]
 
 

@@ -7,6 +7,8 @@ dependent defaults are filled in.
 
 from __future__ import annotations
 
+from typing import Callable
+
 from pivotspec import mechanics
 from pivotspec.paths import PROFILE_DIR
 
@@ -58,10 +60,16 @@ def with_defaults(spec: Spec) -> Spec:
 
 
 Issue = tuple[tuple, str, object]  # (field path, what was expected, the bad value)
+Written = Callable[[tuple], bool]  # whether the user's own spec file sets a field path
 
 
-def resolve(spec: Spec) -> tuple[Spec, list[Issue]]:
-    """Check what no single field shows, with the dependent defaults filled: (`spec` unchanged, issues)."""
+def resolve(spec: Spec, written: Written | None = None) -> tuple[Spec, list[Issue]]:
+    """Check what no single field shows, with the dependent defaults filled: (`spec` unchanged, issues).
+
+    `written` (the loader's) says which fields the user's file sets: when several fields together
+    cause a problem (frictions that leave no finger position with an equilibrium), the issue names
+    the one the user wrote.
+    """
     obj = spec.object
     if isinstance(obj, Peg):
         rects = [(r.length, r.width) for r in obj.rectangles]
@@ -69,10 +77,10 @@ def resolve(spec: Spec) -> tuple[Spec, list[Issue]]:
             widths = ", ".join(f"{w * 1e3:g} mm" for _, w in rects)
             why = "the wall-end (first) rectangle must be the widest so that A and B are the extreme corners (model.md 1.4)"
             return spec, [(("object", "rectangles"), why, widths)]  # no geometry to check further
-    return spec, _state_issues(with_defaults(spec))
+    return spec, _state_issues(with_defaults(spec), written or (lambda path: False))
 
 
-def _state_issues(spec: Spec) -> list[Issue]:
+def _state_issues(spec: Spec, written: Written) -> list[Issue]:
     """Problems of the task on a valid geometry: friction, start and goal, limits, margin knots."""
     issues: list[Issue] = []
     obj, task, rob = spec.object, spec.task, spec.robustness
@@ -80,19 +88,20 @@ def _state_issues(spec: Spec) -> list[Issue]:
     mu_B = spec.contacts.floor.mu
     if rob.uncertainty == "com" and rob.com_bound == "sum" and mu_B >= 1:
         issues.append((("contacts", "floor", "mu"), "mu_B < 1 for CoM uncertainty: (12b) divides by 1 - mu_B (model.md 3.6 item 4)", mu_B))
-    if task.start.theta >= task.goal.theta:
-        issues.append((("task", "goal", "theta"), f"a goal angle above the start angle {task.start.theta:.4g} rad", task.goal.theta))
+    goal_above_start = task.start.theta < task.goal.theta
+    if not goal_above_start:
+        issues.append((("task", "goal", "theta"), f"a goal angle above the start angle {task.start.theta:.4g} rad", f"{task.goal.theta:.4g} rad"))
     off_face = _on_face_issue(("task", "start", "p_y"), task.start.p_y, task.p_y_origin, geom.w_F)
     if off_face:
         issues.append(off_face)
     else:
-        _check_start_equilibrium(spec, geom, issues)
+        _check_start_equilibrium(spec, geom, issues, written)
     if task.cost.Q[1] > 0 and task.goal.p_y is None:
         issues.append((("task", "cost", "Q"), "Q[1] > 0 weighs p_y: also set task.goal.p_y, its target", task.cost.Q))
     if task.goal.p_y is not None and (off_face := _on_face_issue(("task", "goal", "p_y"), task.goal.p_y, task.p_y_origin, geom.w_F)):
         issues.append(off_face)
     reach = task.limits.omega_max * task.dt * task.horizon
-    if reach < task.goal.theta - task.start.theta - 1e-12:
+    if goal_above_start and reach < task.goal.theta - task.start.theta - 1e-12:  # else a follow-on of the goal's error
         issues.append(
             (("task", "limits", "omega_max"), f"omega_max * dt * N >= {task.goal.theta - task.start.theta:.4g} rad so that the goal is reachable", f"{reach:.4g} rad")
         )
@@ -117,25 +126,47 @@ def _on_face_issue(path: tuple, p_y: float, origin: str, w_F: float) -> Issue | 
     return (path, f"a finger position on the far face, in [{lo * 1e3:g}, {hi * 1e3:g}] mm", f"{p_y * 1e3:g} mm")
 
 
-def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list) -> None:
-    """The initial state must admit a static equilibrium within the force limits (model.md 2.3)."""
-    task = spec.task
+def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list, written: Written) -> None:
+    """The initial state must admit a static equilibrium within the force limits (model.md 2.3).
+
+    Forces are checked in units of the weight |mg| (statics is linear in the forces), so that the
+    answer does not depend on the mass's magnitude. The issue names the real cause: the force
+    limits; or the frictions, when no finger position on the far face would do; or p_y itself.
+    """
+    task, contacts = spec.task, spec.contacts
+    mu_A, mu_B, mu_P = contacts.wall.mu, contacts.floor.mu, contacts.finger.mu
+    weight = abs(spec.mg)
     p_y = p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
-    interval = mechanics.static_force_interval(
-        geom, task.start.theta, p_y, spec.contacts.wall.mu, spec.contacts.floor.mu, spec.contacts.finger.mu,
-        spec.mg, task.limits.f_u, task.limits.f_P_max,
-    )  # fmt: skip
-    if interval is not None:
+
+    def equilibrium(at: float, f_u: float, f_P_max: float) -> bool:
+        return mechanics.static_force_interval(geom, task.start.theta, at, mu_A, mu_B, mu_P, -1.0, f_u, f_P_max) is not None
+
+    if equilibrium(p_y, task.limits.f_u / weight, task.limits.f_P_max / weight):
         return
-    mu_A, mu_B, mu_P = spec.contacts.wall.mu, spec.contacts.floor.mu, spec.contacts.finger.mu
-    huge = 1e6 * abs(spec.mg)  # "no force limit"; inf would turn the interval arithmetic into nan
-    unlimited = mechanics.static_force_interval(geom, task.start.theta, p_y, mu_A, mu_B, mu_P, spec.mg, huge, huge)
-    if unlimited is not None:  # the geometry allows it: the force limits are what forbids it
+    unlimited = 1e6  # "no force limit", in weights; inf would turn the interval arithmetic into nan
+    if equilibrium(p_y, unlimited, unlimited):  # the geometry allows it: the force limits are what forbids it
         limits = f"f_u = {task.limits.f_u:.4g} N, f_P_max = {task.limits.f_P_max:.4g} N"
         issues.append((("task", "limits"), "force limits that admit a static equilibrium at the start state (model.md 2.3)", limits))
         return
     h_min = mechanics.h_min(geom, mu_A, mu_P)
-    hint = f"; at theta = 0 the finger must be at least {h_min * 1e3:.3g} mm above B" if task.start.theta == 0 else ""
+    at_zero = task.start.theta == 0
+    face = [geom.w_F * i / _FACE_SAMPLES for i in range(_FACE_SAMPLES + 1)]
+    if not any(equilibrium(y, unlimited, unlimited) for y in face):  # no p_y helps: the frictions are the cause
+        frictions = f"mu_A = {mu_A:g}, mu_P = {mu_P:g}"
+        need = f"at theta = 0 the finger must be at least {h_min * 1e3:.3g} mm above B, " if at_zero else ""
+        why = (f"frictions that admit a static equilibrium at the start state for some finger position: {need}"
+               f"the far face spans {geom.y_F * 1e3:.3g} to {(geom.y_F + geom.w_F) * 1e3:.3g} mm above B; "
+               "raise the finger's mu_P or lower the wall's mu_A (model.md 2.3)")
+        cause = next((p for p in _FRICTIONS if written(p)), _FRICTIONS[0])
+        issues.append((cause, why, frictions))
+        return
+    hint = f"; at theta = 0 the finger must be at least {h_min * 1e3:.3g} mm above B" if at_zero else ""
     issues.append(
         (("task", "start", "p_y"), f"an initial state with a static equilibrium{hint} (model.md 2.3)", f"{(geom.y_F + p_y) * 1e3:.3g} mm above B")
     )
+
+
+#: finger positions tried along the far face when p_y alone admits no equilibrium
+_FACE_SAMPLES = 200
+#: the frictions that decide whether any finger position holds the part (model.md 2.3), finger first
+_FRICTIONS = (("contacts", "finger", "mu"), ("contacts", "wall", "mu"))

@@ -81,16 +81,30 @@ def quantity(dimension: str, description: str, **constraints):
     si = DIMENSIONS[dimension][1]
     return Annotated[
         float,
-        BeforeValidator(lambda v: _bare_angle(v, constraints) if dimension == "angle" else to_si(v, dimension), json_schema_input_type=float | str),
+        BeforeValidator(lambda v: _bounded(v, dimension, constraints), json_schema_input_type=float | str),
         Field(description=f"{description} [{si}; unit strings accepted]", **constraints),
     ]
 
 
 
-def _bare_angle(value: object, constraints: dict) -> float:
-    """An angle; a bare number above the field's bound was most likely meant in degrees: say so."""
-    radians = to_si(value, "angle")
-    bound = constraints.get("le", constraints.get("lt"))
-    if isinstance(value, (int, float)) and bound is not None and radians > bound:
-        raise ValueError(f"expected at most {bound:.4g} rad ({math.degrees(bound):g} deg); bare numbers are radians: write {value:g} deg")
-    return radians
+#: bound name -> (holds, words) for the messages of `_bounded`
+_BOUND_WORDS = {
+    "gt": (lambda v, b: v > b, "greater than"),
+    "ge": (lambda v, b: v >= b, "greater than or equal to"),
+    "lt": (lambda v, b: v < b, "less than"),
+    "le": (lambda v, b: v <= b, "less than or equal to"),
+}
+
+
+def _bounded(value: object, dimension: str, constraints: dict) -> float:
+    """The SI value of a quantity field, its bounds checked here to say them in the SI unit; a bare
+    angle above its bound was most likely meant in degrees, and the message says so."""
+    si_value, si = to_si(value, dimension), DIMENSIONS[dimension][1]
+    for name, bound in constraints.items():
+        holds, words = _BOUND_WORDS.get(name, (None, ""))
+        if holds is None or holds(si_value, bound):
+            continue
+        if dimension == "angle" and isinstance(value, (int, float)) and name in ("lt", "le"):
+            raise ValueError(f"expected at most {bound:.4g} rad ({math.degrees(bound):g} deg); bare numbers are radians: write {value:g} deg")
+        raise ValueError(f"expected a value {words} {bound:.6g} {si}")
+    return si_value

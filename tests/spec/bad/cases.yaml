@@ -47,3 +47,6 @@ bare-unit.yaml: {line: 5, field: object.mass, message: "cannot read 'g'; expecte
 string-integer.yaml: {line: 5, field: task.horizon, message: "expected a valid integer"}
 theta-bare-degrees.yaml: {line: 5, field: task.goal.theta, message: "bare numbers are radians: write 90 deg"}
 string-number-no-unit.yaml: {line: 5, field: contacts.wall.mu, message: "expected a valid number"}
+mass-huge.yaml: {line: 5, field: object.mass, message: "less than or equal to 1000 kg"}
+finger-mu-zero.yaml: {line: 5, field: contacts.finger.mu, message: "raise the finger's mu_P or lower the wall's mu_A"}
+goal-below-start.yaml: {line: 6, field: task.goal.theta, message: "a goal angle above the start angle 1.047 rad"}
