@@ -42,6 +42,8 @@ def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] 
         + mpec_checks(plan, table, solvers)
     )
     failures = [c.line() for c in checks if c.verdict == "fail"]
+    # the status is recorded, not trusted; a plan its solver did not call optimal deserves a word
+    status_warning = [] if plan.status == "optimal" else [f"plan status is {plan.status!r}, not 'optimal': the solver did not claim this plan"]
     return Certificate(
         verdict="failed" if failures else "certified",
         plan=prob.name,
@@ -49,7 +51,7 @@ def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] 
         uncertainty=prob.uncertainty,
         profile=str(name),
         failures=failures,
-        warnings=[c.line() for c in checks if c.verdict == "warn"],
+        warnings=status_warning + [c.line() for c in checks if c.verdict == "warn"],
         checks=checks,
         lp=table,
         solver_options={s.lower(): lp.SOLVER_OPTIONS[s] for s in solvers},

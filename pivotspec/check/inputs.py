@@ -15,7 +15,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from pivotspec.inputfiles import InputFileError, read_bytes_bounded
-from pivotspec.model import MARGIN_FIELDS, Plan, Problem, problem_from_spec
+from pivotspec.model import MARGIN_FIELDS, PLAN_FORMAT, Plan, Problem, problem_from_spec
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
 
@@ -75,6 +75,8 @@ def read_plan(path: Path) -> Plan:
         ) from None
     if not isinstance(data, dict):
         raise PlanInputError(str(path), [f"expected a JSON object, got {type(data).__name__}"])
+    if data.get("format", PLAN_FORMAT) != PLAN_FORMAT:  # another format's fields may mean other things
+        raise PlanInputError(str(path), [f"format {data['format']!r} is not {PLAN_FORMAT!r}, the only plan format this pivotspec reads"])
     try:
         return Plan.model_validate_json(text, strict=True)
     except ValidationError as exc:

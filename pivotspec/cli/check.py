@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Annotated
 
@@ -10,6 +11,8 @@ from rich.markup import escape
 from rich.table import Table
 
 from pivotspec.check import CERTIFICATE_FILE, PLAN_FILE, Certificate, PlanInputError, certify_plan, load_plan, write_certificate
+
+from pivotspec.rundir import RUN_FILE, record_verdict
 
 from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out
 
@@ -35,6 +38,21 @@ def _table(cert: Certificate) -> Table:
     return table
 
 
+def _refuse_unwritable(path: Path) -> None:
+    """Exit 2 before any check runs if the certificate file cannot be written at `path`."""
+    folder = path.parent
+    why = None
+    if path.is_dir():
+        why = "is a directory"
+    elif not folder.is_dir():
+        why = f"folder {folder} does not exist"
+    elif not os.access(folder, os.W_OK | os.X_OK):
+        why = f"folder {folder} is not writable"
+    if why:
+        err.print(f"[bold red]error[/] cannot write the certificate {escape(str(path))}: {escape(why)}")
+        raise typer.Exit(EXIT_BAD_INPUT)
+
+
 def check_command(
     target: Annotated[Path, typer.Argument(help="a run directory holding plan.json, or a plan JSON file", show_default=False)],
     profile: Annotated[str | None, typer.Option("--profile", help="solver profile whose tolerances apply (default: the plan's)")] = None,
@@ -42,27 +60,40 @@ def check_command(
     write: Annotated[bool, typer.Option("--write/--no-write", help="write the certificate file")] = True,
 ) -> None:
     """Independently certify a plan: LP re-solves of every margin and residuals of every constraint."""
+    if write and output is not None:
+        _refuse_unwritable(output)
     try:
         plan, plan_file = load_plan(target)
+        path = output or certificate_path(plan_file)
+        if write:
+            _refuse_unwritable(path)
         cert = certify_plan(plan, profile=profile)
     except PlanInputError as exc:
         for problem in exc.problems:
             err.print(f"[bold red]error[/] {escape(exc.where)}: {escape(problem)}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
     out.print(_table(cert))
-    if write:
-        path = output or certificate_path(plan_file)
-        try:
-            write_certificate(cert, path)
-        except OSError as exc:
-            err.print(f"[bold red]error[/] cannot write {escape(str(path))}: {escape(exc.strerror or str(exc))}")
-            raise typer.Exit(EXIT_BAD_INPUT) from None
-        err.print(f"wrote {escape(str(path))}")
     for line in cert.warnings:
         err.print(f"[yellow]warning[/] {escape(line)}")
     if cert.verdict != "certified":
         for line in cert.failures:
             err.print(f"[bold red]FAILED[/] {escape(line)}")
         err.print(f"[bold red]{escape(cert.plan)}: not certified ({len(cert.failures)} failed check(s))[/]")
+    else:
+        out.print(f"[green]{escape(cert.plan)}: certified[/] ({len(cert.checks)} checks, {len(cert.lp)} LPs)")
+    if write:
+        _write(cert, path, plan_file)
+    if cert.verdict != "certified":
         raise typer.Exit(EXIT_FAILED)
-    out.print(f"[green]{escape(cert.plan)}: certified[/] ({len(cert.checks)} checks, {len(cert.lp)} LPs)")
+
+
+def _write(cert: Certificate, path: Path, plan_file: Path) -> None:
+    """Write the certificate; when it is a run directory's own, run.json's verdict follows it."""
+    try:
+        write_certificate(cert, path)
+        if path == certificate_path(plan_file) and plan_file.name == PLAN_FILE and record_verdict(plan_file.parent, cert.verdict):
+            err.print(f"updated {escape(str(plan_file.parent / RUN_FILE))}: verdict {cert.verdict}")
+    except OSError as exc:
+        err.print(f"[bold red]error[/] cannot write {escape(str(path))}: {escape(exc.strerror or str(exc))}")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    err.print(f"wrote {escape(str(path))}")
