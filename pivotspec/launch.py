@@ -17,8 +17,12 @@ from pivotspec import interrupt
 
 
 def _stopped(signum: int) -> None:
+    """Say so and exit at once: the temporaries are already removed (by the `finally` blocks the
+    exception came through), and tearing down CasADi's and Pyomo's objects would take seconds."""
     sys.stderr.write(f"pivotspec: interrupted by {signal.Signals(signum).name}: stopped, nothing written\n")
-    sys.exit(interrupt.Interrupted(signum).exit_code)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(interrupt.Interrupted(signum).exit_code)
 
 
 def _logging() -> None:

@@ -73,20 +73,22 @@ def test_unwritable_output_is_refused_before_the_checks(run_dir, tmp_path):
     print(f"unwritable -o refused in {elapsed:.2f} s (whole process)")
 
 
-def test_unknown_plan_format_exits_2(run_dir, tmp_path):
-    plan = json.loads((run_dir / "plan.json").read_text())
-    plan["format"] = "pivotspec-plan/2"
-    path = tmp_path / "plan2.json"
+def _variant(run_dir, folder, name: str, **fields):
+    """A copy of the run's plan.json with top-level `fields` replaced, as `folder/name.json`."""
+    plan = json.loads((run_dir / "plan.json").read_text()) | fields
+    path = folder / f"{name}.json"
     path.write_text(json.dumps(plan))
+    return path
+
+
+def test_unknown_plan_format_exits_2(run_dir, tmp_path):
+    path = _variant(run_dir, tmp_path, "plan2", format="pivotspec-plan/2")
     result = run_cli("check", str(path))
     assert result.returncode == 2 and "format 'pivotspec-plan/2'" in result.stderr, result.stderr
 
 
 def test_non_optimal_status_is_a_warning(run_dir, tmp_path):
-    plan = json.loads((run_dir / "plan.json").read_text())
-    plan["status"] = "infeasible"
-    path = tmp_path / "infeasible.json"
-    path.write_text(json.dumps(plan))
+    path = _variant(run_dir, tmp_path, "infeasible", status="infeasible")
     result = run_cli("check", str(path))
     assert result.returncode == 0, result.stderr  # the numbers still check out: certified, with a warning
     assert "warning plan status is 'infeasible', not 'optimal'" in result.stderr

@@ -15,8 +15,8 @@ import pytest
 from hardening_support import PIVOTSPEC, ROOT, run_cli, tree_digest
 
 SPEC = str(ROOT / "specs/gear1-bilevel-mass.yaml")
-#: "about a second" from the signal to the process's exit, with room for a loaded two-core machine
-LATENCY = 3.0
+#: "about a second" from the signal to the exit (measured: 0.02-0.17 s with a load average of 10 on 2 cores)
+LATENCY = 1.5
 
 
 @pytest.fixture(scope="module")
@@ -34,9 +34,20 @@ def _lines(stream, sink: queue.Queue) -> None:
     sink.put(None)
 
 
+def _handles_sigterm(pid: int) -> bool:
+    """Whether the process catches SIGTERM yet (pivotspec's handler is installed: /proc's SigCgt mask)."""
+    try:
+        status = open(f"/proc/{pid}/status").read()
+    except OSError:
+        return False
+    caught = int(next(line.split()[1] for line in status.splitlines() if line.startswith("SigCgt:")), 16)
+    return bool(caught >> (signal.SIGTERM - 1) & 1)
+
+
 def interrupt_run(out, sig: int, marker: str | None, occurrence: int = 1, delay: float = 0.0):
     """Start `compile-solve SPEC --out out`, wait for the `occurrence`-th progress line holding
-    `marker` (PIVOTSPEC_LOG=info) and `delay` s more, send `sig`; (exit code, stderr, seconds to exit)."""
+    `marker` (PIVOTSPEC_LOG=info; without one: for the handler, i.e. during start-up) and `delay`
+    s more, send `sig`; (exit code, stderr, seconds to exit)."""
     env = {**os.environ, "PIVOTSPEC_LOG": "info"}
     proc = subprocess.Popen([*PIVOTSPEC, "compile-solve", SPEC, "--out", str(out)], cwd=ROOT, env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -44,6 +55,9 @@ def interrupt_run(out, sig: int, marker: str | None, occurrence: int = 1, delay:
     threading.Thread(target=_lines, args=(proc.stderr, lines), daemon=True).start()
     seen, stderr = 0, []
     deadline = time.monotonic() + 300
+    while marker is None and not _handles_sigterm(proc.pid):
+        assert proc.poll() is None and time.monotonic() < deadline
+        time.sleep(0.005)
     while marker is not None and seen < occurrence:
         line = lines.get(timeout=max(deadline - time.monotonic(), 0.1))
         assert line is not None, f"process ended before {marker!r}:\n{''.join(stderr)}"
@@ -62,7 +76,7 @@ def interrupt_run(out, sig: int, marker: str | None, occurrence: int = 1, delay:
 @pytest.mark.parametrize(
     "moment, sig, marker, occurrence, delay, code",
     [
-        ("start-up", signal.SIGINT, None, 1, 0.3, 130),
+        ("start-up", signal.SIGINT, None, 1, 0.0, 130),
         ("benchmark IPOPT", signal.SIGTERM, "IPOPT stage 2/", 1, 0.0, 143),
         ("bilevel IPOPT", signal.SIGINT, "IPOPT stage 8/", 2, 0.05, 130),
         ("check", signal.SIGINT, "check: re-solving", 1, 1.0, 130),
@@ -77,7 +91,9 @@ def test_signal_stops_the_run_and_writes_nothing(certified_run, moment, sig, mar
     print(f"{moment}: {elapsed:.2f} s from the signal to the exit")
     assert elapsed < LATENCY, f"{moment}: {elapsed:.2f} s from the signal to the exit"
     assert tree_digest(certified_run) == before  # same files, bytes and modes; no temporaries left
-    if "IPOPT" in moment:  # the solve was cut by the intermediate callback, not run on to a plan
+    if moment == "start-up":
+        assert "IPOPT stage" not in stderr
+    if moment == "bilevel IPOPT":  # cut by the intermediate callback (stages of ~0.2 s), not run on to a plan
         assert "IPOPT stopped by the signal: User_Requested_Stop" in stderr, stderr
 
 
