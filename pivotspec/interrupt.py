@@ -9,8 +9,10 @@ iteration, and `deferred()` raises `Interrupted` when the native call returns, s
 never continues into the next homotopy stage nor becomes a plan. `check()` raises it at the safe
 points in between (stages, the check, before a run directory is swapped into place).
 
-Without `handling()` (pivotspec used as a library, the tests' CliRunner) nothing changes: Python's
-own KeyboardInterrupt applies.
+Without `handling()` (pivotspec used as a library, a notebook) Python's own KeyboardInterrupt
+applies, except inside `deferred()`: there SIGINT is borrowed for the native call (CasADi would
+otherwise swallow the KeyboardInterrupt and report a failed stage, and the homotopy would go on),
+IPOPT is stopped the same way and KeyboardInterrupt is raised when it returns.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from typing import Iterator
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
-_state = {"installed": False, "signum": None, "deferred": 0}
+_state = {"installed": False, "borrowed": False, "signum": None, "deferred": 0}
 
 
 class Interrupted(BaseException):
@@ -52,7 +54,7 @@ def received() -> int | None:
 
 def stop_requested() -> bool:
     """Whether a long native computation (IPOPT) should end now."""
-    return _state["installed"] and _state["signum"] is not None
+    return (_state["installed"] or _state["borrowed"]) and _state["signum"] is not None
 
 
 def check() -> None:
@@ -82,10 +84,23 @@ def deferred(raise_after: bool = True) -> Iterator[None]:
     """Inside, a signal is only recorded (native code must not see a Python exception); after, with
     `raise_after`, `Interrupted` is raised if one came, else the block counts as having finished
     before the signal (used for the rename that puts a complete run directory in place)."""
+    borrow = (
+        not _state["installed"] and not _state["deferred"] and threading.current_thread() is threading.main_thread()
+        and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    )  # fmt: skip
+    if borrow:
+        previous = signal.signal(signal.SIGINT, _handler)
+        _state.update(borrowed=True, signum=None)
     _state["deferred"] += 1
     try:
         yield
     finally:
         _state["deferred"] -= 1
+        if borrow:
+            signal.signal(signal.SIGINT, previous)
+            _state["borrowed"] = False
+    if borrow and _state["signum"] is not None:
+        _state["signum"] = None
+        raise KeyboardInterrupt
     if raise_after:
         check()

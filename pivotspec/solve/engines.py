@@ -134,7 +134,7 @@ class CasadiEngine:
                     x0=self.x, lam_x0=self.lam_x, lam_g0=self.lam_g,
                     lbx=self.nlp.lbx, ubx=self.nlp.ubx, lbg=lbg, ubg=ubg,
                 )
-        except interrupt.Interrupted:
+        except (interrupt.Interrupted, KeyboardInterrupt):
             stats = self.solver.stats()
             log.info("IPOPT stopped by the signal: %s after %s iterations", stats.get("return_status"), stats.get("iter_count"))
             raise
