@@ -20,7 +20,7 @@ from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
 
 PLAN_FILE = "plan.json"
-#: plan.json read cap: a horizon-2000 plan is about 3 MB; 64 MiB leaves room for hand-made ones
+#: plan.json read cap: a horizon-60 plan is 48 kB, so a horizon-2000 one about 2 MB; 64 MiB leaves room for hand-made ones
 MAX_PLAN_BYTES = 64 << 20
 
 

@@ -11,7 +11,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from pivotspec.api import solve_spec
-from pivotspec.check import certify_plan
+from pivotspec.check import SOLVERS, certify_plan
 from pivotspec.solve import SolverProfile
 from pivotspec.spec import load_spec
 
@@ -19,15 +19,16 @@ ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = sorted((ROOT / "specs").glob("*.yaml"))
 
 
-def solve_and_certify(spec_path: str, profile_json: str) -> tuple[str, str]:
-    """(plan JSON, certificate JSON) of one spec file, solved with the given profile."""
+def solve_and_certify(spec_path: str, profile_json: str, solvers: tuple[str, ...] = SOLVERS) -> tuple[str, str]:
+    """(plan JSON, certificate JSON) of one spec file, solved with the given profile, its LPs
+    re-solved with ``solvers``."""
     plan = solve_spec(load_spec(spec_path), SolverProfile.model_validate_json(profile_json)).plan
-    return plan.model_dump_json(), certify_plan(plan).model_dump_json()
+    return plan.model_dump_json(), certify_plan(plan, solvers=solvers).model_dump_json()
 
 
-def solve_all(paths: list[Path], profile: SolverProfile, workers: int = 2) -> dict[str, tuple[str, str]]:
+def solve_all(paths: list[Path], profile: SolverProfile, workers: int = 2, solvers: tuple[str, ...] = SOLVERS) -> dict[str, tuple[str, str]]:
     """Spec stem -> (plan JSON, certificate JSON) for every path, ``workers`` processes in parallel."""
     # spawn, not fork: the parent has casadi/IPOPT and BLAS threads loaded
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = {p.stem: pool.submit(solve_and_certify, str(p), profile.model_dump_json()) for p in paths}
+        futures = {p.stem: pool.submit(solve_and_certify, str(p), profile.model_dump_json(), solvers) for p in paths}
         return {name: f.result() for name, f in futures.items()}

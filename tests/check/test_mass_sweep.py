@@ -1,8 +1,10 @@
 """Issue 9 item 4: the homotopy never loses a good plan. Gear 1 from 100 g to 300 g in 10 g steps,
 benchmark and bilevel-mass: every plan is `optimal` and independently certified.
 
-The 42 solves run in two worker processes (check_support.solve_all); measured on the 2-core
-machine: about 2.5 minutes for the whole sweep.
+The 42 solves run in two worker processes (check_support.solve_all). Each plan's LPs are re-solved
+with Clarabel only (with the closed forms and every residual check): the full three-solver
+certificate takes about 8x longer per plan (OSQP dominates), and the three solvers' agreement is
+what tests/check/test_shipped.py checks on the shipped plans.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ def _spec(folder, base: str, mass_g: int):
 def sweep(tmp_path_factory, profile):
     folder = tmp_path_factory.mktemp("mass-sweep")
     paths = [_spec(folder, base, m) for base in BASES for m in MASSES_G]
-    done = solve_all(paths, profile)
+    done = solve_all(paths, profile, solvers=("CLARABEL",))
     return {name: (Plan.model_validate_json(p), Certificate.model_validate_json(c)) for name, (p, c) in done.items()}
 
 
