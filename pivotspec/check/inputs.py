@@ -14,10 +14,13 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from pivotspec.model import MARGIN_FIELDS, PLAN_FILE, Plan, Problem, problem_from_spec
+from pivotspec.inputfiles import InputFileError, read_bytes_bounded
+from pivotspec.model import MARGIN_FIELDS, PLAN_FILE, PLAN_FORMAT, Plan, Problem, problem_from_spec
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
 
+#: plan.json read cap: a horizon-60 plan is 48 kB, so a horizon-2000 one about 2 MB; 64 MiB leaves room for hand-made ones
+MAX_PLAN_BYTES = 64 << 20
 
 
 class PlanInputError(Exception):
@@ -60,8 +63,8 @@ def _validation_lines(exc: ValidationError, prefix: str = "") -> list[str]:
 def read_plan(path: Path) -> Plan:
     """Parse and type-check a plan.json (strict types: a number written as a string is an error)."""
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
+        text = read_bytes_bounded(path, MAX_PLAN_BYTES, "plan.json").decode("utf-8")
+    except (InputFileError, UnicodeDecodeError) as exc:
         raise PlanInputError(str(path), [f"cannot read: {exc}"]) from None
     try:
         data = json.loads(text)
@@ -71,6 +74,8 @@ def read_plan(path: Path) -> Plan:
         ) from None
     if not isinstance(data, dict):
         raise PlanInputError(str(path), [f"expected a JSON object, got {type(data).__name__}"])
+    if data.get("format", PLAN_FORMAT) != PLAN_FORMAT:  # another format's fields may mean other things
+        raise PlanInputError(str(path), [f"format {data['format']!r} is not {PLAN_FORMAT!r}, the only plan format this pivotspec reads"])
     try:
         return Plan.model_validate_json(text, strict=True)
     except ValidationError as exc:

@@ -76,12 +76,13 @@ def margins_table(plan) -> Table:
 
 
 def solver_table(plan) -> Table:
-    """Per solve stage: status, backend, IPOPT iterations, compile and solve times."""
+    """Per solve stage: status, the relaxation eps of the point kept, backend, IPOPT iterations, compile and solve times."""
     table = Table(title="solver", title_justify="left")
-    for col in ("stage", "status", "backend", "profile", "iterations", "compile [s]", "solve [s]"):
+    for col in ("stage", "status", "final eps", "backend", "profile", "iterations", "compile [s]", "solve [s]"):
         table.add_column(col)
     for st in plan.solver["stages"]:
-        table.add_row(st["stage"], st["status"], st["backend"], st["profile"], str(st["iterations"]), f"{st['compile_time']:.2f}", f"{st['solve_time']:.2f}")
+        eps = "-" if st.get("final_relaxation") is None else f"{st['final_relaxation']:g}"
+        table.add_row(st["stage"], st["status"], eps, st["backend"], st["profile"], str(st["iterations"]), f"{st['compile_time']:.2f}", f"{st['solve_time']:.2f}")
     return table
 
 
@@ -93,6 +94,7 @@ def compile_solve_command(
 ) -> None:
     """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""
     from pivotspec.api import run
+    from pivotspec.rundir import UNCERTIFIED
 
     resolved = _load(spec)
     _profile(profile or resolved.solver)
@@ -106,6 +108,8 @@ def compile_solve_command(
     if plan.status == "optimal":  # a failed solve's last iterate is no plan: no margins shown
         out.print(margins_table(plan))
     out.print(solver_table(plan))
+    if plan.status != "optimal":  # before the check's verdict: the order things happened
+        err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")
     cert = result.certificate
     if cert is not None:
         style = "green" if cert.verdict == "certified" else "bold red"
@@ -115,8 +119,9 @@ def compile_solve_command(
         for line in cert.warnings:
             err.print(f"[yellow]warning[/] {escape(line)}")
     out.print(f"run directory: {result.path}")
-    if plan.status != "optimal":
-        err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")
+    if result.path.name.endswith(UNCERTIFIED):
+        kept = result.path.with_name(result.path.name.removesuffix(UNCERTIFIED))
+        err.print(f"[yellow]kept[/] the certified run {escape(str(kept))}: this run ({result.status}) is not certified and was written beside it")
     if result.status != "optimal":
         raise typer.Exit(EXIT_FAILED)
 
