@@ -7,7 +7,7 @@ MPEC computed is used as evidence: its own values are only compared against the 
 """
 
 from .certificate import CERTIFICATE_FILE, certify_plan, write_certificate
-from .inputs import PLAN_FILE, PlanInputError, load_plan, plan_problem
+from pivotspec.model import PLAN_FILE, PlanInputError, load_plan, plan_problem
 from .lp import SOLVER_OPTIONS, SOLVERS, LPSolution, solve_lp
 from pivotspec.model import CERTIFICATE_FORMAT, Certificate, Check, LPRecord, LPSolve
 from .tolerances import MARGIN_TOLERANCE, residual_tolerances

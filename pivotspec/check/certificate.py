@@ -7,10 +7,9 @@ import tempfile
 from pathlib import Path
 from typing import Sequence
 
-from pivotspec.model import CERTIFICATE_FILE, Certificate, Plan
+from pivotspec.model import CERTIFICATE_FILE, Certificate, Plan, PlanInputError, plan_problem
 
 from . import lp
-from .inputs import PlanInputError, plan_problem
 from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
 from .residuals import residual_checks
 from .tolerances import residual_tolerances

@@ -1,17 +1,19 @@
 """pivotspec.model: what every stage reads and writes, without Pyomo, CasADi or CVXPY.
 
 `Problem` (a spec as plain SI numbers, the one place derived defaults are computed), the `Plan`
-and `Certificate` file formats, and the registry of uncertainty sets. It imports only `mechanics`,
+and `Certificate` file formats, reading a plan.json with clear input errors (`load_plan`,
+`plan_problem`), and the registry of uncertainty sets. It imports only `mechanics`,
 `spec`, pydantic and numpy, so check, replay, report and batch read plans without the compiler.
 """
 
 from .certificate import CERTIFICATE_FILE, CERTIFICATE_FORMAT, Certificate, Check, LPRecord, LPSolve, Verdict
+from .inputs import PlanInputError, load_plan, plan_problem, read_model, read_plan
 from .plan import KNOT_FIELDS, MARGIN_FIELDS, PLAN_FILE, PLAN_FORMAT, Intervals, Knots, Margins, Plan, Worst, closed_form_margins, knots_from_arrays
 from .problem import Problem, problem_from_spec
 from .uncertainty import MarginInfo, UncertaintySet, register, uncertainty_set, uncertainty_sets, unregister
 
 __all__ = [
     "CERTIFICATE_FILE", "CERTIFICATE_FORMAT", "PLAN_FILE", "Certificate", "Check", "Intervals", "KNOT_FIELDS", "Knots", "LPRecord", "LPSolve", "MARGIN_FIELDS",
-    "Margins", "PLAN_FORMAT", "Plan", "Problem", "Verdict", "Worst", "closed_form_margins", "knots_from_arrays",
+    "Margins", "PLAN_FORMAT", "Plan", "PlanInputError", "Problem", "load_plan", "plan_problem", "read_model", "read_plan", "Verdict", "Worst", "closed_form_margins", "knots_from_arrays",
     "problem_from_spec", "MarginInfo", "UncertaintySet", "register", "uncertainty_set", "uncertainty_sets", "unregister",
 ]

@@ -1,4 +1,5 @@
-"""Reading a plan.json and rebuilding the task it claims to solve, with clear input errors.
+"""Reading a plan.json and rebuilding the task it claims to solve, with clear input errors (the
+checker, the report and the replay read plans through it).
 
 Everything that makes a plan *uncheckable* (a missing file, broken JSON, wrong types, missing keys,
 arrays whose lengths disagree with the spec's horizon, non-finite numbers) is a `PlanInputError`
@@ -11,13 +12,17 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import TypeVar
 
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
-from pivotspec.model import MARGIN_FIELDS, PLAN_FILE, Plan, Problem, problem_from_spec
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
 
+from .plan import MARGIN_FIELDS, PLAN_FILE, Plan
+from .problem import Problem, problem_from_spec
+
+M = TypeVar("M", bound=BaseModel)
 
 
 class PlanInputError(Exception):
@@ -57,8 +62,9 @@ def _validation_lines(exc: ValidationError, prefix: str = "") -> list[str]:
     return lines
 
 
-def read_plan(path: Path) -> Plan:
-    """Parse and type-check a plan.json (strict types: a number written as a string is an error)."""
+def read_model(path: Path, model: type[M]) -> M:
+    """Parse and type-check a JSON file as the pydantic `model` (strict types: a number written as a
+    string is an error); PlanInputError naming the file and every defect."""
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -72,9 +78,14 @@ def read_plan(path: Path) -> Plan:
     if not isinstance(data, dict):
         raise PlanInputError(str(path), [f"expected a JSON object, got {type(data).__name__}"])
     try:
-        return Plan.model_validate_json(text, strict=True)
+        return model.model_validate_json(text, strict=True)
     except ValidationError as exc:
         raise PlanInputError(str(path), _validation_lines(exc)) from None
+
+
+def read_plan(path: Path) -> Plan:
+    """Parse and type-check a plan.json."""
+    return read_model(path, Plan)
 
 
 def load_plan(path: Path | str) -> tuple[Plan, Path]:
