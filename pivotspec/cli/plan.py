@@ -86,6 +86,7 @@ def compile_solve_command(
     out_dir: Annotated[Path | None, typer.Option("--out", "-o", help="parent folder of the run directory (default: the spec's output.dir)")] = None,
     profile: ProfileOption = None,
     check: Annotated[bool, typer.Option(help="certify the plan independently (CVXPY LP re-solves, residuals)")] = True,
+    figures: Annotated[bool, typer.Option(help="draw the margin figure into the run directory (report-margins.png)")] = True,
 ) -> None:
     """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""
     from pivotspec.api import run
@@ -108,6 +109,10 @@ def compile_solve_command(
         out.print(f"check: [{style}]{cert.verdict}[/] ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves with {', '.join(cert.solver_options)})")
         for line in cert.failures:
             err.print(f"[bold red]FAILED[/] {escape(line)}")
+    if figures:  # matplotlib loads only here
+        from pivotspec.report import draw_margins
+
+        out.print(f"margin figure: {draw_margins(result.path)}")
     out.print(f"run directory: {result.path}")
     if plan.status != "optimal":
         err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")
