@@ -53,7 +53,7 @@ def batch_replay_figure(batch: BatchData):
             total[i] += sum(counts.values())
         x = np.arange(len(masses)) + (j - (len(forms) - 1) / 2) * width
         ax.bar(x, total, width, color="white", edgecolor="black", linewidth=0.6, label="trials" if j == 0 else None)
-        ax.bar(x, ok, width, hatch=HATCHES[j % len(HATCHES)], edgecolor="black", linewidth=0.6, label=f"successes, {form}")
+        ax.bar(x, ok, width, color="#a0a0a0", hatch=HATCHES[j % len(HATCHES)], edgecolor="black", linewidth=0.6, label=f"successes, {form}")
     ax.set_xticks(range(len(masses)), [f"{1e3 * m:g}" for m in masses])
     ax.set_xlabel("planning mass [g]")
     ax.set_ylabel("replay trials [count]")

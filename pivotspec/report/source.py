@@ -7,13 +7,17 @@ and exits 2); an optional piece that is absent (no certificate, no replay) is a 
 
 from __future__ import annotations
 
+import copy
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from pydantic import ValidationError
+
 from pivotspec.model import (
     CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan, PlanInputError, Problem, load_plan, plan_problem, read_model, uncertainty_sets,
 )
+from pivotspec.spec import Spec, with_defaults
 
 TRIALS_FILE = "trials.json"  # written by `pivotspec replay` into the run directory
 SUMMARY_FILE = "summary.json"  # written by `pivotspec batch` into the batch folder
@@ -156,10 +160,27 @@ def _flatten(tree, prefix: str = "") -> dict:
 
 
 def _differing(specs: list[dict]) -> list[str]:
-    """The spec fields (dotted paths) whose values differ between runs: what the batch swept."""
+    """The spec fields (dotted paths) whose values differ between runs and were set, not filled by
+    `with_defaults` from other fields (f_u follows the mass): what the batch swept."""
     flat = [_flatten({k: v for k, v in s.items() if k not in ("name", "description", "output", "sweep")}) for s in specs]
     paths = list(dict.fromkeys(p for f in flat for p in f))
-    return [p for p in paths if len({json.dumps(f.get(p), sort_keys=True) for f in flat}) > 1]
+    differ = [p for p in paths if len({json.dumps(f.get(p), sort_keys=True) for f in flat}) > 1]
+    return [p for p in differ if not all(_is_default(s, p) for s in specs)]
+
+
+def _is_default(spec: dict, path: str) -> bool:
+    """Whether `with_defaults` gives field `path` of the resolved `spec` its value when it is left out."""
+    tree = copy.deepcopy(spec)
+    *parents, leaf = path.split(".")
+    node = tree
+    for part in parents:
+        node = node[part]
+    value, node[leaf] = node[leaf], None
+    try:
+        filled = _flatten(with_defaults(Spec.model_validate(tree)).model_dump(mode="json"))
+    except (ValidationError, ValueError):  # the field has no default: the user set it
+        return False
+    return filled.get(path) == value
 
 
 def _summary_rows(path: Path, runs: dict[str, RunData]) -> tuple[list[BatchRow], list[str]]:

@@ -68,18 +68,42 @@ def test_the_cli_draws_pdf_without_dates_and_the_html_inlines_pngs(copy_of):
 
 
 def test_a_failed_run_is_drawn_as_far_as_it_goes_and_says_it_failed(tmp_path):
-    spec = "pivotspec: 1\nextends: " + str(ROOT / "specs/peg2-bilevel-mass.yaml") + "\nname: peg2-infeasible\ntask: {limits: {f_u: 0.8 N}}\n"
-    path = solve(spec, tmp_path)
-    assert json.loads((path / "plan.json").read_text())["status"] != "optimal"
+    """compile-solve of an infeasible spec (f_u below what the pivot needs) draws its margin figure;
+    the report draws the last iterate and says the solve failed."""
+    spec = tmp_path / "infeasible.yaml"
+    spec.write_text("pivotspec: 1\nextends: " + str(ROOT / "specs/peg2-bilevel-mass.yaml") + "\nname: peg2-infeasible\ntask: {limits: {f_u: 0.8 N}}\n")
+    solved = cli("compile-solve", str(spec), "--out", str(tmp_path / "runs"), "--no-check")
+    assert solved.returncode == 1 and "solve failed" in solved.stderr, solved.stdout + solved.stderr
+    (path,) = (tmp_path / "runs").iterdir()
+    assert_png(path / "report-margins.png", DOUBLE)  # drawn by compile-solve, failed or not
+    assert json.loads((path / "plan.json").read_text())["status"] == "infeasible"
     done = cli("report", str(path))
     assert done.returncode == 0, done.stderr
     assert "solve failed" in done.stderr
     md = (path / "report.md").read_text()
-    assert "SOLVE FAILED: status infeasible" in md and "not a plan" in md
+    assert "SOLVE FAILED: status infeasible" in md and "not a plan" in md and "Not checked" in md
     for name in RUN_FIGURES:
-        assert (path / f"{name}.png").is_file()
-    assert_png(path / "report-margins.png", DOUBLE)
+        assert_png(path / f"{name}.png", DOUBLE if name in ("report-margins", "report-filmstrip") else 3.5)
     assert_self_contained(path / "report.html", len(RUN_FIGURES))
+
+
+def test_compile_solve_no_figures_draws_nothing_and_loads_no_matplotlib(tmp_path):
+    done = subprocess.run([sys.executable, "-X", "importtime", "-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml",
+                           "--out", str(tmp_path), "--no-check", "--no-figures"], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "matplotlib" not in done.stderr
+    (path,) = tmp_path.iterdir()
+    assert (path / "plan.json").is_file() and not list(path.glob("report-*"))
+
+
+def test_the_report_and_the_cli_help_import_what_they_should():
+    """pivotspec.report reads plans through pivotspec.model: no solver, compiler or checker; the
+    CLI's help loads no matplotlib."""
+    code = "import sys, pivotspec.report; print(sorted(m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', 'pivotspec.solve', 'pivotspec.check') if m in sys.modules))"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert done.stdout.strip() == "[]", done.stdout + done.stderr
+    helped = subprocess.run([sys.executable, "-X", "importtime", "-m", "pivotspec", "--help"], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert helped.returncode == 0 and "report" in helped.stdout and "matplotlib" not in helped.stderr
 
 
 @pytest.mark.parametrize("damage, message", [
