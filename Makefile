@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 MAIN_SPEC ?= specs/gear1-bilevel-mass.yaml
 PYTEST_ARGS ?=
 
-.PHONY: setup run test bench clean
+.PHONY: setup run test bench figures clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "pivotspec needs Python >= 3.11"'
@@ -28,6 +28,10 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/mpec_bench.py
 	$(BIN)/python benchmarks/solve_bench.py
+
+# the README's figures (docs/figures/): solve the shipped gear-1 mass-robust spec, draw its report
+figures: $(STAMP)
+	$(BIN)/python docs/make_figures.py
 
 clean:
 	rm -rf $(VENV) *.egg-info
