@@ -11,6 +11,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out, print_spec_error
+from .report import draw_margin_figure
 
 SpecPath = Annotated[Path, typer.Argument(help="a spec file (YAML)", show_default=False)]
 ProfileOption = Annotated[str | None, typer.Option("--profile", "-p", help="solver profile in solvers/ (default: the spec's)")]
@@ -109,10 +110,8 @@ def compile_solve_command(
         out.print(f"check: [{style}]{cert.verdict}[/] ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves with {', '.join(cert.solver_options)})")
         for line in cert.failures:
             err.print(f"[bold red]FAILED[/] {escape(line)}")
-    if figures:  # matplotlib loads only here
-        from pivotspec.report import draw_margins
-
-        out.print(f"margin figure: {draw_margins(result.path)}")
+    if figures:
+        draw_margin_figure(result.path)
     out.print(f"run directory: {result.path}")
     if plan.status != "optimal":
         err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")

@@ -33,3 +33,16 @@ def report_command(
         err.print("[bold red]the run's solve failed[/]: its last iterate is drawn and the report says so")
     for path in [*report.figures, report.markdown, report.html]:
         out.print(f"wrote {escape(str(path))}")
+
+
+def draw_margin_figure(run_dir: Path) -> None:
+    """compile-solve's margin figure (report-margins.png) in a run directory it just wrote; a plan
+    that cannot be drawn (e.g. a failed solve's non-finite last iterate) is a note, not an error."""
+    from pivotspec.report import ReportInputError, draw_margins  # matplotlib loads here
+
+    try:
+        out.print(f"margin figure: {draw_margins(run_dir)}")
+    except ReportInputError as exc:
+        err.print(f"note: no margin figure: {escape(exc.where)}: {escape('; '.join(exc.problems)[:300])}")
+    except OSError as exc:
+        err.print(f"note: no margin figure: cannot write into {escape(str(run_dir))}: {escape(exc.strerror or str(exc))}")

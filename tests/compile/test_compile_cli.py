@@ -26,7 +26,7 @@ def test_compile_solve_prints_margins_and_writes_a_certified_run(tmp_path):
     for label in ("eps+*", "eps-*", "r+*", "r-*", "benchmark", "bilevel", "check: certified"):
         assert label in result.output
     run = only_run(tmp_path)
-    assert sorted(p.name for p in run.iterdir()) == ["certificate.json", "plan.json", "run.json", "spec.yaml"]
+    assert sorted(p.name for p in run.iterdir()) == ["certificate.json", "plan.json", "report-margins.png", "run.json", "spec.yaml"]
     record = json.loads((run / "run.json").read_text())
     assert record["complete"] and record["status"] == "optimal" and record["verdict"] == "certified"
     plan = Plan.model_validate_json((run / "plan.json").read_text())

@@ -49,8 +49,10 @@ def test_the_margin_is_the_least_contact_or_cap_bound_at_every_knot(peg2_run):
 
 
 def test_the_same_run_drawn_twice_gives_byte_identical_svgs(copy_of):
+    """Once in this process, once by the CLI in another one (hash seeds and ids differ between processes)."""
     first = {p.name: p.read_bytes() for p in write_report(copy_of, "svg").figures}
-    second = {p.name: p.read_bytes() for p in write_report(copy_of, "svg").figures}
+    assert cli("report", str(copy_of), "--format", "svg").returncode == 0
+    second = {name: (copy_of / name).read_bytes() for name in first}
     assert first == second and len(first) == len(RUN_FIGURES)
     for data in first.values():
         assert b"<dc:date>" not in data and b"Matplotlib v" not in data
