@@ -11,7 +11,8 @@ from pivotspec.model import CERTIFICATE_FILE, Certificate, Plan, PlanInputError,
 
 from . import lp
 from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
-from .residuals import residual_checks
+from .executability import executability_checks
+from .residuals import plan_arrays, residual_checks
 from .tolerances import residual_tolerances
 
 
@@ -37,7 +38,8 @@ def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] 
         + plan_margin_checks(plan, table, solvers)
         + mpec_checks(plan, table, solvers)
     )
-    failures = [c.line() for c in checks if c.verdict == "fail"]
+    executable = executability_checks(plan, prob, plan_arrays(plan), tol)
+    failures = [c.line() for c in checks + executable if c.verdict == "fail"]
     return Certificate(
         verdict="failed" if failures else "certified",
         plan=prob.name,
@@ -45,8 +47,9 @@ def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] 
         uncertainty=prob.uncertainty,
         profile=str(name),
         failures=failures,
-        warnings=[c.line() for c in checks if c.verdict == "warn"],
+        warnings=[c.line() for c in checks + executable if c.verdict == "warn"],
         checks=checks,
+        executability=executable,
         lp=table,
         solver_options={s.lower(): lp.SOLVER_OPTIONS[s] for s in solvers},
         versions=lp.solver_versions(),
