@@ -65,6 +65,10 @@ def _margins_rows(run: RunData) -> list[list[str]]:
             value = "infeasible" if w.value is None else f"{w.value * m.factor:.6g}"
             note = f"capped ({u.cap_field or 'cap'}): a bound, not a measurement" if w.capped else ""
             rows.append([m.label, value, m.unit, "-" if w.knot is None else str(w.knot), note])
+    finger = run.plan.margins.worst.get("finger_margin")  # docs/execution.md E6; absent in older plans
+    if finger is not None:
+        value = "undefined" if finger.value is None else f"{finger.value:.6g}"
+        rows.append(["finger margin*", value, "-", "-" if finger.knot is None else str(finger.knot), "1 - |f_tP|/(mu_P f_nP)"])
     return rows
 
 

@@ -9,7 +9,21 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from pivotspec.api import run
 from pivotspec.report.style import DPI
+from pivotspec.spec import load_spec
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def solve(spec_text_or_path, out: Path, name: str = "spec.yaml") -> Path:
+    """Solve and check a spec (a shipped file, or YAML text extending one) into `out`; the run directory."""
+    path = Path(spec_text_or_path) if not str(spec_text_or_path).lstrip().startswith("pivotspec:") else None
+    if path is None:
+        path = out / name
+        path.write_text(spec_text_or_path)
+    return run(load_spec(path), out=out / "runs").path
+
 
 RUN_FIGURES = ("report-margins", "report-forces", "report-motion", "report-filmstrip")
 

@@ -5,8 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import ROOT, solve
-from report_support import RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg
+from report_support import ROOT, RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg, solve
 
 from pivotspec.report import write_report
 from pivotspec.report.style import DOUBLE, SINGLE
@@ -29,7 +28,7 @@ def test_a_gear1_report_has_every_file_decoding_linked_and_self_contained(gear1_
     assert {f"{n}.png" for n in RUN_FIGURES} <= set(links)
     assert_self_contained(report.html, len(RUN_FIGURES))
     md = report.markdown.read_text()
-    assert "Certificate: certified" in md and "eps+*" in md and "name: gear1-bilevel-mass" in md
+    assert "Certificate: certified" in md and "eps+*" in md and "finger margin*" in md and "name: gear1-bilevel-mass" in md
     assert "No replay" in md  # no trials.json: said, not drawn
 
     svg = write_report(gear1_run, "svg")

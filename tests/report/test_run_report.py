@@ -11,8 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import ROOT, solve
-from report_support import RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg
+from report_support import ROOT, RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg, solve
 
 from pivotspec.model import uncertainty_sets
 from pivotspec.report import write_report
