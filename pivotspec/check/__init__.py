@@ -6,10 +6,10 @@ Clarabel, HiGHS); the plan's constraints of eq. (13) are re-evaluated as residua
 MPEC computed is used as evidence: its own values are only compared against the re-solves.
 """
 
+from pivotspec.model import CERTIFICATE_FORMAT, PLAN_FILE, Certificate, Check, LPRecord, LPSolve, PlanInputError, load_plan, plan_problem
+
 from .certificate import CERTIFICATE_FILE, certify_plan, write_certificate
-from .inputs import PLAN_FILE, PlanInputError, load_plan, plan_problem
 from .lp import SOLVER_OPTIONS, SOLVERS, LPSolution, solve_lp
-from pivotspec.model import CERTIFICATE_FORMAT, Certificate, Check, LPRecord, LPSolve
 from .tolerances import MARGIN_TOLERANCE, residual_tolerances
 
 __all__ = [

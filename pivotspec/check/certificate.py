@@ -6,11 +6,10 @@ import logging
 from pathlib import Path
 from typing import Sequence
 
-from pivotspec.model import CERTIFICATE_FILE, Certificate, Plan
+from pivotspec.model import CERTIFICATE_FILE, Certificate, Plan, PlanInputError, plan_problem
 from pivotspec.outputfiles import write_text_atomic
 
 from . import lp
-from .inputs import PlanInputError, plan_problem
 from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
 from .executability import executability_checks
 from .residuals import plan_arrays, residual_checks

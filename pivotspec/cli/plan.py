@@ -11,6 +11,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out, print_spec_error
+from .report import draw_margin_figure
 
 SpecPath = Annotated[Path, typer.Argument(help="a spec file (YAML)", show_default=False)]
 ProfileOption = Annotated[str | None, typer.Option("--profile", "-p", help="solver profile in solvers/ (default: the spec's)")]
@@ -91,6 +92,7 @@ def compile_solve_command(
     out_dir: Annotated[Path | None, typer.Option("--out", "-o", help="parent folder of the run directory (default: the spec's output.dir)")] = None,
     profile: ProfileOption = None,
     check: Annotated[bool, typer.Option(help="certify the plan independently (CVXPY LP re-solves, residuals)")] = True,
+    figures: Annotated[bool, typer.Option(help="draw the margin figure into the run directory (report-margins.png)")] = True,
 ) -> None:
     """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""
     from pivotspec.api import run
@@ -118,6 +120,8 @@ def compile_solve_command(
             err.print(f"[bold red]FAILED[/] {escape(line)}")
         for line in cert.warnings:
             err.print(f"[yellow]warning[/] {escape(line)}")
+    if figures:
+        draw_margin_figure(result.path)
     out.print(f"run directory: {result.path}")
     if result.path.name.endswith(UNCERTIFIED):
         kept = result.path.with_name(result.path.name.removesuffix(UNCERTIFIED))

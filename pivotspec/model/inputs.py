@@ -1,4 +1,5 @@
-"""Reading a plan.json and rebuilding the task it claims to solve, with clear input errors.
+"""Reading a plan.json and rebuilding the task it claims to solve, with clear input errors (the
+checker, the report and the replay read plans through it).
 
 Everything that makes a plan *uncheckable* (a missing file, broken JSON, wrong types, missing keys,
 arrays whose lengths disagree with the spec's horizon, non-finite numbers) is a `PlanInputError`
@@ -11,14 +12,18 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import TypeVar
 
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from pivotspec.inputfiles import InputFileError, read_bytes_bounded
-from pivotspec.model import MARGIN_FIELDS, PLAN_FILE, PLAN_FORMAT, Plan, Problem, problem_from_spec
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
 
+from .plan import MARGIN_FIELDS, PLAN_FILE, Plan
+from .problem import Problem, problem_from_spec
+
+M = TypeVar("M", bound=BaseModel)
 #: plan.json read cap: a horizon-60 plan is 48 kB, so a horizon-2000 one about 2 MB; 64 MiB leaves room for hand-made ones
 MAX_PLAN_BYTES = 64 << 20
 
@@ -60,10 +65,11 @@ def _validation_lines(exc: ValidationError, prefix: str = "") -> list[str]:
     return lines
 
 
-def read_plan(path: Path) -> Plan:
-    """Parse and type-check a plan.json (strict types: a number written as a string is an error)."""
+def read_model(path: Path, model: type[M]) -> M:
+    """Parse and type-check a JSON file as the pydantic `model` (strict types: a number written as a
+    string is an error); PlanInputError naming the file and every defect."""
     try:
-        text = read_bytes_bounded(path, MAX_PLAN_BYTES, "plan.json").decode("utf-8")
+        text = read_bytes_bounded(path, MAX_PLAN_BYTES, path.name).decode("utf-8")
     except (InputFileError, UnicodeDecodeError) as exc:
         raise PlanInputError(str(path), [f"cannot read: {exc}"]) from None
     try:
@@ -74,12 +80,18 @@ def read_plan(path: Path) -> Plan:
         ) from None
     if not isinstance(data, dict):
         raise PlanInputError(str(path), [f"expected a JSON object, got {type(data).__name__}"])
-    if data.get("format", PLAN_FORMAT) != PLAN_FORMAT:  # another format's fields may mean other things
-        raise PlanInputError(str(path), [f"format {data['format']!r} is not {PLAN_FORMAT!r}, the only plan format this pivotspec reads"])
+    expected = model.model_fields["format"].default if "format" in model.model_fields else None
+    if expected and data.get("format", expected) != expected:  # another format's fields may mean other things
+        raise PlanInputError(str(path), [f"format {data['format']!r} is not {expected!r}, the only format of this file pivotspec reads"])
     try:
-        return Plan.model_validate_json(text, strict=True)
+        return model.model_validate_json(text, strict=True)
     except ValidationError as exc:
         raise PlanInputError(str(path), _validation_lines(exc)) from None
+
+
+def read_plan(path: Path) -> Plan:
+    """Parse and type-check a plan.json."""
+    return read_model(path, Plan)
 
 
 def load_plan(path: Path | str) -> tuple[Plan, Path]:
