@@ -56,14 +56,16 @@ def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path)
     ours = next(Path(sys.prefix).glob("lib/python*/site-packages"))
     (site / "deps.pth").write_text(f"{ours}\n")  # a plain path line: the editable install's own .pth is not run
     python = scratch / "bin" / "python"
-    install = subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--no-deps", str(wheel)],
-                             capture_output=True, text=True, timeout=600)  # fmt: skip
+    env = {**os.environ, "PYTHONPATH": ""}  # nothing but the scratch venv and its deps.pth
+    # --force-reinstall: through deps.pth pip also sees this venv's editable pivotspec of the same version
+    install = subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--no-deps",
+                              "--force-reinstall", str(wheel)], capture_output=True, text=True, env=env, timeout=600)  # fmt: skip
     assert install.returncode == 0, install.stderr[-2000:]
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
-    env = {**os.environ, "PYTHONPATH": ""}
     where = subprocess.run([str(python), "-c", "import pivotspec, pivotspec.paths as p; print(pivotspec.__file__); print(p.PROFILE_DIR)"],
                            capture_output=True, text=True, cwd=elsewhere, env=env, timeout=60)  # fmt: skip
+    assert where.returncode == 0, where.stderr[-2000:]
     package_file, profile_dir = where.stdout.split()
     assert str(site) in package_file and Path(profile_dir, "pivoting.yaml").is_file()
     run = subprocess.run([str(python), "-m", "pivotspec", "compile-solve", str(ROOT / "specs/peg2-bilevel-mass.yaml"), "--out", "runs"],
