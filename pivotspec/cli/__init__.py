@@ -9,6 +9,7 @@ import typer
 
 from .check import check_command
 from .plan import compile_command, compile_solve_command
+from .replay import replay_command
 from .specs import schema_command, show_command, validate_command
 
 app = typer.Typer(
@@ -24,6 +25,7 @@ app.command("schema")(schema_command)
 app.command("compile-solve")(compile_solve_command)
 app.command("compile")(compile_command)
 app.command("check")(check_command)
+app.command("replay")(replay_command)
 
 
 def main() -> None:

@@ -1,0 +1,130 @@
+"""`pivotspec replay RUN_DIR`: seeded PyBullet trials of a certified plan, judged; trials.json."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+from .console import EXIT_BAD_INPUT, err, out
+
+MU_PAIRS = ("wall", "floor", "finger")
+
+
+def _fail(message: str) -> None:
+    err.print(f"[bold red]error[/] {escape(message)}")
+    raise typer.Exit(EXIT_BAD_INPUT)
+
+
+def parse_mu(text: str | None) -> dict[str, float]:
+    """`wall=0.3,floor=0.3,finger=0.8` (any subset) -> {pair: mu}; ValueError saying what is expected."""
+    if not text:
+        return {}
+    out: dict[str, float] = {}
+    for item in text.split(","):
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or name not in MU_PAIRS:
+            raise ValueError(f"--true-mu: expected pair=value with pair one of {', '.join(MU_PAIRS)}, got {item!r}")
+        try:
+            mu = float(value)
+        except ValueError:
+            raise ValueError(f"--true-mu: {name}: expected a number, got {value!r}") from None
+        if not mu >= 0:
+            raise ValueError(f"--true-mu: {name}: a friction coefficient must be >= 0, got {mu}")
+        out[name] = mu
+    return out
+
+
+def parse_quantity(text: str, dimension: str, option: str) -> float:
+    """A number (SI) or a quantity with units (`140g`, `0.05 N`) -> SI float; ValueError naming the option."""
+    from pivotspec.spec.units import to_si
+
+    try:
+        return float(text)
+    except ValueError:
+        pass
+    try:
+        return to_si(text, dimension)
+    except ValueError as exc:
+        raise ValueError(f"{option}: {exc}") from None
+
+
+def parse_com(text: str | None) -> tuple[float, float]:
+    """`dx,dy` CoM shift in the body frame, lengths with units (`2mm,0`) or metres -> (m, m)."""
+    if not text:
+        return (0.0, 0.0)
+    parts = text.split(",")
+    if len(parts) != 2:
+        raise ValueError(f"--true-com: expected dx,dy (e.g. '2mm,-1mm'), got {text!r}")
+    dx, dy = (parse_quantity(p.strip(), "length", "--true-com") for p in parts)
+    return dx, dy
+
+
+def _table(payload: dict) -> Table:
+    s = payload["summary"]
+    table = Table(title=f"replay of {payload['plan']} ({payload['config']['finger']} finger, profile "
+                        f"{payload['config']['profile']['name']}): {s['successes']}/{s['trials']} succeeded", title_justify="left")
+    for col in ("seed", "result", "reason", "at [s]", "theta max [deg]", "finger force rms / peak err", "mu wall/floor/finger"):
+        table.add_column(col, overflow="fold")
+    for r in payload["trials"]:
+        tp, ff = r["true_params"], r["finger_force"]
+        result = "[green]success[/]" if r["success"] else "[bold red]failed[/]"
+        at = "" if r["time_of_failure"] is None else f"{r['time_of_failure']:.2f}"
+        table.add_row(str(r["seed"]), result, r["reason"] or "", at, f"{r['theta_max_deg']:.1f}",
+                      f"{100 * ff['rms_relative']:.1f} % / {ff['peak_error']:.2f} N",
+                      f"{tp['mu_wall']:.3f}/{tp['mu_floor']:.3f}/{tp['mu_finger']:.3f}")
+    return table
+
+
+def replay_command(
+    run_dir: Annotated[Path, typer.Argument(help="a run directory holding plan.json and certificate.json", show_default=False)],
+    trials: Annotated[int, typer.Option("--trials", "-n", min=1, help="number of seeded trials")] = 1,
+    seed: Annotated[int, typer.Option("--seed", help="trial i uses seed S + i")] = 0,
+    true_mass: Annotated[str | None, typer.Option("--true-mass", help="simulated mass, e.g. 140g (default: the plan's)")] = None,
+    true_com: Annotated[str | None, typer.Option("--true-com", help="CoM shift dx,dy in the body frame, e.g. 2mm,0")] = None,
+    true_mu: Annotated[str | None, typer.Option("--true-mu", help="simulated frictions, e.g. wall=0.3,floor=0.3,finger=0.8")] = None,
+    mu_noise: Annotated[float, typer.Option("--mu-noise", min=0, help="relative friction error (std) per pair and trial")] = 0.0,
+    force_noise: Annotated[str, typer.Option("--force-noise", help="finger-force noise per axis (std), e.g. 0.05N")] = "0",
+    record: Annotated[Path | None, typer.Option("--record", help="MCAP recording (FILE-<seed>.mcap for several trials)")] = None,
+    workers: Annotated[int | None, typer.Option("--workers", "-j", min=1, help="parallel processes (default: CPU count)")] = None,
+    finger: Annotated[str, typer.Option("--finger", help="floating (gantry fingertip) or iiwa (torque-controlled arm)")] = "floating",
+    profile: Annotated[str, typer.Option("--profile", help="replay profile (pivotspec/replay/profiles) or a YAML file")] = "default",
+    force: Annotated[bool, typer.Option("--force", help="replay a plan that is not certified")] = False,
+) -> None:
+    """Replay a plan in PyBullet on a part whose true parameters may differ from the planned ones."""
+    from pydantic import ValidationError
+
+    from pivotspec.replay import FINGERS, Perturbation, ReplayInputError, load_replay_profile, load_run, replay_run
+
+    if finger not in FINGERS:
+        _fail(f"--finger: expected one of {', '.join(FINGERS)}, got {finger!r}")
+    try:
+        prof = load_replay_profile(profile)
+        mass = None if true_mass is None else parse_quantity(true_mass, "mass", "--true-mass")
+        pert = Perturbation(mass=mass, com=parse_com(true_com), mu=parse_mu(true_mu), mu_noise=mu_noise,
+                            force_noise=parse_quantity(force_noise, "force", "--force-noise"))
+        run = load_run(run_dir)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        _fail(f"replay profile {profile}: {'.'.join(str(x) for x in first['loc'])}: {first['msg']}")
+    except (ValueError, ReplayInputError) as exc:
+        _fail(str(exc))
+    if pert.mass is not None and not pert.mass > 0:
+        _fail(f"--true-mass: must be > 0, got {true_mass!r}")
+    if pert.force_noise < 0:
+        _fail(f"--force-noise: must be >= 0, got {force_noise!r}")
+    if run.verdict != "certified" and not force:
+        _fail(f"{run_dir}: the plan is not certified (certificate verdict: {run.verdict or 'no certificate.json'}); "
+              "run `pivotspec check` on it, or pass --force to replay it anyway")
+    payload = replay_run(run, trials, seed, finger, prof, pert, record, workers or os.cpu_count() or 1)
+    out.print(_table(payload))
+    s = payload["summary"]
+    reasons = ", ".join(f"{k} {v}" for k, v in s["reasons"].items()) or "none"
+    out.print(f"{s['successes']}/{s['trials']} succeeded; failures: {reasons}; "
+              f"{s['sim_seconds_per_wall_second_per_core']:.2f} simulated s per wall s per core")
+    err.print(f"wrote {escape(str(run_dir / 'trials.json'))}")

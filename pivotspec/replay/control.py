@@ -1,0 +1,129 @@
+"""The reference finger controller: planned force feed-forward + Cartesian impedance + force loop.
+
+Every step, at the measured angle theta:
+  f = f_plan(theta) + K (x_target - x_tip) - D v_tip + f_loop (+ force noise)
+where f_plan is the plan's finger force at theta (feed-forward), x_target the fingertip centre at
+the plan's contact point a `lead_deg` ahead (contact point + radius along the far face's outward
+normal), K stiff along the planned force and soft across it for the arm, isotropic for the
+floating finger (replay-notes), and f_loop an optional PI on the measured contact force.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pivotspec import mechanics
+from pivotspec.mechanics import Geometry
+
+from .profiles import ForceLoop, ReplayProfile
+from .schedule import PlanPoint, PlanSchedule
+
+
+def to_world3(xy) -> np.ndarray:
+    """Plan world (x, y) -> PyBullet world (x, 0, z)."""
+    return np.array([xy[0], 0.0, xy[1]])
+
+
+def tip_target(geom: Geometry, theta: float, p_y: float, radius: float, edge_margin: float = 0.0) -> np.ndarray:
+    """Sphere centre touching the far face at p_y [m] when the part is at theta [rad] with B on the
+    floor and A on the wall (model.md 1.3): P + radius along +x_B. p_y is kept `edge_margin` inside
+    the face's edges."""
+    margin = min(edge_margin, geom.w_F / 2)
+    p_y = min(max(p_y, margin), geom.w_F - margin)
+    P = mechanics.world_positions(geom, theta, p_y).P
+    return to_world3((float(P[0]) + radius * math.cos(theta), float(P[1]) + radius * math.sin(theta)))
+
+
+@dataclass(frozen=True)
+class Stiffness:
+    """Impedance gains: along / across the planned force in the plane, out of plane [N/m]; damping [N s/m]."""
+
+    along: float
+    across: float
+    out_of_plane: float
+    damping: float
+    out_of_plane_damping: float
+
+    def matrix(self, direction: np.ndarray) -> np.ndarray:
+        """3 x 3 stiffness with `along` on the in-plane unit `direction` (x, 0, z)."""
+        u = direction / max(np.linalg.norm(direction), 1e-12)
+        v = np.array([-u[2], 0.0, u[0]])
+        y = np.array([0.0, 1.0, 0.0])
+        return self.along * np.outer(u, u) + self.across * np.outer(v, v) + self.out_of_plane * np.outer(y, y)
+
+
+def stiffness_of(profile: ReplayProfile, finger: str) -> Stiffness:
+    """The impedance of the named finger from the profile."""
+    if finger == "floating":
+        f = profile.floating
+        return Stiffness(f.stiffness, f.stiffness, f.out_of_plane_stiffness, f.damping, f.out_of_plane_damping)
+    a = profile.iiwa
+    return Stiffness(a.stiffness_along, a.stiffness_across, a.stiffness_out_of_plane, a.damping, a.damping)
+
+
+class LowPass:
+    """First-order low-pass of a vector at cutoff `hz`, sampled every `dt` s."""
+
+    def __init__(self, hz: float, dt: float, size: int = 2):
+        self.alpha = 1.0 - math.exp(-2 * math.pi * hz * dt)
+        self.value = np.zeros(size)
+
+    def __call__(self, x) -> np.ndarray:
+        self.value = self.value + self.alpha * (np.asarray(x, dtype=float) - self.value)
+        return self.value
+
+
+class ForcePI:
+    """PI on the in-plane finger-force error (planned - measured, force on the part), only in contact."""
+
+    def __init__(self, cfg: ForceLoop, dt: float):
+        self.cfg, self.dt = cfg, dt
+        self.filter = LowPass(cfg.cutoff_hz, dt)
+        self.integral = np.zeros(2)
+
+    def __call__(self, planned: np.ndarray, measured: np.ndarray, in_contact: bool) -> np.ndarray:
+        if not self.cfg.enabled:
+            return np.zeros(2)
+        err = planned - self.filter(measured)
+        if in_contact:
+            cap = self.cfg.integrator_cap
+            self.integral = np.clip(self.integral + self.cfg.ki * err * self.dt, -cap, cap)
+        return self.cfg.kp * err + self.integral
+
+
+class FingerController:
+    """Desired fingertip force (PyBullet world, N) from the plan at the measured angle."""
+
+    def __init__(self, schedule: PlanSchedule, profile: ReplayProfile, finger: str):
+        self.schedule, self.profile = schedule, profile
+        self.geom, self.mu_P = schedule.prob.geom, schedule.prob.mu_P
+        self.gains = stiffness_of(profile, finger)
+        self.lead = math.radians(profile.schedule.lead_deg)
+        self.loop = ForcePI(profile.force_loop, profile.engine.time_step)
+        self.radius = profile.fingertip_radius
+
+    def _feed_forward(self, now: PlanPoint, theta: float) -> np.ndarray:
+        """The planned finger force (world x, y) at the measured angle, with its tangential part
+        clipped to `cone_fraction` of the plan's cone: a plan at the cone's edge would slide the finger."""
+        limit = self.profile.schedule.cone_fraction * self.mu_P * now.f_nP
+        f_t = min(max(now.f_tP, -limit), limit)
+        return np.asarray(mechanics.finger_force(theta, now.f_nP, f_t), dtype=float)
+
+    def command(self, theta: float, tip_pos: np.ndarray, tip_vel: np.ndarray, measured_xy: np.ndarray,
+                in_contact: bool, noise_xy: np.ndarray) -> tuple[np.ndarray, PlanPoint, np.ndarray]:
+        """(force on the fingertip, the plan point used for feed-forward, the impedance target)."""
+        now = self.schedule.at(theta)
+        # the drive: where the planned contact point (at the present p_y) will be `lead` further on
+        ahead = min(theta + self.lead, self.schedule.theta_goal)
+        target = tip_target(self.geom, ahead, now.p_y, self.radius, self.profile.schedule.edge_margin)
+        f_plan = self._feed_forward(now, theta)
+        K = self.gains.matrix(to_world3(f_plan))
+        D = np.diag([self.gains.damping, self.gains.out_of_plane_damping, self.gains.damping])
+        loop = self.loop(f_plan, measured_xy + noise_xy, in_contact)
+        # noise acts through the force loop when it runs, on the command otherwise (docs/replay.md)
+        extra = loop if self.profile.force_loop.enabled else noise_xy
+        force = to_world3(f_plan + extra) + K @ (target - tip_pos) - D @ tip_vel
+        return force, now, target

@@ -1,0 +1,78 @@
+"""The plan as a function of the measured angle theta (replay-notes: schedule by angle, not clock).
+
+A plan's theta is non-decreasing (omega >= 0), so theta -> knot index is a monotone map; on a
+plateau (knots at one angle) the schedule moves on to the plateau's last knot, so a plan that
+slides the finger before turning asks for the slid position as soon as the part moves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pivotspec import mechanics
+from pivotspec.model import Plan, Problem, problem_from_spec
+from pivotspec.spec import Spec
+
+
+@dataclass(frozen=True)
+class PlanPoint:
+    """The plan at one (fractional) knot s: forces [N] on the part, world positions [m] (x, y)."""
+
+    s: float
+    theta: float
+    p_y: float
+    f_nP: float
+    f_tP: float
+    f_nA: float
+    f_nB: float
+    f_P: tuple[float, float]  # finger force on the part, world (x, y) [N]
+    P: tuple[float, float]  # contact point, world [m]
+
+
+class PlanSchedule:
+    """Interpolates a plan's knots at a measured angle."""
+
+    def __init__(self, plan: Plan, prob: Problem | None = None):
+        self.plan = plan
+        self.prob = prob or problem_from_spec(Spec.model_validate(plan.spec))
+        k = plan.knots
+        self.theta = np.maximum.accumulate(np.asarray(k.theta, dtype=float))
+        n = len(self.theta)
+        # strictly increasing abscissa: plateaus are ordered by knot, and np.interp's "right" value at
+        # a tie picks the plateau's last knot
+        self._x = self.theta + np.arange(n) * 1e-9
+        self._index = np.arange(n, dtype=float)
+        self._columns = {name: np.asarray(getattr(k, name), dtype=float) for name in ("p_y", "f_nP", "f_tP", "f_nA", "f_nB")}
+        self.duration = float(k.t[-1])
+
+    @property
+    def theta_goal(self) -> float:
+        return float(self.theta[-1])
+
+    def knot_at(self, theta: float) -> float:
+        """Fractional knot index reached at angle theta [rad] (clipped to 0..N)."""
+        x = self._x
+        if theta >= x[-1]:
+            return float(self._index[-1])
+        # the last knot whose angle is <= theta, then linear within the next interval
+        i = int(np.searchsorted(x, theta + 1e-9 * len(x), side="right")) - 1
+        i = max(i, 0)
+        if i >= len(x) - 1:
+            return float(i)
+        frac = (theta - self.theta[i]) / max(self.theta[i + 1] - self.theta[i], 1e-12)
+        return float(i + min(max(frac, 0.0), 1.0))
+
+    def at_knot(self, s: float) -> PlanPoint:
+        """The plan at fractional knot s: linear interpolation between its two knots."""
+        s = min(max(s, 0.0), float(self._index[-1]))
+        v = {name: float(np.interp(s, self._index, col)) for name, col in self._columns.items()}
+        theta = float(np.interp(s, self._index, self.theta))
+        f_x, f_y = mechanics.finger_force(theta, v["f_nP"], v["f_tP"])
+        P = mechanics.world_positions(self.prob.geom, theta, v["p_y"]).P
+        return PlanPoint(s=s, theta=theta, f_P=(float(f_x), float(f_y)), P=(float(P[0]), float(P[1])), **v)
+
+    def at(self, theta: float) -> PlanPoint:
+        """The plan at a measured angle theta [rad]."""
+        return self.at_knot(self.knot_at(theta))

@@ -1,0 +1,148 @@
+"""One seeded replay trial: perturb the true parameters, simulate, judge (deterministic per seed).
+
+A trial's randomness comes only from `numpy.random.SeedSequence(seed)` (friction errors, force
+noise) and each trial opens its own `p.DIRECT` connection with deterministic overlapping pairs, so
+the same seed gives the same result in any process (tests/replay checks it across processes).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from pivotspec.model import Plan, problem_from_spec
+from pivotspec.spec import Spec
+
+from .control import FingerController, tip_target
+from .judge import ReplayJudge
+from .profiles import ReplayProfile
+from .scene import Scene, TrueParams, make_client
+from .schedule import PlanSchedule
+
+FINGERS = ("floating", "iiwa")
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    """What the trial changes from the plan (None: the plan's own value)."""
+
+    mass: float | None = None  # true mass [kg]
+    com: tuple[float, float] = (0.0, 0.0)  # CoM shift in the body frame (x_B, y_B) [m]
+    mu: dict[str, float] = field(default_factory=dict)  # true pair coefficients: wall, floor, finger
+    mu_noise: float = 0.0  # relative friction error: each mu times (1 + N(0, sigma)) per trial
+    force_noise: float = 0.0  # finger-force noise, N per axis (std), white per step, 50 Hz filtered
+    withdraw_at_deg: float | None = None  # test hook: the finger lets go (force 0) and backs off at this angle
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    """Everything a worker needs: the plan (JSON text), the trial's seed and settings."""
+
+    plan_json: str
+    seed: int
+    finger: str
+    profile: ReplayProfile
+    perturbation: Perturbation = Perturbation()
+    record: str | None = None  # MCAP path
+    record_hz: float = 100.0
+
+
+def true_params(plan_spec: Spec, pert: Perturbation, rng: np.random.Generator) -> TrueParams:
+    """The simulated mass, CoM and frictions: the given values (or the plan's), then friction error."""
+    c = plan_spec.contacts
+    nominal = {"wall": c.wall.mu, "floor": c.floor.mu, "finger": c.finger.mu} | pert.mu
+    factors = 1.0 + pert.mu_noise * rng.standard_normal(3) if pert.mu_noise > 0 else np.ones(3)
+    mu = {k: float(max(0.01, v * f)) for (k, v), f in zip(sorted(nominal.items()), factors)}
+    mass = pert.mass if pert.mass is not None else plan_spec.object.mass
+    return TrueParams(mass=float(mass), com_dx=pert.com[0], com_dy=pert.com[1],
+                      mu_wall=mu["wall"], mu_floor=mu["floor"], mu_finger=mu["finger"])
+
+
+def make_finger(kind: str, scene: Scene, profile: ReplayProfile, start: np.ndarray):
+    if kind == "floating":
+        from .fingers import FloatingFinger
+
+        return FloatingFinger(scene, profile, start)
+    from .iiwa import IiwaFinger
+
+    return IiwaFinger(scene, profile, start)
+
+
+def run_trial(ts: TrialSpec) -> dict:
+    """Simulate one trial and return its trials.json record."""
+    wall0 = time.perf_counter()
+    plan = Plan.model_validate_json(ts.plan_json)
+    spec = Spec.model_validate(plan.spec)
+    prob = problem_from_spec(spec)
+    sched = PlanSchedule(plan, prob)
+    rng = np.random.default_rng(np.random.SeedSequence(ts.seed))
+    true = true_params(spec, ts.perturbation, rng)
+    eng = ts.profile.engine
+    dt = eng.time_step
+    bc = make_client(eng)
+    try:
+        scene = Scene(bc, prob.geom, spec.object.depth, true, theta0=prob.theta_start)
+        start = tip_target(prob.geom, prob.theta_start, prob.p_y_start, ts.profile.fingertip_radius, ts.profile.schedule.edge_margin)
+        finger = make_finger(ts.finger, scene, ts.profile, start)
+        ctrl = FingerController(sched, ts.profile, ts.finger)
+        t_max = ts.profile.judge.time_factor * sched.duration + 2.0
+        judge = ReplayJudge(ts.profile.judge, prob.geom, sched.theta_goal, t_max, dt)
+        recorder = None
+        if ts.record:
+            from .record import Recorder
+
+            recorder = Recorder(Path(ts.record), scene, finger, prob, ts.record_hz)
+        steps = _simulate(ts, scene, finger, ctrl, judge, rng, recorder, dt)
+        if recorder is not None:
+            recorder.close(judge)
+    finally:
+        bc.disconnect()
+    wall = time.perf_counter() - wall0
+    sim_time = steps * dt
+    return {
+        "seed": ts.seed,
+        "finger": ts.finger,
+        "profile": ts.profile.name,
+        **judge.verdict(),
+        "true_params": asdict(true),
+        "sim_time": round(sim_time, 4),
+        "wall_time": round(wall, 3),
+    }
+
+
+def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, judge: ReplayJudge,
+              rng: np.random.Generator, recorder, dt: float) -> int:
+    """The control loop at the engine's step; returns the number of steps simulated."""
+    dist = ts.profile.judge.contact_distance
+    sigma = ts.perturbation.force_noise
+    withdraw = None if ts.perturbation.withdraw_at_deg is None else math.radians(ts.perturbation.withdraw_at_deg)
+    bodies = {"wall": scene.wall, "floor": scene.floor, "finger": finger.body}
+    released: np.ndarray | None = None
+    step = 0
+    while not judge.done:
+        t = step * dt
+        part = scene.part_state()
+        contacts = {name: scene.contacts(body, dist) for name, body in bodies.items()}
+        tip = finger.tip()
+        noise = sigma * rng.standard_normal(2) if sigma > 0 else np.zeros(2)
+        measured = np.asarray(contacts["finger"].force)
+        force, planned, target = ctrl.command(part.theta, tip.pos, tip.vel, measured, contacts["finger"].count > 0, noise)
+        if withdraw is not None and (released is not None or part.theta >= withdraw):
+            released = tip.pos + np.array([0.03, 0.0, 0.0]) if released is None else released
+            target = released
+            force = 30.0 * (released - tip.pos) - 2.0 * tip.vel  # back off and hold
+        finger.apply(force)
+        judge.update(t, part, contacts, planned)
+        if recorder is not None:
+            recorder.log(t, part, contacts, planned, target, judge)
+        scene.step()
+        step += 1
+    return step
+
+
+def with_seed(ts: TrialSpec, seed: int) -> TrialSpec:
+    return replace(ts, seed=seed)

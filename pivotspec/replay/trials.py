@@ -1,0 +1,144 @@
+"""Seeded replay trials of a run directory's plan, in parallel processes; `trials.json`.
+
+Trial i uses seed `seed + i` (rerun it alone with `--seed seed+i --trials 1`). Workers are
+separate processes, each trial a fresh PyBullet connection, so results do not depend on which
+worker ran a trial or in which order.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import statistics
+import tempfile
+import time
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from pivotspec.model import Plan
+
+from .profiles import ReplayProfile
+from .trial import Perturbation, TrialSpec, run_trial
+
+TRIALS_FILE = "trials.json"
+TRIALS_FORMAT = "pivotspec-trials/1"
+
+
+class ReplayInputError(ValueError):
+    """Bad input to a replay (exit code 2): what is wrong, and where."""
+
+
+@dataclass(frozen=True)
+class RunPlan:
+    """A run directory's plan (JSON text, parsed) and its certificate verdict (None: no certificate)."""
+
+    path: Path
+    plan_json: str
+    plan: Plan
+    verdict: str | None
+
+
+def load_run(run_dir: Path) -> RunPlan:
+    """Read `plan.json` and `certificate.json` of a run directory; ReplayInputError if unusable."""
+    plan_file = run_dir / "plan.json"
+    if not run_dir.is_dir():
+        raise ReplayInputError(f"{run_dir}: not a run directory (expected a folder holding plan.json)")
+    try:
+        text = plan_file.read_text()
+        plan = Plan.model_validate_json(text)
+    except OSError as exc:
+        raise ReplayInputError(f"{plan_file}: cannot read: {exc.strerror or exc}") from None
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        where = ".".join(str(x) for x in first["loc"])
+        raise ReplayInputError(f"{plan_file}: not a pivotspec plan: {where}: {first['msg']}") from None
+    if plan.status != "optimal":
+        raise ReplayInputError(f"{plan_file}: the solve did not succeed (status {plan.status!r}); nothing to replay")
+    verdict = None
+    cert = run_dir / "certificate.json"
+    if cert.exists():
+        try:
+            verdict = json.loads(cert.read_text()).get("verdict")
+        except (OSError, ValueError, AttributeError) as exc:
+            raise ReplayInputError(f"{cert}: cannot read the certificate: {exc}") from None
+    return RunPlan(run_dir, text, plan, verdict)
+
+
+def record_path(record: Path | None, seed: int, n: int) -> str | None:
+    """The MCAP file of one trial: the given file for a single trial, `<stem>-<seed>.mcap` for several."""
+    if record is None:
+        return None
+    return str(record if n == 1 else record.with_name(f"{record.stem}-{seed}{record.suffix or '.mcap'}"))
+
+
+def trial_specs(run: RunPlan, trials: int, seed: int, finger: str, profile: ReplayProfile, pert: Perturbation,
+                record: Path | None = None) -> list[TrialSpec]:
+    base = TrialSpec(plan_json=run.plan_json, seed=seed, finger=finger, profile=profile, perturbation=pert)
+    return [replace(base, seed=seed + i, record=record_path(record, seed + i, trials)) for i in range(trials)]
+
+
+def run_specs(specs: list[TrialSpec], workers: int) -> tuple[list[dict], float]:
+    """Run trials (in `workers` processes when > 1); results in seed order and the wall time [s]."""
+    t0 = time.perf_counter()
+    if workers <= 1 or len(specs) == 1:
+        results = [run_trial(s) for s in specs]
+    else:
+        with ProcessPoolExecutor(max_workers=min(workers, len(specs))) as pool:
+            results = list(pool.map(run_trial, specs))
+    return results, time.perf_counter() - t0
+
+
+def summarize(results: list[dict], wall: float, workers: int) -> dict:
+    """Success count, reasons of failure, finger-force tracking and replay speed."""
+    n = len(results)
+    ok = sum(r["success"] for r in results)
+    sim = sum(r["sim_time"] for r in results)
+    cpu = sum(r["wall_time"] for r in results)
+    rel = [r["finger_force"]["rms_relative"] for r in results if r["finger_force"]["rms_relative"] == r["finger_force"]["rms_relative"]]
+    return {
+        "trials": n,
+        "successes": ok,
+        "success_rate": ok / n if n else 0.0,
+        "reasons": dict(Counter(r["reason"] for r in results if not r["success"])),
+        "finger_force_rms_relative_median": statistics.median(rel) if rel else None,
+        "finger_force_within_tolerance": sum(r["finger_force"]["within_tolerance"] for r in results),
+        "sim_seconds_per_wall_second_per_core": sim / cpu if cpu else None,
+        "wall_time": round(wall, 3),
+        "workers": workers,
+    }
+
+
+def write_trials(run_dir: Path, payload: dict) -> Path:
+    """trials.json in the run directory, written to a temporary file and renamed into place."""
+    path = run_dir / TRIALS_FILE
+    fd, tmp = tempfile.mkstemp(prefix=".trials.", suffix=".json", dir=run_dir)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            json.dump(payload, fh, indent=1)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return path
+
+
+def replay_run(run: RunPlan, trials: int, seed: int, finger: str, profile: ReplayProfile, pert: Perturbation,
+               record: Path | None = None, workers: int = 1, write: bool = True) -> dict:
+    """Run the trials of one plan and (optionally) write trials.json; returns its content."""
+    results, wall = run_specs(trial_specs(run, trials, seed, finger, profile, pert, record), workers)
+    payload = {
+        "format": TRIALS_FORMAT,
+        "plan": run.plan.spec.get("name"),
+        "certificate": run.verdict,
+        "config": {"trials": trials, "seed": seed, "finger": finger, "profile": profile.model_dump(),
+                   "perturbation": asdict(pert), "record": None if record is None else str(record)},
+        "trials": results,
+        "summary": summarize(results, wall, workers),
+    }
+    if write:
+        write_trials(run.path, payload)
+    return payload
