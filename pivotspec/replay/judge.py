@@ -72,10 +72,12 @@ class ReplayJudge:
         self.alpha = 1.0 - math.exp(-dt / cfg.filter_tau)
         self.tracking = Tracking()
         self.stop_t: float | None = None
+        self.t = 0.0
 
     @property
     def done(self) -> bool:
-        return self.stop_t is not None
+        """The verdict is settled: goal reached, or `dropped_window` s after the first failure."""
+        return self.stop_t is not None and self.t >= self.stop_t
 
     def _event(self, kind: str, t: float, theta: float, detail: str = "") -> None:
         if any(e.kind == kind for e in self.events):
@@ -96,6 +98,7 @@ class ReplayJudge:
 
     def update(self, t: float, part: PartState, contacts: dict[str, ContactSum], planned: PlanPoint) -> None:
         cfg, th = self.cfg, part.theta
+        self.t = t
         self._track(contacts, planned)
         for name in CONTACTS:
             if contacts[name].count:
