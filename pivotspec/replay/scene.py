@@ -150,25 +150,34 @@ class Scene:
         return PartState(theta=theta, B=(float(origin[0]), float(origin[2])), tilt=tilt, R=R, origin=origin,
                          omega=-float(ang[1]))
 
-    def contacts(self, other: int, max_distance: float) -> ContactSum:
-        """Contacts of the part with `other` closer than `max_distance`, with the force on the part.
+    def contacts(self, others: dict[str, int], max_distance: float) -> dict[str, ContactSum]:
+        """Contacts of the part with each named body closer than `max_distance`, with the force on the part.
 
-        Queried in Bullet's storage order (lower body id first, as `deterministicOverlappingPairs`
-        sorts them): then normalOnB points from B toward A and the friction directions go with it,
-        so the force on A is fn n + f1 d1 + f2 d2. In the other order the normal flips but the
-        friction directions do not (replay-notes); tests/replay checks the balance.
+        Read from the unfiltered `getContactPoints()`, which lists points in Bullet's storage order
+        (A, B): there normalOnB points from B toward A and the friction directions go with it, so the
+        force on A is fn n + f1 d1 + f2 d2 and on B its opposite. A query naming the bodies flips
+        the normal to the named order but not the friction directions (replay-notes), and the
+        storage order changes from scene to scene; tests/replay checks the force balance.
         """
-        first, second = sorted((self.part, other))
-        sign = 1.0 if first == self.part else -1.0
-        pts = [c for c in self.bc.getContactPoints(bodyA=first, bodyB=second) if c[8] < max_distance]
-        fx = fz = fn = 0.0
-        for c in pts:
+        names = {body: name for name, body in others.items()}
+        acc = {name: [0, 0.0, 0.0, 0.0, []] for name in others}
+        for c in self.bc.getContactPoints():
+            if c[8] >= max_distance:
+                continue
+            if c[1] == self.part and c[2] in names:
+                name, sign, on_part = names[c[2]], 1.0, c[5]
+            elif c[2] == self.part and c[1] in names:
+                name, sign, on_part = names[c[1]], -1.0, c[6]
+            else:
+                continue
             n, d1, d2 = c[7], c[11], c[13]
-            fn += c[9]
-            fx += sign * (c[9] * n[0] + c[10] * d1[0] + c[12] * d2[0])
-            fz += sign * (c[9] * n[2] + c[10] * d1[2] + c[12] * d2[2])
-        on_part = 5 if first == self.part else 6
-        return ContactSum(count=len(pts), normal=fn, force=(fx, fz), points=tuple(tuple(c[on_part]) for c in pts))
+            a = acc[name]
+            a[0] += 1
+            a[1] += c[9]
+            a[2] += sign * (c[9] * n[0] + c[10] * d1[0] + c[12] * d2[0])
+            a[3] += sign * (c[9] * n[2] + c[10] * d1[2] + c[12] * d2[2])
+            a[4].append(tuple(on_part))
+        return {name: ContactSum(count=a[0], normal=a[1], force=(a[2], a[3]), points=tuple(a[4])) for name, a in acc.items()}
 
     def step(self) -> None:
         self.bc.stepSimulation()

@@ -126,7 +126,7 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, judge
     while not judge.done:
         t = step * dt
         part = scene.part_state()
-        contacts = {name: scene.contacts(body, dist) for name, body in bodies.items()}
+        contacts = scene.contacts(bodies, dist)
         tip = finger.tip()
         noise = sigma * rng.standard_normal(2) if sigma > 0 else np.zeros(2)
         measured = np.asarray(contacts["finger"].force)

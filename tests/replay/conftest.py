@@ -1,0 +1,57 @@
+"""Fixtures of the replay tests: the gear-1 bilevel-mass plan, solved once per session (real IPOPT)."""
+
+from __future__ import annotations
+
+import fcntl
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from pivotspec.replay import load_replay_profile, load_run
+
+REPO = Path(__file__).resolve().parents[2]
+SPEC = REPO / "specs" / "gear1-bilevel-mass.yaml"
+
+
+def _solve_once(tmp_path_factory) -> Path:
+    """Compile-solve-check the spec once, also under pytest-xdist (first worker solves, the others wait)."""
+    from pivotspec.api import run
+    from pivotspec.spec import load_spec
+
+    shared = os.environ.get("PYTEST_XDIST_WORKER")
+    root = tmp_path_factory.getbasetemp().parent if shared else tmp_path_factory.getbasetemp()
+    out = root / "replay-runs"
+    with open(root / "replay-runs.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        done = sorted(out.glob("gear1-bilevel-mass-*/plan.json"))
+        if not done:
+            result = run(load_spec(SPEC), out=out)
+            assert result.certificate is not None and result.certificate.verdict == "certified"
+            return result.path
+    return done[0].parent
+
+
+@pytest.fixture(scope="session")
+def gear1_dir(tmp_path_factory) -> Path:
+    """The certified run directory of specs/gear1-bilevel-mass.yaml (read-only: copy before writing)."""
+    return _solve_once(tmp_path_factory)
+
+
+@pytest.fixture
+def gear1_copy(gear1_dir, tmp_path) -> Path:
+    """A private copy of the run directory, for tests that write trials.json or edit the certificate."""
+    dest = tmp_path / gear1_dir.name
+    shutil.copytree(gear1_dir, dest)
+    return dest
+
+
+@pytest.fixture(scope="session")
+def gear1_run(gear1_dir):
+    return load_run(gear1_dir)
+
+
+@pytest.fixture(scope="session")
+def profile():
+    return load_replay_profile("default")
