@@ -1,0 +1,90 @@
+"""Seeded trials: same seed, same result in any process; different seeds differ; the CLI."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+from typer.testing import CliRunner
+
+from pivotspec.cli import app
+from pivotspec.replay import Perturbation, load_run, run_specs, trial_specs
+
+NOISY = Perturbation(mu_noise=0.1, force_noise=0.05)
+STABLE = ("success", "reason", "time_of_failure", "theta_max_deg", "time_to_goal", "events", "finger_force",
+          "contact_forces", "p_y", "true_params", "sim_time")
+
+
+def _stable(result: dict) -> dict:
+    return {k: result[k] for k in STABLE}
+
+
+def test_same_seed_same_result_across_processes_and_seeds_differ(gear1_run, profile):
+    specs = trial_specs(gear1_run, 2, 11, "floating", profile, NOISY)
+    here, _ = run_specs(specs, workers=1)
+    again, _ = run_specs([specs[0], specs[1], specs[0]], workers=2)  # other processes, other order
+    assert [_stable(r) for r in again] == [_stable(here[0]), _stable(here[1]), _stable(here[0])]
+    a, b = here
+    assert a["seed"] == 11 and b["seed"] == 12
+    assert a["true_params"] != b["true_params"]
+    assert (a["sim_time"], a["finger_force"]["rms_error"]) != (b["sim_time"], b["finger_force"]["rms_error"])
+
+
+def _cli(*args: str):
+    return CliRunner().invoke(app, list(args))
+
+
+def test_replay_command_writes_trials_json(gear1_copy):
+    res = _cli("replay", str(gear1_copy), "--trials", "2", "--seed", "5", "--mu-noise", "0.05", "--force-noise", "0.02N",
+               "--workers", "2")
+    assert res.exit_code == 0, res.output
+    data = json.loads((gear1_copy / "trials.json").read_text())
+    assert data["format"] == "pivotspec-trials/1"
+    assert [t["seed"] for t in data["trials"]] == [5, 6]
+    for t in data["trials"]:
+        assert {"seed", "success", "reason", "time_of_failure", "true_params", "finger_force", "events"} <= set(t)
+        assert isinstance(t["success"], bool)
+    s = data["summary"]
+    assert s["trials"] == 2 and s["successes"] == sum(t["success"] for t in data["trials"])
+    assert "succeeded" in res.output
+    assert not list(gear1_copy.glob(".trials.*"))  # no temporary file left
+
+
+def test_uncertified_plan_is_refused_unless_forced(gear1_copy):
+    cert = gear1_copy / "certificate.json"
+    data = json.loads(cert.read_text())
+    data["verdict"] = "failed"
+    cert.write_text(json.dumps(data))
+    res = _cli("replay", str(gear1_copy), "--trials", "1", "--true-mu", "finger=0.05")
+    assert res.exit_code == 2
+    assert "not certified" in res.output and "--force" in res.output
+    res = _cli("replay", str(gear1_copy), "--trials", "1", "--true-mu", "finger=0.05", "--force", "--workers", "1")
+    assert res.exit_code == 0, res.output
+    assert json.loads((gear1_copy / "trials.json").read_text())["trials"][0]["reason"] == "finger_slipped"
+
+
+def test_bad_input_exits_2_with_a_message(gear1_copy, tmp_path):
+    cases = [
+        ((str(tmp_path / "missing"),), "not a run directory"),
+        ((str(gear1_copy), "--true-mass", "3 parsec"), "--true-mass"),
+        ((str(gear1_copy), "--true-mu", "glue=0.3"), "--true-mu"),
+        ((str(gear1_copy), "--true-com", "1mm"), "--true-com"),
+        ((str(gear1_copy), "--finger", "tentacle"), "--finger"),
+        ((str(gear1_copy), "--profile", "nope"), "no replay profile"),
+    ]
+    for args, expected in cases:
+        res = _cli("replay", *args)
+        assert res.exit_code == 2, (args, res.output)
+        assert expected in res.output, (args, res.output)
+    (gear1_copy / "plan.json").write_text('{"status": "optimal"}')
+    res = _cli("replay", str(gear1_copy))
+    assert res.exit_code == 2 and "not a pivotspec plan" in res.output
+
+
+def test_replay_does_not_import_the_solver_stack(gear1_dir):
+    code = ("import sys; import pivotspec.replay, pivotspec.replay.record, pivotspec.replay.trial; from pivotspec.replay import load_run; "
+            f"load_run(__import__('pathlib').Path({str(gear1_dir)!r})); "
+            "bad = [m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', 'pivotspec.solve', 'pivotspec.check') if m in sys.modules]; "
+            "print(bad); assert not bad")
+    subprocess.run([sys.executable, "-c", code], check=True)
