@@ -33,7 +33,7 @@ def tip_target(geom: Geometry, theta: float, p_y: float, radius: float, edge_mar
     the face's edges."""
     margin = min(edge_margin, geom.w_F / 2)
     p_y = min(max(p_y, margin), geom.w_F - margin)
-    P = mechanics.world_positions(geom, theta, p_y).P
+    P = mechanics.body_to_world(geom, theta, geom.L, geom.y_F + p_y)
     return to_world3((float(P[0]) + radius * math.cos(theta), float(P[1]) + radius * math.sin(theta)))
 
 
@@ -77,17 +77,17 @@ class LowPass:
 
 
 class ForcePI:
-    """PI on the in-plane finger-force error (planned - measured, force on the part), only in contact."""
+    """PI on the in-plane finger-force error (commanded - measured, force on the part), only in contact."""
 
     def __init__(self, cfg: ForceLoop, dt: float):
         self.cfg, self.dt = cfg, dt
         self.filter = LowPass(cfg.cutoff_hz, dt)
         self.integral = np.zeros(2)
 
-    def __call__(self, planned: np.ndarray, measured: np.ndarray, in_contact: bool) -> np.ndarray:
+    def __call__(self, reference: np.ndarray, measured: np.ndarray, in_contact: bool) -> np.ndarray:
         if not self.cfg.enabled:
             return np.zeros(2)
-        err = planned - self.filter(measured)
+        err = reference - self.filter(measured)
         if in_contact:
             cap = self.cfg.integrator_cap
             self.integral = np.clip(self.integral + self.cfg.ki * err * self.dt, -cap, cap)
@@ -122,8 +122,12 @@ class FingerController:
         f_plan = self._feed_forward(now, theta)
         K = self.gains.matrix(to_world3(f_plan))
         D = np.diag([self.gains.damping, self.gains.out_of_plane_damping, self.gains.damping])
-        loop = self.loop(f_plan, measured_xy + noise_xy, in_contact)
-        # noise acts through the force loop when it runs, on the command otherwise (docs/replay.md)
+        force = to_world3(f_plan) + K @ (target - tip_pos) - D @ tip_vel
+        # the force loop makes the contact force follow the whole command (feed-forward and
+        # impedance), so it corrects the arm's dynamics without cancelling the impedance's drive;
+        # noise acts through the loop when it runs, on the command otherwise (docs/replay.md)
+        reference = force[[0, 2]]
+        loop = self.loop(reference, measured_xy + noise_xy, in_contact)
         extra = loop if self.profile.force_loop.enabled else noise_xy
-        force = to_world3(f_plan + extra) + K @ (target - tip_pos) - D @ tip_vel
+        force = force + to_world3(extra)
         return force, now, target

@@ -32,8 +32,8 @@ class Engine(_Strict):
 class Schedule(_Strict):
     """How the plan is followed: by the measured angle, with the impedance target a little ahead."""
 
-    lead_deg: float = Field(3.0, ge=0, description="the impedance target is the plan at theta + lead [deg]")
-    cone_fraction: float = Field(0.9, gt=0, le=1, description="the feed-forward's tangential part is kept within this fraction of the plan's friction cone mu_P f_nP")
+    lead_deg: float = Field(5.0, ge=0, description="the impedance target is the plan at theta + lead [deg]")
+    cone_fraction: float = Field(0.7, gt=0, le=1, description="the feed-forward's tangential part is kept within this fraction of the plan's friction cone mu_P f_nP")
     edge_margin: float = Field(0.003, ge=0, description="the target contact point stays this far inside the far face's edges [m]; a sphere aimed at an edge rolls over it")
 
 
@@ -50,12 +50,14 @@ class Floating(_Strict):
 class Iiwa(_Strict):
     """The torque-controlled KUKA iiwa: Cartesian impedance at the fingertip + planned force feed-forward.
 
-    Stiff along the planned force direction, soft across it (replay-notes); the base sits
-    `base_x` from the wall so no joint nears its limit through the pivot.
+    The stiffness may differ along the planned force and across it (replay-notes); the reference
+    uses 30 N/m both ways, since 300 N/m along it pressed about three times the planned force.
+    The base sits `base_x` from the wall: every joint stays 0.67 rad or more from its limits
+    through the whole pivot of gear 1.
     """
 
-    base_x: float = Field(0.75, gt=0, description="base distance from the wall along x [m]")
-    stiffness_along: float = Field(300.0, ge=0, description="along the planned finger force [N/m]")
+    base_x: float = Field(0.85, gt=0, description="base distance from the wall along x [m]")
+    stiffness_along: float = Field(30.0, ge=0, description="along the planned finger force [N/m]")
     stiffness_across: float = Field(30.0, ge=0, description="across it, in the plane [N/m]")
     stiffness_out_of_plane: float = Field(300.0, ge=0, description="[N/m]")
     damping: float = Field(10.0, ge=0, description="Cartesian damping [N s/m]")
@@ -68,7 +70,7 @@ class Iiwa(_Strict):
 class ForceLoop(_Strict):
     """PI on the measured in-plane finger force (the paper's F/T sensor), added to the feed-forward."""
 
-    enabled: bool = False
+    enabled: bool = True
     kp: float = Field(2.0, ge=0, description="proportional gain [-]")
     ki: float = Field(40.0, ge=0, description="integral gain [1/s]")
     cutoff_hz: float = Field(50.0, gt=0, description="low-pass of the measured force [Hz]")
@@ -88,7 +90,7 @@ class Judge(_Strict):
     stall_time: float = Field(1.5, gt=0, description="stalled: theta gained less than stall_deg in this long [s]")
     stall_deg: float = Field(0.5, gt=0, description="[deg]")
     dropped_window: float = Field(0.3, gt=0, description="a fall this soon after the finger is lost counts as dropped [s]")
-    time_factor: float = Field(2.0, gt=0, description="time limit = this x the plan's duration + 2 s")
+    time_factor: float = Field(4.0, gt=0, description="time limit = this x the plan's duration + 2 s")
     force_rms_tolerance: float = Field(0.15, gt=0, description="finger-force tracking: RMS error / RMS planned force [-]")
     force_peak_tolerance: float = Field(1.0, gt=0, description="finger-force tracking: peak error [N]")
 

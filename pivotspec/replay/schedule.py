@@ -16,6 +16,9 @@ from pivotspec.model import Plan, Problem, problem_from_spec
 from pivotspec.spec import Spec
 
 
+COLUMNS = ("p_y", "f_nP", "f_tP", "f_nA", "f_nB")
+
+
 @dataclass(frozen=True)
 class PlanPoint:
     """The plan at one (fractional) knot s: forces [N] on the part, world positions [m] (x, y)."""
@@ -44,7 +47,8 @@ class PlanSchedule:
         # a tie picks the plateau's last knot
         self._x = self.theta + np.arange(n) * 1e-9
         self._index = np.arange(n, dtype=float)
-        self._columns = {name: np.asarray(getattr(k, name), dtype=float) for name in ("p_y", "f_nP", "f_tP", "f_nA", "f_nB")}
+        # one row per knot, interpolated as a whole (this runs every simulation step)
+        self._table = np.column_stack([self.theta] + [np.asarray(getattr(k, name), dtype=float) for name in COLUMNS])
         self.duration = float(k.t[-1])
 
     @property
@@ -66,11 +70,15 @@ class PlanSchedule:
 
     def at_knot(self, s: float) -> PlanPoint:
         """The plan at fractional knot s: linear interpolation between its two knots."""
-        s = min(max(s, 0.0), float(self._index[-1]))
-        v = {name: float(np.interp(s, self._index, col)) for name, col in self._columns.items()}
-        theta = float(np.interp(s, self._index, self.theta))
+        last = len(self._table) - 1
+        s = min(max(s, 0.0), float(last))
+        i = min(int(s), last - 1)
+        row = self._table[i] + (s - i) * (self._table[i + 1] - self._table[i])
+        theta, *values = (float(x) for x in row)
+        v = dict(zip(COLUMNS, values))
         f_x, f_y = mechanics.finger_force(theta, v["f_nP"], v["f_tP"])
-        P = mechanics.world_positions(self.prob.geom, theta, v["p_y"]).P
+        g = self.prob.geom
+        P = mechanics.body_to_world(g, theta, g.L, g.y_F + v["p_y"])
         return PlanPoint(s=s, theta=theta, f_P=(float(f_x), float(f_y)), P=(float(P[0]), float(P[1])), **v)
 
     def at(self, theta: float) -> PlanPoint:

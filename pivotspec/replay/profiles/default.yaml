@@ -1,1 +1,2 @@
-description: reference controller, middle stiffness (floating 30 N/m, arm 300/30 N/m)
+# The reference replay controller (docs/replay.md): every value is the ReplayProfile default.
+description: reference controller, middle stiffness (floating finger and iiwa 30 N/m)
