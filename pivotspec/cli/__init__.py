@@ -11,6 +11,7 @@ from .check import check_command
 from .plan import compile_command, compile_solve_command
 from .replay import replay_command
 from .specs import schema_command, show_command, validate_command
+from .study import study_app
 
 app = typer.Typer(
     name="pivotspec",
@@ -26,6 +27,7 @@ app.command("compile-solve")(compile_solve_command)
 app.command("compile")(compile_command)
 app.command("check")(check_command)
 app.command("replay")(replay_command)
+app.add_typer(study_app, name="study")
 
 
 def main() -> None:
