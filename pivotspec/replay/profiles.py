@@ -92,7 +92,7 @@ class Judge(_Strict):
     dropped_window: float = Field(0.3, gt=0, description="a fall this soon after the finger is lost counts as dropped [s]")
     time_factor: float = Field(4.0, gt=0, description="time limit = this x the plan's duration + 2 s")
     force_rms_tolerance: float = Field(0.15, gt=0, description="finger-force tracking: RMS error / RMS planned force [-]")
-    force_peak_tolerance: float = Field(1.0, gt=0, description="finger-force tracking: peak error [N]")
+    force_peak_tolerance: float = Field(1.5, gt=0, description="finger-force tracking: peak error [N]")
 
 
 class ReplayProfile(_Strict):

@@ -47,3 +47,10 @@ def test_low_finger_friction_fails_with_finger_slipped(gear1_run, profile):
     assert r["reason"] == "finger_slipped"
     assert r["true_params"]["mu_finger"] == pytest.approx(0.05)
     assert r["theta_max_deg"] < 2.0
+
+
+def test_iiwa_pivots_the_bilevel_plan_and_tracks_its_force(gear1_run, profile):
+    """The calibration of the arm (docs/replay.md): at the planned mass, no noise."""
+    r = run_trial(TrialSpec(plan_json=gear1_run.plan_json, seed=0, finger="iiwa", profile=profile))
+    assert r["success"], r["events"]
+    assert r["finger_force"]["within_tolerance"], r["finger_force"]
