@@ -144,4 +144,4 @@ def fmt(value: float | None, digits: int = 3) -> str:
 
 
 __all__ = ["STUDY_FILE", "StudyConfig", "cone_usage", "fmt", "main_reasons", "plan_all", "plan_row", "run_study",
-           "success_cells", "replace"]
+           "success_cells"]

@@ -124,7 +124,7 @@ class Recorder:
         self.tf.log(FrameTransforms(transforms=[
             FrameTransform(timestamp=stamp, parent_frame_id="world", child_frame_id=name, translation=_vec3(*pos),
                            rotation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3])) for name, (pos, q) in frames.items()]), log_time=ns)
-        self.scene_ch.log(SceneUpdate(entities=[self._arrows(t, contacts, planned)]), log_time=ns)
+        self.scene_ch.log(SceneUpdate(entities=[self._arrows(t, contacts, planned, target)]), log_time=ns)
         f, w, fl = contacts["finger"].force, contacts["wall"].force, contacts["floor"].force
         self.forces.log({
             "t": t,
@@ -133,7 +133,8 @@ class Recorder:
         }, log_time=ns)
         self.knot.log({"t": t, "knot": planned.s, "theta_deg": math.degrees(part.theta), "p_y_plan_mm": planned.p_y * 1e3}, log_time=ns)
 
-    def _arrows(self, t: float, contacts: dict[str, ContactSum], planned: PlanPoint) -> SceneEntity:
+    def _arrows(self, t: float, contacts: dict[str, ContactSum], planned: PlanPoint, target) -> SceneEntity:
+        """Force arrows at the contacts (measured, and the planned finger force) and the impedance target."""
         colours = {"finger": Color(r=0.1, g=0.8, b=0.1, a=1.0), "wall": Color(r=0.9, g=0.2, b=0.2, a=1.0),
                    "floor": Color(r=0.9, g=0.6, b=0.1, a=1.0), "planned": Color(r=1.0, g=1.0, b=1.0, a=0.6)}
         arrows = []
@@ -147,7 +148,10 @@ class Recorder:
             at = [sum(q[i] for q in points) / len(points) for i in range(3)]
             arrows.append(ArrowPrimitive(pose=Pose(position=_vec3(*at), orientation=_yaw_quat(fx, fz)), shaft_length=0.8 * length,
                                          shaft_diameter=0.002, head_length=0.2 * length, head_diameter=0.005, color=colours[name]))
-        return SceneEntity(timestamp=self._stamp(t), frame_id="world", id="forces", arrows=arrows)
+        d = 0.003
+        mark = SpherePrimitive(pose=Pose(position=_vec3(*target), orientation=Quaternion(w=1.0)), size=_vec3(d, d, d),
+                               color=colours["planned"])
+        return SceneEntity(timestamp=self._stamp(t), frame_id="world", id="forces", arrows=arrows, spheres=[mark])
 
     def close(self, judge: ReplayJudge) -> None:
         """Log the verdict as a last judge event and finish the file."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -143,6 +143,3 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, judge
         step += 1
     return step
 
-
-def with_seed(ts: TrialSpec, seed: int) -> TrialSpec:
-    return replace(ts, seed=seed)

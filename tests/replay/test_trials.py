@@ -9,7 +9,7 @@ import sys
 from typer.testing import CliRunner
 
 from pivotspec.cli import app
-from pivotspec.replay import Perturbation, load_run, run_specs, trial_specs
+from pivotspec.replay import Perturbation, run_specs, trial_specs
 
 NOISY = Perturbation(mu_noise=0.1, force_noise=0.05)
 STABLE = ("success", "reason", "time_of_failure", "theta_max_deg", "time_to_goal", "events", "finger_force",
