@@ -3,8 +3,9 @@
     .venv/bin/python benchmarks/replay_bench.py [RUN_DIR]
 
 Each case is one whole `pivotspec replay RUN_DIR --trials 1 --workers 1` process, timed as a user
-runs it (Python start, imports, scene building, simulation, trials.json); the trial's own wall
-time (simulation only) is printed next to it. RUN_DIR defaults to a fresh compile-solve of
+runs it (Python start, imports, scene building, simulation, trials.json): its wall time, and its
+CPU time (user + system, the per-core figure when other work shares the cores); the trial's own
+wall time (scene and simulation only) is printed next to it. RUN_DIR defaults to a fresh compile-solve of
 specs/gear1-bilevel-mass.yaml. Compared against the issue's target (>= 2 simulated s per wall s
 per core) and the probe's figure (about 1.8 for an iiwa at 1 ms steps with logging at 100 Hz).
 """
@@ -12,6 +13,7 @@ per core) and the probe's figure (about 1.8 for an iiwa at 1 ms steps with loggi
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -35,19 +37,22 @@ def _run_dir(arg: str | None) -> Path:
 def main() -> None:
     run_dir = _run_dir(sys.argv[1] if len(sys.argv) > 1 else None)
     print(f"plan: {run_dir}")
-    print(f"{'finger':9} {'record':7} {'sim s':>7} {'process s':>10} {'sim/wall (process)':>19} {'sim/wall (trial)':>17} {'MCAP MB':>8}")
+    print(f"load average before: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    print(f"{'finger':9} {'record':7} {'sim s':>7} {'wall s':>7} {'CPU s':>6} {'sim/wall':>9} {'sim/CPU':>8} {'sim/wall (trial)':>17} {'MCAP MB':>8}")
     for finger, record in CASES:
         args = CLI + ["replay", str(run_dir), "--trials", "1", "--workers", "1", "--finger", finger]
         mcap = Path(tempfile.mkdtemp()) / "bench.mcap"
         if record:
             args += ["--record", str(mcap)]
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), os.times()
         subprocess.run(args, check=True, capture_output=True)
-        wall = time.perf_counter() - t0
+        wall, c1 = time.perf_counter() - t0, os.times()
+        cpu = (c1.children_user - c0.children_user) + (c1.children_system - c0.children_system)
         trial = json.loads((run_dir / "trials.json").read_text())["trials"][0]
         size = mcap.stat().st_size / 1e6 if record else 0.0
-        print(f"{finger:9} {'yes' if record else 'no':7} {trial['sim_time']:7.2f} {wall:10.2f} {trial['sim_time'] / wall:19.2f} "
-              f"{trial['sim_time'] / trial['wall_time']:17.2f} {size:8.2f}")
+        sim = trial["sim_time"]
+        print(f"{finger:9} {'yes' if record else 'no':7} {sim:7.2f} {wall:7.2f} {cpu:6.2f} {sim / wall:9.2f} {sim / cpu:8.2f} "
+              f"{sim / trial['wall_time']:17.2f} {size:8.2f}")
     print("target: >= 2 simulated s per wall s per core (issue 12); probe: ~1.8 for the iiwa with logging")
 
 
