@@ -14,12 +14,11 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from pivotspec.check import CERTIFICATE_FILE, PLAN_FILE, Certificate, certify_plan
 from pivotspec.compile import compile_problem, plan_from_model
-from pivotspec.model import Plan, Problem, problem_from_spec
 from pivotspec.compile.initial import trajectory_values
-from pivotspec.solve import MPECResult, solve_mpec
+from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan, Problem, problem_from_spec
 from pivotspec.rundir import RUN_FILE, run_path, spec_yaml, write_run
+from pivotspec.solve import MPECResult, solve_mpec
 from pivotspec.spec import Spec, with_defaults
 from pivotspec.versions import package_versions
 
@@ -65,13 +64,13 @@ def solve_spec(spec: Spec, profile: str | None = None) -> Solved:
     prob = problem_from_spec(spec)
     profile = profile or spec.solver
     bench = dataclasses.replace(prob, uncertainty="none")
-    m = compile_problem(bench)
-    stages = [("benchmark", bench, solve_mpec(m, profile))]
+    compiled = compile_problem(bench)
+    stages = [("benchmark", bench, solve_mpec(compiled.model, profile))]
     if prob.uncertainty != "none":
         # warm start from the benchmark plan when it is certified, else from the quasi-static sweep
-        warm = trajectory_values(m) if stages[0][2].ok else None
-        m = compile_problem(prob, start=warm)
-        stages.append(("bilevel", prob, solve_mpec(m, profile)))
+        warm = trajectory_values(compiled.trajectory) if stages[0][2].ok else None
+        compiled = compile_problem(prob, start=warm)
+        stages.append(("bilevel", prob, solve_mpec(compiled.model, profile)))
     final = stages[-1][2]
     solver = {
         "status": final.status,
@@ -83,7 +82,7 @@ def solve_spec(spec: Spec, profile: str | None = None) -> Solved:
         "stages": [_record(name, r) for name, _, r in stages],
     }
     plan = plan_from_model(
-        m, prob, status=final.status, message=final.message, spec=with_defaults(spec).model_dump(mode="json"), solver=solver, versions=versions()
+        compiled, status=final.status, message=final.message, spec=with_defaults(spec).model_dump(mode="json"), solver=solver, versions=versions()
     )
     return Solved(plan, prob, stages, time.perf_counter() - start)
 
@@ -108,7 +107,11 @@ def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: 
     """Compile, solve and (by default) check `spec`; write its run directory atomically."""
     profile = profile or spec.solver
     solved = solve_spec(spec, profile)
-    certificate = certify_plan(solved.plan) if check else None
+    certificate = None
+    if check:  # CVXPY and the LP solvers load only when a plan is checked
+        from pivotspec.check import certify_plan
+
+        certificate = certify_plan(solved.plan)
     result = Run(run_path(spec, profile, out), solved, certificate)
     record = {
         "complete": True,

@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 CERTIFICATE_FORMAT = "pivotspec-certificate/1"
+CERTIFICATE_FILE = "certificate.json"  # a certificate's name in a run directory
 Verdict = Literal["pass", "warn", "fail"]
 
 
@@ -48,7 +49,7 @@ class LPRecord(_Strict):
     """The lower-level LP of one type, direction and knot, solved every way (per-knot table)."""
 
     knot: int
-    kind: Literal["mass", "com", "friction"]
+    kind: str = Field(description="the registered uncertainty kind (pivotspec.model.uncertainty)")
     sign: Literal["+", "-"]
     closed_form: LPSolve
     binding: str | None = Field(description="row that attains the closed-form optimum: A, B, cap (null: none)")
@@ -69,6 +70,7 @@ class Certificate(_Strict):
     failures: list[str] = Field(description="one line per failed check")
     warnings: list[str] = Field(description="one line per warning (does not fail the certificate)")
     checks: list[Check]
+    executability: list[Check] = Field(default_factory=list, description="can a real finger execute the plan (docs/execution.md)")
     lp: list[LPRecord]
     solver_options: dict[str, dict]
     versions: dict[str, str]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from .units import quantity
 
@@ -109,6 +109,27 @@ class Limits(_Model):
     f_u: quantity("force", "external normal force bound", gt=0) | None = Field(None, description="f_u bound on f_nA, f_nB, default 10 |mg| [N]")
 
 
+class Execution(_Model):
+    """Limits that make a plan executable by a real finger (docs/execution.md); each is off when
+    left out, so a spec without them is the paper's problem unchanged."""
+
+    finger_margin: float | None = Field(
+        None, ge=0, lt=1, description="m_P: plan the finger's slip law and cone (5) with (1 - m_P) mu_P [-]"
+    )
+    edge_distance: quantity("length", "least distance of the finger contact from both edges of the far face", ge=0) | None = Field(
+        None, description="d: d <= p_y <= w_F - d (e.g. the fingertip's radius) [m; unit strings accepted]"
+    )
+    slide_rate_max: quantity("velocity", "bound on the finger's slide rate along the face", gt=0) | None = Field(
+        None, description="p_dot+, p_dot- <= this [m/s; unit strings accepted]"
+    )
+    force_rate_max: quantity("force rate", "bound on the change of each finger force component per second", gt=0) | None = Field(
+        None, description="|f_nP,k+1 - f_nP,k|, |f_tP,k+1 - f_tP,k| <= dt * this [N/s; unit strings accepted]"
+    )
+    omega_rate_max: quantity("angular acceleration", "bound on the change of the rotation rate per second", gt=0) | None = Field(
+        None, description="|omega_k+1 - omega_k| <= dt * this: no jump onto the goal [rad/s^2; unit strings accepted]"
+    )
+
+
 class Task(_Model):
     """The pivoting task: horizon, time step, boundary states, cost and limits (eq. 13)."""
 
@@ -122,6 +143,7 @@ class Task(_Model):
     )
     cost: Cost = Cost()
     limits: Limits = Limits()
+    execution: Execution = Execution()
 
 
 class MarginKnots(_Model):
@@ -134,8 +156,11 @@ class MarginKnots(_Model):
 class Robustness(_Model):
     """What the plan is robust to (eqs. 15-17); `none` is the benchmark TO (13)."""
 
-    uncertainty: Literal["none", "mass", "com", "friction"] = Field(
-        "none", description="none: benchmark (13); mass, com: bilevel (17); friction: pivotspec's extension (model.md 4)"
+    uncertainty: str = Field(
+        "none",
+        description="none: benchmark (13); mass, com: bilevel (17); friction: pivotspec's extension (model.md 4); "
+        "or any kind registered in pivotspec.model.uncertainty",
+        json_schema_extra=lambda schema: schema.update(enum=uncertainty_names()),
     )
     alpha: float = Field(0.001, ge=0, le=1, description="weight of the '-' margin in t+ + alpha t- [-]")
     margin_knots: MarginKnots = MarginKnots()
@@ -145,6 +170,23 @@ class Robustness(_Model):
     com_bound: Literal["sum", "11b"] = Field(
         "sum", description="(12b) from the sum (11a)+(11b) as printed (needs mu_B < 1), or f_nB from (11b) alone (docs/mechanics.md)"
     )
+
+
+    @field_validator("uncertainty")
+    @classmethod
+    def _registered(cls, value: str) -> str:
+        names = uncertainty_names()
+        if value not in names:
+            raise ValueError("expected " + ", ".join(f"'{n}'" for n in names[:-1]) + f" or '{names[-1]}'")
+        return value
+
+
+def uncertainty_names() -> list[str]:
+    """`none` and every kind in the registry of uncertainty sets (pivotspec.model.uncertainty)."""
+    # imported here, not at the top: pivotspec.model builds on the spec, so it loads after it
+    from pivotspec.model.uncertainty import uncertainty_sets
+
+    return ["none", *(u.name for u in uncertainty_sets())]
 
 
 class Output(_Model):
