@@ -18,7 +18,7 @@ from pivotspec.check import CERTIFICATE_FILE, PLAN_FILE, Certificate, certify_pl
 from pivotspec.compile import compile_problem, plan_from_model
 from pivotspec.model import Plan, Problem, problem_from_spec
 from pivotspec.compile.initial import trajectory_values
-from pivotspec.solve import MPECResult, solve_mpec
+from pivotspec.solve import MPECResult, load_profile, solve_mpec
 from pivotspec.rundir import RUN_FILE, run_path, spec_yaml, write_run
 from pivotspec.spec import Spec, with_defaults
 from pivotspec.versions import package_versions
@@ -59,19 +59,30 @@ def _record(name: str, r: MPECResult) -> dict:
     }
 
 
-def solve_spec(spec: Spec, profile: str | None = None) -> Solved:
-    """Compile and solve a resolved spec into a Plan; a failed solve is a Plan with its status."""
+def _ipopt_limit(profile: str, time_limit: float | None, start: float) -> dict:
+    """IPOPT's wall-time limit for the next solve: what remains of `time_limit` s since `start`, at most the profile's own."""
+    if time_limit is None:
+        return {}
+    return {"time_limit": max(min(load_profile(profile).time_limit, start + time_limit - time.perf_counter()), 1e-2)}
+
+
+def solve_spec(spec: Spec, profile: str | None = None, time_limit: float | None = None) -> Solved:
+    """Compile and solve a resolved spec into a Plan; a failed solve is a Plan with its status.
+
+    `time_limit` (s) bounds the wall time of all solves together (batch timeouts): each IPOPT solve
+    gets what remains of it, and a solve that runs out is a Plan with status `time_limit`.
+    """
     start = time.perf_counter()
     prob = problem_from_spec(spec)
     profile = profile or spec.solver
     bench = dataclasses.replace(prob, uncertainty="none")
     m = compile_problem(bench)
-    stages = [("benchmark", bench, solve_mpec(m, profile))]
+    stages = [("benchmark", bench, solve_mpec(m, profile, **_ipopt_limit(profile, time_limit, start)))]
     if prob.uncertainty != "none":
         # warm start from the benchmark plan when it is certified, else from the quasi-static sweep
         warm = trajectory_values(m) if stages[0][2].ok else None
         m = compile_problem(prob, start=warm)
-        stages.append(("bilevel", prob, solve_mpec(m, profile)))
+        stages.append(("bilevel", prob, solve_mpec(m, profile, **_ipopt_limit(profile, time_limit, start))))
     final = stages[-1][2]
     solver = {
         "status": final.status,
@@ -104,10 +115,10 @@ class Run:
         return self.solved.plan.status
 
 
-def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: bool = True) -> Run:
-    """Compile, solve and (by default) check `spec`; write its run directory atomically."""
+def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: bool = True, time_limit: float | None = None) -> Run:
+    """Compile, solve and (by default) check `spec`; write its run directory atomically (`time_limit`: see `solve_spec`)."""
     profile = profile or spec.solver
-    solved = solve_spec(spec, profile)
+    solved = solve_spec(spec, profile, time_limit)
     certificate = certify_plan(solved.plan) if check else None
     result = Run(run_path(spec, profile, out), solved, certificate)
     record = {

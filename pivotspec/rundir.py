@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import shutil
 import tempfile
 from pathlib import Path
@@ -58,6 +59,15 @@ def write_run(path: Path, files: dict[str, str]) -> Path:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return path
+
+
+def remove_leftovers(path: Path) -> list[Path]:
+    """Delete the temporary directories an interrupted `write_run` of `path` left beside it; return them."""
+    own = re.compile(rf"\.{re.escape(path.name)}\.(old\.)?[a-z0-9_]{{8}}")  # mkdtemp's prefixes above, 8 random characters
+    found = [p for p in path.parent.glob(f".{path.name}.*") if own.fullmatch(p.name)]
+    for leftover in found:
+        shutil.rmtree(leftover, ignore_errors=True)
+    return found
 
 
 def spec_yaml(spec: Spec) -> str:

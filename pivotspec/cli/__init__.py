@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import typer
 
+from .batch import batch_command
 from .check import check_command
 from .plan import compile_command, compile_solve_command
 from .specs import schema_command, show_command, validate_command
@@ -24,6 +25,7 @@ app.command("schema")(schema_command)
 app.command("compile-solve")(compile_solve_command)
 app.command("compile")(compile_command)
 app.command("check")(check_command)
+app.command("batch")(batch_command)
 
 
 def main() -> None:

@@ -1,7 +1,7 @@
 """The YAML spec language: models, loading with positioned errors, `extends`, sweeps, schema."""
 
 from .errors import Position, SpecError, SpecIssue
-from .loader import build_spec, field_exists, load_spec, load_specs, sweep_variants
+from .loader import build_spec, field_exists, load_spec, load_specs, parse_path, sweep_variants
 from .models import SPEC_VERSION, Spec
 from .physical import object_geometry, p_y_from_bottom, with_defaults
 from .schema import json_schema
@@ -19,6 +19,7 @@ __all__ = [
     "load_specs",
     "object_geometry",
     "p_y_from_bottom",
+    "parse_path",
     "sweep_variants",
     "with_defaults",
 ]

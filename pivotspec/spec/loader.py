@@ -174,7 +174,7 @@ def _sweep_values(values) -> list:
     return [float(x) for x in np.linspace(to_si(rng.start), to_si(rng.stop), rng.num)]
 
 
-def _parse_path(text: str) -> tuple:
+def parse_path(text: str) -> tuple:
     """`object.rectangles[0].width` -> ('object', 'rectangles', 0, 'width')."""
     out: list = []
     for part in text.split("."):
@@ -194,7 +194,7 @@ def sweep_variants(doc: Document) -> list[Spec]:
     issues: list[SpecIssue] = []
     axes = []
     for key, values in sweep.items():
-        path = _parse_path(key)
+        path = parse_path(key)
         if not field_exists(doc.data, path):
             issues.append(SpecIssue(doc.position((SWEEP, key)), f"{SWEEP}.{key}", "sweep over a field that does not exist in the spec language"))
             continue

@@ -1,0 +1,60 @@
+"""Where a batch runs: a `distributed.LocalCluster` of single-threaded worker processes, or an existing cluster.
+
+Local workers get the BLAS/OpenMP thread limits through `distributed.nanny.pre-spawn-environ`,
+which the nanny applies before it spawns the worker process (a limit set inside a task comes
+too late: the libraries size their pools at import). Each worker then runs one task at a time
+(`worker-saturation` 1.0), so the longest-first order of the submissions holds.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+from .variants import BatchInputError
+from .worker import THREAD_LIMITS
+
+CONNECT_TIMEOUT = 5.0  # s to reach a --scheduler and to see its first worker
+
+
+def default_workers() -> int:
+    """One worker per usable core (CPU affinity and cgroup quotas counted)."""
+    from dask.system import CPU_COUNT
+
+    return CPU_COUNT
+
+
+@contextmanager
+def batch_client(workers: int | None = None, scheduler: str | None = None, dashboard: bool = False) -> Iterator:
+    """A Dask client on a new LocalCluster (`workers` processes) or on the cluster at `scheduler`."""
+    import dask
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise BatchInputError([f"--scheduler {scheduler}: no Dask scheduler answers there ({exc})"]) from None
+        try:
+            client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
+        except TimeoutError:
+            client.close()
+            raise BatchInputError([f"--scheduler {scheduler}: the scheduler has no workers (start some with `dask worker {scheduler} --nthreads 1`)"]) from None
+        try:
+            yield client
+        finally:
+            client.close()
+        return
+    environ = {**dask.config.get("distributed.nanny.pre-spawn-environ"), **THREAD_LIMITS}
+    config = {"distributed.nanny.pre-spawn-environ": environ, "distributed.scheduler.worker-saturation": 1.0}
+    with dask.config.set(config):
+        cluster = LocalCluster(
+            n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
+            dashboard_address=":8787" if dashboard else None, silence_logs=logging.ERROR,
+        )  # fmt: skip
+    try:
+        with Client(cluster, set_as_default=False) as client:
+            yield client
+    finally:
+        cluster.close()

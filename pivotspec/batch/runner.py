@@ -1,0 +1,167 @@
+"""`run_batch`: every variant through `pivotspec.api.run` on Dask workers, resumable, then the summary.
+
+The driver only validates, submits and collects: specs are solved and run directories read in
+the workers' solver processes. Runs are written atomically by `api.run`, so whatever stops the
+batch (SIGINT, SIGKILL of the driver or of a worker) leaves complete runs and at most temporary
+directories, which the next batch removes before it starts; a rerun reuses every complete, valid
+run (re-read, not trusted by name) and runs the rest.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import signal
+import time
+from collections.abc import Callable
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+from pivotspec.rundir import remove_leftovers
+
+from .cluster import batch_client
+from .summary import ERROR, KILLED, NOT_RUN, columns, failure, variant_row, write_summary
+from .variants import BatchInputError, Variant, check_writable, load_variants
+from .worker import run_variant
+
+LOCK_FILE = ".batch.lock"
+POLL = 0.5  # s between progress refreshes
+
+
+@dataclass
+class BatchResult:
+    """What a batch produced: one row per variant (input order), the columns, the summary files."""
+
+    folder: Path
+    rows: list[dict]
+    columns: list[str]
+    interrupted: bool = False
+
+    @property
+    def ok(self) -> bool:
+        """Every variant solved and certified."""
+        return all(r["status"] == "optimal" and r["verdict"] == "certified" for r in self.rows)
+
+
+class BatchInterrupted(Exception):
+    """SIGINT/SIGTERM stopped the batch; `result` holds the rows, unfinished ones `not_run`."""
+
+    def __init__(self, result: BatchResult):
+        self.result = result
+        super().__init__("batch interrupted")
+
+
+@contextmanager
+def _locked(folder: Path):
+    """One batch at a time per folder (the lock goes with the process, even on SIGKILL)."""
+    with open(folder / LOCK_FILE, "w") as fh:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise BatchInputError([f"--out {folder}: another batch is running in this folder"]) from None
+        yield
+
+
+@contextmanager
+def _sigterm_interrupts():
+    """SIGTERM (a cluster's job scheduler stopping the driver) ends the batch like Ctrl-C."""
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _future_result(future) -> dict:
+    """A finished future's row result; a worker that kept dying or an exception becomes a row."""
+    from distributed import KilledWorker
+
+    try:
+        return future.result()
+    except KilledWorker as exc:
+        return failure(KILLED, f"its worker died every time it ran it ({exc})")
+    except Exception as exc:
+        return failure(ERROR, f"{type(exc).__name__}: {exc}")
+
+
+def _progress(console: Console) -> Progress:
+    return Progress(
+        TextColumn("[bold]batch"), BarColumn(), MofNCompleteColumn(),
+        TextColumn("[green]{task.fields[certified]} certified[/] [red]{task.fields[failed]} failed[/] {task.fields[running]} running"),
+        TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
+        console=console, transient=False,
+    )  # fmt: skip
+
+
+def _run(client, variants: list[Variant], out: Path, time_limit: float | None, force: bool, results: dict, on_progress: Callable) -> None:
+    """Submit every variant (longest first) and put each result into `results` as it finishes."""
+    from distributed import as_completed
+
+    futures = {}
+    for v in variants:
+        request = {"spec": v.spec.model_dump(mode="json"), "profile": v.profile, "out": str(out), "key": v.key, "force": force}
+        futures[client.submit(run_variant, request, time_limit, key=f"pivotspec-{v.key}", priority=v.cost(), pure=False)] = v
+    finished = as_completed(futures, loop=client.loop)
+    try:
+        while not finished.is_empty():
+            for future in finished.next_batch(block=False) if finished.has_ready() else ():
+                results[futures[future].key] = _future_result(future)
+            on_progress(sum(len(keys) for keys in client.processing().values()))
+            time.sleep(POLL)
+    finally:
+        client.cancel([f for f in futures if not f.done()])
+
+
+def run_batch(
+    paths: list[Path],
+    out: Path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    timeout: float | None = None,
+    force: bool = False,
+    dashboard: bool = False,
+    console: Console | None = None,
+) -> BatchResult:
+    """Run every variant of `paths` into the batch folder `out`; write summary.csv and summary.json.
+
+    Raises `BatchInputError` (nothing written) for bad specs, an unusable `out` or an unreachable
+    scheduler, and `BatchInterrupted` (summary written, unfinished rows `not_run`) on SIGINT/SIGTERM.
+    """
+    console = console or Console(stderr=True)
+    variants, notes = load_variants(paths)
+    for note in notes:
+        console.print(f"note: {note}", markup=False)
+    out = out.resolve()
+    check_writable(out)
+    cols = columns(variants)
+    root = Path.cwd()
+    results: dict[str, dict] = {}
+    interrupted = False
+    with batch_client(workers, scheduler, dashboard) as client:
+        out.mkdir(parents=True, exist_ok=True)
+        with _locked(out), _sigterm_interrupts(), _progress(console) as progress:
+            task = progress.add_task("batch", total=len(variants), certified=0, failed=0, running=0)
+
+            def on_progress(running: int) -> None:
+                good = sum(r["status"] == "optimal" and r["verdict"] == "certified" for r in results.values())
+                progress.update(task, completed=len(results), certified=good, failed=len(results) - good, running=running)
+
+            for v in variants:
+                remove_leftovers(out / v.key)
+            try:
+                _run(client, variants, out, timeout, force, results, on_progress)
+            except KeyboardInterrupt:
+                interrupted = True
+    rows = [variant_row(v, results.get(v.key) or failure(NOT_RUN, "batch interrupted before it finished"), root) for v in variants]
+    write_summary(out, rows, cols)
+    result = BatchResult(out, rows, cols, interrupted)
+    if interrupted:
+        raise BatchInterrupted(result)
+    return result

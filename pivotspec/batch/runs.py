@@ -1,0 +1,97 @@
+"""Reading a run directory back: is it a complete, valid result, and what row does it give.
+
+Used by the solver process (it imports the checker): after a run, its row is read from the files
+just written; before a run, a complete directory is re-read, its plan and certificate parsed and
+compared with the spec and with each other, and reused only if all of that holds.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from pivotspec.check import CERTIFICATE_FILE, PlanInputError, load_plan
+from pivotspec.model import Certificate, Plan
+from pivotspec.rundir import RUN_FILE, spec_yaml
+from pivotspec.spec import Spec
+
+from .summary import margin_columns
+
+# a run stopped by a time limit is no answer of the spec itself: a rerun (maybe with more time) retries it
+RETRIED = ("time_limit",)
+
+
+class InvalidRun(Exception):
+    """A run directory that is absent, incomplete or inconsistent (the message says which)."""
+
+
+@dataclass
+class RunFiles:
+    """The parsed files of one run directory."""
+
+    path: Path
+    record: dict
+    plan: Plan
+    certificate: Certificate
+
+
+def read_run(path: Path, spec: Spec) -> RunFiles:
+    """Parse a run directory of `spec` and check that its files belong together; raise InvalidRun."""
+    try:
+        record = json.loads((path / RUN_FILE).read_text())
+        written = (path / "spec.yaml").read_text()
+        plan, _ = load_plan(path)
+        certificate = Certificate.model_validate_json((path / CERTIFICATE_FILE).read_text())
+    except (OSError, ValueError, ValidationError, PlanInputError) as exc:
+        raise InvalidRun(f"{path.name}: {exc}") from None
+    if not isinstance(record, dict) or record.get("complete") is not True:
+        raise InvalidRun(f"{path.name}: {RUN_FILE} does not mark the run complete")
+    if written != spec_yaml(spec):
+        raise InvalidRun(f"{path.name}: spec.yaml is not this variant's resolved spec")
+    agree = (
+        certificate.plan == plan.spec.get("name") == spec.name,
+        certificate.plan_status == plan.status == record.get("solve_status"),
+        certificate.verdict == record.get("verdict"),
+    )
+    if not all(agree):
+        raise InvalidRun(f"{path.name}: {RUN_FILE}, plan.json and certificate.json disagree")
+    return RunFiles(path, record, plan, certificate)
+
+
+def reusable(path: Path, spec: Spec) -> RunFiles | None:
+    """The run of `spec` at `path` if it is complete, valid and not one to retry; else None."""
+    try:
+        run = read_run(path, spec)
+    except InvalidRun:
+        return None
+    return None if run.record.get("status") in RETRIED else run
+
+
+def _reason(run: RunFiles) -> str:
+    """Why a run is not a certified plan: the solver's message, or the failed checks."""
+    if run.record["status"] == "optimal" and run.certificate.verdict == "certified":
+        return ""
+    if run.plan.status != "optimal":
+        return run.plan.message
+    return "; ".join(run.certificate.failures)
+
+
+def run_result(run: RunFiles) -> dict:
+    """A run's part of its summary row; margins only for a solved plan (a failed solve's last iterate is no plan)."""
+    solved = run.plan.status == "optimal"
+    worst = run.plan.margins.worst
+    margins = {
+        c.name: (worst[c.field].value * c.factor if solved and worst[c.field].value is not None else None) for c in margin_columns()
+    }
+    return {
+        "status": run.record["status"],
+        "verdict": run.certificate.verdict,
+        "reason": _reason(run),
+        **margins,
+        "solve_time [s]": run.plan.solver.get("solve_time"),
+        "iterations": run.plan.solver.get("iterations"),
+        "backend": run.plan.solver.get("backend"),
+    }

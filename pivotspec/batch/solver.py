@@ -1,0 +1,71 @@
+"""The solver process of a batch worker: `python -m pivotspec.batch.solver PARENT_PID`.
+
+A worker hands specs to this process one at a time (a JSON line on stdin, a JSON row back), so
+the imports (Pyomo, CasADi, CVXPY; ~2.5 s) are paid once per worker, and a spec whose IPOPT does
+not return can be stopped by killing this process without losing the worker. It dies with its
+worker (Linux: parent-death signal), so a killed worker or driver leaves no solver running on.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import os
+import signal
+import sys
+import time
+import traceback
+from pathlib import Path
+
+PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent(parent: int) -> None:
+    """Ask the kernel for SIGKILL when the worker that started this process exits (Linux only)."""
+    if sys.platform.startswith("linux"):
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    if os.getppid() != parent:  # the worker died before the request above took effect
+        os._exit(1)
+
+
+def handle(request: dict) -> dict:
+    """Run one variant (or reuse its valid run directory) and return its row's result columns."""
+    from pivotspec import api
+    from pivotspec.rundir import run_path
+    from pivotspec.spec import Spec
+
+    from .runs import read_run, reusable, run_result
+
+    spec = Spec.model_validate(request["spec"])
+    path = run_path(spec, request["profile"], Path(request["out"]))
+    if path.name != request["key"]:
+        return {"status": "error", "verdict": None, "reason": f"run key {path.name} differs from the driver's {request['key']}"}
+    if not request["force"] and (done := reusable(path, spec)) is not None:
+        return {**run_result(done), "reused": True}
+    start = time.perf_counter()
+    try:
+        api.run(spec, request["profile"], Path(request["out"]), check=True, time_limit=request["time_limit"])
+        result = run_result(read_run(path, spec))
+    except Exception as exc:  # one spec's failure is its row, the batch goes on
+        traceback.print_exc()
+        where = traceback.extract_tb(exc.__traceback__)[-1]
+        reason = f"{type(exc).__name__}: {exc} (at {Path(where.filename).name}:{where.lineno})"
+        return {"status": "error", "verdict": None, "reason": reason, "worker_time [s]": time.perf_counter() - start}
+    return {**result, "worker_time [s]": time.perf_counter() - start, "reused": False}
+
+
+def main(argv: list[str]) -> None:
+    """Serve requests until stdin closes; replies go to the original stdout, anything printed to stderr."""
+    _die_with_parent(int(argv[1]))
+    replies = os.fdopen(os.dup(1), "w", buffering=1)
+    os.dup2(2, 1)  # a library printing to stdout must not corrupt the replies
+    import pivotspec.api  # noqa: F401  (the warm imports every later spec reuses)
+    import pivotspec.batch.runs  # noqa: F401
+
+    replies.write(json.dumps({"ready": os.getpid()}) + "\n")
+    for line in sys.stdin:
+        replies.write(json.dumps(handle(json.loads(line))) + "\n")
+
+
+if __name__ == "__main__":
+    main(sys.argv)
