@@ -20,7 +20,8 @@ import yaml
 
 from pivotspec.spec import Spec, with_defaults
 
-RUN_FILE = "run.json"
+# the files of a run directory (check reads plans and writes certificates under these names)
+RUN_FILE, SPEC_FILE, PLAN_FILE, CERTIFICATE_FILE = "run.json", "spec.yaml", "plan.json", "certificate.json"
 
 
 def run_key(spec: Spec, profile: str) -> str:

@@ -23,6 +23,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from pivotspec.rundir import remove_leftovers
 
 from .cluster import batch_client
+from .runs import reusable, run_result
 from .summary import ERROR, KILLED, NOT_RUN, columns, failure, variant_row, write_summary
 from .variants import BatchInputError, Variant, check_writable, load_variants
 from .worker import run_variant
@@ -43,7 +44,12 @@ class BatchResult:
     @property
     def ok(self) -> bool:
         """Every variant solved and certified."""
-        return all(r["status"] == "optimal" and r["verdict"] == "certified" for r in self.rows)
+        return self.certified == len(self.rows)
+
+    @property
+    def certified(self) -> int:
+        """How many variants are solved and certified."""
+        return sum(_certified(r) for r in self.rows)
 
 
 class BatchInterrupted(Exception):
@@ -100,13 +106,13 @@ def _progress(console: Console) -> Progress:
     )  # fmt: skip
 
 
-def _run(client, variants: list[Variant], out: Path, time_limit: float | None, force: bool, results: dict, on_progress: Callable) -> None:
+def _run(client, variants: list[Variant], out: Path, time_limit: float | None, results: dict, on_progress: Callable) -> None:
     """Submit every variant (longest first) and put each result into `results` as it finishes."""
     from distributed import as_completed
 
     futures = {}
     for v in variants:
-        request = {"spec": v.spec.model_dump(mode="json"), "profile": v.profile, "out": str(out), "key": v.key, "force": force}
+        request = {"spec": v.spec.model_dump(mode="json"), "profile": v.profile, "out": str(out), "key": v.key}
         futures[client.submit(run_variant, request, time_limit, key=f"pivotspec-{v.key}", priority=v.cost(), pure=False)] = v
     finished = as_completed(futures, loop=client.loop)
     try:
@@ -117,6 +123,16 @@ def _run(client, variants: list[Variant], out: Path, time_limit: float | None, f
             time.sleep(POLL)
     finally:
         client.cancel([f for f in futures if not f.done()])
+
+
+def _reused(variants: list[Variant], out: Path) -> dict[str, dict]:
+    """Results of the variants whose run directory is complete and valid (re-read, see `runs.reusable`)."""
+    found = {}
+    for v in variants:
+        run = reusable(out / v.key, v.spec)
+        if run is not None:
+            found[v.key] = {**run_result(run), "reused": True}
+    return found
 
 
 def run_batch(
@@ -131,8 +147,9 @@ def run_batch(
 ) -> BatchResult:
     """Run every variant of `paths` into the batch folder `out`; write summary.csv and summary.json.
 
-    Raises `BatchInputError` (nothing written) for bad specs, an unusable `out` or an unreachable
-    scheduler, and `BatchInterrupted` (summary written, unfinished rows `not_run`) on SIGINT/SIGTERM.
+    Complete, valid runs are reused unless `force`. Raises `BatchInputError` (nothing written)
+    for bad specs, an unusable `out` or an unreachable scheduler, and `BatchInterrupted` (summary
+    written, unfinished rows `not_run`) on SIGINT/SIGTERM.
     """
     console = console or Console(stderr=True)
     variants, notes = load_variants(paths)
@@ -140,28 +157,44 @@ def run_batch(
         console.print(f"note: {note}", markup=False)
     out = out.resolve()
     check_writable(out)
-    cols = columns(variants)
-    root = Path.cwd()
-    results: dict[str, dict] = {}
+    results = {} if force else _reused(variants, out)
+    todo = [v for v in variants if v.key not in results]
     interrupted = False
-    with batch_client(workers, scheduler, dashboard) as client:
+    with _cluster(todo, workers, scheduler, dashboard) as client:
         out.mkdir(parents=True, exist_ok=True)
         with _locked(out), _sigterm_interrupts(), _progress(console) as progress:
             task = progress.add_task("batch", total=len(variants), certified=0, failed=0, running=0)
 
             def on_progress(running: int) -> None:
-                good = sum(r["status"] == "optimal" and r["verdict"] == "certified" for r in results.values())
+                good = sum(_certified(r) for r in results.values())
                 progress.update(task, completed=len(results), certified=good, failed=len(results) - good, running=running)
 
+            on_progress(0)
             for v in variants:
                 remove_leftovers(out / v.key)
             try:
-                _run(client, variants, out, timeout, force, results, on_progress)
+                if todo:
+                    _run(client, todo, out, timeout, results, on_progress)
             except KeyboardInterrupt:
                 interrupted = True
-    rows = [variant_row(v, results.get(v.key) or failure(NOT_RUN, "batch interrupted before it finished"), root) for v in variants]
+    rows = [variant_row(v, results.get(v.key) or failure(NOT_RUN, "batch interrupted before it finished"), Path.cwd()) for v in variants]
+    cols = columns(variants)
     write_summary(out, rows, cols)
     result = BatchResult(out, rows, cols, interrupted)
     if interrupted:
         raise BatchInterrupted(result)
     return result
+
+
+def _certified(row: dict) -> bool:
+    return row["status"] == "optimal" and row["verdict"] == "certified"
+
+
+@contextmanager
+def _cluster(todo: list[Variant], workers: int | None, scheduler: str | None, dashboard: bool):
+    """The batch's Dask client; none when nothing is left to run on a local cluster."""
+    if not todo and scheduler is None:
+        yield None
+        return
+    with batch_client(workers, scheduler, dashboard) as client:
+        yield client

@@ -1,8 +1,8 @@
 """Reading a run directory back: is it a complete, valid result, and what row does it give.
 
-Used by the solver process (it imports the checker): after a run, its row is read from the files
-just written; before a run, a complete directory is re-read, its plan and certificate parsed and
-compared with the spec and with each other, and reused only if all of that holds.
+After a run, the solver process reads its row from the files just written; before a batch, the
+driver re-reads every complete directory (plan and certificate parsed, compared with the spec and
+with each other) and reuses it only if all of that holds. Only `pivotspec.model` is needed.
 """
 
 from __future__ import annotations
@@ -13,9 +13,8 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from pivotspec.check import CERTIFICATE_FILE, PlanInputError, load_plan
 from pivotspec.model import Certificate, Plan
-from pivotspec.rundir import RUN_FILE, spec_yaml
+from pivotspec.rundir import CERTIFICATE_FILE, PLAN_FILE, RUN_FILE, SPEC_FILE, spec_yaml
 from pivotspec.spec import Spec
 
 from .summary import margin_columns
@@ -42,10 +41,10 @@ def read_run(path: Path, spec: Spec) -> RunFiles:
     """Parse a run directory of `spec` and check that its files belong together; raise InvalidRun."""
     try:
         record = json.loads((path / RUN_FILE).read_text())
-        written = (path / "spec.yaml").read_text()
-        plan, _ = load_plan(path)
+        written = (path / SPEC_FILE).read_text()
+        plan = Plan.model_validate_json((path / PLAN_FILE).read_text(), strict=True)
         certificate = Certificate.model_validate_json((path / CERTIFICATE_FILE).read_text())
-    except (OSError, ValueError, ValidationError, PlanInputError) as exc:
+    except (OSError, ValueError, ValidationError) as exc:
         raise InvalidRun(f"{path.name}: {exc}") from None
     if not isinstance(record, dict) or record.get("complete") is not True:
         raise InvalidRun(f"{path.name}: {RUN_FILE} does not mark the run complete")

@@ -29,19 +29,17 @@ def _die_with_parent(parent: int) -> None:
 
 
 def handle(request: dict) -> dict:
-    """Run one variant (or reuse its valid run directory) and return its row's result columns."""
+    """Run one variant and return its row's result columns, read back from its run directory."""
     from pivotspec import api
     from pivotspec.rundir import run_path
     from pivotspec.spec import Spec
 
-    from .runs import read_run, reusable, run_result
+    from .runs import read_run, run_result
 
     spec = Spec.model_validate(request["spec"])
     path = run_path(spec, request["profile"], Path(request["out"]))
     if path.name != request["key"]:
         return {"status": "error", "verdict": None, "reason": f"run key {path.name} differs from the driver's {request['key']}"}
-    if not request["force"] and (done := reusable(path, spec)) is not None:
-        return {**run_result(done), "reused": True}
     start = time.perf_counter()
     try:
         api.run(spec, request["profile"], Path(request["out"]), check=True, time_limit=request["time_limit"])
@@ -60,7 +58,6 @@ def main(argv: list[str]) -> None:
     replies = os.fdopen(os.dup(1), "w", buffering=1)
     os.dup2(2, 1)  # a library printing to stdout must not corrupt the replies
     import pivotspec.api  # noqa: F401  (the warm imports every later spec reuses)
-    import pivotspec.batch.runs  # noqa: F401
 
     replies.write(json.dumps({"ready": os.getpid()}) + "\n")
     for line in sys.stdin:

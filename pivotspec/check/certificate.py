@@ -8,14 +8,13 @@ from pathlib import Path
 from typing import Sequence
 
 from pivotspec.model import Certificate, Plan
+from pivotspec.rundir import CERTIFICATE_FILE
 
 from . import lp
 from .inputs import PlanInputError, plan_problem
 from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
 from .residuals import residual_checks
 from .tolerances import residual_tolerances
-
-CERTIFICATE_FILE = "certificate.json"
 
 
 def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] = lp.SOLVERS) -> Certificate:

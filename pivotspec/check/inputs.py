@@ -15,10 +15,9 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from pivotspec.model import MARGIN_FIELDS, Plan, Problem, problem_from_spec
+from pivotspec.rundir import PLAN_FILE
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
-
-PLAN_FILE = "plan.json"
 
 
 class PlanInputError(Exception):

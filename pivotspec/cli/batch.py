@@ -44,8 +44,7 @@ def batch_command(
         err.print(f"[bold red]interrupted[/]: {left} of {len(stop.result.rows)} variants not run; the same command finishes the batch")
         raise typer.Exit(EXIT_INTERRUPTED) from None
     out.print(summary_table(result.rows, f"batch {result.folder}"))
-    good = sum(r["status"] == "optimal" and r["verdict"] == "certified" for r in result.rows)
     reused = sum(bool(r.get("reused")) for r in result.rows)
-    out.print(f"{good} of {len(result.rows)} certified ({reused} reused); summary: {result.folder / 'summary.csv'}, summary.json")
+    out.print(f"{result.certified} of {len(result.rows)} certified ({reused} reused); summary: {result.folder / 'summary.csv'}, summary.json")
     if not result.ok:
         raise typer.Exit(EXIT_FAILED)
