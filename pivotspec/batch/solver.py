@@ -55,6 +55,7 @@ def handle(request: dict) -> dict:
 def main(argv: list[str]) -> None:
     """Serve requests until stdin closes; replies go to the original stdout, anything printed to stderr."""
     _die_with_parent(int(argv[1]))
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the whole process group: the driver handles it
     replies = os.fdopen(os.dup(1), "w", buffering=1)
     os.dup2(2, 1)  # a library printing to stdout must not corrupt the replies
     import pivotspec.api  # noqa: F401  (the warm imports every later spec reuses)

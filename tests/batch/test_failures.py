@@ -1,0 +1,79 @@
+"""Failure isolation: a spec that raises in its worker, one that hits its time limit and one that is
+infeasible each get their own row and status, while the others are certified; a rerun retries what
+did not finish and reuses the rest."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+from batch_support import SPECS, batch, leftovers, summary
+
+from pivotspec.rundir import run_key
+from pivotspec.spec import load_spec
+
+TIMEOUT = 5  # s of compile-solve: the peg benchmarks need well under 1 s, peg2 at N = 40 with CoM uncertainty ~6 s
+
+
+def _spec(folder: Path, name: str, extends: Path, extra: str) -> Path:
+    path = folder / f"{name}.yaml"
+    path.write_text(f"pivotspec: 1\nextends: {extends}\nname: {name}\n{extra}")
+    return path
+
+
+def _lock(folder: Path) -> None:
+    """Make a directory impossible to rename or replace, also for root (immutable attribute)."""
+    if os.geteuid() == 0:
+        if shutil.which("chattr") is None or subprocess.run(["chattr", "+i", str(folder)]).returncode != 0:
+            pytest.skip("running as root without a filesystem that supports chattr +i")
+    else:
+        folder.chmod(0o555)  # renaming a directory to another parent needs write access to it
+
+
+def _unlock(folder: Path) -> None:
+    if os.geteuid() == 0:
+        subprocess.run(["chattr", "-i", str(folder)], check=True)
+    else:
+        folder.chmod(0o755)
+
+
+def test_raise_time_limit_and_infeasible_each_get_a_row(tmp_path):
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    locked = _spec(specs, "peg2-locked", SPECS / "peg2-benchmark.yaml", "")
+    infeasible = _spec(specs, "gear1-fu", SPECS / "base/gear1.yaml", "task: {horizon: 20, limits: {f_u: 1.3 N}}\n")
+    slow = _spec(specs, "peg2-com-40", SPECS / "peg2-bilevel-com.yaml", "task: {horizon: 40}\n")
+    out = tmp_path / "batch"
+    # the locked spec's run directory exists (incomplete) and cannot be replaced: api.run raises when it writes
+    blocked = out / run_key(load_spec(locked), "pivoting")
+    blocked.mkdir(parents=True)
+    _lock(blocked)
+    args = (SPECS / "peg1-benchmark.yaml", SPECS / "peg2-benchmark.yaml", specs, "--out", out, "--workers", 2, "--timeout", TIMEOUT)
+    try:
+        first = batch(*args)
+    finally:
+        _unlock(blocked)
+    assert first.returncode == 1, first.stdout + first.stderr
+    rows = {r["name"]: r for r in summary(out)[1]["rows"]}
+    assert {n: (r["status"], r["verdict"]) for n, r in rows.items()} == {
+        "peg1-benchmark": ("optimal", "certified"),
+        "peg2-benchmark": ("optimal", "certified"),
+        "gear1-fu": ("infeasible", "failed"),
+        "peg2-com-40": ("time_limit", "failed"),
+        "peg2-locked": ("error", None),
+    }
+    assert "Infeasible_Problem_Detected" in rows["gear1-fu"]["reason"] and rows["gear1-fu"]["eps_plus [N]"] is None
+    assert "time limit reached" in rows["peg2-com-40"]["reason"]
+    assert "PermissionError" in rows["peg2-locked"]["reason"] and "rundir.py" in rows["peg2-locked"]["reason"]
+    assert leftovers(out), "the failed write left its temporary directory (removed by the next batch)"
+
+    second = batch(*args)
+    assert second.returncode == 1, second.stdout + second.stderr
+    again = {r["name"]: r for r in summary(out)[1]["rows"]}
+    assert (again["peg2-locked"]["status"], again["peg2-locked"]["verdict"], again["peg2-locked"]["reused"]) == ("optimal", "certified", False)
+    assert again["peg2-com-40"]["status"] == "time_limit" and again["peg2-com-40"]["reused"] is False  # a time limit is retried
+    assert all(again[n]["reused"] is True for n in ("peg1-benchmark", "peg2-benchmark", "gear1-fu"))
+    assert leftovers(out) == []

@@ -1,0 +1,67 @@
+"""Interrupting the driver: SIGKILL part-way then rerun, and SIGINT (Ctrl-C) part-way then rerun.
+
+Every variant ends with exactly one complete, certified run; those completed before the
+interruption are not recomputed (their files' timestamps are unchanged); no process of the
+interrupted batch survives it; no temporary directory is left behind.
+"""
+
+from __future__ import annotations
+
+import signal
+
+from batch_support import PEGS, batch, complete_runs, descendants, leftovers, start_batch, stop_session, summary, wait_for, wait_gone
+
+
+def _stamps(folder):
+    return {d.name: [(f.name, f.stat().st_mtime_ns) for f in sorted(d.iterdir())] for d in complete_runs(folder)}
+
+
+def _interrupt(out, sig, after: int):
+    """Start the peg batch, send `sig` to the driver once `after` runs are complete; return (process, stamps)."""
+    proc = start_batch(*PEGS, "--out", out, "--workers", 2)
+    try:
+        wait_for(lambda: len(complete_runs(out)) >= after, 300, f"{after} complete runs")
+        family = descendants(proc.pid)
+        proc.send_signal(sig)
+        stdout, stderr = proc.communicate(timeout=120)
+        assert wait_gone(family, 60) == [], "processes of the interrupted batch still running"
+    finally:
+        stop_session(proc)
+    return proc.returncode, stdout, stderr
+
+
+def _finish(out, before):
+    """Rerun: every variant certified, the runs completed before the interruption reused as they were."""
+    result = batch(*PEGS, "--out", out, "--workers", 2)
+    assert result.returncode == 0, result.stdout + result.stderr
+    rows = summary(out)[1]["rows"]
+    assert len(rows) == len(PEGS) and all(r["status"] == "optimal" and r["verdict"] == "certified" for r in rows)
+    reused = {r["run"] for r in rows if r["reused"]}
+    assert set(before) <= reused  # certified before: not recomputed
+    after = _stamps(out)
+    assert {k: after[k] for k in before} == before
+    assert sorted(after) == sorted(r["run"] for r in rows)  # exactly one run directory per variant
+    assert leftovers(out) == []
+
+
+def test_sigkill_of_the_driver_then_rerun(tmp_path):
+    out = tmp_path / "batch"
+    code, _, _ = _interrupt(out, signal.SIGKILL, after=2)
+    assert code == -signal.SIGKILL
+    before = _stamps(out)
+    assert 2 <= len(before) < len(PEGS)
+    _finish(out, before)
+
+
+def test_sigint_writes_the_summary_so_far_then_rerun(tmp_path):
+    out = tmp_path / "batch"
+    code, stdout, stderr = _interrupt(out, signal.SIGINT, after=1)
+    assert code == 130, stdout + stderr
+    assert "interrupted" in stderr and "Traceback" not in stderr
+    rows = summary(out)[1]["rows"]
+    assert any(r["status"] == "not_run" for r in rows)
+    done = {r["run"] for r in rows if r["verdict"] == "certified"}
+    before = _stamps(out)
+    assert done <= set(before) and len(done) >= 1
+    assert leftovers(out) == []
+    _finish(out, before)
