@@ -3,7 +3,8 @@
 Local workers get the BLAS/OpenMP thread limits through `distributed.nanny.pre-spawn-environ`,
 which the nanny applies before it spawns the worker process (a limit set inside a task comes
 too late: the libraries size their pools at import). Each worker then runs one task at a time
-(`worker-saturation` 1.0), so the longest-first order of the submissions holds.
+(`worker-saturation` 1.0), so the longest-first order of the submissions holds, and starts its
+solver process as it starts (`pivotspec.batch.worker` as a preload).
 """
 
 from __future__ import annotations
@@ -47,7 +48,11 @@ def batch_client(workers: int | None = None, scheduler: str | None = None, dashb
             client.close()
         return
     environ = {**dask.config.get("distributed.nanny.pre-spawn-environ"), **THREAD_LIMITS}
-    config = {"distributed.nanny.pre-spawn-environ": environ, "distributed.scheduler.worker-saturation": 1.0}
+    config = {
+        "distributed.nanny.pre-spawn-environ": environ,
+        "distributed.scheduler.worker-saturation": 1.0,
+        "distributed.worker.preload": ["pivotspec.batch.worker"],  # each worker starts its solver process at once
+    }
     with dask.config.set(config):
         cluster = LocalCluster(
             n_workers=workers or default_workers(), threads_per_worker=1, processes=True,

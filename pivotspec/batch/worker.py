@@ -59,11 +59,16 @@ class SolverProcess:
         env = {**os.environ, **THREAD_LIMITS}
         self.proc = _SPAWNER.submit(subprocess.Popen, cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env).result()
         self._buffer = b""
+        self._ready = False
+
+    def _wait_ready(self) -> None:
+        """Wait for the new process's imports (its first line) at most READY_LIMIT seconds."""
         try:
             self._read_line(time.monotonic() + READY_LIMIT, f"solver process not ready after {READY_LIMIT:g} s; killed", "while starting")
         except SolverGone:
             self.kill()
             raise
+        self._ready = True
 
     def alive(self) -> bool:
         return self.proc.poll() is None
@@ -96,6 +101,8 @@ class SolverProcess:
 
     def ask(self, request: dict, limit: float | None) -> dict:
         """Send one request and wait for its reply at most `limit` seconds."""
+        if not self._ready:
+            self._wait_ready()
         try:
             self.proc.stdin.write((json.dumps(request) + "\n").encode())
             self.proc.stdin.flush()
@@ -108,6 +115,13 @@ class SolverProcess:
 
 
 _solver: SolverProcess | None = None
+
+
+def dask_setup(worker) -> None:
+    """Dask preload hook (`--preload pivotspec.batch.worker`): start the worker's solver process as
+    the worker starts, so its imports overlap the cluster's start instead of delaying the first spec."""
+    global _solver
+    _solver = SolverProcess()
 
 
 def run_variant(request: dict, time_limit: float | None) -> dict:

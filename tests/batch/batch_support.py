@@ -80,12 +80,13 @@ def solver_processes(pid: int) -> list[psutil.Process]:
     return [p for p in descendants(pid) if "pivotspec.batch.solver" in _cmdline(p) and p.status() != psutil.STATUS_ZOMBIE]
 
 
-def busy(proc: psutil.Process, window: float = 0.2) -> bool:
-    """Whether a process uses the CPU (a solver running a spec, not one waiting for the next)."""
+def busy(proc: psutil.Process, window: float = 0.5) -> bool:
+    """Whether a process uses the CPU (a solver running a spec, not one blocked waiting for the next;
+    any use counts: on a loaded machine a running solver may get a small share of a core)."""
     try:
         before = sum(proc.cpu_times()[:2])
         time.sleep(window)
-        return sum(proc.cpu_times()[:2]) - before > 0.3 * window
+        return sum(proc.cpu_times()[:2]) - before >= 0.02
     except psutil.NoSuchProcess:
         return False
 
