@@ -118,11 +118,13 @@ def _run(client, variants: list[Variant], out: Path, time_limit: float | None, r
     try:
         while not finished.is_empty():
             for future in finished.next_batch(block=False) if finished.has_ready() else ():
-                results[futures[future].key] = _future_result(future)
+                results[futures.pop(future).key] = _future_result(future)
+                # let Dask forget it: a result still referenced is recomputed when its worker dies
+                future.release()
             on_progress(sum(len(keys) for keys in client.processing().values()))
             time.sleep(POLL)
     finally:
-        client.cancel([f for f in futures if not f.done()])
+        client.cancel(list(futures))
 
 
 def _reused(variants: list[Variant], out: Path) -> dict[str, dict]:
@@ -177,6 +179,8 @@ def run_batch(
                     _run(client, todo, out, timeout, results, on_progress)
             except KeyboardInterrupt:
                 interrupted = True
+    if interrupted:  # a run may have finished on disk after the last result was collected
+        results |= {k: {**r, "reused": False} for k, r in _reused([v for v in variants if v.key not in results], out).items()}
     rows = [variant_row(v, results.get(v.key) or failure(NOT_RUN, "batch interrupted before it finished"), Path.cwd()) for v in variants]
     cols = columns(variants)
     write_summary(out, rows, cols)

@@ -32,10 +32,11 @@ READY_LIMIT = 120.0  # s for a new solver process to import pivotspec's solver s
 
 
 def kill_after(time_limit: float | None) -> float | None:
-    """When a silent solver process is killed: the time limit plus time for the check and write
-    of a plan stopped at its limit (15 s, a gear plan's check) and for an IPOPT stage that started
-    just before the limit (which gets the whole limit again: a quarter of it)."""
-    return None if time_limit is None else time_limit + 15.0 + time_limit / 4
+    """When a silent solver process is killed: the time limit, plus a minute for the check and write
+    of a plan stopped at its limit (a gear plan's check takes 5-10 s, several times that on a loaded
+    machine), plus a quarter of the limit for an IPOPT stage that started just before the limit
+    (it gets the whole limit again)."""
+    return None if time_limit is None else time_limit + 60.0 + time_limit / 4
 
 
 # The parent-death signal fires when the *thread* that started the child ends: start solver

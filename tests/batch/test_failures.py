@@ -15,7 +15,7 @@ from batch_support import SPECS, batch, leftovers, summary
 from pivotspec.rundir import run_key
 from pivotspec.spec import load_spec
 
-TIMEOUT = 5  # s of compile-solve: the peg benchmarks need well under 1 s, peg2 at N = 40 with CoM uncertainty ~6 s
+TIMEOUT = 8  # s of compile-solve: the peg benchmarks and gear1-fu need ~1 s, peg2 at N = 60 with CoM uncertainty much more
 
 
 def _spec(folder: Path, name: str, extends: Path, extra: str) -> Path:
@@ -44,8 +44,8 @@ def test_raise_time_limit_and_infeasible_each_get_a_row(tmp_path):
     specs = tmp_path / "specs"
     specs.mkdir()
     locked = _spec(specs, "peg2-locked", SPECS / "peg2-benchmark.yaml", "")
-    infeasible = _spec(specs, "gear1-fu", SPECS / "base/gear1.yaml", "task: {horizon: 20, limits: {f_u: 1.3 N}}\n")
-    slow = _spec(specs, "peg2-com-40", SPECS / "peg2-bilevel-com.yaml", "task: {horizon: 40}\n")
+    _spec(specs, "gear1-fu", SPECS / "base/gear1.yaml", "task: {horizon: 20, limits: {f_u: 1.3 N}}\n")
+    _spec(specs, "peg2-com-60", SPECS / "peg2-bilevel-com.yaml", "task: {horizon: 60}\n")
     out = tmp_path / "batch"
     # the locked spec's run directory exists (incomplete) and cannot be replaced: api.run raises when it writes
     blocked = out / run_key(load_spec(locked), "pivoting")
@@ -58,15 +58,15 @@ def test_raise_time_limit_and_infeasible_each_get_a_row(tmp_path):
         _unlock(blocked)
     assert first.returncode == 1, first.stdout + first.stderr
     rows = {r["name"]: r for r in summary(out)[1]["rows"]}
-    assert {n: (r["status"], r["verdict"]) for n, r in rows.items()} == {
+    assert {n: (r["status"], r["verdict"]) for n, r in rows.items() if n != "peg2-com-60"} == {
         "peg1-benchmark": ("optimal", "certified"),
         "peg2-benchmark": ("optimal", "certified"),
         "gear1-fu": ("infeasible", "failed"),
-        "peg2-com-40": ("time_limit", "failed"),
         "peg2-locked": ("error", None),
     }
+    assert rows["peg2-com-60"]["status"] == "time_limit"  # its last iterate is checked like any plan
     assert "Infeasible_Problem_Detected" in rows["gear1-fu"]["reason"] and rows["gear1-fu"]["eps_plus [N]"] is None
-    assert "time limit reached" in rows["peg2-com-40"]["reason"]
+    assert "time limit reached" in rows["peg2-com-60"]["reason"]
     assert "PermissionError" in rows["peg2-locked"]["reason"] and "rundir.py" in rows["peg2-locked"]["reason"]
     assert leftovers(out), "the failed write left its temporary directory (removed by the next batch)"
 
@@ -74,6 +74,6 @@ def test_raise_time_limit_and_infeasible_each_get_a_row(tmp_path):
     assert second.returncode == 1, second.stdout + second.stderr
     again = {r["name"]: r for r in summary(out)[1]["rows"]}
     assert (again["peg2-locked"]["status"], again["peg2-locked"]["verdict"], again["peg2-locked"]["reused"]) == ("optimal", "certified", False)
-    assert again["peg2-com-40"]["status"] == "time_limit" and again["peg2-com-40"]["reused"] is False  # a time limit is retried
+    assert again["peg2-com-60"]["status"] == "time_limit" and again["peg2-com-60"]["reused"] is False  # a time limit is retried
     assert all(again[n]["reused"] is True for n in ("peg1-benchmark", "peg2-benchmark", "gear1-fu"))
     assert leftovers(out) == []

@@ -18,7 +18,7 @@ from batch_support import SPECS, complete_runs, solver_processes, busy, start_ba
 
 from pivotspec.batch.worker import kill_after
 
-TIMEOUT = 30  # s of compile-solve per spec: a peg bilevel spec needs ~2 s, also on a loaded machine well under this
+TIMEOUT = 20  # s of compile-solve per spec: a peg bilevel spec needs ~2 s (well under 20 also on a loaded machine)
 
 
 def _busy_solver(driver: int, not_in: set[int]) -> psutil.Process:
