@@ -10,6 +10,7 @@ solver process as it starts (`pivotspec.batch.worker` as a preload).
 from __future__ import annotations
 
 import logging
+import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -53,7 +54,9 @@ def batch_client(workers: int | None = None, scheduler: str | None = None, dashb
         "distributed.scheduler.worker-saturation": 1.0,
         "distributed.worker.preload": ["pivotspec.batch.worker"],  # each worker starts its solver process at once
     }
-    with dask.config.set(config):
+    with dask.config.set(config), warnings.catch_warnings():
+        # without a dashboard the scheduler still serves its health routes: on any free port, quietly
+        warnings.filterwarnings("ignore", message="Port .* is already in use", category=UserWarning)
         cluster = LocalCluster(
             n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
             dashboard_address=":8787" if dashboard else None, silence_logs=logging.ERROR,

@@ -15,7 +15,7 @@ from batch_support import SPECS, batch, leftovers, summary
 from pivotspec.rundir import run_key
 from pivotspec.spec import load_spec
 
-TIMEOUT = 8  # s of compile-solve: the peg benchmarks and gear1-fu need ~1 s, peg2 at N = 60 with CoM uncertainty much more
+TIMEOUT = 0.3  # s of compile-solve: less than the benchmark stage of a peg bilevel spec (~0.25 s) and its bilevel compile
 
 
 def _spec(folder: Path, name: str, extends: Path, extra: str) -> Path:
@@ -40,33 +40,30 @@ def _unlock(folder: Path) -> None:
         folder.chmod(0o755)
 
 
-def test_raise_time_limit_and_infeasible_each_get_a_row(tmp_path):
+def test_raise_and_infeasible_each_get_a_row(tmp_path):
     specs = tmp_path / "specs"
     specs.mkdir()
     locked = _spec(specs, "peg2-locked", SPECS / "peg2-benchmark.yaml", "")
     _spec(specs, "gear1-fu", SPECS / "base/gear1.yaml", "task: {horizon: 20, limits: {f_u: 1.3 N}}\n")
-    _spec(specs, "peg2-com-60", SPECS / "peg2-bilevel-com.yaml", "task: {horizon: 60}\n")
     out = tmp_path / "batch"
     # the locked spec's run directory exists (incomplete) and cannot be replaced: api.run raises when it writes
     blocked = out / run_key(load_spec(locked), "pivoting")
     blocked.mkdir(parents=True)
     _lock(blocked)
-    args = (SPECS / "peg1-benchmark.yaml", SPECS / "peg2-benchmark.yaml", specs, "--out", out, "--workers", 2, "--timeout", TIMEOUT)
+    args = (SPECS / "peg1-benchmark.yaml", SPECS / "peg2-benchmark.yaml", specs, "--out", out, "--workers", 2)
     try:
         first = batch(*args)
     finally:
         _unlock(blocked)
     assert first.returncode == 1, first.stdout + first.stderr
     rows = {r["name"]: r for r in summary(out)[1]["rows"]}
-    assert {n: (r["status"], r["verdict"]) for n, r in rows.items() if n != "peg2-com-60"} == {
+    assert {n: (r["status"], r["verdict"]) for n, r in rows.items()} == {
         "peg1-benchmark": ("optimal", "certified"),
         "peg2-benchmark": ("optimal", "certified"),
         "gear1-fu": ("infeasible", "failed"),
         "peg2-locked": ("error", None),
     }
-    assert rows["peg2-com-60"]["status"] == "time_limit"  # its last iterate is checked like any plan
     assert "Infeasible_Problem_Detected" in rows["gear1-fu"]["reason"] and rows["gear1-fu"]["eps_plus [N]"] is None
-    assert "time limit reached" in rows["peg2-com-60"]["reason"]
     assert "PermissionError" in rows["peg2-locked"]["reason"] and "rundir.py" in rows["peg2-locked"]["reason"]
     assert leftovers(out), "the failed write left its temporary directory (removed by the next batch)"
 
@@ -74,6 +71,17 @@ def test_raise_time_limit_and_infeasible_each_get_a_row(tmp_path):
     assert second.returncode == 1, second.stdout + second.stderr
     again = {r["name"]: r for r in summary(out)[1]["rows"]}
     assert (again["peg2-locked"]["status"], again["peg2-locked"]["verdict"], again["peg2-locked"]["reused"]) == ("optimal", "certified", False)
-    assert again["peg2-com-60"]["status"] == "time_limit" and again["peg2-com-60"]["reused"] is False  # a time limit is retried
-    assert all(again[n]["reused"] is True for n in ("peg1-benchmark", "peg2-benchmark", "gear1-fu"))
+    assert all(again[n]["reused"] is True for n in ("peg1-benchmark", "peg2-benchmark", "gear1-fu"))  # infeasible is a result
     assert leftovers(out) == []
+
+
+def test_ipopt_stops_at_the_time_limit_and_a_rerun_retries(tmp_path):
+    """IPOPT's own wall-time limit is the first line: the run is written with status time_limit (the
+    kill, the last resort, is tests/batch/test_processes.py)."""
+    out = tmp_path / "batch"
+    for _ in range(2):
+        result = batch(SPECS / "peg1-bilevel-mass.yaml", "--out", out, "--workers", 1, "--timeout", TIMEOUT)
+        assert result.returncode == 1, result.stdout + result.stderr
+        (row,) = summary(out)[1]["rows"]
+        assert (row["status"], row["reused"]) == ("time_limit", False)  # not reused: a rerun may give more time
+        assert "time limit reached" in row["reason"]
