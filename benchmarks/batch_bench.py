@@ -10,7 +10,8 @@ Every figure times a whole process as a user runs it:
   (compile, solve, check, write: the rows' `worker_time [s]`, measured in the worker); it holds
   process start, validation, cluster start, the solver process's imports and dispatch (target < 3 %);
 - per spec, its time in a warm worker (`worker_time [s]`) against a fresh `pivotspec compile-solve`
-  process on the same resolved spec (imports and first-use costs paid again).
+  process on the same resolved spec (imports and first-use costs paid again): four variants, one
+  benchmark and one bilevel spec of each object size (`--all-fresh`: all 20).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PIVOTSPEC = [sys.executable, "-m", "pivotspec"]
 INPUTS = [ROOT / "specs", ROOT / "specs" / "sweeps"]
+FRESH = ("peg1-benchmark", "peg1-bilevel-mass", "gear1-benchmark", "gear1-bilevel-mass")
 
 
 def timed(cmd: list[str]) -> float:
@@ -41,14 +43,16 @@ def run_batch(workers: int, folder: Path) -> tuple[float, list[dict]]:
     return wall, json.loads((folder / "summary.json").read_text())["rows"]
 
 
-def fresh_processes(folder: Path) -> dict[str, float]:
-    """Wall time of `pivotspec compile-solve` in a fresh process for every variant (its resolved spec as a file)."""
+def fresh_processes(folder: Path, names: tuple[str, ...] | None) -> dict[str, float]:
+    """Wall time of `pivotspec compile-solve` in a fresh process for the variants `names` (None: all), its resolved spec as a file."""
     from pivotspec.rundir import spec_yaml
     from pivotspec.spec import load_specs
 
     times = {}
     for path in sorted(INPUTS[0].glob("*.yaml")) + sorted(INPUTS[1].glob("*.yaml")):
         for variant in load_specs(path):
+            if names is not None and variant.name not in names:
+                continue
             spec_file = folder / f"{variant.name}.yaml"
             spec_file.write_text(spec_yaml(variant))
             times[variant.name] = timed([*PIVOTSPEC, "compile-solve", str(spec_file), "--out", str(folder / "runs")])
@@ -83,10 +87,10 @@ def tables(w1: float, rows1: list[dict], w2: float, rows2: list[dict], fresh: di
         "| variant | warm worker [s] | fresh process [s] | ratio |",
         "| --- | --- | --- | --- |",
     ]
-    for r in rows1:
+    for r in (r for r in rows1 if r["name"] in fresh):
         lines.append(f"| {r['name']} | {r['worker_time [s]']:.2f} | {fresh[r['name']]:.2f} | {r['worker_time [s]'] / fresh[r['name']]:.2f} |")
-    total = sum(fresh.values())
-    lines += ["", f"Total: warm {inside:.1f} s against fresh {total:.1f} s ({total - inside:.1f} s of imports and first-use costs saved, ratio {inside / total:.2f})."]
+    total, warm = sum(fresh.values()), sum(r["worker_time [s]"] for r in rows1 if r["name"] in fresh)
+    lines += ["", f"Total of these: warm {warm:.1f} s against fresh {total:.1f} s ({total - warm:.1f} s of imports and first-use costs saved, ratio {warm / total:.2f})."]
     return "\n".join(lines) + "\n"
 
 
@@ -96,7 +100,7 @@ def main() -> None:
         w1, rows1 = run_batch(1, tmp / "w1")
         w2, rows2 = run_batch(2, tmp / "w2")
         assert all(r["verdict"] == "certified" for r in rows1 + rows2), "every variant must be certified"
-        fresh = fresh_processes(tmp)
+        fresh = fresh_processes(tmp, None if "--all-fresh" in sys.argv else FRESH)
     text = tables(w1, rows1, w2, rows2, fresh)
     print(text)
     if "--write" in sys.argv:

@@ -117,7 +117,7 @@ def summary_table(rows: list[dict], title: str) -> Table:
     headers = ["name", "status", "verdict", *(c.header for c in margins), "solve [s]", "it", "reused"]
     table = Table(title=title, title_justify="left")
     for col in headers:
-        table.add_column(col, overflow="fold", justify="left" if col in ("name", "status", "verdict") else "right")
+        table.add_column(col, overflow="fold", min_width=None if col == "name" else len(col), justify="left" if col in ("name", "status", "verdict") else "right")
     for row in rows:
         style = None if row.get("verdict") == "certified" else "red"
         table.add_row(*(_cell(row.get(c)) for c in shown), style=style)

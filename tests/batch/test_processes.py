@@ -16,7 +16,7 @@ import time
 import psutil
 from batch_support import SPECS, complete_runs, solver_processes, busy, start_batch, stop_session, summary, wait_for
 
-from pivotspec.batch.worker import kill_after
+from pivotspec.batch.worker import THREAD_LIMITS, kill_after
 
 TIMEOUT = 20  # s of compile-solve per spec: a peg bilevel spec needs ~2 s (well under 20 also on a loaded machine)
 
@@ -44,6 +44,9 @@ def test_killed_solver_hung_solver_and_killed_worker(tmp_path):
         wait_for(lambda: len(complete_runs(out)) >= 1, 240, "the first run")
         victim = _busy_solver(proc.pid, seen)
         seen.add(victim.pid)
+        # BLAS/OpenMP pools of one thread, set before the worker and its solver process started
+        for p in (victim, victim.parent()):
+            assert {k: p.environ().get(k) for k in THREAD_LIMITS} == THREAD_LIMITS
         victim.send_signal(signal.SIGKILL)
 
         wait_for(lambda: len(complete_runs(out)) >= 2, 240, "a run by the new solver process")
