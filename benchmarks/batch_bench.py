@@ -4,7 +4,7 @@
     .venv/bin/python benchmarks/batch_bench.py --write    # also write docs/batch-benchmark.md
 
 Every figure times a whole process as a user runs it:
-- `pivotspec batch specs/ specs/sweeps/ --workers 1` and `--workers 2` (fresh batch folders): the
+- `pivotspec batch specs/ specs/sweeps/gear1-mass-mismatch.yaml --workers 1` and `--workers 2` (fresh batch folders): the
   wall time of each and the speed-up (target >= 1.8 on 2 cores);
 - the driver's overhead: wall time of the 1-worker batch not spent inside a spec's pipeline
   (compile, solve, check, write: the rows' `worker_time [s]`, measured in the worker); it holds
@@ -27,7 +27,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PIVOTSPEC = [sys.executable, "-m", "pivotspec"]
-INPUTS = [ROOT / "specs", ROOT / "specs" / "sweeps"]
+INPUTS = [ROOT / "specs", ROOT / "specs" / "sweeps" / "gear1-mass-mismatch.yaml"]
 FRESH = ("peg1-benchmark", "peg1-bilevel-mass", "gear1-benchmark", "gear1-bilevel-mass")
 
 
@@ -49,7 +49,7 @@ def fresh_processes(folder: Path, names: tuple[str, ...] | None) -> dict[str, fl
     from pivotspec.spec import load_specs
 
     times = {}
-    for path in sorted(INPUTS[0].glob("*.yaml")) + sorted(INPUTS[1].glob("*.yaml")):
+    for path in sorted(INPUTS[0].glob("*.yaml")) + [INPUTS[1]]:
         for variant in load_specs(path):
             if names is not None and variant.name not in names:
                 continue
@@ -71,7 +71,7 @@ def tables(w1: float, rows1: list[dict], w2: float, rows2: list[dict], fresh: di
         f"{load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1 / 5 / 15 min; other jobs shared the machine).",
         "Command: `.venv/bin/python benchmarks/batch_bench.py --write`; every time is a whole process's wall time.",
         "",
-        "## The 20-variant batch (`pivotspec batch specs/ specs/sweeps/`)",
+        "## The 20-variant batch (`pivotspec batch specs/ specs/sweeps/gear1-mass-mismatch.yaml`)",
         "",
         "| workers | wall [s] | sum of per-spec pipeline times [s] | speed-up | target |",
         "| --- | --- | --- | --- | --- |",

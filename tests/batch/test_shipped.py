@@ -24,7 +24,7 @@ MARGINS = [(c.name, c.field, c.factor) for c in margin_columns()]
 @pytest.fixture(scope="module")
 def shipped(tmp_path_factory):
     out = tmp_path_factory.mktemp("shipped") / "batch"
-    result = batch(SPECS, SWEEP.parent, "--workers", 2, "--out", out, timeout=1200)
+    result = batch(SPECS, SWEEP, "--workers", 2, "--out", out, timeout=1200)
     return out, result
 
 
@@ -85,7 +85,7 @@ def test_margins_match_the_plans_of_compile_solve(shipped):
 def test_rerun_reuses_every_run_without_recomputing(shipped):
     out, _ = shipped
     stamps = {d.name: [(f.name, f.stat().st_mtime_ns) for f in sorted(d.iterdir())] for d in complete_runs(out)}
-    result = batch(SPECS, SWEEP.parent, "--workers", 2, "--out", out)
+    result = batch(SPECS, SWEEP, "--workers", 2, "--out", out)
     assert result.returncode == 0, result.stdout + result.stderr
     rows, _ = summary(out)
     assert all(r["reused"] == "True" and r["verdict"] == "certified" for r in rows)
