@@ -20,8 +20,7 @@ import yaml
 
 from pivotspec.spec import Spec, with_defaults
 
-# the files of a run directory (check reads plans and writes certificates under these names)
-RUN_FILE, SPEC_FILE, PLAN_FILE, CERTIFICATE_FILE = "run.json", "spec.yaml", "plan.json", "certificate.json"
+RUN_FILE, SPEC_FILE = "run.json", "spec.yaml"
 
 
 def run_key(spec: Spec, profile: str) -> str:

@@ -13,8 +13,8 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from pivotspec.model import Certificate, Plan
-from pivotspec.rundir import CERTIFICATE_FILE, PLAN_FILE, RUN_FILE, SPEC_FILE, spec_yaml
+from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan
+from pivotspec.rundir import RUN_FILE, SPEC_FILE, spec_yaml
 from pivotspec.spec import Spec
 
 from .summary import margin_columns

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from rich.table import Table
 
-from pivotspec.model import MARGIN_FIELDS
+from pivotspec.model import uncertainty_sets
 
 from .variants import Variant
 
@@ -29,11 +29,12 @@ ERROR, TIMEOUT, KILLED, NOT_RUN = "error", "timeout", "killed", "not_run"
 
 @dataclass(frozen=True)
 class MarginColumn:
-    """A worst-case margin column: its plan.margins field, display unit and factor from SI."""
+    """A worst-case margin column: its plan.margins field, display unit and factor from SI, header label."""
 
     field: str
     unit: str
     factor: float
+    label: str
 
     @property
     def name(self) -> str:
@@ -42,17 +43,13 @@ class MarginColumn:
 
     @property
     def header(self) -> str:
-        """The terminal table's header: `eps+ [N]`."""
-        return f"{self.field.replace('_plus', '+').replace('_minus', '-')} [{self.unit}]"
+        """The terminal table's header: `eps+* [N]`."""
+        return f"{self.label} [{self.unit}]"
 
 
 def margin_columns() -> list[MarginColumn]:
-    """Every worst-case margin of a plan, by uncertainty kind (eps in N, r in mm, delta unitless).
-
-    The one place that knows display units; it becomes a read of `pivotspec.model.uncertainty_sets()`.
-    """
-    units = {"mass": ("N", 1.0), "com": ("mm", 1e3), "friction": ("-", 1.0)}
-    return [MarginColumn(f, *units[kind]) for kind, fields in MARGIN_FIELDS.items() for f in fields]
+    """Every worst-case margin of a plan, kind by kind, as `pivotspec.model.uncertainty_sets()` lists them."""
+    return [MarginColumn(m.field, m.unit, m.factor, m.label) for kind in uncertainty_sets() for m in kind.margins]
 
 
 RUN_COLUMNS = ("status", "verdict", "reason")

@@ -14,10 +14,10 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from pivotspec.model import MARGIN_FIELDS, Plan, Problem, problem_from_spec
-from pivotspec.rundir import PLAN_FILE
+from pivotspec.model import MARGIN_FIELDS, PLAN_FILE, Plan, Problem, problem_from_spec
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
+
 
 
 class PlanInputError(Exception):

@@ -6,35 +6,19 @@ import os
 from pathlib import Path
 from typing import Annotated
 
-import pyomo.environ as pyo
 import typer
-from pyomo.mpec import Complementarity
 from rich.markup import escape
 from rich.table import Table
-
-from pivotspec.api import run
-from pivotspec.compile import compile_problem
-from pivotspec.model import problem_from_spec
-from pivotspec.solve import load_profile
-from pivotspec.spec import Spec, SpecError, load_spec
 
 from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out, print_spec_error
 
 SpecPath = Annotated[Path, typer.Argument(help="a spec file (YAML)", show_default=False)]
 ProfileOption = Annotated[str | None, typer.Option("--profile", "-p", help="solver profile in solvers/ (default: the spec's)")]
 
-# worst-case columns: plan.json name -> (label, unit, factor from SI)
-WORST = {
-    "eps_plus": ("eps+*", "N", 1.0),
-    "eps_minus": ("eps-*", "N", 1.0),
-    "r_plus": ("r+*", "mm", 1e3),
-    "r_minus": ("r-*", "mm", 1e3),
-    "delta_plus": ("delta+* (ours)", "-", 1.0),
-    "delta_minus": ("delta-* (ours)", "-", 1.0),
-}
+def _load(path: Path):
+    """The spec at `path` (exit 2 on a spec error or a sweep)."""
+    from pivotspec.spec import SpecError, load_spec
 
-
-def _load(path: Path) -> Spec:
     try:
         spec = load_spec(path)
     except SpecError as exc:
@@ -48,6 +32,8 @@ def _load(path: Path) -> Spec:
 
 def _profile(name: str):
     """The solver profile, or exit 2 naming the known ones."""
+    from pivotspec.solve.profiles import load_profile
+
     try:
         return load_profile(name)
     except (FileNotFoundError, ValueError) as exc:
@@ -68,15 +54,24 @@ def _writable(folder: Path) -> None:
 
 
 def margins_table(plan) -> Table:
-    """The worst-case margins over K with the knot where each occurs."""
+    """The worst-case margins over K of every registered kind, with the knot where each occurs; a
+    margin that the LP's cap sets (not a contact) is marked "capped": it is a bound, not a measurement."""
+    from pivotspec.model import uncertainty_sets
+
     K = plan.margins.knots
     table = Table(title=f"{plan.spec['name']}: worst cases over K = {K[0]}..{K[-1]}", title_justify="left")
-    for col in ("margin", "value", "unit", "knot"):
+    for col in ("margin", "value", "unit", "knot", "note"):
         table.add_column(col, justify="right" if col in ("value", "knot") else "left")
-    for name, (label, unit, factor) in WORST.items():
-        worst = plan.margins.worst[name]
-        value = "infeasible" if worst.value is None else f"{worst.value * factor:.6g}"
-        table.add_row(label, value, unit, "-" if worst.knot is None else str(worst.knot))
+    for u in uncertainty_sets():
+        for m in u.margins:
+            worst = plan.margins.worst[m.field]
+            value = "infeasible" if worst.value is None else f"{worst.value * m.factor:.6g}"
+            note = f"capped ({u.cap_field or 'cap'})" if worst.capped else ""
+            table.add_row(m.label, value, m.unit, "-" if worst.knot is None else str(worst.knot), note)
+    finger = plan.margins.worst.get("finger_margin")  # docs/execution.md E6; absent in older plans
+    if finger is not None:
+        value = "undefined" if finger.value is None else f"{finger.value:.6g}"
+        table.add_row("finger margin*", value, "-", "-" if finger.knot is None else str(finger.knot), "1 - |f_tP|/(mu_P f_nP)")
     return table
 
 
@@ -97,6 +92,8 @@ def compile_solve_command(
     check: Annotated[bool, typer.Option(help="certify the plan independently (CVXPY LP re-solves, residuals)")] = True,
 ) -> None:
     """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""
+    from pivotspec.api import run
+
     resolved = _load(spec)
     _profile(profile or resolved.solver)
     _writable(out_dir if out_dir is not None else Path(resolved.output.dir))
@@ -115,6 +112,8 @@ def compile_solve_command(
         out.print(f"check: [{style}]{cert.verdict}[/] ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves with {', '.join(cert.solver_options)})")
         for line in cert.failures:
             err.print(f"[bold red]FAILED[/] {escape(line)}")
+        for line in cert.warnings:
+            err.print(f"[yellow]warning[/] {escape(line)}")
     out.print(f"run directory: {result.path}")
     if plan.status != "optimal":
         err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")
@@ -127,7 +126,13 @@ def compile_command(
     nl: Annotated[Path | None, typer.Option("--nl", help="also write the relaxed NLP (mpec.simple_nonlinear) as an AMPL NL file")] = None,
 ) -> None:
     """Compile a spec and print the size of its MPEC: variables, constraints, complementarity pairs."""
-    model = compile_problem(problem_from_spec(_load(spec)))
+    import pyomo.environ as pyo
+    from pyomo.mpec import Complementarity
+
+    from pivotspec.compile import compile_problem
+    from pivotspec.model import problem_from_spec
+
+    model = compile_problem(problem_from_spec(_load(spec))).model
     pairs = sum(len(c) for c in model.component_objects(Complementarity, active=True))
     n_vars = sum(1 for v in model.component_data_objects(pyo.Var, descend_into=True) if not v.fixed)
     n_cons = sum(1 for _ in model.component_data_objects(pyo.Constraint, active=True, descend_into=True))

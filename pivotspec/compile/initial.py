@@ -21,7 +21,7 @@ INTERVAL_VARS = ("omega", "p_dot_plus", "p_dot_minus")
 def _equilibrium_at(prob: Problem, theta: float, p_y: float):
     """(f_nA, f_nB, f_nP, f_tP) [N] in the middle of the equilibrium family at (theta, p_y), or None."""
     interval = mechanics.static_force_interval(
-        prob.geom, theta, p_y, prob.mu_A, prob.mu_B, prob.mu_P, prob.mg, prob.f_u, prob.f_P_max
+        prob.geom, theta, p_y, prob.mu_A, prob.mu_B, prob.mu_P_plan, prob.mg, prob.f_u, prob.f_P_max
     )
     if interval is None:
         return None
@@ -34,7 +34,8 @@ def quasi_static_sweep(prob: Problem) -> dict[str, np.ndarray]:
     """Per-knot and per-interval arrays of a quasi-static pivot; knots without any equilibrium on the
     finger face keep the previous forces (IPOPT repairs them)."""
     theta = np.linspace(prob.theta_start, prob.theta_goal, prob.N + 1)
-    candidates = np.linspace(0.0, prob.geom.w_F, 41)
+    d = prob.edge_distance or 0.0  # finger positions the plan may use (docs/execution.md E2)
+    candidates = np.linspace(d, prob.geom.w_F - d, 41)
     p_y = np.empty_like(theta)
     forces = np.zeros((prob.N + 1, 4))
     current = prob.p_y_start
@@ -63,16 +64,21 @@ def quasi_static_sweep(prob: Problem) -> dict[str, np.ndarray]:
     }
 
 
-def trajectory_values(m: pyo.ConcreteModel) -> dict[str, np.ndarray]:
-    """The trajectory variables of a solved (or initialised) model as arrays."""
-    return {name: np.array([pyo.value(v) for v in getattr(m, name).values()]) for name in KNOT_VARS + INTERVAL_VARS}
+def trajectory_vars(m: pyo.ConcreteModel) -> dict[str, pyo.Var]:
+    """The trajectory variables of a model built by `build_trajectory`, by name."""
+    return {name: m.component(name) for name in KNOT_VARS + INTERVAL_VARS}
 
 
-def set_trajectory(m: pyo.ConcreteModel, values: dict[str, np.ndarray]) -> None:
+def trajectory_values(trajectory: dict[str, pyo.Var]) -> dict[str, np.ndarray]:
+    """The values of trajectory variables (a solved or initialised model's) as arrays."""
+    return {name: np.array([pyo.value(v) for v in var.values()]) for name, var in trajectory.items()}
+
+
+def set_trajectory(trajectory: dict[str, pyo.Var], values: dict[str, np.ndarray]) -> None:
     """Initialise the trajectory variables from arrays (fixed variables keep their value), clipped
     into the variables' bounds so IPOPT starts from an interior-consistent point."""
-    for name in KNOT_VARS + INTERVAL_VARS:
-        for var, value in zip(getattr(m, name).values(), values[name], strict=True):
+    for name, var_ in trajectory.items():
+        for var, value in zip(var_.values(), values[name], strict=True):
             if not var.fixed:
                 lo, hi = var.bounds
                 var.set_value(float(np.clip(value, -np.inf if lo is None else lo, np.inf if hi is None else hi)))

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pivotspec import mechanics
+from pivotspec.model.uncertainty import uncertainty_sets
 from pivotspec.spec import Spec, object_geometry, p_y_from_bottom, with_defaults
 
 
@@ -36,12 +37,24 @@ class Problem:
     f_P_max: float  # finger force bound [N]
     f_u: float  # bound on f_nA, f_nB [N]
     implicit_pairing: bool  # finger slip of interval k pairs with knot k+1 (True) or k
-    uncertainty: str  # none | mass | com | friction
+    uncertainty: str  # none, or a registered uncertainty kind (pivotspec.model.uncertainty)
     alpha: float  # weight of the "-" margin
     margin_knots: tuple[int, ...]  # K
     reformulation: str  # kkt | aligned
-    caps: dict  # uncertainty kind -> cap of its LPs (eps_max N, r_max m or None, delta_max -)
+    caps: dict  # registered kind -> cap of its LPs (eps_max N, delta_max -; None: no cap row)
     com_variant: str  # "sum" (12b as printed) or "11b"
+    # execution limits (docs/execution.md); None: off
+    finger_margin: float | None = None  # m_P: the finger law (5) is planned with (1 - m_P) mu_P [-]
+    edge_distance: float | None = None  # d: d <= p_y <= w_F - d [m]
+    slide_rate_max: float | None = None  # bound on p_dot+, p_dot- [m/s]
+    force_rate_max: float | None = None  # bound on |f_nP,k+1 - f_nP,k| / dt and the same for f_tP [N/s]
+    omega_rate_max: float | None = None  # bound on |omega_k+1 - omega_k| / dt [rad/s^2]
+
+    @property
+    def mu_P_plan(self) -> float:
+        """The finger friction the plan's slip law and cone (5) use: (1 - m_P) mu_P, so that the
+        real finger keeps the relative friction margin m_P (docs/execution.md, eq. E1)."""
+        return self.mu_P if self.finger_margin is None else (1.0 - self.finger_margin) * self.mu_P
 
     @property
     def knots(self) -> range:
@@ -51,8 +64,9 @@ class Problem:
     def intervals(self) -> range:
         return range(self.N)
 
-    def paired_knot(self, k: int) -> int:
-        """The knot whose finger forces interval k's slip rates complement (model.md 2.3)."""
+    def paired_knot(self, k):
+        """The knot whose finger forces interval k's slip rates complement (model.md 2.3); k may be
+        an index array."""
         return k + 1 if self.implicit_pairing else k
 
     @property
@@ -91,6 +105,7 @@ def problem_from_spec(spec: Spec) -> Problem:
         alpha=rob.alpha,
         margin_knots=tuple(range(knots.first, knots.last + 1)),
         reformulation=rob.reformulation,
-        caps={"mass": rob.eps_max, "com": None, "friction": rob.delta_max},
+        caps={u.name: getattr(rob, u.cap_field) if u.cap_field else None for u in uncertainty_sets()},
         com_variant=rob.com_bound,
+        **task.execution.model_dump(),
     )
