@@ -14,6 +14,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from rich.markup import escape
 from rich.table import Table
 
 from pivotspec.model import uncertainty_sets
@@ -114,8 +115,8 @@ def summary_table(rows: list[dict], title: str) -> Table:
     headers = ["name", "status", "verdict", *(c.header for c in margins), "solve [s]", "it", "reused"]
     table = Table(title=title, title_justify="left")
     for col in headers:
-        table.add_column(col, overflow="fold", min_width=None if col == "name" else len(col), justify="left" if col in ("name", "status", "verdict") else "right")
+        table.add_column(escape(col), overflow="fold", justify="left" if col in ("name", "status", "verdict") else "right")  # "[mm]" is no markup
     for row in rows:
         style = None if row.get("verdict") == "certified" else "red"
-        table.add_row(*(_cell(row.get(c)) for c in shown), style=style)
+        table.add_row(*(escape(_cell(row.get(c))) for c in shown), style=style)
     return table
