@@ -55,6 +55,7 @@ def test_missing_spec_file(tmp_path):
     _refused(batch(tmp_path / "nope.yaml", "--out", out), out, "nope.yaml: no such file or folder")
 
 
-def test_help_does_not_import_dask():
-    code = "import sys; from pivotspec.cli import app; import pivotspec.cli.batch; print(sorted(m for m in ('dask', 'distributed') if m in sys.modules))"
+def test_help_does_not_import_dask_or_the_solver_stack():
+    heavy = "('dask', 'distributed', 'pyomo', 'casadi', 'cvxpy')"
+    code = f"import sys; from pivotspec.cli import app; import pivotspec.cli.batch; print(sorted(m for m in {heavy} if m in sys.modules))"
     assert subprocess.run([*PIVOTSPEC[:1], "-c", code], capture_output=True, text=True, cwd=ROOT, check=True).stdout.strip() == "[]"
