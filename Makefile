@@ -29,6 +29,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/mpec_bench.py
 	$(BIN)/python benchmarks/solve_bench.py
 	$(BIN)/python benchmarks/replay_bench.py
+	$(BIN)/python benchmarks/batch_bench.py
 
 # the README's figures (docs/figures/): solve the shipped gear-1 mass-robust spec, draw its report
 figures: $(STAMP)

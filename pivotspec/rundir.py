@@ -16,6 +16,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import shutil
 import tempfile
 from pathlib import Path
@@ -27,7 +28,7 @@ from pivotspec.inputfiles import InputFileError, read_bytes_bounded
 from pivotspec.outputfiles import umask_mode, write_text_atomic
 from pivotspec.spec import Spec, with_defaults
 
-RUN_FILE = "run.json"
+RUN_FILE, SPEC_FILE = "run.json", "spec.yaml"
 #: suffix of a rerun that did not replace the certified run of the same key
 UNCERTIFIED = ".uncertified"
 
@@ -114,6 +115,13 @@ def record_verdict(run_dir: Path, verdict: str) -> bool:
     record.update(verdict=verdict, status=run_status(record.get("solve_status", "failed"), verdict))
     write_text_atomic(run_dir / RUN_FILE, json.dumps(record, indent=1))
     return True
+def remove_leftovers(path: Path) -> list[Path]:
+    """Delete the temporary directories an interrupted `write_run` of `path` left beside it; return them."""
+    own = re.compile(rf"\.{re.escape(path.name)}\.(old\.)?[a-z0-9_]{{8}}")  # mkdtemp's prefixes above, 8 random characters
+    found = [p for p in path.parent.glob(f".{path.name}.*") if own.fullmatch(p.name)]
+    for leftover in found:
+        shutil.rmtree(leftover, ignore_errors=True)
+    return found
 
 
 def spec_yaml(spec: Spec) -> str:

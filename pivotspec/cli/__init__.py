@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import typer
 
+from .batch import batch_command
 from .check import check_command
 from .plan import compile_command, compile_solve_command
 from .report import report_command
@@ -30,6 +31,7 @@ app.command("check")(check_command)
 app.command("report")(report_command)
 app.command("replay")(replay_command)
 app.add_typer(study_app, name="study")
+app.command("batch")(batch_command)
 
 
 def main() -> None:
