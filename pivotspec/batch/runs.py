@@ -17,7 +17,7 @@ from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan
 from pivotspec.rundir import RUN_FILE, SPEC_FILE, spec_yaml
 from pivotspec.spec import Spec
 
-from .summary import margin_columns
+from .summary import CAPPED, margin_columns
 
 # a run stopped by a time limit is no answer of the spec itself: a rerun (maybe with more time) retries it
 RETRIED = ("time_limit",)
@@ -85,11 +85,14 @@ def run_result(run: RunFiles) -> dict:
     margins = {
         c.name: (worst[c.field].value * c.factor if solved and worst[c.field].value is not None else None) for c in margin_columns()
     }
+    # a margin the LP's cap sets is a bound, not a measurement: name those (issue 9)
+    capped = [c.label for c in margin_columns() if solved and worst[c.field].capped]
     return {
         "status": run.record["status"],
         "verdict": run.certificate.verdict,
         "reason": _reason(run),
         **margins,
+        CAPPED: ", ".join(capped),
         "solve_time [s]": run.plan.solver.get("solve_time"),
         "iterations": run.plan.solver.get("iterations"),
         "backend": run.plan.solver.get("backend"),

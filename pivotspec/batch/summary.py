@@ -54,13 +54,14 @@ def margin_columns() -> list[MarginColumn]:
 
 
 RUN_COLUMNS = ("status", "verdict", "reason")
+CAPPED = "capped"  # the worst-case margins that their LP's cap sets, by label
 EFFORT_COLUMNS = ("solve_time [s]", "iterations", "backend", "worker_time [s]", "reused", "run")
 
 
 def columns(variants: list[Variant]) -> list[str]:
     """The summary's columns: name, source, every swept field of the batch, status, margins, effort."""
     swept = list(dict.fromkeys(k for v in variants for k in v.swept))
-    return ["name", "source", *swept, *RUN_COLUMNS, *(c.name for c in margin_columns()), *EFFORT_COLUMNS]
+    return ["name", "source", *swept, *RUN_COLUMNS, *(c.name for c in margin_columns()), CAPPED, *EFFORT_COLUMNS]
 
 
 def variant_row(variant: Variant, result: dict, root: Path) -> dict:
@@ -111,8 +112,8 @@ def _cell(value) -> str:
 def summary_table(rows: list[dict], title: str) -> Table:
     """The summary for a terminal: name, status, verdict, the worst-case margins, solve time, iterations."""
     margins = margin_columns()
-    shown = ["name", "status", "verdict", *(c.name for c in margins), "solve_time [s]", "iterations", "reused"]
-    headers = ["name", "status", "verdict", *(c.header for c in margins), "solve [s]", "it", "reused"]
+    shown = ["name", "status", "verdict", *(c.name for c in margins), CAPPED, "solve_time [s]", "iterations", "reused"]
+    headers = ["name", "status", "verdict", *(c.header for c in margins), CAPPED, "solve [s]", "it", "reused"]
     table = Table(title=title, title_justify="left")
     for col in headers:
         table.add_column(escape(col), overflow="fold", justify="left" if col in ("name", "status", "verdict") else "right")  # "[mm]" is no markup

@@ -66,6 +66,8 @@ def test_summary_equals_the_run_files(shipped):
         for column, field, factor in MARGINS:
             value = plan["margins"]["worst"][field]["value"] * factor
             assert entry[column] == value and float(row[column]) == value, (row["name"], column)
+        capped = ", ".join(c.label for c in margin_columns() if plan["margins"]["worst"][c.field].get("capped"))
+        assert entry["capped"] == capped == row["capped"], row["name"]  # capped margins are named as such
         assert entry["iterations"] == plan["solver"]["iterations"] == int(row["iterations"])
         assert entry["solve_time [s]"] == plan["solver"]["solve_time"] == float(row["solve_time [s]"])
         assert entry["backend"] == plan["solver"]["backend"] == row["backend"]
