@@ -88,6 +88,8 @@ def _state_issues(spec: Spec, written: Written) -> list[Issue]:
     mu_B = spec.contacts.floor.mu
     if rob.uncertainty == "com" and rob.com_bound == "sum" and mu_B >= 1:
         issues.append((("contacts", "floor", "mu"), "mu_B < 1 for CoM uncertainty: (12b) divides by 1 - mu_B (model.md 3.6 item 4)", mu_B))
+    if rob.uncertainty == "friction" and not rob.delta_max > 0:  # its default is mu_A, so mu_A = 0 leaves no cap
+        issues.append((("contacts", "wall", "mu"), "mu_A > 0, or a robustness.delta_max > 0: the friction LPs' cap delta_max defaults to mu_A (model.md 4)", spec.contacts.wall.mu))
     goal_above_start = task.start.theta < task.goal.theta
     if not goal_above_start:
         issues.append((("task", "goal", "theta"), f"a goal angle above the start angle {task.start.theta:.4g} rad", f"{task.goal.theta:.4g} rad"))

@@ -50,3 +50,4 @@ string-number-no-unit.yaml: {line: 5, field: contacts.wall.mu, message: "expecte
 mass-huge.yaml: {line: 5, field: object.mass, message: "less than or equal to 1000 kg"}
 finger-mu-zero.yaml: {line: 5, field: contacts.finger.mu, message: "raise the finger's mu_P or lower the wall's mu_A"}
 goal-below-start.yaml: {line: 6, field: task.goal.theta, message: "a goal angle above the start angle 1.047 rad"}
+friction-mu-a-zero.yaml: {line: 5, field: contacts.wall.mu, message: "the friction LPs' cap delta_max defaults to mu_A"}
