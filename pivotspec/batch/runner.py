@@ -20,6 +20,7 @@ from pathlib import Path
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
+from pivotspec.interrupt import Interrupted
 from pivotspec.rundir import remove_leftovers
 
 from .cluster import batch_client
@@ -177,7 +178,7 @@ def run_batch(
             try:
                 if todo:
                     _run(client, todo, out, timeout, results, on_progress)
-            except KeyboardInterrupt:
+            except (KeyboardInterrupt, Interrupted):  # Interrupted: the `pivotspec` script's own SIGINT handler
                 interrupted = True
     if interrupted:  # a run may have finished on disk after the last result was collected
         results |= {k: {**r, "reused": False} for k, r in _reused([v for v in variants if v.key not in results], out).items()}

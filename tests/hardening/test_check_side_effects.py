@@ -37,7 +37,7 @@ def _record(run_dir) -> dict:
 
 def test_run_directory_modes_follow_the_umask(run_dir):
     assert _mode(run_dir) == 0o755
-    assert {p.name: _mode(p) for p in run_dir.iterdir()} == dict.fromkeys(["certificate.json", "plan.json", "run.json", "spec.yaml"], 0o644)
+    assert {p.name: _mode(p) for p in run_dir.iterdir()} == dict.fromkeys(["certificate.json", "plan.json", "report-margins.png", "run.json", "spec.yaml"], 0o644)
 
 
 def test_check_rewrites_the_certificate_with_the_umask_mode(run_dir):
