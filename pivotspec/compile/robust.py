@@ -18,11 +18,11 @@ from dataclasses import dataclass, field
 import pyomo.environ as pyo
 
 from pivotspec import mechanics
+from pivotspec.model import Problem
+from pivotspec.model.constraints import finger_force, positions
+from pivotspec.model.uncertainty import uncertainty_set
 
 from .lowerlevel import LowerLevelLP
-from pivotspec.model import Problem
-from pivotspec.model.uncertainty import uncertainty_set
-from .trajectory import finger_force, positions
 
 SIGNS = {"plus": "+", "minus": "-"}
 

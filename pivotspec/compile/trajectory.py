@@ -13,7 +13,6 @@ from dataclasses import dataclass
 import pyomo.environ as pyo
 from pyomo.mpec import Complementarity, complements
 
-from pivotspec import mechanics
 from pivotspec.model import Problem
 from pivotspec.model import constraints as eq13
 
@@ -39,16 +38,6 @@ class ModelVars:
 
     def __getattr__(self, name: str):
         return getattr(self._m, name)
-
-
-def finger_force(m: pyo.ConcreteModel, k: int):
-    """World finger force (f_x, f_y) [N] at knot k as Pyomo expressions (model.md 1.5)."""
-    return eq13.finger_force(m, k)
-
-
-def positions(m: pyo.ConcreteModel, prob: Problem, k: int) -> mechanics.Positions:
-    """FK positions relative to B [m] at knot k as Pyomo expressions (model.md 1.3, eq. 13b)."""
-    return eq13.positions(m, prob, k)
 
 
 def _variables(m: pyo.ConcreteModel, prob: Problem) -> None:

@@ -63,8 +63,8 @@ class UncertaintySet:
 
     def closed_forms(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[Any, Any]:
         """The two LP optima (y+*, y-*) in si_unit, float/numpy: nan infeasible, inf unbounded."""
-        plus, minus = self.rows(prob, pos, f_x, f_y).plus, self.rows(prob, pos, f_x, f_y).minus
-        return mechanics.lp1d_max(plus), mechanics.lp1d_max(minus)
+        lp = self.rows(prob, pos, f_x, f_y)
+        return mechanics.lp1d_max(lp.plus), mechanics.lp1d_max(lp.minus)
 
     def capped(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
         """Where the cap row sets the "+" and the "-" optimum (model.md 3.6 item 1 asks to report it)."""
