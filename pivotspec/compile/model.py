@@ -50,8 +50,8 @@ def compile_problem(prob: Problem, start: dict[str, np.ndarray] | None = None) -
 
 
 def _start_lower_levels(c: CompiledMPEC) -> None:
-    """t at the worst case of the current trajectory; for `kkt` also y_k at each LP optimum and w
-    on its binding row."""
+    """t at the worst case of the current trajectory, y_k at each LP optimum and, for `kkt`, w on
+    its binding row."""
     prob, robust = c.problem, c.robust
     for side, sign in SIGNS.items():
         best = {}
@@ -59,8 +59,8 @@ def _start_lower_levels(c: CompiledMPEC) -> None:
             rows = [mechanics.Row(pyo.value(r.a), pyo.value(r.b), r.name) for r in margin_lp(c.model, prob, prob.uncertainty, k).rows(sign)]
             value = mechanics.lp1d_max(rows)
             best[k] = max(0.0, float(value)) if np.isfinite(value) else 0.0
-            if side in robust.y:
-                robust.y[side][k].set_value(best[k])
+            robust.y[side][k].set_value(best[k])
+            if side in robust.w:
                 j = mechanics.binding_row(rows)
                 for i, w in robust.w[side][k].items():
                     w.set_value(1.0 / rows[j].a if i == j and j >= 0 else 0.0)
@@ -80,8 +80,7 @@ def plan_from_model(c: CompiledMPEC, *, status: str, message: str, spec: dict, s
             t_plus=c.robust.t["plus"].value,
             t_minus=c.robust.t["minus"].value,
         )
-        if c.robust.y:  # the aligned form has no per-knot lower-level values
-            mpec.update({f"y_{side}": [y[k].value for k in prob.margin_knots] for side, y in c.robust.y.items()})
+        mpec.update({f"y_{side}": [y[k].value for k in prob.margin_knots] for side, y in c.robust.y.items()})
     return Plan(
         status=status,
         message=message,

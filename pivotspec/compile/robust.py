@@ -47,14 +47,29 @@ class RobustComponents:
     rows: dict[str, pyo.Constraint] = field(default_factory=dict)
 
 
+def _margin_variables(m: pyo.ConcreteModel, side: str, K: list, parts: RobustComponents, **bounds) -> pyo.Var:
+    """y_k for k in K and the epigraph t <= y_k (17c): the worst case over K of one direction."""
+    y = pyo.Var(K, initialize=0.0, doc=f"lower-level value y{SIGNS[side]}_k (N, m or -, by type)", **bounds)
+    m.add_component(f"y_{side}", y)
+    m.add_component(f"epigraph_{side}", pyo.Constraint(K, rule=lambda m, k: m.t[side] <= y[k]))
+    parts.y[side] = y
+    return y
+
+
 def _aligned(m: pyo.ConcreteModel, side: str, lps: dict, parts: RobustComponents) -> None:
-    # every row of every knot's LP holds at y = t: t <= y*_k for all k, since 0 is always feasible
+    # y_k feasible for knot k's LP (a_j y_k <= b_j, y_k >= 0 as a bound) and t <= y_k; one margin
+    # variable per knot keeps each row's Jacobian local: imposing every knot's rows on t itself
+    # (t-only rows) gives t a column of 3|K| rows, all active together at a flat worst case, and
+    # IPOPT needed 2038 iterations (gear 1) or failed (gear 2) on it (docs/reformulations.md)
+    K = list(lps)
+    y = _margin_variables(m, side, K, parts, bounds=(0.0, None))
+
     def rule(m, k, j):
         row = lps[k].rows(SIGNS[side])[j]
-        return pyo.Constraint.Skip if row.name == "nonneg" else row.a * m.t[side] <= row.b
+        return pyo.Constraint.Skip if row.name == "nonneg" else row.a * y[k] <= row.b
 
-    n_rows = len(next(iter(lps.values())).rows(SIGNS[side]))
-    parts.rows[side] = pyo.Constraint(list(lps), range(n_rows), rule=rule)
+    n_rows = len(lps[K[0]].rows(SIGNS[side]))
+    parts.rows[side] = pyo.Constraint(K, range(n_rows), rule=rule)
     m.add_component(f"lp_{side}", parts.rows[side])
 
 
@@ -62,15 +77,13 @@ def _kkt(m: pyo.ConcreteModel, side: str, lps: dict, parts: RobustComponents) ->
     # eq. (16): y_k with stationarity -1 + sum_j w_j a_j = 0 and w_j complementing b_j - a_j y >= 0,
     # and the epigraph t <= y_k (17c); y >= 0 is the row (-1, 0) with its own multiplier
     K = list(lps)
-    y = pyo.Var(K, initialize=0.0, doc=f"lower-level optimum y{SIGNS[side]}_k (N, m or -, by type)")
-    m.add_component(f"y_{side}", y)
+    y = _margin_variables(m, side, K, parts)
     blocks = pyo.Block(K)
     m.add_component(f"lp_{side}_kkt", blocks)
     for k in K:
         rows = lps[k].rows(SIGNS[side])
         LowerLevelLP(blocks[k], "lp", [y[k]], [1.0], "max", rows=[([r.a], r.b) for r in rows], bounds_from_vars=False)
-    m.add_component(f"epigraph_{side}", pyo.Constraint(K, rule=lambda m, k: m.t[side] <= y[k]))
-    parts.y[side], parts.w[side] = y, {k: blocks[k].lp.w for k in K}
+    parts.w[side] = {k: blocks[k].lp.w for k in K}
 
 
 def add_robust_objective(m: pyo.ConcreteModel, prob: Problem) -> RobustComponents:
