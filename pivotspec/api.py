@@ -77,12 +77,12 @@ def solve_spec(spec: Spec, profile: str | None = None, time_limit: float | None 
     profile = profile or spec.solver
     bench = dataclasses.replace(prob, uncertainty="none")
     compiled = compile_problem(bench)
-    stages = [("benchmark", bench, solve_mpec(compiled.model, profile, **_ipopt_limit(profile, time_limit, start)))]
+    stages = [("benchmark", bench, solve_mpec(compiled.model, profile, in_place=True, **_ipopt_limit(profile, time_limit, start)))]
     if prob.uncertainty != "none":
         # warm start from the benchmark plan when it is certified, else from the quasi-static sweep
         warm = trajectory_values(compiled.trajectory) if stages[0][2].ok else None
         compiled = compile_problem(prob, start=warm)
-        stages.append(("bilevel", prob, solve_mpec(compiled.model, profile, **_ipopt_limit(profile, time_limit, start))))
+        stages.append(("bilevel", prob, solve_mpec(compiled.model, profile, in_place=True, **compiled.solver_overrides, **_ipopt_limit(profile, time_limit, start))))
     final = stages[-1][2]
     solver = {
         "status": final.status,

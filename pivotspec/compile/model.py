@@ -29,6 +29,19 @@ class CompiledMPEC:
     trajectory: dict[str, pyo.Var]
     robust: RobustComponents | None
 
+    @property
+    def solver_overrides(self) -> dict:
+        """Solver-profile overrides this formulation needs (`solve_mpec(**overrides)`).
+
+        `aligned` skips the homotopy's polish stage (products <= 0): the polish exists for
+        degenerate pairs, such as the KKT form's w_j _|_ slack_j, and the aligned form's only pairs
+        are the finger's (5). Measured on gear1-bilevel-mass: the polish took 678 of 840 iterations,
+        and the eps = 1e-10 point certifies with the same worst cases (docs/reformulations.md).
+        """
+        if self.robust is not None and self.problem.reformulation == "aligned":
+            return {"schedule": {"polish": False}}
+        return {}
+
 
 def compile_problem(prob: Problem, start: dict[str, np.ndarray] | None = None) -> CompiledMPEC:
     """The MPEC of `prob`: benchmark (13) for uncertainty `none`, else the bilevel problem (17).

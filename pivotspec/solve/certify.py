@@ -51,18 +51,20 @@ def _worst(items) -> tuple[float, str | None]:
     return worst, name
 
 
-def constraint_violations(model: pe.Block):
-    """(violation, name) of every active constraint: distance of the body to [lower, upper]."""
-    for con in model.component_data_objects(pe.Constraint, active=True, descend_into=True):
+def constraint_violations(model: pe.Block, rows=None):
+    """(violation, name) of every active constraint (of ``rows`` if given): distance of the body to [lower, upper]."""
+    for con in model.component_data_objects(pe.Constraint, active=True, descend_into=True) if rows is None else rows:
+        if not con.active:
+            continue
         body = _value(con.body)
         lo = _value(con.lower) if con.has_lb() else -math.inf
         up = _value(con.upper) if con.has_ub() else math.inf
         yield max(lo - body, body - up, 0.0), con.name
 
 
-def bound_violations(model: pe.Block):
-    """(violation, name) of every variable that has a value."""
-    for var in model.component_data_objects(pe.Var, descend_into=True):
+def bound_violations(model: pe.Block, variables=None):
+    """(violation, name) of every variable (of ``variables`` if given) that has a value."""
+    for var in model.component_data_objects(pe.Var, descend_into=True) if variables is None else variables:
         if var.value is None:
             continue
         lo = -math.inf if var.lb is None else var.lb
@@ -100,14 +102,18 @@ def pair_residuals(pair: Pair) -> tuple[float, float]:
     return max(-a, -b, 0.0), max(min(a, b), 0.0)
 
 
-def certify(model: pe.Block, pairs: list[Pair], tol: Tolerances) -> Certificate:
-    """Residuals of the model's current values against the profile tolerances."""
+def certify(model: pe.Block, pairs: list[Pair], tol: Tolerances, rows=None, variables=None) -> Certificate:
+    """Residuals of the model's current values against the profile tolerances.
+
+    ``rows`` and ``variables`` restrict the checks to the user's own components of a model that
+    was transformed in place (default: every active constraint and every variable of ``model``).
+    """
     residuals = [(pair_residuals(p), p.name) for p in pairs]
     cv, cv_name = _worst(
-        [*constraint_violations(model), *((feas, f"pair {name}") for (feas, _), name in residuals)]
+        [*constraint_violations(model, rows), *((feas, f"pair {name}") for (feas, _), name in residuals)]
     )
     cc, cc_name = _worst((comp, name) for (_, comp), name in residuals)
-    bv, bv_name = _worst(bound_violations(model))
+    bv, bv_name = _worst(bound_violations(model, variables))
     failures = []
     if cv > tol.constraint_violation:
         failures.append(f"constraint violation {cv:.3g} at {cv_name} > {tol.constraint_violation:g}")

@@ -74,18 +74,21 @@ def _decide(outcome: Outcome, history: list[StageRecord], cert: Certificate) -> 
     return "optimal", f"{said}; certified"
 
 
-def solve_mpec(model: pe.Block, profile: str | Path | SolverProfile = "default", **overrides: Any) -> MPECResult:
+def solve_mpec(
+    model: pe.Block, profile: str | Path | SolverProfile = "default", *, in_place: bool = False, **overrides: Any
+) -> MPECResult:
     """Solve an MPEC (a Pyomo model with ``pyomo.mpec`` Complementarity components).
 
     ``profile`` is a profile name in ``solvers/``, a YAML path or a ``SolverProfile``;
     ``overrides`` replace its fields (nested dicts merge, e.g. ``schedule={"eps_end": 1e-2}``).
-    The model is not transformed: a clone is. The final point is loaded into the model's own
+    The model is not transformed: a clone is, unless ``in_place`` (for a model built only to be
+    solved: it saves the deep copy; certification still checks only the model's own rows). The final point is loaded into the model's own
     variables (presolve-eliminated ones included) whatever the status, and by default the
     variables' current values are the start point (``warm_start=False`` starts from 0).
     """
     prof = load_profile(profile, **overrides)
     start = time.perf_counter()
-    reform = MPECReformulation(model)
+    reform = MPECReformulation(model, in_place=in_place)
     # Without pairs the eps does nothing: one stage is the whole solve.
     stages = prof.stages() if reform.product_rows else prof.stages()[-1:]
     reform.set_eps(stages[0])
@@ -128,7 +131,7 @@ def _load_and_certify(engine, reform: MPECReformulation, model: pe.Block, prof: 
     """The engine's current point -> the model's variables, and its certificate on the original model."""
     engine.load()
     reform.load_back()
-    return certify(model, reform.pairs, prof.tolerances)
+    return certify(model, reform.pairs, prof.tolerances, reform.user_rows, reform.user_vars)
 
 
 def _last_certified(engine, reform, model, prof, kept) -> tuple[StageRecord, Certificate] | None:

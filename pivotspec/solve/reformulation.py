@@ -14,7 +14,6 @@ from typing import Any
 
 import pyomo.environ as pe
 from pyomo.core.base.constraint import ConstraintData
-from pyomo.core.base.var import VarData
 from pyomo.core.expr.relational_expr import (
     EqualityExpression,
     InequalityExpression,
@@ -107,26 +106,32 @@ def refuse_untransformed(model: pe.Block) -> None:
 class MPECReformulation:
     """Clone + ``mpec.simple_nonlinear``: the relaxed NLP and the maps back to the original.
 
+    With ``in_place`` the model passed in is transformed itself (no clone: a model built only to
+    be solved, as the pipeline's, saves the deep copy, about a quarter of a stage's compile time);
+    certification still sees only the user's own rows and variables (``user_rows``, ``user_vars``).
+
     Attributes
     ----------
-    original: the model passed in (left untransformed).
-    clone: the transformed copy handed to a backend; its Param ``mpec_bound`` is the eps.
+    original: the model passed in (left untransformed unless ``in_place``).
+    clone: the transformed model handed to a backend (the model itself if ``in_place``); its
+        Param ``mpec_bound`` is the eps.
+    user_rows, user_vars: the original model's constraints and variables before the transformation.
     pairs: the original complementarity pairs (for certification).
     product_rows: the clone's relaxed product rows ``a*b <= mpec_bound``.
     objective: the clone's active objective (None for a feasibility problem).
     """
 
-    def __init__(self, model: pe.Block):
+    def __init__(self, model: pe.Block, in_place: bool = False):
         self.original = model
         self.pairs = record_pairs(model)
+        self.user_rows = self._datas(pe.Constraint, model)
+        self.user_vars = self._datas(pe.Var, model)
         orig_cc = _complementarity_data(model)
-        self.clone = model.clone()
+        self.clone = model if in_place else model.clone()
         clone_cc = _complementarity_data(self.clone)
         # clone() preserves component order, so zipping identical structures is exact.
-        self._var_map = self._zip(pe.Var, model)
-        self._con_map = {
-            id(c): o for c, o in zip(self._datas(pe.Constraint, self.clone), self._datas(pe.Constraint, model))
-        }
+        self._var_map = [] if in_place else list(zip(self._datas(pe.Var, self.clone), self.user_vars))
+        self._con_map = {id(c): o for c, o in zip(self._datas(pe.Constraint, self.clone), self.user_rows)}
         pe.TransformationFactory("mpec.simple_nonlinear").apply_to(self.clone)
         self.product_rows: list[ConstraintData] = []
         for clone_data, orig_data in zip(clone_cc, orig_cc):
@@ -142,9 +147,6 @@ class MPECReformulation:
     @staticmethod
     def _datas(ctype, block) -> list:
         return list(block.component_data_objects(ctype, descend_into=True, sort=False))
-
-    def _zip(self, ctype, model) -> list[tuple[VarData, VarData]]:
-        return list(zip(self._datas(ctype, self.clone), self._datas(ctype, model)))
 
     @staticmethod
     def _seed_aux_var(clone_data, orig_data) -> None:
@@ -174,7 +176,7 @@ class MPECReformulation:
         return self._con_map.get(id(clone_con))
 
     def load_back(self) -> None:
-        """Copy the clone's variable values into the original model's variables."""
+        """Copy the clone's variable values into the original model's variables (none to copy in place)."""
         for clone_var, orig_var in self._var_map:
             if not orig_var.fixed:
                 orig_var.set_value(clone_var.value, skip_validation=True)
