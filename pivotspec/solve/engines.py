@@ -60,12 +60,13 @@ class _StopCallback(ca.Callback):
 
     Python signal handlers run while IPOPT is inside native code only when control comes back to
     Python; this callback brings it back every iteration, and `interrupt.deferred()` around the
-    solve turns the stopped solve into `Interrupted` instead of a failed stage.
+    solve turns the stopped solve into `Interrupted` instead of a failed stage. Its inputs are
+    declared empty, so CasADi copies no iterate into Python: with the dense x, lam_x, g, lam_g the
+    callback took about 2 ms per iteration, a third of IPOPT's time on gear1-bilevel-mass.
     """
 
-    def __init__(self, nx: int, ng: int):
+    def __init__(self):
         ca.Callback.__init__(self)
-        self._dims = {"x": nx, "lam_x": nx, "g": ng, "lam_g": ng, "f": 1}
         self.construct("pivotspec_stop", {})
 
     def get_n_in(self) -> int:
@@ -81,8 +82,7 @@ class _StopCallback(ca.Callback):
         return "stop"
 
     def get_sparsity_in(self, i: int) -> ca.Sparsity:
-        n = self._dims.get(ca.nlpsol_out(i))
-        return ca.Sparsity(0, 0) if n is None else ca.Sparsity.dense(n)
+        return ca.Sparsity(0, 0)
 
     def eval(self, arg) -> list[int]:
         return [1 if interrupt.stop_requested() else 0]
@@ -104,7 +104,7 @@ class CasadiEngine:
         # import_nl builds MX graphs; expanding to SX makes every function and Hessian evaluation
         # several times faster (measured: docs/mpec-engine.md)
         opts.update(print_time=False, error_on_fail=False, expand=True)
-        self._stop = _StopCallback(len(x0), nlp.g.shape[0])  # kept: CasADi holds only a reference
+        self._stop = _StopCallback()  # kept: CasADi holds only a reference
         opts["iteration_callback"] = self._stop
         self.solver = ca.nlpsol(
             "pivotspec_mpec", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts
