@@ -1,181 +1,276 @@
-"""Compile-solve benchmark over the shipped specs, horizon scaling, and a hand-written baseline.
+"""Compile-solve benchmark: whole processes against the fair hand-written baseline, horizon scaling,
+kkt vs aligned, and a warm in-process re-solve.
 
-    .venv/bin/python benchmarks/solve_bench.py            # print the tables
-    .venv/bin/python benchmarks/solve_bench.py --write    # also write docs/solve-benchmark.md
+    .venv/bin/python benchmarks/solve_bench.py                   # print the tables (full run)
+    .venv/bin/python benchmarks/solve_bench.py --write           # also write docs/solve-benchmark.md
+    .venv/bin/python benchmarks/solve_bench.py --quick           # gear1-bilevel-mass only, N = 15, 60
 
-Every figure comes from a fresh child process per case, so peak memory (max RSS) and import
-costs are per case. Compared against: a gear-1 benchmark and bilevel-mass problem written directly
-with CasADi's Opti (benchmarks/opti_baseline.py), same formulation, homotopy and IPOPT options,
-run in the same session; the ratio is pivotspec's compile+solve time over the baseline's.
+Compared against: benchmarks/opti_baseline.py, the same robust plan written by hand with CasADi's
+Opti (aligned form, homotopy 1e-2 .. 1e-6, IPOPT defaults with tol 1e-8), run as its own process
+alternating with pivotspec's in the same session. Every pivotspec figure is a whole process as a
+user runs it: `pivotspec compile-solve SPEC --no-check --no-figures` and the same with the check;
+the split comes from the run's plan.json (compile = Pyomo model, NL, CasADi, both stages; IPOPT =
+time inside the solver calls) and run.json (wall of the solve). Times are medians over `--runs`.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import json
+import os
 import platform
-import resource
+import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = sorted((ROOT / "specs").glob("*.yaml"))
 HORIZONS = (15, 30, 60, 120, 240)
+PIVOTSPEC = str(Path(sys.executable).with_name("pivotspec"))
+BASELINE = ROOT / "benchmarks" / "opti_baseline.py"
 
 
-def _spec(path: str, horizon: int | None, reformulation: str | None):
-    """The spec at `path`, optionally with another horizon or reformulation, through a spec that
-    extends it (so every dependent default, omega_max and the last margin knot, follows)."""
-    import tempfile
-
-    from pivotspec.spec import load_spec
-
-    lines = ["pivotspec: 1", f"extends: {Path(path).resolve()}"]
+def _variant(path: Path, horizon: int | None = None, reformulation: str | None = None) -> Path:
+    """A spec file that extends `path` with another horizon or reformulation (every dependent default
+    follows), written next to the temporary outputs."""
+    lines = ["pivotspec: 1", f"extends: {path.resolve()}"]
     lines += [f"task: {{horizon: {horizon}}}"] if horizon else []
     lines += [f"robustness: {{reformulation: {reformulation}}}"] if reformulation else []
-    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as fh:
+    fd, name = tempfile.mkstemp(suffix=".yaml", prefix=f"{path.stem}-")
+    with os.fdopen(fd, "w") as fh:
         fh.write("\n".join(lines) + "\n")
-    try:
-        return load_spec(fh.name)
-    finally:
-        Path(fh.name).unlink()
+    return Path(name)
 
 
-def one_pivotspec(path: str, horizon: int | None, reformulation: str | None) -> dict:
-    """Child: solve one spec with pivotspec; times from the solver record."""
-    from pivotspec.api import solve_spec
+def _ipopt_time(plan: dict) -> float:
+    return sum(h["time"] for stage in plan["solver"]["stages"] for h in stage["history"])
 
-    spec = _spec(path, horizon, reformulation)
-    start = time.perf_counter()
-    solved = solve_spec(spec)
-    wall = time.perf_counter() - start
-    rec = solved.plan.solver
-    worst = solved.plan.margins.worst
+
+def whole_process(spec: Path, check: bool) -> dict:
+    """`pivotspec compile-solve` in a fresh process: its wall and the split from its run directory."""
+    with tempfile.TemporaryDirectory(prefix="pivotspec-bench-") as out:
+        cmd = [PIVOTSPEC, "compile-solve", str(spec), "--no-figures", "-o", out] + ([] if check else ["--no-check"])
+        start = time.perf_counter()
+        proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+        wall = time.perf_counter() - start
+        runs = [d for d in Path(out).iterdir() if d.is_dir()]
+        if not runs:
+            return {"status": f"exit {proc.returncode}: {proc.stderr.strip()[-200:]}", "wall": wall}
+        plan = json.loads((runs[0] / "plan.json").read_text())
+        record = json.loads((runs[0] / "run.json").read_text())
     return {
-        "spec": spec.name,
-        "N": spec.task.horizon,
-        "uncertainty": spec.robustness.uncertainty,
-        "reformulation": spec.robustness.reformulation,
-        "status": solved.plan.status,
-        "iterations": rec["iterations"],
-        "compile": rec["compile_time"],
-        "solve": rec["solve_time"],
+        "status": record["status"],
         "wall": wall,
-        "objective": solved.plan.mpec["objective"],
-        "worst": {k: v.value for k, v in worst.items()},
+        "solve_spec": record["wall_time"],
+        "compile": plan["solver"]["compile_time"],
+        "ipopt": _ipopt_time(plan),
+        "iterations": plan["solver"]["iterations"],
+        "worst": {k: v["value"] for k, v in plan["margins"]["worst"].items()},
     }
 
 
-def one_baseline(path: str) -> dict:
-    """Child: the same spec written by hand with CasADi Opti (benchmark, then bilevel warm-started)."""
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    import opti_baseline
-    from pivotspec.model import problem_from_spec
-    from pivotspec.solve import load_profile
-
-    spec = _spec(path, None, "aligned")
-    prob = problem_from_spec(spec)
-    profile = load_profile(spec.solver)
-    ipopt = {k: v for k, v in profile.ipopt.items()}
-    schedule = profile.schedule.values() + ([0.0] if profile.schedule.polish else [])
-    bench_prob = dataclasses.replace(prob, uncertainty="none")
-    bench = opti_baseline.solve(bench_prob, False, ipopt, schedule)
-    out = {"spec": spec.name, "status": bench["status"], "iterations": bench["iterations"], "wall": bench["time"], "objective": bench["objective"]}
-    if prob.uncertainty != "none":
-        bil = opti_baseline.solve(prob, True, ipopt, schedule, start=bench["values"])
-        out.update(status=bil["status"], iterations=out["iterations"] + bil["iterations"], wall=out["wall"] + bil["time"], objective=bil["objective"])
-    return out
-
-
-def child(kind: str, *args) -> dict:
-    """Run one case in a fresh interpreter and return its JSON plus peak RSS [MiB]."""
-    cmd = [sys.executable, __file__, "--child", kind, *map(str, args)]
-    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+def baseline_process(numbers: Path) -> dict:
+    """The hand-written Opti model in a fresh process (it imports only casadi and numpy)."""
+    start = time.perf_counter()
+    proc = subprocess.run([sys.executable, str(BASELINE), str(numbers)], capture_output=True, text=True, cwd=ROOT)
+    wall = time.perf_counter() - start
     if proc.returncode != 0:
-        return {"spec": str(args[0]), "status": f"crashed: {proc.stderr.strip().splitlines()[-1:]}"}
+        return {"status": f"crashed: {proc.stderr.strip()[-200:]}", "wall": wall}
+    return {**json.loads(proc.stdout.strip().splitlines()[-1]), "wall": wall}
+
+
+def child(path: Path, repeats: int) -> dict:
+    """`in_process(path, repeats)` in a fresh interpreter; its JSON."""
+    proc = subprocess.run([sys.executable, __file__, "--child", str(path), str(repeats)], capture_output=True, text=True, cwd=ROOT)
+    if proc.returncode != 0:
+        return {"status": f"crashed: {proc.stderr.strip().splitlines()[-1:]}"}
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def _row(cells) -> str:
-    return "| " + " | ".join(str(c) for c in cells) + " |"
+def in_process(path: str, repeats: int) -> dict:
+    """Child: solve_spec `repeats` times in one process (a batch worker); times of every solve."""
+    from pivotspec.api import solve_spec
+    from pivotspec.spec import load_spec
+
+    spec = load_spec(path)
+    out = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        plan = solve_spec(spec).plan.model_dump(mode="json")
+        out.append({
+            "status": plan["status"], "wall": time.perf_counter() - start, "compile": plan["solver"]["compile_time"],
+            "solve": plan["solver"]["solve_time"], "ipopt": _ipopt_time(plan), "iterations": plan["solver"]["iterations"],
+            "objective": plan["mpec"]["objective"], "worst": {k: v["value"] for k, v in plan["margins"]["worst"].items()},
+        })  # fmt: skip
+    return {"runs": out}
 
 
-def table(header, rows) -> list[str]:
-    return [_row(header), _row(["---"] * len(header)), *(_row(r) for r in rows)]
+def _median(rows: list[dict], key: str) -> float | None:
+    values = [r[key] for r in rows if isinstance(r.get(key), (int, float))]
+    return statistics.median(values) if values else None
 
 
-def fmt(x, digits=3):
+def fmt(x, digits=3) -> str:
     return "-" if x is None else f"{x:.{digits}g}" if isinstance(x, float) else str(x)
 
 
-def main(write: bool) -> None:
+def table(header, rows) -> list[str]:
+    line = lambda cells: "| " + " | ".join(str(c) for c in cells) + " |"  # noqa: E731
+    return [line(header), line(["---"] * len(header)), *(line(r) for r in rows)]
+
+
+def shipped(specs: list[Path], runs: int) -> tuple[list[str], dict]:
+    """Per spec: whole process without and with the check, the split, and the ratio to the baseline
+    (bilevel-mass specs, whose hand-written model the baseline is), alternating in every round."""
+    rows, detail = [], {}
+    for path in specs:
+        base = None
+        if path.stem.endswith("bilevel-mass"):
+            numbers = Path(tempfile.mkstemp(suffix=".json")[1])
+            numbers.write_text(json.dumps(_numbers(path)))
+        ours, checked, base_runs = [], [], []
+        for _ in range(runs):
+            ours.append(whole_process(path, check=False))
+            if path.stem.endswith("bilevel-mass"):
+                base_runs.append(baseline_process(numbers))
+            checked.append(whole_process(path, check=True))
+        if base_runs:
+            numbers.unlink()
+            base = {k: _median(base_runs, k) for k in ("wall", "time", "ipopt_time", "iterations", "t_plus", "t_minus")}
+            base["status"] = base_runs[-1]["status"]
+        m = {k: _median(ours, k) for k in ("wall", "solve_spec", "compile", "ipopt", "iterations")}
+        wall_check = _median(checked, "wall")
+        rest = m["solve_spec"] - m["compile"] - m["ipopt"]
+        startup = m["wall"] - m["solve_spec"]
+        ratio = f"{m['wall'] / base['wall']:.2f} / {wall_check / base['wall']:.2f}" if base else "-"
+        rows.append([path.stem, ours[-1]["status"], checked[-1]["status"], fmt(m["iterations"]), fmt(m["wall"]), fmt(wall_check),
+                     fmt(startup), fmt(m["compile"]), fmt(m["ipopt"]), fmt(rest), fmt(wall_check - m["wall"]),
+                     fmt(base["wall"]) if base else "-", ratio])  # fmt: skip
+        detail[path.stem] = {"ours": ours[-1], "baseline": base}
+        print(" | ".join(rows[-1]), flush=True)
+    header = ["spec", "status", "checked", "IPOPT it", "wall --no-check", "wall with check", "import+load+write",
+              "compile", "IPOPT", "start, certify, plan", "check", "baseline wall", "ratio no-check / check"]  # fmt: skip
+    return table(header, rows), detail
+
+
+def _numbers(path: Path) -> dict:
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import opti_baseline
+
+    return opti_baseline.problem_numbers(str(path))
+
+
+def margins_vs_baseline(detail: dict) -> list[str]:
+    rows = []
+    for stem, d in detail.items():
+        if d["baseline"]:
+            ours = d["ours"]["worst"]
+            b = d["baseline"]
+            rows.append([stem, f"{ours['eps_plus']:.9f}", f"{b['t_plus']:.9f}", f"{abs(ours['eps_plus'] - b['t_plus']):.1e}",
+                         f"{ours['eps_minus']:.9f}", f"{b['t_minus']:.9f}", f"{abs(ours['eps_minus'] - b['t_minus']):.1e}",
+                         fmt(b["iterations"]), fmt(b["ipopt_time"])])  # fmt: skip
+    return table(["spec", "pivotspec eps+*", "baseline t+", "|diff|", "pivotspec eps-*", "baseline t-", "|diff|", "baseline it", "baseline IPOPT s"], rows)
+
+
+def reformulations(specs: list[Path]) -> list[str]:
+    """kkt vs aligned on every bilevel spec: status, iterations, compile + IPOPT, worst cases."""
+    rows = []
+    for path in [p for p in specs if "bilevel" in p.stem]:
+        cells = [path.stem]
+        primary = ("eps_plus", "eps_minus") if path.stem.endswith("mass") else ("r_plus", "r_minus")
+        for reform in ("kkt", "aligned"):
+            variant = _variant(path, reformulation=reform)
+            r = child(variant, 1).get("runs", [{}])[0]
+            variant.unlink()
+            worst = r.get("worst", {})
+            cells += [r.get("status", "crashed"), fmt(r.get("iterations")), fmt(r.get("wall")), fmt(r.get("ipopt")),
+                      ", ".join(f"{worst.get(n, float('nan')):.9g}" for n in primary)]  # fmt: skip
+        rows.append(cells)
+        print(" | ".join(cells), flush=True)
+    return table(["spec", "kkt", "it", "solve_spec s", "IPOPT s", "worst (+, -)", "aligned", "it", "solve_spec s", "IPOPT s", "worst (+, -)"], rows)
+
+
+def horizons(ns: tuple[int, ...]) -> list[str]:
+    """gear-1 bilevel-mass (default and aligned) at horizon N, in-process times of one solve."""
+    rows = []
+    path = ROOT / "specs" / "gear1-bilevel-mass.yaml"
+    for n in ns:
+        cells = [n]
+        for reform in (None, "aligned"):
+            variant = _variant(path, horizon=n, reformulation=reform)
+            r = child(variant, 1).get("runs", [{}])[0]
+            variant.unlink()
+            cells += [r.get("status", "crashed"), fmt(r.get("iterations")), fmt(r.get("compile")), fmt(r.get("ipopt")), fmt(r.get("wall"))]
+        rows.append(cells)
+        print(" | ".join(map(str, cells)), flush=True)
+    return table(["N", "default", "it", "compile", "IPOPT", "solve_spec", "aligned", "it", "compile", "IPOPT", "solve_spec"], rows)
+
+
+def warm(repeats: int) -> list[str]:
+    """A batch worker's view: the same spec solved again in a warm process."""
+    rows = []
+    for reform in (None, "aligned"):
+        variant = _variant(ROOT / "specs" / "gear1-bilevel-mass.yaml", reformulation=reform)
+        runs = child(variant, repeats).get("runs", [])[1:]  # the first solve pays the imports' first calls
+        variant.unlink()
+        cs = _median([{"v": r["compile"] + r["solve"]} for r in runs], "v")
+        ipopt, wall = _median(runs, "ipopt"), _median(runs, "wall")
+        rows.append([reform or "default (kkt)", runs[-1]["status"] if runs else "crashed", fmt(cs), fmt(wall), fmt(ipopt), fmt(cs / ipopt), fmt(wall / ipopt)])
+        print(" | ".join(rows[-1]), flush=True)
+    return table(["gear1-bilevel-mass", "status", "compile+solve", "solve_spec wall", "inside IPOPT", "compile+solve / IPOPT", "wall / IPOPT"], rows)
+
+
+def main(write: bool, quick: bool, runs: int) -> None:
+    specs = [ROOT / "specs" / "gear1-bilevel-mass.yaml"] if quick else SPECS
+    load = os.getloadavg()
     lines = [
         "# Solve benchmark",
         "",
-        f"Machine: {platform.machine()}, {platform.processor() or 'cpu'}, Python {platform.python_version()}; "
-        "one fresh process per row. Times in s; compile = Pyomo -> NL -> CasADi (both stages), "
-        "solve = IPOPT homotopy (both stages); wall includes the quasi-static start and plan extraction.",
+        f"Made by `{' '.join(['.venv/bin/python', 'benchmarks/solve_bench.py', *sys.argv[1:]])}` on "
+        f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
+        f"load average at the start {load[0]:.1f} (other processes share the cores: compare ratios "
+        "from the same run, not absolute times). Times in s, medians of "
+        f"{runs} alternating runs.",
         "",
-        "## Shipped specs (default profile and reformulation)",
+        "## Shipped specs: whole process, split, and the ratio to the hand-written baseline",
+        "",
+        "`wall` is `pivotspec compile-solve SPEC --no-figures [--no-check]` as a process; "
+        "import+load+write = wall - the solve (Python start, imports, spec, run directory); compile = "
+        "Pyomo model, NL, CasADi of both stages; IPOPT = inside the solver calls; check = wall with "
+        "check - wall without. Baseline: benchmarks/opti_baseline.py as a process (bilevel-mass specs).",
         "",
     ]
-    rows = []
-    for path in SPECS:
-        r = child("pivotspec", path, 0, "")
-        rows.append([r["spec"], r.get("reformulation", "-"), r["status"], r.get("iterations", "-"), fmt(r.get("compile")), fmt(r.get("solve")), fmt(r.get("wall")), fmt(r.get("rss_mib"), 4)])
-        print(_row(rows[-1]), flush=True)
-    lines += table(["spec", "reformulation", "status", "IPOPT it", "compile", "solve", "wall", "peak RSS MiB"], rows)
-
-    lines += ["", "## Reformulations of the bilevel specs: kkt (eq. 16) vs aligned", ""]
-    rows = []
-    for path in [p for p in SPECS if "bilevel" in p.name]:
-        cells = [path.stem]
-        for reform in ("kkt", "aligned"):
-            r = child("pivotspec", path, 0, reform)
-            cells += [r["status"], r.get("iterations", "-"), fmt(r.get("wall")), fmt(r.get("objective"), 8)]
-        rows.append(cells)
-        print(_row(cells), flush=True)
-    lines += table(["spec", "kkt status", "kkt it", "kkt wall", "kkt objective", "aligned status", "aligned it", "aligned wall", "aligned objective"], rows)
-
-    lines += ["", "## Horizon scaling, gear 1 (margin knots 1..N, omega_max 3x the mean rate)", ""]
-    rows = []
-    for n in HORIZONS:
-        cells = [n]
-        for name in ("gear1-benchmark", "gear1-bilevel-mass"):
-            r = child("pivotspec", ROOT / "specs" / f"{name}.yaml", n, "")
-            cells += [r["status"], r.get("iterations", "-"), fmt(r.get("compile")), fmt(r.get("solve"))]
-        rows.append(cells)
-        print(_row(cells), flush=True)
-    lines += table(["N", "benchmark status", "it", "compile", "solve", "bilevel-mass status", "it", "compile", "solve"], rows)
-
-    lines += ["", "## Against a hand-written CasADi Opti baseline (same formulation, homotopy, IPOPT options)", ""]
-    rows = []
-    for name in ("gear1-benchmark", "gear1-bilevel-mass"):
-        path = ROOT / "specs" / f"{name}.yaml"
-        ours = child("pivotspec", path, 0, "aligned")
-        default = child("pivotspec", path, 0, "")
-        base = child("baseline", path)
-        ours_t, default_t = (r["compile"] + r["solve"] for r in (ours, default))
-        rows.append([name, ours["status"], fmt(ours_t), ours["iterations"], fmt(ours["objective"], 8), base["status"], fmt(base["wall"]), base["iterations"], fmt(base["objective"], 8), fmt(ours_t / base["wall"]), f"{default['reformulation']}: {fmt(default_t)} s, ratio {fmt(default_t / base['wall'])}"])
-        print(_row(rows[-1]), flush=True)
-    lines += table(["problem", "pivotspec (aligned) status", "compile+solve", "it", "objective", "Opti status", "build+solve", "it", "objective", "ratio (<= 1: pivotspec faster)", "pivotspec default"], rows)
+    body, detail = shipped(specs, runs)
+    lines += body
+    lines += ["", "### Worst-case margins [N]: pivotspec's plan vs the baseline's t", ""] + margins_vs_baseline(detail)
+    lines += ["", "## Warm process (batch worker): compile + solve vs the time inside IPOPT", ""] + warm(4 if quick else 6)
+    lines += ["", "## Horizon scaling, gear1-bilevel-mass (K = 1..N), one solve per cell", ""] + horizons((15, 60) if quick else HORIZONS)
+    if not quick:
+        lines += ["", "## kkt vs aligned on the bilevel specs (one in-process solve each)", ""] + reformulations(SPECS)
     text = "\n".join(lines) + "\n"
     print(text)
     if write:
-        (ROOT / "docs" / "solve-benchmark.md").write_text(text)
+        _write(ROOT / "docs" / "solve-benchmark.md", text)
+
+
+#: the hand-written part of docs/solve-benchmark.md starts here; --write keeps it
+NOTES = "## What the numbers say"
+
+
+def _write(target: Path, tables: str) -> None:
+    """Replace the tables of `target`, keep its hand-written notes, atomically."""
+    old = target.read_text() if target.exists() else ""
+    notes = old[old.index(NOTES):] if NOTES in old else ""
+    tmp = target.with_suffix(".tmp")
+    tmp.write_text(tables + ("\n" + notes if notes else ""))
+    tmp.replace(target)
 
 
 if __name__ == "__main__":
     if len(sys.argv) > 2 and sys.argv[1] == "--child":
-        kind, *args = sys.argv[2:]
-        if kind == "pivotspec":
-            result = one_pivotspec(args[0], int(args[1]) or None, args[2] or None)
-        else:
-            result = one_baseline(args[0])
-        result.pop("values", None)
-        result["rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-        print(json.dumps(result))
+        print(json.dumps(in_process(sys.argv[2], int(sys.argv[3]))))
     else:
-        main("--write" in sys.argv)
+        runs = int(sys.argv[sys.argv.index("--runs") + 1]) if "--runs" in sys.argv else 3
+        main("--write" in sys.argv, "--quick" in sys.argv, runs)

@@ -9,15 +9,35 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 from functools import lru_cache
 from typing import Annotated
 
 from pydantic import BeforeValidator, Field
 
 
+#: optional packages pint probes for at import and that unit conversion never uses; scipy is the
+#: costly one: once anything imports it, Pyomo's deferred-import hook loads scipy.stats, .sparse,
+#: .spatial and .integrate (0.6-1 s of every compile-solve, issue 15)
+_PINT_UNUSED = ("scipy", "dask")
+
+
+def _import_pint():
+    """pint, imported with its unused optional packages hidden (pint then treats them as absent)."""
+    hidden = [name for name in _PINT_UNUSED if name not in sys.modules]
+    for name in hidden:
+        sys.modules[name] = None  # `import name` raises ImportError, find_spec gives None
+    try:
+        import pint
+    finally:
+        for name in hidden:
+            del sys.modules[name]
+    return pint
+
+
 @lru_cache(maxsize=1)
 def _registry():
-    import pint  # imported lazily: building the registry costs a few hundred ms
+    pint = _import_pint()  # imported lazily: building the registry costs a few hundred ms
 
     # the parsed definitions are cached on disk (pint's cache_folder): 0.07 s instead of 0.3 s per
     # process; without a writable cache folder pint parses them as before
