@@ -5,10 +5,10 @@ whose rows come from the registered kind's `rows` (the same rows the checker re-
 reformulations:
 
 - `kkt` (the paper's, eq. 16): each LP replaced by its KKT conditions via `LowerLevelLP`;
-- `aligned`: the rows of every knot's LP imposed on the worst case t itself. Each LP's feasible
-  set is the interval [0, y*_k(x)] (0 is feasible at every equilibrium with f_nA, f_nB >= 0), so
-  t <= y*_k for all k is the same as t satisfying every row, and maximising t+ + alpha t- gives
-  the same optimal worst case with no lower-level variables at all (docs/reformulations.md).
+- `aligned`: each LP replaced by its feasibility rows only, on a margin variable y_k per knot
+  (a_j y_k <= b_j, y_k >= 0) with the epigraph t <= y_k. Each LP's feasible set is the interval
+  [l_k, y*_k(x)], and maximising t+ + alpha t- pushes the y_k that set the worst case to y*_k:
+  the same optimal worst case without multipliers or complementarity (docs/reformulations.md).
 """
 
 from __future__ import annotations
@@ -36,9 +36,10 @@ def margin_lp(m: pyo.ConcreteModel, prob: Problem, kind: str, k: int) -> mechani
 class RobustComponents:
     """The Pyomo components of the robust objective, by role (no look-up by name needed).
 
-    `t`: worst-case margins t["plus"], t["minus"] over K (N, m or -, by kind); for `kkt`, `y[side][k]`
-    the lower-level optimum at knot k and `w[side][k]` the multipliers of its LP rows; for `aligned`,
-    `rows[side]` the LP rows imposed on t.
+    `t`: worst-case margins t["plus"], t["minus"] over K (N, m or -, by kind); `y[side][k]` the
+    lower-level value at knot k (for `kkt` its LP optimum, for `aligned` a feasible value in
+    [t, y*_k]); for `kkt`, `w[side][k]` the multipliers of its LP rows; for `aligned`, `rows[side]`
+    the LP rows imposed on y.
     """
 
     t: pyo.Var
