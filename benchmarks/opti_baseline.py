@@ -11,10 +11,15 @@ Run as a user would, one process, numbers of the problem in a JSON file:
 
     .venv/bin/python benchmarks/opti_baseline.py --numbers specs/gear1-bilevel-mass.yaml > /tmp/g1.json
     .venv/bin/python benchmarks/opti_baseline.py /tmp/g1.json
+    .venv/bin/python benchmarks/opti_baseline.py /tmp/g1.json --tol 1e-10   # t- to 2e-7, see below
 
 The first command is the only one that uses pivotspec (for the spec's numbers: geometry, mass,
 frictions, limits); the timed second one imports only casadi and numpy. It prints one JSON line:
 wall time of build + solve, IPOPT iterations and time, status, and the worst-case margins t+, t- [N].
+
+t- enters the objective times alpha = 1e-3, so IPOPT's tol = 1e-8 pins it only to about tol/alpha:
+on gear 1 the baseline's t- is 4.8e-6 N below pivotspec's eps-* (t+ agrees to 1.4e-7); with
+`--tol 1e-10` it agrees to 2e-7 after the same 259 iterations.
 """
 
 from __future__ import annotations
@@ -127,6 +132,7 @@ if __name__ == "__main__":
     if sys.argv[1:2] == ["--numbers"]:
         print(json.dumps(problem_numbers(sys.argv[2])))
     else:
+        tol = float(sys.argv[sys.argv.index("--tol") + 1]) if "--tol" in sys.argv else 1e-8
         with open(sys.argv[1]) as fh:
-            result = solve(json.load(fh))
+            result = solve(json.load(fh), tol=tol)
         print(json.dumps(result))

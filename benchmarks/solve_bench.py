@@ -3,14 +3,17 @@ kkt vs aligned, and a warm in-process re-solve.
 
     .venv/bin/python benchmarks/solve_bench.py                   # print the tables (full run)
     .venv/bin/python benchmarks/solve_bench.py --write           # also write docs/solve-benchmark.md
-    .venv/bin/python benchmarks/solve_bench.py --quick           # gear1-bilevel-mass only, N = 15, 60
+    .venv/bin/python benchmarks/solve_bench.py --quick           # gear1-bilevel-mass only, N = 15, 60, 240
+    .venv/bin/python benchmarks/solve_bench.py --runs 5          # rounds of the target spec (default 3)
 
 Compared against: benchmarks/opti_baseline.py, the same robust plan written by hand with CasADi's
 Opti (aligned form, homotopy 1e-2 .. 1e-6, IPOPT defaults with tol 1e-8), run as its own process
 alternating with pivotspec's in the same session. Every pivotspec figure is a whole process as a
 user runs it: `pivotspec compile-solve SPEC --no-check --no-figures` and the same with the check;
 the split comes from the run's plan.json (compile = Pyomo model, NL, CasADi, both stages; IPOPT =
-time inside the solver calls) and run.json (wall of the solve). Times are medians over `--runs`.
+time inside the solver calls) and run.json (wall of the solve). The target spec (gear1-bilevel-mass)
+gets `--runs` alternating rounds (medians), every other spec one round, so that the full run stays
+under 10 minutes on an idle 2-core machine.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = sorted((ROOT / "specs").glob("*.yaml"))
 HORIZONS = (15, 30, 60, 120, 240)
+TARGET = "gear1-bilevel-mass"
 PIVOTSPEC = str(Path(sys.executable).with_name("pivotspec"))
 BASELINE = ROOT / "benchmarks" / "opti_baseline.py"
 
@@ -131,7 +135,7 @@ def shipped(specs: list[Path], runs: int) -> tuple[list[str], dict]:
             numbers = Path(tempfile.mkstemp(suffix=".json")[1])
             numbers.write_text(json.dumps(_numbers(path)))
         ours, checked, base_runs = [], [], []
-        for _ in range(runs):
+        for _ in range(runs if path.stem == TARGET else 1):
             ours.append(whole_process(path, check=False))
             if path.stem.endswith("bilevel-mass"):
                 base_runs.append(baseline_process(numbers))
@@ -195,7 +199,7 @@ def reformulations(specs: list[Path]) -> list[str]:
 def horizons(ns: tuple[int, ...]) -> list[str]:
     """gear-1 bilevel-mass (default and aligned) at horizon N, in-process times of one solve."""
     rows = []
-    path = ROOT / "specs" / "gear1-bilevel-mass.yaml"
+    path = ROOT / "specs" / f"{TARGET}.yaml"
     for n in ns:
         cells = [n]
         for reform in (None, "aligned"):
@@ -212,7 +216,7 @@ def warm(repeats: int) -> list[str]:
     """A batch worker's view: the same spec solved again in a warm process."""
     rows = []
     for reform in (None, "aligned"):
-        variant = _variant(ROOT / "specs" / "gear1-bilevel-mass.yaml", reformulation=reform)
+        variant = _variant(ROOT / "specs" / f"{TARGET}.yaml", reformulation=reform)
         runs = child(variant, repeats).get("runs", [])[1:]  # the first solve pays the imports' first calls
         variant.unlink()
         cs = _median([{"v": r["compile"] + r["solve"]} for r in runs], "v")
@@ -223,7 +227,7 @@ def warm(repeats: int) -> list[str]:
 
 
 def main(write: bool, quick: bool, runs: int) -> None:
-    specs = [ROOT / "specs" / "gear1-bilevel-mass.yaml"] if quick else SPECS
+    specs = [ROOT / "specs" / f"{TARGET}.yaml"] if quick else SPECS
     load = os.getloadavg()
     lines = [
         "# Solve benchmark",
@@ -231,8 +235,8 @@ def main(write: bool, quick: bool, runs: int) -> None:
         f"Made by `{' '.join(['.venv/bin/python', 'benchmarks/solve_bench.py', *sys.argv[1:]])}` on "
         f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
         f"load average at the start {load[0]:.1f} (other processes share the cores: compare ratios "
-        "from the same run, not absolute times). Times in s, medians of "
-        f"{runs} alternating runs.",
+        "from the same run, not absolute times). Times in s; the target spec's are medians of "
+        f"{runs} alternating rounds, the other specs' one round.",
         "",
         "## Shipped specs: whole process, split, and the ratio to the hand-written baseline",
         "",
@@ -246,7 +250,7 @@ def main(write: bool, quick: bool, runs: int) -> None:
     lines += body
     lines += ["", "### Worst-case margins [N]: pivotspec's plan vs the baseline's t", ""] + margins_vs_baseline(detail)
     lines += ["", "## Warm process (batch worker): compile + solve vs the time inside IPOPT", ""] + warm(4 if quick else 6)
-    lines += ["", "## Horizon scaling, gear1-bilevel-mass (K = 1..N), one solve per cell", ""] + horizons((15, 60) if quick else HORIZONS)
+    lines += ["", "## Horizon scaling, gear1-bilevel-mass (K = 1..N), one solve per cell", ""] + horizons((15, 60, 240) if quick else HORIZONS)
     if not quick:
         lines += ["", "## kkt vs aligned on the bilevel specs (one in-process solve each)", ""] + reformulations(SPECS)
     text = "\n".join(lines) + "\n"
