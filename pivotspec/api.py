@@ -83,6 +83,12 @@ def solve_spec(spec: Spec, profile: str | None = None, time_limit: float | None 
         warm = trajectory_values(compiled.trajectory) if stages[0][2].ok else None
         compiled = compile_problem(prob, start=warm)
         stages.append(("bilevel", prob, solve_mpec(compiled.model, profile, **_ipopt_limit(profile, time_limit, start))))
+    held = None
+    if prob.objective == "lexicographic" and stages[-1][2].ok:  # docs/beyond.md: then the secondary margin
+        from pivotspec.solve.lexicographic import solve_lexicographic
+
+        result, held = solve_lexicographic(compiled.model, prob.primary_fraction, prob.alpha, profile, **_ipopt_limit(profile, time_limit, start))
+        stages.append(("lexicographic", prob, result))
     final = stages[-1][2]
     solver = {
         "status": final.status,
@@ -96,6 +102,8 @@ def solve_spec(spec: Spec, profile: str | None = None, time_limit: float | None 
     plan = plan_from_model(
         compiled, status=final.status, message=final.message, spec=with_defaults(spec).model_dump(mode="json"), solver=solver, versions=versions()
     )
+    if held is not None:
+        plan.mpec["lexicographic"] = held
     return Solved(plan, prob, stages, time.perf_counter() - start)
 
 

@@ -49,6 +49,10 @@ class Problem:
     slide_rate_max: float | None = None  # bound on p_dot+, p_dot- [m/s]
     force_rate_max: float | None = None  # bound on |f_nP,k+1 - f_nP,k| / dt and the same for f_tP [N/s]
     omega_rate_max: float | None = None  # bound on |omega_k+1 - omega_k| / dt [rad/s^2]
+    # beyond the paper (docs/beyond.md, docs/joint-uncertainty.md)
+    objective: str = "weighted"  # weighted (t+ + alpha t-) | lexicographic (then t- with t+ held)
+    primary_fraction: float = 1.0  # F: the lexicographic second solve holds t+ >= F x its first optimum [-]
+    eps_per_m: float | None = None  # k: a joint box's mass half-width per m of its CoM half-width [N/m]
 
     @property
     def mu_P_plan(self) -> float:
@@ -107,5 +111,8 @@ def problem_from_spec(spec: Spec) -> Problem:
         reformulation=rob.reformulation,
         caps={u.name: getattr(rob, u.cap_field) if u.cap_field else None for u in uncertainty_sets()},
         com_variant=rob.com_bound,
+        objective=rob.objective,
+        primary_fraction=rob.primary_fraction,
+        eps_per_m=1e3 * rob.joint.eps_per_mm,
         **task.execution.model_dump(),
     )

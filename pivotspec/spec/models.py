@@ -156,6 +156,14 @@ class MarginKnots(_Model):
     last: int | None = Field(None, ge=0, description="last margin knot, default N [-]")
 
 
+class Joint(_Model):
+    """The proportions of a joint box (docs/joint-uncertainty.md): eps in [-k s, k s], r in [-s, s]."""
+
+    eps_per_mm: float | None = Field(
+        None, gt=0, description="k: the box's mass half-width per mm of its CoM half-width, default |mg| / c_x (equal fractions of weight and lever arm) [N/mm]"
+    )
+
+
 class Robustness(_Model):
     """What the plan is robust to (eqs. 15-17); `none` is the benchmark TO (13)."""
 
@@ -173,7 +181,21 @@ class Robustness(_Model):
     com_bound: Literal["sum", "11b"] = Field(
         "sum", description="(12b) from the sum (11a)+(11b) as printed (needs mu_B < 1), or f_nB from (11b) alone (docs/mechanics.md)"
     )
+    objective: Literal["weighted", "lexicographic"] = Field(
+        "weighted", description="weighted: max t+ + alpha t- (the paper's); lexicographic: then max t- with t+ >= primary_fraction x its optimum (docs/beyond.md)"
+    )
+    primary_fraction: float = Field(
+        1.0, gt=0, le=1, description="F: the lexicographic second solve holds the '+' margin at >= F x the first solve's [-]"
+    )
+    joint: Joint = Joint()
 
+    @field_validator("uncertainty", mode="before")
+    @classmethod
+    def _joint_name(cls, value):
+        # `[mass, com]` is the joint kind `mass+com` (docs/joint-uncertainty.md)
+        if isinstance(value, list) and all(isinstance(v, str) for v in value):
+            return joint_name(value)
+        return value
 
     @field_validator("uncertainty")
     @classmethod
@@ -182,6 +204,16 @@ class Robustness(_Model):
         if value not in names:
             raise ValueError("expected " + ", ".join(f"'{n}'" for n in names[:-1]) + f" or '{names[-1]}'")
         return value
+
+
+def joint_name(kinds: list[str]) -> str:
+    """The registered name of the joint kind over `kinds` (`[com, mass]` -> `mass+com`): the
+    kinds in registry order, joined by '+'; names it does not know are kept, in their order, for
+    the error message."""
+    from pivotspec.model.uncertainty import uncertainty_sets
+
+    order = [u.name for u in uncertainty_sets()]
+    return "+".join(sorted(kinds, key=lambda k: order.index(k) if k in order else len(order)))
 
 
 def uncertainty_names() -> list[str]:
