@@ -11,6 +11,8 @@ from pivotspec import mechanics
 
 from .initial import quasi_static_sweep, set_trajectory, trajectory_values, trajectory_vars
 from pivotspec.model import Intervals, Plan, Problem, closed_form_margins, knots_from_arrays
+from pivotspec.model.uncertainty import uncertainty_set
+from .joint import add_joint_objective, start_joint
 from .robust import SIGNS, RobustComponents, add_robust_objective, margin_lp
 from .trajectory import build_trajectory, tracking_cost
 
@@ -40,11 +42,15 @@ def compile_problem(prob: Problem, start: dict[str, np.ndarray] | None = None) -
     robust = None
     if prob.uncertainty == "none":
         m.objective = pyo.Objective(expr=tracking_cost(m, prob), sense=pyo.minimize)
+    elif uncertainty_set(prob.uncertainty).lower_level == "vertex":  # a joint box (docs/joint-uncertainty.md)
+        robust = add_joint_objective(m, prob)
     else:
         robust = add_robust_objective(m, prob)
     compiled = CompiledMPEC(m, prob, trajectory_vars(m), robust)
     set_trajectory(compiled.trajectory, quasi_static_sweep(prob) if start is None else start)
-    if robust is not None:
+    if robust is not None and "vertices" in robust.rows:
+        start_joint(m, prob, robust)
+    elif robust is not None:
         _start_lower_levels(compiled)
     return compiled
 

@@ -17,7 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, model_validator
 from pivotspec import mechanics
 
 from .problem import Problem
-from .uncertainty import uncertainty_set, uncertainty_sets
+from .uncertainty import joint_sets, margin_sets, uncertainty_set, uncertainty_sets
 
 PLAN_FORMAT = "pivotspec-plan/1"
 PLAN_FILE = "plan.json"  # a plan's name in a run directory
@@ -107,7 +107,7 @@ class Margins(BaseModel):
 
     @model_validator(mode="after")
     def _known_extra_fields(self) -> Margins:
-        known = {f for fields in MARGIN_FIELDS.values() for f in fields}
+        known = {f for fields in MARGIN_FIELDS.values() for f in fields} | {m.field for u in joint_sets() for m in u.margins}
         for name, values in (self.model_extra or {}).items():
             if name not in known:
                 raise ValueError(f"unknown margin field {name!r} (registered: {', '.join(sorted(known))})")
@@ -154,7 +154,7 @@ def closed_form_margins(prob: Problem, knots: Knots) -> Margins:
     f_x, f_y = mechanics.finger_force(theta, np.asarray(knots.f_nP)[K], np.asarray(knots.f_tP)[K])
     pos = mechanics.fk(prob.geom, theta, p_y)
     values, capped = {}, {}
-    for u in uncertainty_sets():
+    for u in margin_sets(prob.uncertainty):  # every LP kind, and a joint box planned for
         fields = [m.field for m in u.margins]
         if u.undefined(prob):  # no LP exists for this task: null, like an infeasible one
             pair, caps = (np.full(len(K), np.nan),) * 2, (np.zeros(len(K), dtype=bool),) * 2

@@ -52,7 +52,8 @@ class Problem:
     # beyond the paper (docs/beyond.md, docs/joint-uncertainty.md)
     objective: str = "weighted"  # weighted (t+ + alpha t-) | lexicographic (then t- with t+ held)
     primary_fraction: float = 1.0  # F: the lexicographic second solve holds t+ >= F x its first optimum [-]
-    eps_per_m: float | None = None  # k: a joint box's mass half-width per m of its CoM half-width [N/m]
+    eps_per_m: float | None = None  # mass+com box: eps half-width per m of its r half-width [N/m]
+    eps_per_delta: float | None = None  # mass+friction box: eps half-width per unit of its delta_A half-width [N]
 
     @property
     def mu_P_plan(self) -> float:
@@ -114,5 +115,6 @@ def problem_from_spec(spec: Spec) -> Problem:
         objective=rob.objective,
         primary_fraction=rob.primary_fraction,
         eps_per_m=1e3 * rob.joint.eps_per_mm,
+        eps_per_delta=rob.joint.eps_per_delta,
         **task.execution.model_dump(),
     )

@@ -157,10 +157,13 @@ class MarginKnots(_Model):
 
 
 class Joint(_Model):
-    """The proportions of a joint box (docs/joint-uncertainty.md): eps in [-k s, k s], r in [-s, s]."""
+    """The proportions of a joint box (docs/joint-uncertainty.md): eps in [-k s, k s], z in [-s, s]."""
 
     eps_per_mm: float | None = Field(
-        None, gt=0, description="k: the box's mass half-width per mm of its CoM half-width, default |mg| / c_x (equal fractions of weight and lever arm) [N/mm]"
+        None, gt=0, description="mass+com: the box's eps half-width per mm of its r half-width, default |mg| / c_x (equal fractions of weight and CoM lever arm) [N/mm]"
+    )
+    eps_per_delta: float | None = Field(
+        None, gt=0, description="mass+friction: the box's eps half-width per unit of its delta_A half-width, default |mg| / mu_A (equal fractions of weight and wall friction) [N]"
     )
 
 
@@ -170,8 +173,8 @@ class Robustness(_Model):
     uncertainty: str = Field(
         "none",
         description="none: benchmark (13); mass, com: bilevel (17); friction: pivotspec's extension (model.md 4); "
-        "or any kind registered in pivotspec.model.uncertainty",
-        json_schema_extra=lambda schema: schema.update(enum=uncertainty_names()),
+        "[mass, com] or [mass, friction]: a joint box (docs/joint-uncertainty.md); or any kind registered in pivotspec.model.uncertainty",
+        json_schema_extra=lambda schema: _uncertainty_schema(schema),
     )
     alpha: float = Field(0.001, ge=0, le=1, description="weight of the '-' margin in t+ + alpha t- [-]")
     margin_knots: MarginKnots = MarginKnots()
@@ -200,9 +203,10 @@ class Robustness(_Model):
     @field_validator("uncertainty")
     @classmethod
     def _registered(cls, value: str) -> str:
-        names = uncertainty_names()
-        if value not in names:
-            raise ValueError("expected " + ", ".join(f"'{n}'" for n in names[:-1]) + f" or '{names[-1]}'")
+        if value not in uncertainty_names() + joint_names():
+            names = uncertainty_names()
+            boxes = ", ".join(f"[{n.replace('+', ', ')}]" for n in joint_names())
+            raise ValueError("expected " + ", ".join(f"'{n}'" for n in names[:-1]) + f" or '{names[-1]}'" + (f" (or a joint box: {boxes})" if boxes else ""))
         return value
 
 
@@ -222,6 +226,21 @@ def uncertainty_names() -> list[str]:
     from pivotspec.model.uncertainty import uncertainty_sets
 
     return ["none", *(u.name for u in uncertainty_sets())]
+
+
+def joint_names() -> list[str]:
+    """Every joint box kind of the registry (`mass+com`, `mass+friction`; docs/joint-uncertainty.md)."""
+    from pivotspec.model.uncertainty import joint_sets
+
+    return [u.name for u in joint_sets()]
+
+
+def _uncertainty_schema(schema: dict) -> None:
+    # a kind's name, or a joint box as the list of its kinds ([mass, com])
+    names, boxes = uncertainty_names() + joint_names(), joint_names()
+    schema.pop("type", None)
+    parts = {p for n in boxes for p in n.split("+")}
+    schema["anyOf"] = [{"type": "string", "enum": names}, {"type": "array", "items": {"type": "string", "enum": sorted(parts)}, "minItems": 2, "maxItems": 2}]
 
 
 class Output(_Model):

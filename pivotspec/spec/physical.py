@@ -53,7 +53,11 @@ def with_defaults(spec: Spec) -> Spec:
     )
     knots = rob.margin_knots.model_copy(update={"last": n if rob.margin_knots.last is None else rob.margin_knots.last})
     # a joint box tolerates the same fraction of the weight and of the CoM's lever arm c_x by default
-    joint = rob.joint.model_copy(update={"eps_per_mm": rob.joint.eps_per_mm or weight / (1e3 * geom.c_x)})
+    mu_A = spec.contacts.wall.mu
+    joint = rob.joint.model_copy(update={
+        "eps_per_mm": rob.joint.eps_per_mm or weight / (1e3 * geom.c_x),
+        "eps_per_delta": rob.joint.eps_per_delta or (weight / mu_A if mu_A > 0 else weight),
+    })
     rob = rob.model_copy(
         update={"margin_knots": knots, "eps_max": rob.eps_max or weight, "delta_max": rob.delta_max or spec.contacts.wall.mu, "joint": joint}
     )

@@ -42,6 +42,9 @@ class UncertaintySet:
     margins: ClassVar[tuple[MarginInfo, MarginInfo]]  # ("+" margin, "-" margin)
     cap_field: ClassVar[str | None] = None  # the `robustness` field holding the cap (defaults: spec.with_defaults)
     extension: ClassVar[bool] = False  # pivotspec's own kind, not the paper's
+    # "lp": one-dimensional "+" and "-" LPs (`rows`), the margins every plan carries; "vertex": a joint
+    # box of size s held by vertex conditions (`vertex_conditions`, docs/joint-uncertainty.md)
+    lower_level: ClassVar[str] = "lp"
 
     def cap(self, prob: Problem) -> float | None:
         """The cap row y <= cap of both LPs (unit si_unit), or None for no cap row."""
@@ -66,6 +69,11 @@ class UncertaintySet:
         lp = self.rows(prob, pos, f_x, f_y)
         return mechanics.lp1d_max(lp.plus), mechanics.lp1d_max(lp.minus)
 
+    def vertex_conditions(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any, s: Any) -> list[tuple[str, Any]]:
+        """A "vertex" kind only: (name, g) pairs, g >= 0 for every pair iff the box of size s is tolerated
+        (floats, numpy or Pyomo expressions, like `rows`)."""
+        raise NotImplementedError
+
     def capped(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
         """Where the cap row sets the "+" and the "-" optimum (model.md 3.6 item 1 asks to report it)."""
         lp = self.rows(prob, pos, f_x, f_y)
@@ -89,8 +97,21 @@ def unregister(name: str) -> None:
 
 
 def uncertainty_sets() -> tuple[UncertaintySet, ...]:
-    """Every registered kind, in registration order (mass, com, friction, then any added)."""
-    return tuple(_REGISTRY.values())
+    """Every registered kind with "+" and "-" LPs, in registration order (mass, com, friction, then
+    any added): the margins every plan carries, whatever its formulation."""
+    return tuple(u for u in _REGISTRY.values() if u.lower_level == "lp")
+
+
+def joint_sets() -> tuple[UncertaintySet, ...]:
+    """Every registered "vertex" kind (a joint box: mass+com, mass+friction); a plan carries its
+    margins only when it was planned for it (`margin_sets`)."""
+    return tuple(u for u in _REGISTRY.values() if u.lower_level == "vertex")
+
+
+def margin_sets(uncertainty: str) -> tuple[UncertaintySet, ...]:
+    """The kinds whose margins a plan for `uncertainty` carries: every LP kind, and its own joint box."""
+    own = tuple(u for u in joint_sets() if u.name == uncertainty)
+    return uncertainty_sets() + own
 
 
 def uncertainty_set(name: str) -> UncertaintySet:
