@@ -99,11 +99,11 @@ def solve_spec(spec: Spec, profile: str | None = None, time_limit: float | None 
         "solve_time": sum(r.solve_time for _, _, r in stages),
         "stages": [_record(name, r) for name, _, r in stages],
     }
+    if held is not None:  # what the lexicographic stage held: t+ >= fraction x first_optimum (docs/beyond.md)
+        solver["stages"][-1]["primary_hold"] = held
     plan = plan_from_model(
         compiled, status=final.status, message=final.message, spec=with_defaults(spec).model_dump(mode="json"), solver=solver, versions=versions()
     )
-    if held is not None:
-        plan.mpec["lexicographic"] = held
     return Solved(plan, prob, stages, time.perf_counter() - start)
 
 

@@ -12,6 +12,7 @@ from pivotspec.outputfiles import write_text_atomic
 from . import lp
 from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
 from .executability import executability_checks
+from .joint import joint_checks
 from .residuals import plan_arrays, residual_checks
 from .tolerances import residual_tolerances
 
@@ -39,6 +40,7 @@ def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] 
         + lp_checks(table, solvers)
         + plan_margin_checks(plan, table, solvers)
         + mpec_checks(plan, table, solvers)
+        + joint_checks(plan, prob, table, tol)
     )
     executable = executability_checks(plan, prob, plan_arrays(plan), tol)
     failures = [c.line() for c in checks + executable if c.verdict == "fail"]

@@ -57,13 +57,13 @@ def _writable(folder: Path) -> None:
 def margins_table(plan) -> Table:
     """The worst-case margins over K of every registered kind, with the knot where each occurs; a
     margin that the LP's cap sets (not a contact) is marked "capped": it is a bound, not a measurement."""
-    from pivotspec.model import uncertainty_sets
+    from pivotspec.model.uncertainty import margin_sets
 
     K = plan.margins.knots
     table = Table(title=f"{plan.spec['name']}: worst cases over K = {K[0]}..{K[-1]}", title_justify="left")
     for col in ("margin", "value", "unit", "knot", "note"):
         table.add_column(col, justify="right" if col in ("value", "knot") else "left")
-    for u in uncertainty_sets():
+    for u in margin_sets(plan.spec["robustness"]["uncertainty"]):  # and a joint box planned for
         for m in u.margins:
             worst = plan.margins.worst[m.field]
             value = "infeasible" if worst.value is None else f"{worst.value * m.factor:.6g}"

@@ -36,6 +36,9 @@ class _MarginFields(Mapping):
     def __len__(self) -> int:
         return len(uncertainty_sets())
 
+    def __contains__(self, kind) -> bool:  # the LP kinds only, as iteration lists them (not a joint box)
+        return kind in set(self)
+
 
 MARGIN_FIELDS = _MarginFields()
 _MARGIN_VALUES = TypeAdapter(list[float | None])
