@@ -43,6 +43,9 @@ def _solve_linear(residual, unknowns: int):
         cols.append(np.stack(np.broadcast_arrays(*residual(unit)), axis=-1) - r0)
     J = np.stack(np.broadcast_arrays(*cols), axis=-1)
     r0 = np.broadcast_to(r0, J.shape[:-1])
+    if unknowns == 1:  # f_nA's lever may vanish (the friction box at its cap): no force there, the lever is judged
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(J[..., 0] != 0, -r0 / np.where(J[..., 0] != 0, J[..., 0], 1.0), 0.0)
     return np.linalg.solve(J, -r0[..., None])[..., 0]
 
 
