@@ -27,7 +27,7 @@ from .tolerances import Tolerance
 from .worst import worst_check
 
 GRID = 21  # points per axis of the dense grid (vertices included)
-BISECTIONS = 80  # halvings of the box size: 2^-80 of the cap, far below every tolerance
+BISECTIONS = 60  # halvings of the box size: 2^-60 (1e-18) of the cap, far below every tolerance
 #: the two one-dimensional kinds of each joint box: (kind of eps, kind of z)
 AXES = {"mass+com": ("mass", "com"), "mass+friction": ("mass", "friction")}
 
