@@ -19,7 +19,7 @@ import numpy as np
 from pivotspec import mechanics
 from pivotspec.mechanics.kinematics import D, finger_moment
 
-from ._base import MarginInfo, UncertaintySet, register
+from ._base import MarginInfo, UncertaintySet, register, uncertainty_set
 
 #: the four vertices (sign of eps, sign of z)
 VERTICES = ((1, 1), (1, -1), (-1, 1), (-1, -1))
@@ -113,7 +113,7 @@ class JointSet(UncertaintySet):
 
     def capped(self, prob, pos, f_x, f_y):
         contact, s = self._box_sizes(prob, pos, f_x, f_y)
-        cap = np.atleast_1d(~(contact <= s))  # the contact bound lies beyond the cap: the cap sets s*
+        cap = np.atleast_1d(contact > s)  # the contact bound lies beyond the cap: the cap sets s* (nan: not capped)
         return cap, cap
 
 
@@ -151,12 +151,10 @@ class MassCoM(JointSet):
     )
 
     def undefined(self, prob):
-        if prob.com_variant == "sum" and prob.mu_B >= 1:
-            return "(12b) as printed divides by 1 - mu_B: undefined for mu_B >= 1 (model.md 3.6 item 4)"
-        return None
+        return uncertainty_set("com").undefined(prob)  # it holds (12b): undefined where the CoM kind is
 
     def scale(self, prob):
-        return prob.geom.w_wall
+        return uncertainty_set("com").scale(prob)
 
     def ratio(self, prob):
         return prob.eps_per_m
