@@ -82,7 +82,15 @@ def solve_spec(spec: Spec, profile: str | None = None, time_limit: float | None 
         # warm start from the benchmark plan when it is certified, else from the quasi-static sweep
         warm = trajectory_values(compiled.trajectory) if stages[0][2].ok else None
         compiled = compile_problem(prob, start=warm)
-        stages.append(("bilevel", prob, solve_mpec(compiled.model, profile, in_place=True, **compiled.solver_overrides, **_ipopt_limit(profile, time_limit, start))))
+        # the lexicographic stage re-solves this model, so it must stay untransformed
+        lexicographic = prob.objective == "lexicographic"
+        stages.append(("bilevel", prob, solve_mpec(compiled.model, profile, in_place=not lexicographic, **compiled.solver_overrides, **_ipopt_limit(profile, time_limit, start))))
+    held = None
+    if prob.objective == "lexicographic" and stages[-1][2].ok:  # docs/beyond.md: then the secondary margin
+        from pivotspec.solve.lexicographic import solve_lexicographic
+
+        result, held = solve_lexicographic(compiled.model, prob.primary_fraction, prob.alpha, profile, in_place=True, **compiled.solver_overrides, **_ipopt_limit(profile, time_limit, start))
+        stages.append(("lexicographic", prob, result))
     final = stages[-1][2]
     solver = {
         "status": final.status,
@@ -93,6 +101,8 @@ def solve_spec(spec: Spec, profile: str | None = None, time_limit: float | None 
         "solve_time": sum(r.solve_time for _, _, r in stages),
         "stages": [_record(name, r) for name, _, r in stages],
     }
+    if held is not None:  # what the lexicographic stage held: t+ >= fraction x first_optimum (docs/beyond.md)
+        solver["stages"][-1]["primary_hold"] = held
     plan = plan_from_model(
         compiled, status=final.status, message=final.message, spec=with_defaults(spec).model_dump(mode="json"), solver=solver, versions=versions()
     )

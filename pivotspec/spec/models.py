@@ -156,14 +156,25 @@ class MarginKnots(_Model):
     last: int | None = Field(None, ge=0, description="last margin knot, default N [-]")
 
 
+class Joint(_Model):
+    """The proportions of a joint box (docs/joint-uncertainty.md): eps in [-k s, k s], z in [-s, s]."""
+
+    eps_per_mm: float | None = Field(
+        None, gt=0, description="mass+com: the box's eps half-width per mm of its r half-width, default |mg| / c_x (equal fractions of weight and CoM lever arm) [N/mm]"
+    )
+    eps_per_delta: float | None = Field(
+        None, gt=0, description="mass+friction: the box's eps half-width per unit of its delta_A half-width, default |mg| / mu_A (equal fractions of weight and wall friction) [N]"
+    )
+
+
 class Robustness(_Model):
     """What the plan is robust to (eqs. 15-17); `none` is the benchmark TO (13)."""
 
     uncertainty: str = Field(
         "none",
         description="none: benchmark (13); mass, com: bilevel (17); friction: pivotspec's extension (model.md 4); "
-        "or any kind registered in pivotspec.model.uncertainty",
-        json_schema_extra=lambda schema: schema.update(enum=uncertainty_names()),
+        "[mass, com] or [mass, friction]: a joint box (docs/joint-uncertainty.md); or any kind registered in pivotspec.model.uncertainty",
+        json_schema_extra=lambda schema: _uncertainty_schema(schema),
     )
     alpha: float = Field(0.001, ge=0, le=1, description="weight of the '-' margin in t+ + alpha t- [-]")
     margin_knots: MarginKnots = MarginKnots()
@@ -173,15 +184,40 @@ class Robustness(_Model):
     com_bound: Literal["sum", "11b"] = Field(
         "sum", description="(12b) from the sum (11a)+(11b) as printed (needs mu_B < 1), or f_nB from (11b) alone (docs/mechanics.md)"
     )
+    objective: Literal["weighted", "lexicographic"] = Field(
+        "weighted", description="weighted: max t+ + alpha t- (the paper's); lexicographic: then max t- with t+ >= primary_fraction x its optimum (docs/beyond.md)"
+    )
+    primary_fraction: float = Field(
+        1.0, gt=0, le=1, description="F: the lexicographic second solve holds the '+' margin at >= F x the first solve's [-]"
+    )
+    joint: Joint = Joint()
 
+    @field_validator("uncertainty", mode="before")
+    @classmethod
+    def _joint_name(cls, value):
+        # `[mass, com]` is the joint kind `mass+com` (docs/joint-uncertainty.md)
+        if isinstance(value, list) and all(isinstance(v, str) for v in value):
+            return joint_name(value)
+        return value
 
     @field_validator("uncertainty")
     @classmethod
     def _registered(cls, value: str) -> str:
-        names = uncertainty_names()
-        if value not in names:
-            raise ValueError("expected " + ", ".join(f"'{n}'" for n in names[:-1]) + f" or '{names[-1]}'")
+        if value not in uncertainty_names() + joint_names():
+            names = uncertainty_names()
+            boxes = ", ".join(f"[{n.replace('+', ', ')}]" for n in joint_names())
+            raise ValueError("expected " + ", ".join(f"'{n}'" for n in names[:-1]) + f" or '{names[-1]}'" + (f" (or a joint box: {boxes})" if boxes else ""))
         return value
+
+
+def joint_name(kinds: list[str]) -> str:
+    """The registered name of the joint kind over `kinds` (`[com, mass]` -> `mass+com`): the
+    kinds in registry order, joined by '+'; names it does not know are kept, in their order, for
+    the error message."""
+    from pivotspec.model.uncertainty import uncertainty_sets
+
+    order = [u.name for u in uncertainty_sets()]
+    return "+".join(sorted(kinds, key=lambda k: order.index(k) if k in order else len(order)))
 
 
 def uncertainty_names() -> list[str]:
@@ -190,6 +226,21 @@ def uncertainty_names() -> list[str]:
     from pivotspec.model.uncertainty import uncertainty_sets
 
     return ["none", *(u.name for u in uncertainty_sets())]
+
+
+def joint_names() -> list[str]:
+    """Every joint box kind of the registry (`mass+com`, `mass+friction`; docs/joint-uncertainty.md)."""
+    from pivotspec.model.uncertainty import joint_sets
+
+    return [u.name for u in joint_sets()]
+
+
+def _uncertainty_schema(schema: dict) -> None:
+    # a kind's name, or a joint box as the list of its kinds ([mass, com])
+    names, boxes = uncertainty_names() + joint_names(), joint_names()
+    schema.pop("type", None)
+    parts = {p for n in boxes for p in n.split("+")}
+    schema["anyOf"] = [{"type": "string", "enum": names}, {"type": "array", "items": {"type": "string", "enum": sorted(parts)}, "minItems": 2, "maxItems": 2}]
 
 
 class Output(_Model):
