@@ -95,6 +95,7 @@ def replay_command(
     finger: Annotated[str, typer.Option("--finger", help="floating (gantry fingertip) or iiwa (torque-controlled arm)")] = "floating",
     profile: Annotated[str, typer.Option("--profile", help="replay profile (pivotspec/replay/profiles) or a YAML file")] = "default",
     force: Annotated[bool, typer.Option("--force", help="replay a plan that is not certified")] = False,
+    frames: Annotated[int, typer.Option("--frames", min=0, help="rendered frames per trial, in RUN_DIR/replay/ (0: none)")] = 6,  # = replay.trials.FRAMES (not imported for --help)
 ) -> None:
     """Replay a plan in PyBullet on a part whose true parameters may differ from the planned ones."""
     from pydantic import ValidationError
@@ -121,7 +122,7 @@ def replay_command(
     if run.verdict != "certified" and not force:
         _fail(f"{run_dir}: the plan is not certified (certificate verdict: {run.verdict or 'no certificate.json'}); "
               "run `pivotspec check` on it, or pass --force to replay it anyway")
-    payload = replay_run(run, trials, seed, finger, prof, pert, record, workers or os.cpu_count() or 1)
+    payload = replay_run(run, trials, seed, finger, prof, pert, record, workers or os.cpu_count() or 1, frames=frames)
     out.print(_table(payload))
     s = payload["summary"]
     reasons = ", ".join(f"{k} {v}" for k, v in s["reasons"].items()) or "none"

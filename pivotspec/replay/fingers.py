@@ -14,7 +14,7 @@ from pivotspec.mechanics import G
 
 from ._quiet import pybullet as p
 from .profiles import ReplayProfile
-from .scene import Scene, set_contact_dynamics
+from .scene import COLOURS, Scene, set_contact_dynamics
 
 
 @dataclass(frozen=True)
@@ -51,6 +51,7 @@ class FloatingFinger:
         for j in range(3):
             set_contact_dynamics(bc, self.body, 1.0, link=j)
         set_contact_dynamics(bc, self.body, scene.true.mu_finger, link=self.link)
+        bc.changeVisualShape(self.body, self.link, rgbaColor=COLOURS["finger"])
         bc.setJointMotorControlArray(self.body, [0, 1, 2], p.VELOCITY_CONTROL, forces=[0, 0, 0])
         for other in (scene.floor, scene.wall):
             for link in (-1, 0, 1, 2):

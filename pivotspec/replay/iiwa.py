@@ -23,7 +23,7 @@ import pybullet_data
 from ._quiet import pybullet as p
 from .fingers import Tip
 from .profiles import ReplayProfile
-from .scene import Scene, set_contact_dynamics
+from .scene import COLOURS, Scene, set_contact_dynamics
 
 URDF = Path(pybullet_data.getDataPath()) / "kuka_iiwa" / "model.urdf"
 STICK = 0.06  # fingertip sphere centre from the flange (link 7 origin) along its z [m]
@@ -88,6 +88,7 @@ class IiwaFinger:
         for j in range(-1, bc.getNumJoints(self.body)):
             set_contact_dynamics(bc, self.body, 1.0, link=j)
         set_contact_dynamics(bc, self.body, scene.true.mu_finger, link=self.link)
+        bc.changeVisualShape(self.body, self.link, rgbaColor=COLOURS["finger"])  # rendered frames show the tip, not the arm
         for other in (scene.floor, scene.wall):
             bc.setCollisionFilterPair(self.body, other, self.link, -1, 0)
         bc.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, forces=[0.0] * len(self.joints))

@@ -22,6 +22,9 @@ from pivotspec.mechanics import G, Geometry
 from .profiles import Engine
 
 SLAB = 0.05  # half thickness of the floor and wall slabs [m]
+VISUAL_HALF_DEPTH = 0.15  # the slabs are drawn this deep (each side of y = 0) for rendered frames [m]
+# colours of the rendered frames (frames.py); they differ in brightness too, for grayscale prints
+COLOURS = {"floor": [0.82, 0.82, 0.82, 1], "wall": [0.7, 0.7, 0.7, 1], "part": [0.72, 0.45, 0.2, 1], "finger": [0.15, 0.3, 0.85, 1]}
 
 
 @dataclass(frozen=True)
@@ -91,9 +94,12 @@ def set_contact_dynamics(bc: BulletClient, body: int, mu: float, link: int = -1)
                       jointDamping=0.0)
 
 
-def _static_box(bc: BulletClient, half, pos, mu: float) -> int:
+def _static_box(bc: BulletClient, half, pos, mu: float, colour: list[float]) -> int:
+    """A fixed slab; its visual is only VISUAL_HALF_DEPTH deep (the collision box is 2 m deep),
+    so a camera close to the mid-plane sees its face, not its near end (visuals do not collide)."""
     shape = bc.createCollisionShape(p.GEOM_BOX, halfExtents=half)
-    body = bc.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, basePosition=pos)
+    visual = bc.createVisualShape(p.GEOM_BOX, halfExtents=[half[0], VISUAL_HALF_DEPTH, half[2]], rgbaColor=colour)
+    body = bc.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, baseVisualShapeIndex=visual, basePosition=pos)
     set_contact_dynamics(bc, body, mu)
     return body
 
@@ -116,8 +122,8 @@ class Scene:
     def __init__(self, bc: BulletClient, geom: Geometry, depth: float, true: TrueParams, theta0: float = 0.0,
                  fixed_part: bool = False):
         self.bc, self.geom, self.depth, self.true = bc, geom, depth, true
-        self.floor = _static_box(bc, [1.0, 1.0, SLAB], [0.5, 0, -SLAB], true.mu_floor)
-        self.wall = _static_box(bc, [SLAB, 1.0, 0.5], [-SLAB, 0, 0.5], true.mu_wall)
+        self.floor = _static_box(bc, [1.0, 1.0, SLAB], [0.5, 0, -SLAB], true.mu_floor, COLOURS["floor"])
+        self.wall = _static_box(bc, [SLAB, 1.0, 0.5], [-SLAB, 0, 0.5], true.mu_wall, COLOURS["wall"])
         self.com = (geom.c_x + true.com_dx, geom.c_y + true.com_dy)
         self.part = self._make_part(theta0, fixed_part)
         self._last_theta = theta0
@@ -133,6 +139,7 @@ class Scene:
                                   basePosition=[B[0], 0, B[1]], baseOrientation=q,
                                   baseInertialFramePosition=[self.com[0], 0, self.com[1]])
         set_contact_dynamics(bc, body, 1.0)
+        bc.changeVisualShape(body, -1, rgbaColor=COLOURS["part"])  # the visual the renderer derives from the shape
         if not fixed:
             # createMultiBody derives the inertia from the shape about the link frame; set the rectangles' own
             bc.changeDynamics(body, -1, mass=self.true.mass, localInertiaDiagonal=part_inertia(g, self.depth, self.true.mass, self.com))

@@ -49,6 +49,8 @@ class TrialSpec:
     perturbation: Perturbation = Perturbation()
     record: str | None = None  # MCAP path
     record_hz: float = 100.0
+    series: bool = False  # return the measured-against-planned time series (series.py)
+    frames: int = 0  # return this many rendered frames (frames.py); 0: none
 
 
 def true_params(plan_spec: Spec, pert: Perturbation, rng: np.random.Generator) -> TrueParams:
@@ -91,18 +93,19 @@ def run_trial(ts: TrialSpec) -> dict:
         ctrl = FingerController(sched, ts.profile, ts.finger)
         t_max = ts.profile.judge.time_factor * sched.duration + 2.0
         judge = ReplayJudge(ts.profile.judge, prob.geom, sched.theta_goal, t_max, dt)
-        recorder = None
-        if ts.record:
-            from .record import Recorder
-
-            recorder = Recorder(Path(ts.record), scene, finger, prob, ts.record_hz)
-        steps = _simulate(ts, scene, finger, ctrl, judge, rng, recorder, dt)
-        if recorder is not None:
-            recorder.close(judge)
+        observers = _observers(ts, scene, finger, prob, sched, dt)
+        steps = _simulate(ts, scene, finger, ctrl, judge, rng, list(observers.values()), dt)
+        for obs in observers.values():
+            obs.close(judge)
     finally:
         bc.disconnect()
     wall = time.perf_counter() - wall0
     sim_time = steps * dt
+    extra = {}
+    if "series" in observers:
+        extra["series"] = observers["series"].as_dict()
+    if "frames" in observers:
+        extra["frames"] = observers["frames"].frames
     return {
         "seed": ts.seed,
         "finger": ts.finger,
@@ -111,11 +114,32 @@ def run_trial(ts: TrialSpec) -> dict:
         "true_params": asdict(true),
         "sim_time": round(sim_time, 4),
         "wall_time": round(wall, 3),
+        **extra,
     }
 
 
+def _observers(ts: TrialSpec, scene: Scene, finger, prob, sched: PlanSchedule, dt: float) -> dict:
+    """What watches the trial besides the judge, each with `log(t, part, contacts, planned, target,
+    judge)` every step and `close(judge)` at the end: the MCAP recorder, the series, the frames."""
+    observers = {}
+    if ts.record:
+        from .record import Recorder
+
+        observers["record"] = Recorder(Path(ts.record), scene, finger, prob, ts.record_hz)
+    if ts.series:
+        from .series import SeriesLog
+
+        observers["series"] = SeriesLog()
+    if ts.frames > 0:
+        from .frames import FrameCapture
+
+        goal = sched.theta_goal - math.radians(ts.profile.judge.goal_tolerance_deg)  # where the judge calls success
+        observers["frames"] = FrameCapture(scene, prob.geom, prob.theta_start, goal, ts.frames, dt)
+    return observers
+
+
 def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, judge: ReplayJudge,
-              rng: np.random.Generator, recorder, dt: float) -> int:
+              rng: np.random.Generator, observers, dt: float) -> int:
     """The control loop at the engine's step; returns the number of steps simulated."""
     dist = ts.profile.judge.contact_distance
     sigma = ts.perturbation.force_noise
@@ -137,8 +161,8 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, judge
             force = 30.0 * (released - tip.pos) - 2.0 * tip.vel  # back off and hold
         finger.apply(force)
         judge.update(t, part, contacts, planned)
-        if recorder is not None:
-            recorder.log(t, part, contacts, planned, target, judge)
+        for obs in observers:
+            obs.log(t, part, contacts, planned, target, judge)
         scene.step()
         step += 1
     return step

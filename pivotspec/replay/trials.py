@@ -22,10 +22,12 @@ from pydantic import ValidationError
 from pivotspec.model import Plan
 
 from .profiles import ReplayProfile
+from .store import write_trial_files
 from .trial import Perturbation, TrialSpec, run_trial
 
 TRIALS_FILE = "trials.json"
 TRIALS_FORMAT = "pivotspec-trials/1"
+FRAMES = 6  # rendered frames per trial by default (`pivotspec replay --frames`); about 4 % of a trial's time
 
 
 class ReplayInputError(ValueError):
@@ -76,8 +78,9 @@ def record_path(record: Path | None, seed: int, n: int) -> str | None:
 
 
 def trial_specs(run: RunPlan, trials: int, seed: int, finger: str, profile: ReplayProfile, pert: Perturbation,
-                record: Path | None = None) -> list[TrialSpec]:
-    base = TrialSpec(plan_json=run.plan_json, seed=seed, finger=finger, profile=profile, perturbation=pert)
+                record: Path | None = None, series: bool = False, frames: int = 0) -> list[TrialSpec]:
+    base = TrialSpec(plan_json=run.plan_json, seed=seed, finger=finger, profile=profile, perturbation=pert,
+                     series=series, frames=frames)
     return [replace(base, seed=seed + i, record=record_path(record, seed + i, trials)) for i in range(trials)]
 
 
@@ -127,18 +130,21 @@ def write_trials(run_dir: Path, payload: dict) -> Path:
 
 
 def replay_run(run: RunPlan, trials: int, seed: int, finger: str, profile: ReplayProfile, pert: Perturbation,
-               record: Path | None = None, workers: int = 1, write: bool = True) -> dict:
-    """Run the trials of one plan and (optionally) write trials.json; returns its content."""
-    results, wall = run_specs(trial_specs(run, trials, seed, finger, profile, pert, record), workers)
+               record: Path | None = None, workers: int = 1, write: bool = True, frames: int = FRAMES) -> dict:
+    """Run the trials of one plan and (optionally) write trials.json with every trial's series and
+    `frames` rendered frames in replay/ beside it (store.py); returns the trials.json content."""
+    specs = trial_specs(run, trials, seed, finger, profile, pert, record, series=write, frames=frames if write else 0)
+    results, wall = run_specs(specs, workers)
     payload = {
         "format": TRIALS_FORMAT,
         "plan": run.plan.spec.get("name"),
         "certificate": run.verdict,
-        "config": {"trials": trials, "seed": seed, "finger": finger, "profile": profile.model_dump(),
+        "config": {"trials": trials, "seed": seed, "finger": finger, "frames": frames, "profile": profile.model_dump(),
                    "perturbation": asdict(pert), "record": None if record is None else str(record)},
         "trials": results,
         "summary": summarize(results, wall, workers),
     }
     if write:
+        write_trial_files(run.path, results)
         write_trials(run.path, payload)
     return payload
