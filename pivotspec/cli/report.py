@@ -14,12 +14,13 @@ from .console import EXIT_BAD_INPUT, err, out
 def report_command(
     folder: Annotated[Path, typer.Argument(help="a run directory (holds plan.json) or a batch folder (summary.json or run directories)", show_default=False)],
     fmt: Annotated[str, typer.Option("--format", "-f", help="figure format: png, svg or pdf")] = "png",
+    trial: Annotated[int | None, typer.Option("--trial", help="seed of the replay trial to draw (default: the first successful one)")] = None,
 ) -> None:
     """Draw a run or a batch from its files alone (no re-solve): figures, report.md, self-contained report.html (exit 0, 2 unreadable input)."""
     from pivotspec.report import ReportInputError, write_report  # matplotlib loads here, not for --help
 
     try:
-        report = write_report(folder, fmt)
+        report = write_report(folder, fmt, trial)
     except ReportInputError as exc:
         for problem in exc.problems:
             err.print(f"[bold red]error[/] {escape(exc.where)}: {escape(problem)}")

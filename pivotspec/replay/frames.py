@@ -71,7 +71,7 @@ def png_bytes(rgb: np.ndarray) -> bytes:
 
 class FrameCapture:
     """Takes up to `count` frames of one trial (see the module docstring); `frames` holds them as
-    {"t": s, "theta_deg": deg, "png": bytes}."""
+    {"t": s, "theta_deg": deg, "extent": the camera's window [m], "png": bytes}."""
 
     def __init__(self, scene: Scene, geom: Geometry, theta_start: float, theta_goal: float, count: int, dt: float):
         self.scene, self.camera, self.dt = scene, side_camera(scene, geom), dt
@@ -82,7 +82,8 @@ class FrameCapture:
         self.last_t = 0.0
 
     def _take(self, t: float, theta: float) -> None:
-        self.frames.append({"t": round(t, 4), "theta_deg": round(math.degrees(theta), 3), "png": png_bytes(render(self.scene, self.camera))})
+        self.frames.append({"t": round(t, 4), "theta_deg": round(math.degrees(theta), 3), "extent": [round(v, 6) for v in self.camera.extent],
+                            "png": png_bytes(render(self.scene, self.camera))})
 
     def log(self, t: float, part: PartState, contacts, planned, target, judge: ReplayJudge) -> None:
         """Called every step (before it is simulated): a frame when theta reaches the next angle."""

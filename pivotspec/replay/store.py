@@ -2,7 +2,8 @@
 
     RUN_DIR/trials.json                      the trials (pivotspec-trials/1); each record names its files:
         "series": "replay/trial-<seed>.json"     the measured-against-planned time series (series.py)
-        "frames": [{"file": "replay/trial-<seed>-frame-<i>.png", "t": s, "theta_deg": deg}, ...]
+        "frames": [{"file": "replay/trial-<seed>-frame-<i>.png", "t": s, "theta_deg": deg,
+                    "extent": [x_min, x_max, y_min, y_max] (m, the plan-world window the frame shows)}, ...]
     RUN_DIR/replay/                          written whole into a temporary folder, then renamed into
                                              place (a replay replaces the previous replay's files)
 """
@@ -31,8 +32,8 @@ def _files_of(result: dict) -> dict[str, bytes]:
         result["frames"] = []
         for i, frame in enumerate(frames):
             name = f"trial-{seed}-frame-{i}.png"
-            files[name] = frame["png"]
-            result["frames"].append({"file": f"{REPLAY_DIR}/{name}", "t": frame["t"], "theta_deg": frame["theta_deg"]})
+            files[name] = frame.pop("png")
+            result["frames"].append({"file": f"{REPLAY_DIR}/{name}", **frame})
     return files
 
 

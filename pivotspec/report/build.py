@@ -10,7 +10,7 @@ import yaml
 
 from pivotspec.model import PLAN_FILE, uncertainty_sets
 
-from . import batchfigures, filmstrip, replayfigures, runfigures
+from . import batchfigures, filmstrip, replayfigures, runfigures, trialfigures
 from .document import Document, Drawn, markdown, to_html
 from .source import SUMMARY_FILE, TRIALS_FILE, BatchData, ReportInputError, RunData, is_batch_dir, is_run_dir, load_batch, load_run
 from .style import FORMATS, figure_bytes, paper_style, save, write_atomic
@@ -40,6 +40,30 @@ def _draw(fig, folder: Path, name: str, fmt: str, caption: str) -> Drawn:
     file = f"{name}.{fmt}"
     save(fig, folder / file, fmt)
     return Drawn(file, caption, inline, inline_fmt)
+
+
+def _write_drawn(folder: Path, file: str, data: bytes, caption: str, inline_fmt: str) -> Drawn:
+    """An image made outside matplotlib's savefig (the GIF), written atomically and inlined as is."""
+    write_atomic(folder / file, data)
+    return Drawn(file, caption, data, inline_fmt)
+
+
+def _trial_section(doc: Document, run: RunData, folder: Path, fmt: str, seed: int | None) -> list[str]:
+    """The chosen trial of `run`'s replay: measured against planned, and its rendered frames as a
+    filmstrip and a GIF, drawn into `folder`; returns the notes on what is missing."""
+    data = trialfigures.load_trial(run, seed)
+    doc.h(2, f"Trial seed {data.record.get('seed')}")
+    doc.p(f"{run.name}: {data.label}. Choose another with `pivotspec report {folder.name} --trial SEED`.")
+    doc.items(data.notes)
+    if data.series is not None:
+        doc.figure(_draw(trialfigures.tracking_figure(run, data), folder, "report-replay-trial", fmt,
+                         f"Replay {data.label}: theta, the finger force and the wall and floor normal forces, measured (solid) "
+                         "against planned (dashed: the plan at the measured angle; theta: the plan's own theta(t))."))
+    if data.frames:
+        caption = f"Replay {data.label}: the simulated scene (PyBullet tiny renderer) at {len(data.frames)} instants"
+        doc.figure(_draw(trialfigures.filmstrip_figure(run, data), folder, "report-replay-filmstrip", fmt, caption + "."))
+        doc.figure(_write_drawn(folder, "report-replay.gif", trialfigures.gif_bytes(run, data), caption + ", animated.", "gif"))
+    return data.notes
 
 
 def _check_format(fmt: str) -> None:
@@ -85,7 +109,7 @@ def _status_lines(run: RunData) -> tuple[str, list[str]]:
     return verdict, [f"FAILED {line}" for line in cert.failures] + [f"warning: {line}" for line in cert.warnings]
 
 
-def _run_document(run: RunData, fmt: str) -> tuple[Document, list[str]]:
+def _run_document(run: RunData, fmt: str, seed: int | None = None) -> tuple[Document, list[str]]:
     doc = Document(f"pivotspec report: {run.name}")
     notes = []
     head, lines = _status_lines(run)
@@ -108,12 +132,15 @@ def _run_document(run: RunData, fmt: str) -> tuple[Document, list[str]]:
             doc.figure(_draw(draw(run), run.path, name, fmt, caption))
         doc.h(1, "Replay")
         if run.trials is None:
+            if seed is not None:
+                raise ReportInputError(str(run.path), [f"--trial {seed}: no {TRIALS_FILE} (`pivotspec replay` writes it)"])
             note = f"No replay: this run directory has no {TRIALS_FILE} (`pivotspec replay` writes it)."
             notes.append(note)
             doc.p(note)
         else:
             doc.p(f"{len(run.trials['trials'])} trials in {TRIALS_FILE}.")
             doc.figure(_draw(replayfigures.replay_figure(run), run.path, "report-replay", fmt, "Replay trials: successes and reasons of failure."))
+            notes += _trial_section(doc, run, run.path, fmt, seed)
     doc.h(1, "Spec (resolved, SI units)")
     doc.code(yaml.safe_dump(run.plan.spec, sort_keys=False))
     return doc, notes
@@ -125,7 +152,7 @@ def _cell(value) -> str:
     return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
-def _batch_document(batch: BatchData, fmt: str) -> tuple[Document, list[str]]:
+def _batch_document(batch: BatchData, fmt: str, seed: int | None = None) -> tuple[Document, list[str]]:
     doc = Document(f"pivotspec batch report: {batch.path.name}")
     notes = list(batch.notes)
     margins = [m for u in uncertainty_sets() for m in u.margins]
@@ -153,20 +180,27 @@ def _batch_document(batch: BatchData, fmt: str) -> tuple[Document, list[str]]:
             doc.p(note)
         else:
             doc.figure(_draw(replay, batch.path, "report-replay", fmt, "Replay successes per planning mass and formulation."))
+            first = next(load_run(r.run) for r in batch.rows if r.run is not None and (r.run / TRIALS_FILE).exists())
+            doc.p(f"The trial drawn below is of the first replayed variant, {first.path.name}.")
+            notes += _trial_section(doc, first, batch.path, fmt, seed)
+        if replay is None and seed is not None:
+            raise ReportInputError(str(batch.path), [f"--trial {seed}: no run directory of this batch holds {TRIALS_FILE}"])
     return doc, notes
 
 
-def write_report(folder: Path, fmt: str = "png") -> Report:
+def write_report(folder: Path, fmt: str = "png", trial: int | None = None) -> Report:
     """Draw the report of a run directory (it holds plan.json) or a batch folder (summary.json or
-    run directories inside) into that folder: the figures, report.md and report.html."""
+    run directories inside) into that folder: the figures, report.md and report.html. `trial`: the
+    seed of the replay trial to draw (default: the first successful one; of a batch, of its first
+    replayed variant)."""
     _check_format(fmt)
     folder = Path(folder)
     if is_run_dir(folder):
         run = load_run(folder)
-        (doc, notes), kind, failed = _run_document(run, fmt), "run", not run.solved
+        (doc, notes), kind, failed = _run_document(run, fmt, trial), "run", not run.solved
     elif is_batch_dir(folder):
         batch = load_batch(folder)
-        (doc, notes), kind, failed = _batch_document(batch, fmt), "batch", False
+        (doc, notes), kind, failed = _batch_document(batch, fmt, trial), "batch", False
     elif not folder.is_dir():
         raise ReportInputError(str(folder), ["no such directory (expected a run directory or a batch folder)"])
     else:

@@ -7,13 +7,13 @@ import base64
 import html
 from dataclasses import dataclass, field
 
-MIME = {"png": "image/png", "svg": "image/svg+xml"}
+MIME = {"png": "image/png", "svg": "image/svg+xml", "gif": "image/gif"}
 
 
 @dataclass(frozen=True)
 class Drawn:
     """A figure written next to the report: its file name, caption, and the image the HTML inlines
-    (`inline_fmt` png or svg; a PDF figure is inlined as its PNG rendering)."""
+    (`inline_fmt` png, svg or gif; a PDF figure is inlined as its PNG rendering)."""
 
     file: str
     caption: str
