@@ -91,14 +91,17 @@ def _frames(run: RunData, record: dict, notes: list[str]) -> list[tuple[dict, np
     if not frames:
         notes.append(f"trial seed {record.get('seed')} has no rendered frames (replayed with --frames 0, or before frames were stored): "
                      "no frame filmstrip or GIF")
-    out = []
+    out, bad = [], []
     for frame in frames:
         path = run.path / str(frame.get("file"))
         try:
             with Image.open(path) as img:
                 out.append((frame, np.asarray(img.convert("RGB"))))
         except (OSError, ValueError) as exc:
-            notes.append(f"{path}: cannot read the frame ({exc}); left out")
+            bad.append(f"{frame.get('file')} ({type(exc).__name__})")
+    if bad:
+        notes.append(f"{run.path}: cannot read {len(bad)} of the {len(frames)} frames of trial seed {record.get('seed')}, "
+                     f"left out: {', '.join(bad)}")
     return out
 
 

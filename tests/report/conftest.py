@@ -9,6 +9,13 @@ import pytest
 from report_support import ROOT, solve
 
 
+@pytest.fixture(scope="session")
+def gear1_run(tmp_path_factory) -> Path:
+    """A solved, certified run directory of the shipped specs/gear1-bilevel-mass.yaml (read-only:
+    copy it before writing into it); one solve for every module that draws gear 1."""
+    return solve(ROOT / "specs/gear1-bilevel-mass.yaml", tmp_path_factory.mktemp("gear1"))
+
+
 @pytest.fixture(scope="module")
 def peg2_run(tmp_path_factory) -> Path:
     """A solved, certified peg2 mass-robust run directory."""

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
-import pytest
-from report_support import ROOT, RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg, solve
+from report_support import RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg
 
 from pivotspec.report import write_report
 from pivotspec.report.style import DOUBLE, SINGLE
@@ -13,12 +13,8 @@ from pivotspec.report.style import DOUBLE, SINGLE
 WIDTHS = {"report-margins": DOUBLE, "report-forces": SINGLE, "report-motion": SINGLE, "report-filmstrip": DOUBLE}
 
 
-@pytest.fixture(scope="module")
-def gear1_run(tmp_path_factory) -> Path:
-    return solve(ROOT / "specs/gear1-bilevel-mass.yaml", tmp_path_factory.mktemp("gear1"))
-
-
-def test_a_gear1_report_has_every_file_decoding_linked_and_self_contained(gear1_run):
+def test_a_gear1_report_has_every_file_decoding_linked_and_self_contained(gear1_run, tmp_path):
+    gear1_run = Path(shutil.copytree(gear1_run, tmp_path / gear1_run.name))  # the session's run stays as solved
     report = write_report(gear1_run, "png")
     assert report.kind == "run" and not report.failed
     assert [p.name for p in report.figures] == [f"{n}.png" for n in RUN_FIGURES]
