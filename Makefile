@@ -31,7 +31,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/replay_bench.py
 	$(BIN)/python benchmarks/batch_bench.py
 
-# the README's figures (docs/figures/): solve the shipped gear-1 mass-robust spec, draw its report
+# the README's figures (docs/figures/): solve the shipped gear-1 mass-robust spec, replay it once, draw its report
 figures: $(STAMP)
 	$(BIN)/python docs/make_figures.py
 
