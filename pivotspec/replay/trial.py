@@ -93,7 +93,7 @@ def run_trial(ts: TrialSpec) -> dict:
         ctrl = FingerController(sched, ts.profile, ts.finger)
         t_max = ts.profile.judge.time_factor * sched.duration + 2.0
         judge = ReplayJudge(ts.profile.judge, prob.geom, sched.theta_goal, t_max, dt)
-        observers = _observers(ts, scene, finger, prob, sched, dt)
+        observers = _observers(ts, scene, finger, prob, judge, dt)
         steps = _simulate(ts, scene, finger, ctrl, judge, rng, list(observers.values()), dt)
         for obs in observers.values():
             obs.close(judge)
@@ -118,7 +118,7 @@ def run_trial(ts: TrialSpec) -> dict:
     }
 
 
-def _observers(ts: TrialSpec, scene: Scene, finger, prob, sched: PlanSchedule, dt: float) -> dict:
+def _observers(ts: TrialSpec, scene: Scene, finger, prob, judge: ReplayJudge, dt: float) -> dict:
     """What watches the trial besides the judge, each with `log(t, part, contacts, planned, target,
     judge)` every step and `close(judge)` at the end: the MCAP recorder, the series, the frames."""
     observers = {}
@@ -133,8 +133,7 @@ def _observers(ts: TrialSpec, scene: Scene, finger, prob, sched: PlanSchedule, d
     if ts.frames > 0:
         from .frames import FrameCapture
 
-        goal = sched.theta_goal - math.radians(ts.profile.judge.goal_tolerance_deg)  # where the judge calls success
-        observers["frames"] = FrameCapture(scene, prob.geom, prob.theta_start, goal, ts.frames, dt)
+        observers["frames"] = FrameCapture(scene, prob.geom, prob.theta_start, judge.goal, ts.frames, dt)  # judge.goal: where it calls success
     return observers
 
 
