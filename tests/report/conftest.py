@@ -12,7 +12,7 @@ from report_support import ROOT, solve
 @pytest.fixture(scope="session")
 def gear1_run(tmp_path_factory) -> Path:
     """A solved, certified run directory of the shipped specs/gear1-bilevel-mass.yaml (read-only:
-    copy it before writing into it); one solve for every module that draws gear 1."""
+    copy it before writing into it); one solve per test process."""
     return solve(ROOT / "specs/gear1-bilevel-mass.yaml", tmp_path_factory.mktemp("gear1"))
 
 

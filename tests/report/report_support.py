@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import re
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -14,6 +16,11 @@ from pivotspec.report.style import DPI
 from pivotspec.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[2]
+
+
+def cli(*args: str) -> subprocess.CompletedProcess:
+    """`pivotspec ARGS` as a user runs it (a whole process), output captured."""
+    return subprocess.run([sys.executable, "-m", "pivotspec", *args], capture_output=True, text=True, cwd=ROOT, timeout=300)
 
 
 def solve(spec_text_or_path, out: Path, name: str = "spec.yaml") -> Path:

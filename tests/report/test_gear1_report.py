@@ -1,16 +1,24 @@
-"""issue 11: the report of a solved gear-1 run (the shipped gear1-bilevel-mass spec)."""
+"""issue 11: the report of a solved gear-1 run (the shipped gear1-bilevel-mass spec), and of the
+same run after a real replay (one floating-finger trial, seed 0): measured against planned, the
+rendered frames as a filmstrip and a GIF, missing pieces drawn as far as they go, byte-identical
+redraws. One module, so that `pytest --dist loadfile` solves gear 1 once for both."""
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
-from report_support import RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg
+import pytest
+from PIL import Image
+from report_support import RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg, cli
 
 from pivotspec.report import write_report
 from pivotspec.report.style import DOUBLE, SINGLE
 
 WIDTHS = {"report-margins": DOUBLE, "report-forces": SINGLE, "report-motion": SINGLE, "report-filmstrip": DOUBLE}
+REPLAY_FIGURES = {"report-replay": SINGLE, "report-replay-trial": SINGLE, "report-replay-filmstrip": DOUBLE}
+GIF = "report-replay.gif"
 
 
 def test_a_gear1_report_has_every_file_decoding_linked_and_self_contained(gear1_run, tmp_path):
@@ -32,3 +40,96 @@ def test_a_gear1_report_has_every_file_decoding_linked_and_self_contained(gear1_
         assert_svg(path)
     assert_links_exist(svg.markdown)
     assert_self_contained(svg.html, len(RUN_FIGURES))
+
+
+
+@pytest.fixture(scope="module")
+def replayed(gear1_run, tmp_path_factory) -> Path:
+    """A copy of the solved gear-1 run replayed by the CLI: one trial, seed 0, 6 frames (read-only)."""
+    dest = tmp_path_factory.mktemp("replayed") / gear1_run.name
+    shutil.copytree(gear1_run, dest)
+    done = cli("replay", str(dest), "--trials", "1", "--seed", "0", "--workers", "1", "--frames", "6")
+    assert done.returncode == 0, done.stdout + done.stderr
+    return dest
+
+
+@pytest.fixture
+def copy_of(replayed, tmp_path) -> Path:
+    dest = tmp_path / replayed.name
+    shutil.copytree(replayed, dest)
+    return dest
+
+
+def _frames(run_dir: Path) -> list[dict]:
+    return json.loads((run_dir / "trials.json").read_text())["trials"][0]["frames"]
+
+
+def test_a_replayed_run_draws_the_trial_its_frames_and_a_gif(copy_of):
+    report = write_report(copy_of, "png")
+    names = [p.name for p in report.figures]
+    assert names == [f"{n}.png" for n in RUN_FIGURES] + ["report-replay.png", "report-replay-trial.png", "report-replay-filmstrip.png", GIF]
+    for name, width in REPLAY_FIGURES.items():
+        assert_png(copy_of / f"{name}.png", width)
+    with Image.open(copy_of / GIF) as gif:
+        assert gif.format == "GIF" and gif.n_frames == len(_frames(copy_of)) == 6 and gif.info["loop"] == 0
+        sizes, durations = set(), []
+        for i in range(gif.n_frames):
+            gif.seek(i)
+            sizes.add(gif.size)
+            durations.append(gif.info["duration"])
+    assert len(sizes) == 1 and durations == [700] * 5 + [2100]
+    links = assert_links_exist(report.markdown)
+    assert {"report-replay-trial.png", "report-replay-filmstrip.png", GIF} <= set(links)
+    assert set(links) <= {p.name for p in report.figures}  # report.md links the figures only, each of them
+    md = report.markdown.read_text()
+    assert "trial seed 0 (the first successful trial; success)" in md
+    assert_self_contained(report.html, len(names))
+    assert 'src="data:image/gif;base64,' in report.html.read_text()
+    assert report.notes == []
+
+
+def test_the_same_replay_drawn_twice_gives_byte_identical_svgs_and_gif(copy_of):
+    first = write_report(copy_of, "svg")
+    data = {p.name: p.read_bytes() for p in first.figures}
+    for path in first.figures:
+        if path.suffix == ".svg":
+            assert_svg(path)
+    again = write_report(copy_of, "svg")
+    assert {p.name: p.read_bytes() for p in again.figures} == data
+    assert first.html.read_bytes() == again.html.read_bytes()
+
+
+def test_missing_series_and_frames_are_drawn_as_far_as_they_go_with_a_note(copy_of):
+    frames = _frames(copy_of)
+    (copy_of / "replay" / "trial-0.json").unlink()
+    (copy_of / frames[2]["file"]).unlink()
+    notes = " | ".join(write_report(copy_of, "png").notes)
+    assert "trial-0.json: cannot read the trial's time series" in notes and f"cannot read 1 of the 6 frames of trial seed 0, left out: {frames[2]['file']}" in notes
+    assert not (copy_of / "report-replay-trial.png").exists()
+    with Image.open(copy_of / GIF) as gif:
+        assert gif.n_frames == 5  # the frames that are there
+    assert_links_exist(copy_of / "report.md")
+    md = (copy_of / "report.md").read_text()
+    assert "cannot read the trial's time series" in md and "report-replay-trial" not in md
+
+    shutil.rmtree(copy_of / "replay")
+    for stale in ("report-replay-filmstrip.png", GIF):
+        (copy_of / stale).unlink()
+    done = cli("report", str(copy_of))  # the CLI prints the notes and exits 0
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr
+    said = " ".join(done.stderr.split())
+    assert "note:" in said and "cannot read the trial's time series" in said and "cannot read 6 of the 6 frames" in said
+    assert not (copy_of / GIF).exists() and not (copy_of / "report-replay-filmstrip.png").exists()
+    assert_links_exist(copy_of / "report.md")
+    assert (copy_of / "report-replay.png").exists()  # the success counts need trials.json only
+
+
+def test_trial_option_chooses_a_seed_and_an_unknown_one_exits_2(copy_of, gear1_run, tmp_path):
+    done = cli("report", str(copy_of), "--trial", "0", "--format", "svg")
+    assert done.returncode == 0, done.stderr
+    assert "trial seed 0 (--trial 0; success)" in (copy_of / "report.md").read_text()
+    done = cli("report", str(copy_of), "--trial", "7")
+    assert done.returncode == 2 and "--trial 7: no trial with that seed (seeds: 0)" in done.stderr and "Traceback" not in done.stderr
+    plain = Path(shutil.copytree(gear1_run, tmp_path / "plain"))
+    done = cli("report", str(plain), "--trial", "0")
+    assert done.returncode == 2 and "no trials.json" in done.stderr and "Traceback" not in done.stderr

@@ -11,17 +11,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from report_support import ROOT, RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg, solve
+from report_support import ROOT, RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg, cli, solve
 
 from pivotspec.model import uncertainty_sets
 from pivotspec.report import write_report
 from pivotspec.report.runfigures import contact_bounds
 from pivotspec.report.source import load_run
 from pivotspec.report.style import DOUBLE
-
-
-def cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "pivotspec", *args], capture_output=True, text=True, cwd=ROOT, timeout=300)
 
 
 @pytest.fixture
