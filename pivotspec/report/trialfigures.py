@@ -73,7 +73,7 @@ def _series(run: RunData, record: dict, notes: list[str]) -> dict[str, np.ndarra
         notes.append(f"trial seed {record.get('seed')} has no time series in {TRIALS_FILE} (a replay before series were stored): "
                      "no measured-against-planned figure")
         return None
-    path = run.path / name
+    path = run.path / str(name)
     try:
         columns = json.loads(path.read_text(encoding="utf-8"))["columns"]
         arrays = {c: np.asarray(columns[c], dtype=float) for c in SERIES_COLUMNS}
@@ -88,6 +88,10 @@ def _series(run: RunData, record: dict, notes: list[str]) -> dict[str, np.ndarra
 
 def _frames(run: RunData, record: dict, notes: list[str]) -> list[tuple[dict, np.ndarray]]:
     frames = record.get("frames") or []
+    if not isinstance(frames, list) or not all(isinstance(f, dict) and {"file", "t", "theta_deg"} <= set(f) for f in frames):
+        notes.append(f"{run.path / TRIALS_FILE}: trial seed {record.get('seed')}: \"frames\" is not a list of "
+                     '{"file", "t", "theta_deg"}: no frame filmstrip or GIF')
+        return []
     if not frames:
         notes.append(f"trial seed {record.get('seed')} has no rendered frames (replayed with --frames 0, or before frames were stored): "
                      "no frame filmstrip or GIF")

@@ -133,3 +133,25 @@ def test_trial_option_chooses_a_seed_and_an_unknown_one_exits_2(copy_of, gear1_r
     plain = Path(shutil.copytree(gear1_run, tmp_path / "plain"))
     done = cli("report", str(plain), "--trial", "0")
     assert done.returncode == 2 and "no trials.json" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_a_batch_folder_draws_the_trial_of_its_first_replayed_variant(replayed, tmp_path):
+    shutil.copytree(replayed, tmp_path / "batch" / replayed.name)
+    report = write_report(tmp_path / "batch", "png")
+    assert report.kind == "batch"
+    assert [p.name for p in report.figures] == ["report-replay.png", "report-replay-trial.png", "report-replay-filmstrip.png", GIF]
+    assert_png(report.figures[1], SINGLE)
+    md = report.markdown.read_text()
+    assert f"the first replayed variant, {replayed.name}" in md and "trial seed 0 (the first successful trial; success)" in md
+    assert_links_exist(report.markdown)
+    assert_self_contained(report.html, len(report.figures))
+
+
+def test_malformed_file_names_in_trials_json_are_notes_not_tracebacks(copy_of):
+    data = json.loads((copy_of / "trials.json").read_text())
+    data["trials"][0] |= {"series": 5, "frames": "replay/trial-0-frame-0.png"}
+    (copy_of / "trials.json").write_text(json.dumps(data))
+    report = write_report(copy_of, "png")
+    notes = " | ".join(report.notes)
+    assert "cannot read the trial's time series" in notes and '"frames" is not a list' in notes
+    assert [p.name for p in report.figures][-1] == "report-replay.png"  # the counts only
