@@ -1,4 +1,5 @@
-"""pivotspec.replay: replay a plan in PyBullet, judge it, run seeded trials, record MCAP.
+"""pivotspec.replay: replay a plan in PyBullet, judge it, run seeded trials, record MCAP; keep
+each trial's measured-against-planned series and rendered frames in RUN_DIR/replay/ (store.py).
 
 Reads plans through `pivotspec.model` only (no Pyomo, CasADi or CVXPY): docs/replay.md.
 """
