@@ -15,10 +15,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pivotspec.compile import compile_problem, plan_from_model
-from pivotspec.compile.initial import trajectory_values
+from pivotspec.compile.initial import quasi_static_sweep, trajectory_values
 from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan, Problem, problem_from_spec
 from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_run
-from pivotspec.solve import MPECResult, load_profile, solve_mpec
+from pivotspec.solve import MPECResult, SolverProfile, load_profile, solve_mpec
+from pivotspec.solve.profiles import Start
 from pivotspec.spec import Spec, with_defaults
 from pivotspec.versions import package_versions
 
@@ -66,23 +67,34 @@ def _ipopt_limit(profile: str, time_limit: float | None, start: float) -> dict:
     return {"time_limit": max(min(load_profile(profile).time_limit, start + time_limit - time.perf_counter()), 1e-2)}
 
 
-def solve_spec(spec: Spec, profile: str | None = None, time_limit: float | None = None) -> Solved:
+def solve_spec(spec: Spec, profile: "str | SolverProfile | None" = None, time_limit: float | None = None, start: Start | None = None) -> Solved:
     """Compile and solve a resolved spec into a Plan; a failed solve is a Plan with its status.
 
     `time_limit` (s) bounds the wall time of all solves together (batch timeouts): each IPOPT solve
     gets what remains of it, and a solve that runs out is a Plan with status `time_limit`.
+    A profile with two or more `starts` solves from each (`pivotspec.solve.multistart`); `start`
+    solves from that one start only (None: the benchmark start).
     """
-    start = time.perf_counter()
+    begin = time.perf_counter()
     prob = problem_from_spec(spec)
     profile = profile or spec.solver
-    bench = dataclasses.replace(prob, uncertainty="none")
-    compiled = compile_problem(bench)
-    stages = [("benchmark", bench, solve_mpec(compiled.model, profile, **_ipopt_limit(profile, time_limit, start)))]
-    if prob.uncertainty != "none":
+    if start is None and len(load_profile(profile).starts) > 1:
+        from pivotspec.solve.multistart import solve_starts
+
+        plan = solve_starts(spec, profile, load_profile(profile), time_limit, solve_start)
+        return Solved(plan, prob, [], time.perf_counter() - begin)
+    # a sweep start solves the problem itself from its sweep; the benchmark start goes through (13)
+    sweep = None if start is None or start.kind == "benchmark" else quasi_static_sweep(prob, start.p_y, start.schedule)
+    warm, stages = sweep, []
+    if prob.uncertainty == "none" or sweep is None:
+        bench = dataclasses.replace(prob, uncertainty="none")
+        compiled = compile_problem(bench, start=sweep)
+        stages.append(("benchmark", bench, solve_mpec(compiled.model, profile, **_ipopt_limit(profile, time_limit, begin))))
         # warm start from the benchmark plan when it is certified, else from the quasi-static sweep
         warm = trajectory_values(compiled.trajectory) if stages[0][2].ok else None
+    if prob.uncertainty != "none":
         compiled = compile_problem(prob, start=warm)
-        stages.append(("bilevel", prob, solve_mpec(compiled.model, profile, **_ipopt_limit(profile, time_limit, start))))
+        stages.append(("bilevel", prob, solve_mpec(compiled.model, profile, **_ipopt_limit(profile, time_limit, begin))))
     final = stages[-1][2]
     solver = {
         "status": final.status,
@@ -96,7 +108,12 @@ def solve_spec(spec: Spec, profile: str | None = None, time_limit: float | None 
     plan = plan_from_model(
         compiled, status=final.status, message=final.message, spec=with_defaults(spec).model_dump(mode="json"), solver=solver, versions=versions()
     )
-    return Solved(plan, prob, stages, time.perf_counter() - start)
+    return Solved(plan, prob, stages, time.perf_counter() - begin)
+
+
+def solve_start(spec: Spec, profile: "str | SolverProfile", start: Start, time_limit: float | None) -> Plan:
+    """The plan of one start (a multi-start's unit of work, run in its own process)."""
+    return solve_spec(spec, profile, time_limit, start).plan
 
 
 @dataclass

@@ -1,8 +1,10 @@
 """Initial points: a feasible quasi-static sweep (model.md 2.5: good starts are part of compiling).
 
-The sweep turns theta linearly from start to goal and, at every knot, picks a static equilibrium
-from the exact one-parameter family of force splits (`mechanics.static_force_interval`), moving
-the finger only where the current position admits no equilibrium.
+The sweep turns theta from start to goal along an angle schedule (linear by default) and, at every
+knot, picks a static equilibrium from the exact one-parameter family of force splits
+(`mechanics.static_force_interval`), keeping the finger where it is, or from knot 1 on at a
+preferred position, and moving it only where that position admits no equilibrium. The schedules
+and preferred positions are the multi-start's diverse starts (`pivotspec.solve.multistart`).
 """
 
 from __future__ import annotations
@@ -30,30 +32,48 @@ def _equilibrium_at(prob: Problem, theta: float, p_y: float):
     return f_nA, f_nB, f_nP, f_tP
 
 
-def quasi_static_sweep(prob: Problem) -> dict[str, np.ndarray]:
+#: angle schedules s(u) on u in [0, 1] (fraction of the horizon) -> fraction of the turn; their
+#: steepest rates (1, 1.5, 2, 2 times the mean) stay inside the default omega_max = 3 times the mean
+SCHEDULES = {
+    "linear": lambda u: u,
+    "smooth": lambda u: u * u * (3.0 - 2.0 * u),  # slow start and end
+    "early": lambda u: 1.0 - (1.0 - u) ** 2,  # fast start
+    "late": lambda u: u * u,  # fast end
+}
+
+
+def quasi_static_sweep(prob: Problem, p_y: float | None = None, schedule: str = "linear") -> dict[str, np.ndarray]:
     """Per-knot and per-interval arrays of a quasi-static pivot; knots without any equilibrium on the
-    finger face keep the previous forces (IPOPT repairs them)."""
+    finger face keep the previous forces (IPOPT repairs them).
+
+    `p_y` (fraction of the finger face w_F from its bottom edge, None: the start's position) is where
+    the finger goes from knot 1 on; `schedule` (a key of `SCHEDULES`) how theta turns.
+    """
     theta = np.linspace(prob.theta_start, prob.theta_goal, prob.N + 1)
+    if schedule != "linear":  # the linear sweep stays linspace's, bit for bit (the default start)
+        theta = prob.theta_start + (prob.theta_goal - prob.theta_start) * SCHEDULES[schedule](np.linspace(0.0, 1.0, prob.N + 1))
     d = prob.edge_distance or 0.0  # finger positions the plan may use (docs/execution.md E2)
     candidates = np.linspace(d, prob.geom.w_F - d, 41)
-    p_y = np.empty_like(theta)
+    p_y_knots = np.empty_like(theta)
     forces = np.zeros((prob.N + 1, 4))
     current = prob.p_y_start
+    preferred = None if p_y is None else float(np.clip(p_y * prob.geom.w_F, d, prob.geom.w_F - d))
     for k, th in enumerate(theta):
-        # prefer the current finger position, then the nearest one that admits an equilibrium
-        order = [current] + sorted(candidates, key=lambda c: abs(c - current)) if k else [current]
+        # prefer the current (or preferred) finger position, then the nearest one that admits an equilibrium
+        want = current if preferred is None or not k else preferred
+        order = [want] + sorted(candidates, key=lambda c: abs(c - want)) if k else [current]
         found = next(((c, f) for c in order if (f := _equilibrium_at(prob, th, c)) is not None), None)
         if found is not None:
             current, forces[k] = found[0], found[1]
         elif k:
             forces[k] = forces[k - 1]
-        p_y[k] = current
-    dp = np.diff(p_y) / prob.dt
+        p_y_knots[k] = current
+    dp = np.diff(p_y_knots) / prob.dt
     return {
         "theta": theta,
         "cos_theta": np.cos(theta),
         "sin_theta": np.sin(theta),
-        "p_y": p_y,
+        "p_y": p_y_knots,
         "f_nA": forces[:, 0],
         "f_nB": forces[:, 1],
         "f_nP": forces[:, 2],

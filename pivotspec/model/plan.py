@@ -119,6 +119,24 @@ class Margins(BaseModel):
         return getattr(self, field)
 
 
+class StartOutcome(_Strict):
+    """What one start of a multi-start solve gave (`pivotspec.solve.multistart`): its solve's
+    status and message, its MPEC objective, the score the starts are ranked by (t+ + alpha t- of
+    the planned kind from the closed-form margins, or minus the benchmark's cost; null when not
+    certified), the worst closed-form margins (SI), IPOPT iterations, wall time [s] and whether
+    its plan is the one kept."""
+
+    start: str
+    status: str
+    message: str = ""
+    objective: float | None = None
+    score: float | None = None
+    margins: dict[str, float | None] = Field(default_factory=dict)
+    iterations: int = 0
+    time: float = 0.0
+    kept: bool = False
+
+
 class Plan(_Strict):
     """A plan: status, the resolved spec, trajectory, margins, solver record and versions."""
 
@@ -132,6 +150,7 @@ class Plan(_Strict):
     mpec: dict = Field(default_factory=dict, description="the MPEC's own t+, t-, lower-level values")
     solver: dict = Field(default_factory=dict)
     versions: dict = Field(default_factory=dict)
+    starts: list[StartOutcome] | None = Field(None, description="every start's outcome of a multi-start solve; absent otherwise")
 
 
 def _clean(values) -> list[float | None]:

@@ -66,6 +66,46 @@ class Tolerances(BaseModel):
     bound_violation: float = Field(1e-8, gt=0)
 
 
+#: the quasi-static sweep's angle schedules (`pivotspec.compile.initial.SCHEDULES`, same keys)
+ScheduleName = Literal["linear", "smooth", "early", "late"]
+
+
+class Start(BaseModel):
+    """One start of a multi-start solve (`pivotspec.solve.multistart`; docs/mpec-engine.md).
+
+    ``benchmark``: the pipeline of one start, the bilevel problem warm-started from the benchmark
+    plan (13). ``sweep``: the problem solved directly from a quasi-static sweep whose finger goes
+    to ``p_y`` (fraction of the finger face w_F from its bottom edge; None: stays at the start's
+    position) from knot 1 on, turning theta along ``schedule``. In YAML a bare ``benchmark`` or
+    ``sweep`` is accepted for the start with the other fields at their defaults.
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    kind: Literal["benchmark", "sweep"] = "sweep"
+    p_y: float | None = Field(None, ge=0, le=1)
+    schedule: ScheduleName = "linear"
+
+    @model_validator(mode="before")
+    @classmethod
+    def _bare_kind(cls, data: Any) -> Any:
+        return {"kind": data} if isinstance(data, str) else data
+
+    @model_validator(mode="after")
+    def _benchmark_alone(self) -> "Start":
+        if self.kind == "benchmark" and (self.p_y is not None or self.schedule != "linear"):
+            raise ValueError("a benchmark start takes no p_y or schedule (it starts from the benchmark plan)")
+        return self
+
+    @property
+    def name(self) -> str:
+        """A stable label: ``benchmark``, ``sweep``, ``sweep(p_y=0.75,smooth)``."""
+        if self.kind == "benchmark":
+            return "benchmark"
+        parts = ([f"p_y={self.p_y:g}"] if self.p_y is not None else []) + ([self.schedule] if self.schedule != "linear" else [])
+        return f"sweep({','.join(parts)})" if parts else "sweep"
+
+
 class SolverProfile(BaseModel):
     """How to solve an MPEC and when to trust the answer."""
 
@@ -85,6 +125,19 @@ class SolverProfile(BaseModel):
     #: Start from the current values of the model's variables (otherwise from the backend's
     #: default, the projection of 0 onto the bounds).
     warm_start: bool = True
+    #: Multi-start (pivotspec specs only): solve from each start, keep the best plan the solver
+    #: certifies; with fewer than two starts the solve is the one start ``benchmark``.
+    starts: list[Start] = Field(default_factory=list)
+    #: Processes for the starts; None: one per start up to the cores this process may use
+    #: (``PIVOTSPEC_START_WORKERS`` overrides both: a batch worker sets it to 1).
+    start_workers: int | None = Field(None, ge=1)
+
+    @model_validator(mode="after")
+    def _distinct_starts(self) -> "SolverProfile":
+        names = [s.name for s in self.starts]
+        if len(set(names)) != len(names):
+            raise ValueError(f"starts must be distinct, got {names}")
+        return self
 
     def stages(self) -> list[float]:
         """The eps of every stage: the schedule for a homotopy, one stage at 0 for a direct solve.
