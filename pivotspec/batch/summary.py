@@ -54,6 +54,7 @@ def margin_columns() -> list[MarginColumn]:
 
 
 RUN_COLUMNS = ("status", "verdict", "reason")
+PAIRING = "finger_pairing"  # task.finger_pairing: the margins depend on it at coarse dt (docs/pairing-convergence.md)
 CAPPED = "capped"  # the worst-case margins that their LP's cap sets, by label
 EFFORT_COLUMNS = ("solve_time [s]", "iterations", "backend", "worker_time [s]", "reused", "run")
 
@@ -61,7 +62,7 @@ EFFORT_COLUMNS = ("solve_time [s]", "iterations", "backend", "worker_time [s]", 
 def columns(variants: list[Variant]) -> list[str]:
     """The summary's columns: name, source, every swept field of the batch, status, margins, effort."""
     swept = list(dict.fromkeys(k for v in variants for k in v.swept))
-    return ["name", "source", *swept, *RUN_COLUMNS, *(c.name for c in margin_columns()), CAPPED, *EFFORT_COLUMNS]
+    return ["name", "source", *swept, PAIRING, *RUN_COLUMNS, *(c.name for c in margin_columns()), CAPPED, *EFFORT_COLUMNS]
 
 
 def variant_row(variant: Variant, result: dict, root: Path) -> dict:
@@ -70,7 +71,7 @@ def variant_row(variant: Variant, result: dict, root: Path) -> dict:
         source = str(variant.source.relative_to(root))
     except ValueError:
         source = str(variant.source)
-    return {"name": variant.name, "source": source, **variant.swept, "run": variant.key, **result}
+    return {"name": variant.name, "source": source, **variant.swept, PAIRING: variant.spec.task.finger_pairing, "run": variant.key, **result}
 
 
 def failure(status: str, reason: str) -> dict:
@@ -112,11 +113,11 @@ def _cell(value) -> str:
 def summary_table(rows: list[dict], title: str) -> Table:
     """The summary for a terminal: name, status, verdict, the worst-case margins, solve time, iterations."""
     margins = margin_columns()
-    shown = ["name", "status", "verdict", *(c.name for c in margins), CAPPED, "solve_time [s]", "iterations", "reused"]
-    headers = ["name", "status", "verdict", *(c.header for c in margins), CAPPED, "solve [s]", "it", "reused"]
+    shown = ["name", PAIRING, "status", "verdict", *(c.name for c in margins), CAPPED, "solve_time [s]", "iterations", "reused"]
+    headers = ["name", "pairing", "status", "verdict", *(c.header for c in margins), CAPPED, "solve [s]", "it", "reused"]
     table = Table(title=title, title_justify="left")
     for col in headers:
-        table.add_column(escape(col), overflow="fold", justify="left" if col in ("name", "status", "verdict") else "right")  # "[mm]" is no markup
+        table.add_column(escape(col), overflow="fold", justify="left" if col in ("name", "pairing", "status", "verdict") else "right")  # "[mm]" is no markup
     for row in rows:
         style = None if row.get("verdict") == "certified" else "red"
         table.add_row(*(escape(_cell(row.get(c))) for c in shown), style=style)

@@ -58,9 +58,11 @@ def margins_table(plan) -> Table:
     """The worst-case margins over K of every registered kind, with the knot where each occurs; a
     margin that the LP's cap sets (not a contact) is marked "capped": it is a bound, not a measurement."""
     from pivotspec.model import uncertainty_sets
+    from pivotspec.model.constraints import plan_pairing
 
     K = plan.margins.knots
-    table = Table(title=f"{plan.spec['name']}: worst cases over K = {K[0]}..{K[-1]}", title_justify="left")
+    table = Table(title=f"{plan.spec['name']}: worst cases over K = {K[0]}..{K[-1]}", title_justify="left",
+                  caption=plan_pairing(plan.spec), caption_justify="left")
     for col in ("margin", "value", "unit", "knot", "note"):
         table.add_column(col, justify="right" if col in ("value", "knot") else "left")
     for u in uncertainty_sets():

@@ -86,9 +86,23 @@ def _balance(i: int) -> Expr:
     return residual
 
 
+def pairing_label(finger_pairing: str) -> str:
+    """`task.finger_pairing` and which knot's finger forces interval k's slip rates complement
+    (model.md 2.3): printed with every margins table, since the two give different margins at
+    coarse dt (docs/pairing-convergence.md)."""
+    return f"finger pairing {finger_pairing} (interval k with knot {'k+1' if finger_pairing == 'implicit' else 'k'})"
+
+
 def pairing(prob: Problem) -> str:
-    """Which knot's finger forces interval k's slip rates complement, in words (model.md 2.3)."""
-    return f"interval k pairs with knot {'k+1' if prob.implicit_pairing else 'k'}"
+    """`pairing_label` of a problem."""
+    return pairing_label("implicit" if prob.implicit_pairing else "explicit")
+
+
+def plan_pairing(spec: dict) -> str:
+    """`pairing_label` of a plan's spec (a hand-written plan may leave the field to its default)."""
+    from pivotspec.spec.models import Task
+
+    return pairing_label(spec.get("task", {}).get("finger_pairing", Task.model_fields["finger_pairing"].default))
 
 
 EQ13: tuple[Group, ...] = (

@@ -9,6 +9,7 @@ from pathlib import Path
 import yaml
 
 from pivotspec.model import PLAN_FILE, uncertainty_sets
+from pivotspec.model.constraints import pairing
 
 from . import batchfigures, filmstrip, replayfigures, runfigures
 from .document import Document, Drawn, markdown, to_html
@@ -94,7 +95,7 @@ def _run_document(run: RunData, fmt: str) -> tuple[Document, list[str]]:
     doc.items(lines)
     doc.h(1, "Worst-case margins" + ("" if run.solved else " (of the last iterate, not a plan)"))
     doc.p(f"Over the margin knots K = {run.plan.margins.knots[0]}..{run.plan.margins.knots[-1]}, planned for uncertainty "
-          f"{run.prob.uncertainty} ({run.formulation}).")
+          f"{run.prob.uncertainty} ({run.formulation}), {pairing(run.prob)}.")
     doc.table(["margin", "value", "unit", "knot", "note"], _margins_rows(run))
     doc.h(1, "Figures")
     with paper_style():

@@ -1,0 +1,71 @@
+"""The `starts:` field of solver profiles and the start variants of the quasi-static sweep (no solves)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+from typing import get_args
+
+from pivotspec.compile.initial import SCHEDULES, quasi_static_sweep
+from pivotspec.model import problem_from_spec
+from pivotspec.solve import load_profile
+from pivotspec.solve.profiles import ScheduleName, Start
+from pivotspec.spec import load_spec
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_shipped_multistart_profile_parses_with_distinct_names():
+    prof = load_profile("multistart")
+    names = [s.name for s in prof.starts]
+    assert names[0] == "benchmark" and len(names) == 8 and len(set(names)) == 8
+    assert "sweep(p_y=0.75,smooth)" in names
+
+
+def test_single_start_profiles_have_no_starts():
+    for name in ("pivoting", "default", "direct", "translator"):
+        assert load_profile(name).starts == []
+
+
+@pytest.mark.parametrize(
+    "starts, message",
+    [
+        (["benchmark", "benchmark"], "distinct"),
+        ([{"kind": "benchmark", "p_y": 0.5}], "benchmark start takes no p_y"),
+        ([{"p_y": 1.5}], "less than or equal to 1"),
+        ([{"schedule": "zigzag"}], "linear"),
+        (["random"], "benchmark"),
+    ],
+)
+def test_bad_starts_are_clear_errors(starts, message):
+    with pytest.raises(ValidationError, match=message):
+        load_profile("pivoting", starts=starts)
+
+
+def test_schedule_names_are_the_sweeps():
+    assert set(get_args(ScheduleName)) == set(SCHEDULES)
+
+
+@pytest.mark.parametrize("schedule", sorted(SCHEDULES))
+def test_sweep_schedules_go_from_start_to_goal_within_omega_max(schedule):
+    prob = problem_from_spec(load_spec(ROOT / "specs/gear1-bilevel-mass.yaml"))
+    v = quasi_static_sweep(prob, schedule=schedule)
+    assert v["theta"][0] == prob.theta_start and v["theta"][-1] == pytest.approx(prob.theta_goal, abs=1e-15)
+    assert np.all(v["omega"] >= 0) and np.all(v["omega"] <= prob.omega_max + 1e-12)
+
+
+def test_sweep_moves_the_finger_to_the_preferred_position():
+    prob = problem_from_spec(load_spec(ROOT / "specs/gear1-bilevel-mass.yaml"))
+    plain, moved = quasi_static_sweep(prob), quasi_static_sweep(prob, p_y=0.5)
+    assert plain["p_y"][0] == moved["p_y"][0] == prob.p_y_start
+    # where the middle of the face admits an equilibrium the finger is there
+    assert np.mean(np.isclose(moved["p_y"][1:], 0.5 * prob.geom.w_F)) > 0.5
+    assert not np.allclose(plain["p_y"], moved["p_y"])
+
+
+def test_start_names():
+    assert Start.model_validate("sweep").name == "sweep"
+    assert Start(p_y=0.5).name == "sweep(p_y=0.5)"
+    assert Start(schedule="early").name == "sweep(early)"
