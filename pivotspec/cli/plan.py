@@ -89,6 +89,21 @@ def solver_table(plan) -> Table:
     return table
 
 
+def starts_table(plan) -> Table:
+    """Per start of a multi-start solve: status, score, worst margins of the planned kind, effort; the kept one marked."""
+    from pivotspec.model import uncertainty_set
+
+    kind = plan.spec["robustness"]["uncertainty"]
+    margins = [] if kind == "none" else uncertainty_set(kind).margins
+    table = Table(title=f"starts ({sum(s.score is not None for s in plan.starts)} of {len(plan.starts)} certified)", title_justify="left")
+    for col in ("start", "status", "score", *(f"{m.label} [{m.unit}]" for m in margins), "iterations", "time [s]", "kept"):
+        table.add_column(escape(col))
+    for st in plan.starts:
+        values = ["-" if st.margins.get(m.field) is None else f"{st.margins[m.field] * m.factor:.6g}" for m in margins]
+        table.add_row(escape(st.start), st.status, "-" if st.score is None else f"{st.score:.8g}", *values, str(st.iterations), f"{st.time:.1f}", "*" if st.kept else "")
+    return table
+
+
 def compile_solve_command(
     spec: SpecPath,
     out_dir: Annotated[Path | None, typer.Option("--out", "-o", help="parent folder of the run directory (default: the spec's output.dir)")] = None,
@@ -112,6 +127,8 @@ def compile_solve_command(
     if plan.status == "optimal":  # a failed solve's last iterate is no plan: no margins shown
         out.print(margins_table(plan))
     out.print(solver_table(plan))
+    if plan.starts:
+        out.print(starts_table(plan))
     if plan.status != "optimal":  # before the check's verdict: the order things happened
         err.print(f"[bold red]solve failed[/]: status {plan.status}: {escape(plan.message)}")
     cert = result.certificate
