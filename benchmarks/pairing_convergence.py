@@ -63,14 +63,14 @@ def study_spec(path: Path, N: int, pairing: str):
         Path(fh.name).unlink()
 
 
-def solve_case(obj: str, kind: str, N: int, pairing: str) -> dict:
+def solve_case(obj: str, kind: str, N: int, pairing: str, time_limit: float | None = None) -> dict:
     """Solve and certify one case; margins in SI, times in s."""
     from pivotspec.api import solve_spec
     from pivotspec.check import certify_plan
 
     spec = study_spec(base_spec(obj, kind), N, pairing)
     start = time.perf_counter()
-    solved = solve_spec(spec)
+    solved = solve_spec(spec, time_limit=time_limit)
     wall = time.perf_counter() - start
     plan = solved.plan
     verdict = certify_plan(plan).verdict if plan.status == "optimal" else None
@@ -89,16 +89,17 @@ def key(obj, kind, N, pairing) -> str:
     return f"{obj}/{kind}/{N}/{pairing}"
 
 
-def run_all(cache: Path, only: list[str] | None) -> dict:
+def run_all(cache: Path, only: list[str] | None, time_limit: float) -> dict:
+    """Every case not yet in the cache, coarse N first (the fine ones are the slow ones)."""
     done = json.loads(cache.read_text()) if cache.exists() else {}
-    for obj in OBJECTS:
-        for kind in KINDS:
-            for N in HORIZONS:
+    for N in HORIZONS:
+        for obj in OBJECTS:
+            for kind in KINDS:
                 for pairing in PAIRINGS:
                     k = key(obj, kind, N, pairing)
                     if k in done or (only and not any(k.startswith(o) for o in only)):
                         continue
-                    done[k] = solve_case(obj, kind, N, pairing)
+                    done[k] = solve_case(obj, kind, N, pairing, time_limit)
                     r = done[k]
                     print(f"{k}: {r['status']} {r['verdict']} {r['worst']} {r['wall']:.1f} s", flush=True)
                     tmp = cache.with_suffix(".tmp")
@@ -205,10 +206,11 @@ def main(argv=None) -> int:
     ap.add_argument("--cache", type=Path, default=ROOT / "runs" / "pairing-convergence.json")
     ap.add_argument("--only", nargs="*", help="case prefixes to solve, e.g. peg2/mass")
     ap.add_argument("--write", action="store_true", help="write docs/pairing-convergence.md")
+    ap.add_argument("--time-limit", type=float, default=600.0, help="wall-time limit of each case's solves [s]")
     ap.add_argument("--render-only", action="store_true", help="render the cache without solving")
     args = ap.parse_args(argv)
     args.cache.parent.mkdir(parents=True, exist_ok=True)
-    done = json.loads(args.cache.read_text()) if args.render_only else run_all(args.cache, args.only)
+    done = json.loads(args.cache.read_text()) if args.render_only else run_all(args.cache, args.only, args.time_limit)
     text = render(done)
     print(text)
     if args.write:
