@@ -90,10 +90,11 @@ def key(obj, kind, N, pairing) -> str:
 
 
 def run_all(cache: Path, only: list[str] | None, time_limit: float) -> dict:
-    """Every case not yet in the cache, coarse N first (the fine ones are the slow ones)."""
+    """Every case not yet in the cache, coarse N first and the small pegs before the gears (the fine
+    gear cases are the slow ones)."""
     done = json.loads(cache.read_text()) if cache.exists() else {}
     for N in HORIZONS:
-        for obj in OBJECTS:
+        for obj in sorted(OBJECTS, key=lambda o: not o.startswith("peg")):
             for kind in KINDS:
                 for pairing in PAIRINGS:
                     k = key(obj, kind, N, pairing)
