@@ -13,9 +13,9 @@ first margin knot to t = dt -> 0, where theta -> 0 and the margins approach the 
 family at the start (model.md 3.6 item 6), a different problem at every N.
 
 Each case's result is kept in `--cache` (default runs/pairing-convergence.json) as soon as it is
-done, so an interrupted study resumes where it stopped; `--write` renders the table from it.
-The comparison is between the two pairings and against their own fine-dt limit (the Richardson
-extrapolation of N = 120, 240 at the fitted order), nothing external.
+done, so an interrupted study resumes where it stopped; `--write` puts the tables between the
+markers of docs/pairing-convergence.md. The comparison is between the two pairings and against
+their own fine-dt limit (the two pairings' mean at the finest N solved), nothing external.
 """
 
 from __future__ import annotations
@@ -85,6 +85,28 @@ def solve_case(obj: str, kind: str, N: int, pairing: str, time_limit: float | No
     }
 
 
+def window_check() -> list[str]:
+    """Which pairing is right at the gears' coarsest dt (0.4 s, N = 15, margins from t = 0.4 s):
+    the same margin window at the paper's dt (N = 60, K from knot 4), both pairings."""
+    from pivotspec.api import solve_spec
+    from pivotspec.spec import load_spec
+
+    lines = []
+    for obj in ("gear1", "gear2"):
+        for pairing in PAIRINGS:
+            text = f"pivotspec: 1\nextends: {base_spec(obj, 'mass').resolve()}\ntask: {{finger_pairing: {pairing}}}\nrobustness: {{margin_knots: {{first: 4}}}}\n"
+            with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as fh:
+                fh.write(text)
+            try:
+                plan = solve_spec(load_spec(fh.name)).plan
+            finally:
+                Path(fh.name).unlink()
+            w = plan.margins.worst
+            lines.append(f"| {obj} | mass | {pairing} | {plan.status} | {w['eps_plus'].value:.4g} | {w['eps_minus'].value:.4g} |")
+            print(lines[-1], flush=True)
+    return lines
+
+
 def key(obj, kind, N, pairing) -> str:
     return f"{obj}/{kind}/{N}/{pairing}"
 
@@ -109,41 +131,46 @@ def run_all(cache: Path, only: list[str] | None, time_limit: float) -> dict:
     return done
 
 
-def fit_order(dts, diffs) -> float | None:
-    """Slope p of log|diff| = c + p log dt (least squares), over the cases with a nonzero difference."""
-    pts = [(math.log(d), math.log(abs(x))) for d, x in zip(dts, diffs) if x is not None and abs(x) > 1e-9]
+#: two margins closer than this (relative to the fine-dt limit) are the same margin. The solver's
+#: own noise between plans of one local optimum is about 1e-8 relative in t+; t- enters the
+#: objective t+ + alpha t- with alpha = 1e-3, so its noise is 1e3 times larger (1e-5 relative)
+SAME = {0: 1e-6, 1: 1e-4}  # by position in the kind's (+, -) pair
+
+
+def fit_order(dts: list[float], errors: list[float]) -> float | None:
+    """Slope p of log|error| = c + p log dt (least squares) over the errors above SAME; None with fewer than 3."""
+    pts = [(math.log(d), math.log(abs(e))) for d, e in zip(dts, errors) if e is not None and abs(e) > 0]
     if len(pts) < 3:
         return None
     x, y = np.array(pts).T
     return float(np.polyfit(x, y, 1)[0])
 
 
-def limit(series: dict[int, float], order: float) -> float:
-    """Richardson extrapolation of N = 120, 240 (dt halves) at the given order."""
-    fine, mid = series[HORIZONS[-1]], series[HORIZONS[-2]]
-    return fine + (fine - mid) / (2.0**order - 1.0)
-
-
 def summarise(done: dict, obj: str, kind: str, paper_N: int) -> dict:
-    """Per case: the two pairings' worst margins per N, their gap, its fitted order, the limit and each pairing's error at the paper's N."""
-    fields, scale, unit = FIELDS[kind]
-    out = {"rows": [], "fields": {}}
-    for N in HORIZONS:
-        pair = {p: done.get(key(obj, kind, N, p)) for p in PAIRINGS}
-        out["rows"].append((N, pair))
-    for f in fields:
-        series = {p: {N: (r[p]["worst"][f] if r[p] and r[p]["verdict"] == "certified" else None) for N, r in out["rows"]} for p in PAIRINGS}
-        dts = [r["implicit"]["dt"] for _, r in out["rows"] if r["implicit"]]
-        gaps = [None if series["implicit"][N] is None or series["explicit"][N] is None else series["explicit"][N] - series["implicit"][N]
-                for N in HORIZONS]
-        order = fit_order(dts, gaps)
-        complete = all(v is not None for s in series.values() for v in s.values())
-        lim = None
-        if complete:
-            # both pairings extrapolated at order 1 (the scheme's order; the fitted order is reported beside it)
-            lim = 0.5 * (limit(series["implicit"], 1.0) + limit(series["explicit"], 1.0))
-        err = {p: (None if lim is None or series[p].get(paper_N) is None else series[p][paper_N] - lim) for p in PAIRINGS}
-        out["fields"][f] = {"series": series, "gaps": gaps, "order": order, "limit": lim, "error_at_paper": err}
+    """Per margin field: both pairings' worst case per N (certified plans only), their gap, the
+    fine-dt limit (the finest N's two values, averaged), each pairing's error against it, the
+    first N from which that error stays below SAME, and the fitted order of the errors above it."""
+    fields = FIELDS[kind][0]
+    rows = [(N, {p: done.get(key(obj, kind, N, p)) for p in PAIRINGS}) for N in HORIZONS]
+    out = {"rows": rows, "fields": {}}
+    for i, f in enumerate(fields):
+        series = {p: {N: (r[p]["worst"][f] if r[p] and r[p]["verdict"] == "certified" else None) for N, r in rows} for p in PAIRINGS}
+        solved = [N for N in HORIZONS if all(series[p][N] is not None for p in PAIRINGS)]
+        finest = solved[-1] if solved else None
+        lim = None if finest is None else 0.5 * (series["implicit"][finest] + series["explicit"][finest])
+        d = {"series": series, "finest": finest, "limit": lim, "gaps": {}, "errors": {}, "from_N": {}, "order": {}}
+        for N in HORIZONS:
+            d["gaps"][N] = None if N not in solved else series["explicit"][N] - series["implicit"][N]
+        for p in PAIRINGS:
+            # errors only where the margin window is the paper's (t >= 0.1 s): at coarser N it starts later
+            errs = {N: series[p][N] - lim for N in HORIZONS
+                    if lim is not None and series[p][N] is not None and N >= paper_N}
+            d["errors"][p] = errs
+            big = [N for N, e in errs.items() if abs(e) > SAME[i] * max(abs(lim), 1e-12)]
+            d["from_N"][p] = next((N for N in sorted(errs) if all(M < N for M in big)), None)
+            dts = [done[key(obj, kind, N, p)]["dt"] for N in big]
+            d["order"][p] = fit_order(dts, [errs[N] for N in big])
+        out["fields"][f] = d
     return out
 
 
@@ -151,47 +178,46 @@ def render(done: dict) -> str:
     from pivotspec.spec import load_spec, with_defaults
 
     lines = [
-        "# Which finger pairing to trust: convergence in dt",
-        "",
-        "Generated by `nice -n 10 .venv/bin/python benchmarks/pairing_convergence.py --write` (see its docstring).",
-        "Each bilevel spec is solved over its paper's total time T (gears 6 s, pegs 1.5 s) with N knots,",
-        "dt = T/N, omega_max = 3 (pi/2)/T at every N, and margins on the knots with t >= 0.1 s (the",
-        "paper's first margin knot; the first knot after it when dt > 0.1 s). Worst-case margins",
-        "(eps in N, r in mm) of certified plans; `-` marks a plan that is not certified (status in the",
-        "last column). gap = explicit - implicit.",
-        "",
+        "| object | uncertainty | margin | paper N | implicit at paper dt | explicit at paper dt | fine-dt limit (N) | implicit: same as the limit from N | explicit: same as the limit from N |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
+    details = []
     for obj in OBJECTS:
         for kind in KINDS:
             paper = with_defaults(load_spec(base_spec(obj, kind)))
-            s = summarise(done, obj, kind, paper.task.horizon)
+            P = paper.task.horizon
+            s = summarise(done, obj, kind, P)
             fields, scale, unit = FIELDS[kind]
-            lines += [f"## {obj} {kind} (paper: N = {paper.task.horizon}, dt = {paper.task.dt:g} s)", ""]
-            head = ["N", "dt [s]"]
-            for f in fields:
-                head += [f"{f} implicit", f"{f} explicit", "gap"]
-            head += ["verdicts (impl / expl)", "wall s (impl / expl)"]
-            lines += ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
-            for i, (N, pair) in enumerate(s["rows"]):
-                if not all(pair.values()):
-                    continue
-                cells = [str(N), f"{pair['implicit']['dt']:.4g}"]
-                for f in fields:
-                    ser = s["fields"][f]["series"]
-                    gap = s["fields"][f]["gaps"][i]
-                    cells += [_fmt(ser[p][N], scale) for p in PAIRINGS] + [_fmt(gap, scale)]
-                cells.append(" / ".join(_verdict(pair[p]) for p in PAIRINGS))
-                cells.append(" / ".join(f"{pair[p]['wall']:.0f}" for p in PAIRINGS))
-                lines.append("| " + " | ".join(cells) + " |")
-            lines.append("")
             for f in fields:
                 d = s["fields"][f]
-                order = "n/a" if d["order"] is None else f"{d['order']:.2f}"
-                lim = "n/a" if d["limit"] is None else _fmt(d["limit"], scale)
-                errs = ", ".join(f"{p} {_fmt(e, scale)}" for p, e in d["error_at_paper"].items())
-                lines.append(f"- {f}: gap ~ dt^p with p = {order}; fine-dt limit {lim} {unit}; error at the paper's dt: {errs} {unit}")
-            lines.append("")
-    return "\n".join(lines)
+                at = {p: _fmt(d["series"][p].get(P), scale) for p in PAIRINGS}
+                lim = "-" if d["limit"] is None else f"{_fmt(d['limit'], scale)} ({d['finest']})"
+                conv = {p: "-" if d["from_N"][p] is None else str(d["from_N"][p]) + _order(d["order"][p]) for p in PAIRINGS}
+                lines.append(f"| {obj} | {kind} | {f} [{unit}] | {P} | {at['implicit']} | {at['explicit']} | {lim} | {conv['implicit']} | {conv['explicit']} |")
+            details += [f"### {obj} {kind} (paper: N = {P}, dt = {paper.task.dt:g} s)", ""]
+            head = ["N", "dt [s]", "margins from t [s]"]
+            for f in fields:
+                head += [f"{f} implicit", f"{f} explicit", "gap"]
+            head += ["verdict impl / expl", "IPOPT it impl / expl", "wall s impl / expl"]
+            details += ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+            for N, pair in s["rows"]:
+                if not any(pair.values()):
+                    continue
+                ref = next(r for r in pair.values() if r)
+                cells = [str(N), f"{ref['dt']:.4g}", f"{ref['first_knot'] * ref['dt']:.3g}"]
+                for f in fields:
+                    d = s["fields"][f]
+                    cells += [_fmt(d["series"][p][N], scale) for p in PAIRINGS] + [_fmt(d["gaps"][N], scale)]
+                cells.append(" / ".join(_verdict(pair[p]) for p in PAIRINGS))
+                cells.append(" / ".join("-" if not pair[p] else str(pair[p]["iterations"]) for p in PAIRINGS))
+                cells.append(" / ".join("-" if not pair[p] else f"{pair[p]['wall']:.0f}" for p in PAIRINGS))
+                details.append("| " + " | ".join(cells) + " |")
+            details.append("")
+    return "\n".join(lines + ["", "## Every case", ""] + details)
+
+
+def _order(p: float | None) -> str:
+    return "" if p is None else f" (error ~ dt^{p:.1f} before)"
 
 
 def _fmt(v, scale) -> str:
@@ -199,7 +225,7 @@ def _fmt(v, scale) -> str:
 
 
 def _verdict(r) -> str:
-    return r["verdict"] or r["status"]
+    return "not run" if not r else (r["verdict"] or r["status"])
 
 
 def main(argv=None) -> int:
@@ -209,13 +235,20 @@ def main(argv=None) -> int:
     ap.add_argument("--write", action="store_true", help="write docs/pairing-convergence.md")
     ap.add_argument("--time-limit", type=float, default=600.0, help="wall-time limit of each case's solves [s]")
     ap.add_argument("--render-only", action="store_true", help="render the cache without solving")
+    ap.add_argument("--window-check", action="store_true", help="only the 4 solves of `window_check` (gears, margins from 0.4 s, N = 60)")
     args = ap.parse_args(argv)
     args.cache.parent.mkdir(parents=True, exist_ok=True)
+    if args.window_check:
+        window_check()
+        return 0
     done = json.loads(args.cache.read_text()) if args.render_only else run_all(args.cache, args.only, args.time_limit)
     text = render(done)
     print(text)
     if args.write:
-        (ROOT / "docs" / "pairing-convergence.md").write_text(text + "\n")
+        doc = ROOT / "docs" / "pairing-convergence.md"
+        begin, end = "<!-- pairing_convergence -->", "<!-- /pairing_convergence -->"
+        head, rest = doc.read_text().split(begin)
+        doc.write_text(f"{head}{begin}\n{text}\n{end}{rest.split(end)[1]}")
     return 0
 
 
