@@ -39,7 +39,7 @@ def one(spec) -> dict:
 
     begin = time.perf_counter()
     plan = solve_spec(spec, "multistart").plan
-    return {"uncertainty": spec.robustness.uncertainty, "status": plan.status, "wall": time.perf_counter() - begin,
+    return {"uncertainty": spec.robustness.uncertainty, "pairing": spec.task.finger_pairing, "status": plan.status, "wall": time.perf_counter() - begin,
             "starts": [s.model_dump(mode="json") for s in plan.starts]}
 
 
