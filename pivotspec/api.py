@@ -33,7 +33,8 @@ def versions() -> dict[str, str]:
 
 @dataclass
 class Solved:
-    """A plan with the MPEC results behind it: `stages` is (name, problem, result) per solve."""
+    """A plan with the MPEC results behind it: `stages` is (name, problem, result) per solve (empty
+    after a multi-start, whose starts may run in other processes: `plan.starts` records them)."""
 
     plan: Plan
     problem: Problem
