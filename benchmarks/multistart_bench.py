@@ -8,8 +8,9 @@ Solves the 8 shipped bilevel specs and the bilevel variants of the gear-1 mass s
 `multistart` profile (pivotspec/solvers/multistart.yaml: the benchmark start and 7 quasi-static
 sweeps), one start after the other in this process (PIVOTSPEC_START_WORKERS=1), and compares
 every start's outcome against the first start, `benchmark`, which is what a single-start profile
-(`pivoting`, the default) returns. Results are kept per spec in `--cache` (default
-runs/multistart-bench.json) as each spec finishes.
+(`pivoting`, the default) returns. Results are kept per spec (in
+runs/multistart-bench-<pairing>.json, `--pairing` sets every spec's `task.finger_pairing`) as
+each spec finishes; `--write` renders every pairing measured so far.
 """
 
 from __future__ import annotations
@@ -22,16 +23,18 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+PAIRINGS = ("explicit", "implicit")
 FIELDS = {"mass": ("eps_plus", "eps_minus", 1.0, "N"), "com": ("r_plus", "r_minus", 1e3, "mm")}
 
 
-def specs():
+def specs(pairing: str):
+    """The measured specs with `task.finger_pairing` set to `pairing`."""
     from pivotspec.spec import load_spec, load_specs
 
     shipped = [load_spec(p) for p in sorted((ROOT / "specs").glob("*-bilevel-*.yaml"))]
     sweep = [s for s in load_specs(ROOT / "specs/sweeps/gear1-mass-mismatch.yaml")
              if s.robustness.uncertainty == "mass" and abs(s.object.mass - 0.14) > 1e-9]
-    return shipped + sweep
+    return [s.model_copy(update={"task": s.task.model_copy(update={"finger_pairing": pairing})}) for s in shipped + sweep]
 
 
 def one(spec) -> dict:
@@ -71,21 +74,28 @@ def render(done: dict) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cache", type=Path, default=ROOT / "runs" / "multistart-bench.json")
+    ap.add_argument("--pairing", choices=PAIRINGS, default="explicit", help="task.finger_pairing of every spec (default: explicit, the spec default)")
     ap.add_argument("--write", action="store_true", help="replace the measured table in docs/multistart.md")
+    ap.add_argument("--only", nargs="*", help="spec names to solve (default: all)")
     args = ap.parse_args(argv)
     os.environ["PIVOTSPEC_START_WORKERS"] = "1"  # the machine is shared: one process
-    args.cache.parent.mkdir(parents=True, exist_ok=True)
-    done = json.loads(args.cache.read_text()) if args.cache.exists() else {}
-    for spec in specs():
-        if spec.name in done:
+    cache = ROOT / "runs" / f"multistart-bench-{args.pairing}.json"
+    cache.parent.mkdir(parents=True, exist_ok=True)
+    done = json.loads(cache.read_text()) if cache.exists() else {}
+    for spec in specs(args.pairing):
+        if spec.name in done or (args.only and spec.name not in args.only):
             continue
         done[spec.name] = one(spec)
         print(f"{spec.name}: {done[spec.name]['status']} {done[spec.name]['wall']:.0f} s", flush=True)
-        tmp = args.cache.with_suffix(".tmp")
+        tmp = cache.with_suffix(".tmp")
         tmp.write_text(json.dumps(done, indent=1))
-        tmp.replace(args.cache)
-    table = render(done)
+        tmp.replace(cache)
+    tables = []
+    for pairing in PAIRINGS:  # every pairing measured so far
+        path = ROOT / "runs" / f"multistart-bench-{pairing}.json"
+        if path.exists():
+            tables.append(f"### finger pairing {pairing}\n\n{render(json.loads(path.read_text()))}\n")
+    table = "\n".join(tables)
     print(table)
     if args.write:
         doc = ROOT / "docs" / "multistart.md"
