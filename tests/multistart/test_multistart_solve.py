@@ -1,5 +1,6 @@
 """Multi-start (pivotspec.solve.multistart): deterministic, never worse than its first start, every
-start recorded with its status. Real solves of peg 2 robust to mass (about 1 s per start)."""
+start recorded with its status. Real solves of peg 2 robust to mass with the implicit pairing,
+where the starts reach different local optima (about 1 s per start)."""
 
 from __future__ import annotations
 
@@ -16,7 +17,8 @@ from pivotspec.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[2]
 SPEC = ROOT / "specs" / "peg2-bilevel-mass.yaml"
-# a weak first start (the study in docs/multistart.md: eps+* 0.386 N against the benchmark start's 0.417 N)
+# a weak first start: with the implicit pairing (docs/multistart.md) it reaches eps+* 0.386 N against
+# the benchmark start's 0.418 N, so best-of and first-start differ measurably
 STARTS = [{"p_y": 0.75, "schedule": "smooth"}, "benchmark", {"schedule": "late"}]
 
 
@@ -26,7 +28,8 @@ def _profile(**fields):
 
 @pytest.fixture(scope="module")
 def spec():
-    return load_spec(SPEC)
+    spec = load_spec(SPEC)
+    return spec.model_copy(update={"task": spec.task.model_copy(update={"finger_pairing": "implicit"})})
 
 
 @pytest.fixture(scope="module")
