@@ -74,7 +74,7 @@ def render(done: dict) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--pairing", choices=PAIRINGS, default="explicit", help="task.finger_pairing of every spec (default: explicit, the spec default)")
+    ap.add_argument("--pairing", choices=PAIRINGS, default="implicit", help="task.finger_pairing of every spec (default: implicit, the spec default)")
     ap.add_argument("--write", action="store_true", help="replace the measured table in docs/multistart.md")
     ap.add_argument("--only", nargs="*", help="spec names to solve (default: all)")
     args = ap.parse_args(argv)

@@ -141,9 +141,8 @@ class Task(_Model):
     start: Start = Start()
     goal: Goal = Goal()
     p_y_origin: Literal["bottom", "top", "centre"] = Field("bottom", description="where p_y = 0 lies on the finger face (model.md 6 #4)")
-    # explicit by default: it has the fine-dt margins already at the paper's dt (docs/pairing-convergence.md)
     finger_pairing: Literal["implicit", "explicit"] = Field(
-        "explicit", description="pair interval k's slip rates with the forces of knot k (explicit) or k+1 (implicit); docs/pairing-convergence.md"
+        "implicit", description="pair interval k's slip rates with the forces of knot k+1 (implicit) or k (explicit)"
     )
     cost: Cost = Cost()
     limits: Limits = Limits()

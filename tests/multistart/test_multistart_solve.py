@@ -12,7 +12,7 @@ import pytest
 from pivotspec.api import solve_spec
 from pivotspec.model import Plan
 from pivotspec.solve import load_profile
-from pivotspec.solve.multistart import score
+from pivotspec.solve.multistart import IMPROVEMENT, score
 from pivotspec.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -58,7 +58,8 @@ def test_every_start_is_recorded_in_order(sequential):
 
 def test_kept_plan_is_the_best_certified_start(sequential):
     kept = next(s for s in sequential.starts if s.kept)
-    assert kept.score == max(s.score for s in sequential.starts if s.score is not None)
+    # no certified start beats the kept one by more than the noise margin (multistart.IMPROVEMENT)
+    assert all(s.score <= kept.score * (1 + IMPROVEMENT) for s in sequential.starts if s.score is not None)
     assert sequential.margins.worst["eps_plus"].value == kept.margins["eps_plus"]
     assert score(sequential) == kept.score
 

@@ -55,6 +55,6 @@ def test_pairings_disagree_at_the_papers_dt(eps_plus):
 
 
 def test_explicit_is_right_at_the_papers_dt(eps_plus):
-    """The default pairing (explicit) already has the fine-dt margin at dt = 0.1 s; implicit does not."""
+    """explicit already has the fine-dt margin at dt = 0.1 s; implicit (the default) does not."""
     assert abs(eps_plus[15, "explicit"] - eps_plus[30, "explicit"]) < FINE_TOLERANCE
     assert eps_plus[30, "implicit"] - eps_plus[15, "implicit"] > 0.1
