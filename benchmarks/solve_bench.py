@@ -18,6 +18,7 @@ under 10 minutes on an idle 2-core machine.
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import platform
@@ -272,9 +273,17 @@ def _write(target: Path, tables: str) -> None:
     tmp.replace(target)
 
 
+def _args() -> "argparse.Namespace":
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--write", action="store_true", help="also write docs/solve-benchmark.md")
+    ap.add_argument("--quick", action="store_true", help="gear1-bilevel-mass only, N = 15, 60, 240")
+    ap.add_argument("--runs", type=int, default=3, help="alternating rounds of the target spec (median)")
+    return ap.parse_args()
+
+
 if __name__ == "__main__":
-    if len(sys.argv) > 2 and sys.argv[1] == "--child":
+    if len(sys.argv) > 2 and sys.argv[1] == "--child":  # one warm in-process solve, as a child process
         print(json.dumps(in_process(sys.argv[2], int(sys.argv[3]))))
     else:
-        runs = int(sys.argv[sys.argv.index("--runs") + 1]) if "--runs" in sys.argv else 3
-        main("--write" in sys.argv, "--quick" in sys.argv, runs)
+        args = _args()
+        main(args.write, args.quick, args.runs)
