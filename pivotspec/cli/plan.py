@@ -33,12 +33,14 @@ def _load(path: Path):
 
 def _profile(name: str):
     """The solver profile, or exit 2 naming the known ones."""
-    from pivotspec.solve.profiles import load_profile
+    from pydantic import ValidationError
+
+    from pivotspec.solve.profiles import load_profile, positioned
 
     try:
         return load_profile(name)
     except (FileNotFoundError, ValueError) as exc:
-        err.print(f"[red]error[/] solver profile: {exc}")
+        err.print(f"[red]error[/] solver profile: {positioned(name, exc) if isinstance(exc, ValidationError) else exc}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 

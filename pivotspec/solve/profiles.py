@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from pivotspec.inputfiles import InputFileError, read_bytes_bounded
 from pivotspec.paths import PROFILE_DIR
@@ -169,6 +169,14 @@ def load_profile(profile: "str | Path | SolverProfile" = "default", **overrides:
     return SolverProfile.model_validate(data)
 
 
+def positioned(profile: "str | Path", exc: ValidationError) -> str:
+    """The validation errors of a profile file with the line and field of each, as a spec's are reported."""
+    from pivotspec.spec.loader import validation_issues
+    from pivotspec.spec.yamlio import read_yaml
+
+    return "\n".join(str(issue) for issue in validation_issues(read_yaml(_profile_path(profile)), exc, SolverProfile))
+
+
 def _profile_path(profile: "str | Path") -> Path:
     """A path as given, or the shipped profile of that name."""
     path = Path(profile)
@@ -190,7 +198,11 @@ def _read_yaml(path: Path) -> dict[str, Any]:
         text = read_bytes_bounded(path, MAX_PROFILE_BYTES, "solver profile (YAML)").decode("utf-8")
     except (InputFileError, UnicodeDecodeError) as exc:
         raise ValueError(f"solver profile {path}: {exc}") from None
-    data = yaml.safe_load(text) or {}
+    try:
+        data = yaml.safe_load(text) or {}
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        raise ValueError(f"{path}:{mark.line + 1}:{mark.column + 1}: YAML syntax error: {exc.problem}") from None
     if not isinstance(data, dict):
         raise ValueError(f"solver profile {path} must be a mapping, got {type(data).__name__}")
     data.setdefault("name", path.stem)

@@ -66,9 +66,9 @@ def _list_item(annotation):
     return None
 
 
-def _walk(data, path: tuple):
-    """(annotation, value) of the Spec-model field at `path` for this data, or None if none is there."""
-    annotation, value = Spec, data
+def _walk(data, path: tuple, model: type[BaseModel] = Spec):
+    """(annotation, value) of the `model` field (a Spec's by default) at `path` for this data, or None if none is there."""
+    annotation, value = model, data
     for part in path:
         if isinstance(part, int):
             annotation = _list_item(annotation)
@@ -113,21 +113,22 @@ def _format(err: dict) -> str:
     return _MESSAGES.get(err["type"]) or msg
 
 
-def _validation_issues(doc: Document, exc: ValidationError) -> list[SpecIssue]:
+def validation_issues(doc: Document, exc: ValidationError, model: type[BaseModel] = Spec) -> list[SpecIssue]:
+    """Each pydantic error of `doc`'s data (validated as `model`) as a SpecIssue: its file, line, field and what was expected."""
     issues = []
     for err in exc.errors(include_url=False):
         path = _data_path(doc.data, err["loc"])
         value = None if err["type"] in ("missing", "extra_forbidden") else short_value(err.get("input"))
         message = _format(err)
         if err["type"] == "extra_forbidden":
-            message = f"unknown field '{path[-1]}'" + _expected_keys(doc.data, path[:-1])
+            message = f"unknown field '{path[-1]}'" + _expected_keys(doc.data, path[:-1], model)
         issues.append(SpecIssue(doc.position(path), path_str(path), message, value))
     return issues
 
 
-def _expected_keys(data, parent: tuple) -> str:
+def _expected_keys(data, parent: tuple, model: type[BaseModel]) -> str:
     """', expected one of: ...' listing the fields allowed beside an unknown key."""
-    found = _walk(data, parent)
+    found = _walk(data, parent, model)
     fields = _model_fields(*found) if found else None
     return f"; expected one of: {', '.join(fields)}" if fields else ""
 
@@ -137,7 +138,7 @@ def build_spec(doc: Document) -> Spec:
     try:
         spec = Spec.model_validate(doc.data)
     except ValidationError as exc:
-        raise SpecError(sorted(_validation_issues(doc, exc), key=_order)) from None
+        raise SpecError(sorted(validation_issues(doc, exc), key=_order)) from None
     spec, problems = resolve(spec, written=lambda path: _in_user_file(doc, path))
     if problems:
         raise SpecError([_physical_issue(doc, path, msg, value) for path, msg, value in problems])

@@ -69,3 +69,24 @@ def test_start_names():
     assert Start.model_validate("sweep").name == "sweep"
     assert Start(p_y=0.5).name == "sweep(p_y=0.5)"
     assert Start(schedule="early").name == "sweep(early)"
+
+
+@pytest.mark.parametrize(
+    "text, where",
+    [
+        ("starts: [benchmark, {p_y: 7}]\n", ":1:22: starts[1].p_y: expected a value less than or equal to 1 (got 7)"),
+        ("schedule: {eps_start: 1e-1}\nextends: default\n", ":2:1: extends: unknown field 'extends'; expected one of: name,"),
+        ("starts: [benchmark, {p_y: \n", ":2:1: YAML syntax error"),
+    ],
+)
+def test_a_bad_profile_file_names_its_line_and_field(tmp_path, text, where):
+    from typer.testing import CliRunner
+
+    from pivotspec.cli import app
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    result = CliRunner().invoke(app, ["compile-solve", str(ROOT / "specs/peg1-bilevel-mass.yaml"), "--profile", str(bad),
+                                      "--no-check", "--out", str(tmp_path / "runs")], catch_exceptions=False)
+    flat = "".join(result.output.split())  # the console may fold a long line anywhere
+    assert result.exit_code == 2 and "".join(f"{bad}{where}".split()) in flat and "Traceback" not in result.output
