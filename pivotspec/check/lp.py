@@ -3,7 +3,8 @@
 An LP here is ``maximise y s.t. a_j y <= b_j`` (rows from the registered kinds' ``rows``, the shared
 physics; non-negativity is one of the rows, so y itself is a free variable). Each row count gets
 one parametrised CVXPY problem (DPP), so re-solving at the next knot only changes parameter
-values. Statuses are CVXPY's (``optimal``, ``infeasible``, ``unbounded``, ``*_inaccurate``,
+values. A problem also remembers only the last solver it was compiled for, so each solver gets its
+own: alternating solvers on one problem would canonicalise it again at every solve. Statuses are CVXPY's (``optimal``, ``infeasible``, ``unbounded``, ``*_inaccurate``,
 ``user_limit``) plus ``solver_error``; an infeasible or unbounded LP never has a value.
 """
 
@@ -73,25 +74,26 @@ warnings.filterwarnings("ignore", message="Solution may be inaccurate", category
 _local = threading.local()  # one set of CVXPY problems per thread: a solve mutates its problem
 
 
-def _parametrised(m: int) -> tuple[cp.Problem, cp.Parameter, cp.Parameter, cp.Variable]:
-    """max y s.t. a * y <= b with m rows, a and b parameters (built once per row count and thread)."""
+def _parametrised(m: int, solver: str) -> tuple[cp.Problem, cp.Parameter, cp.Parameter, cp.Variable]:
+    """max y s.t. a * y <= b with m rows, a and b parameters (built once per row count, solver and thread)."""
     cache = _local.__dict__.setdefault("problems", {})
-    if m not in cache:
+    if (m, solver) not in cache:
         a, b, y = cp.Parameter(m), cp.Parameter(m), cp.Variable()
-        cache[m] = cp.Problem(cp.Maximize(y), [cp.multiply(a, y) <= b]), a, b, y
-    return cache[m]
+        cache[m, solver] = cp.Problem(cp.Maximize(y), [cp.multiply(a, y) <= b]), a, b, y
+    return cache[m, solver]
 
 
 def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolution:
     """Solve ``max y s.t. a_j y <= b_j`` (float rows) with the solver ``solver`` (a key of SOLVER_OPTIONS).
 
     Thread-safe: each thread solves its own CVXPY problems."""
-    problem, a, b, y = _parametrised(len(rows))
+    problem, a, b, y = _parametrised(len(rows), solver)
     a.value = np.array([float(r.a) for r in rows])
     b.value = np.array([float(r.b) for r in rows])
     try:
-        # a copy: CVXPY's SciPy interface pops entries of the options it is given
-        problem.solve(solver=CVXPY_SOLVER[solver], **copy.deepcopy(SOLVER_OPTIONS[solver]))
+        # a copy: CVXPY's SciPy interface pops entries of the options it is given; no warm start,
+        # so each LP is solved from scratch and its outcome does not depend on the one before
+        problem.solve(solver=CVXPY_SOLVER[solver], warm_start=False, **copy.deepcopy(SOLVER_OPTIONS[solver]))
     except cp.error.SolverError:
         return LPSolution("solver_error", None)
     stats = problem.solver_stats

@@ -10,7 +10,7 @@ and preferred positions are the multi-start's diverse starts (`pivotspec.solve.m
 from __future__ import annotations
 
 import numpy as np
-import pyomo.environ as pyo
+import pyomo.core as pyo
 
 from pivotspec import mechanics
 

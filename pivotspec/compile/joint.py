@@ -9,7 +9,7 @@ the conditions of every knot gives t- = min_k s*_k, the worst case, exactly.
 from __future__ import annotations
 
 import numpy as np
-import pyomo.environ as pyo
+import pyomo.core as pyo
 
 from pivotspec import mechanics
 from pivotspec.model import Problem

@@ -27,7 +27,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-import pyomo.environ as pe
+import pyomo.core as pe
 from pyomo.mpec import Complementarity, complements
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import pyomo.environ as pe
+import pyomo.core as pe
 
 from .profiles import Tolerances
 from .reformulation import Pair, Side

@@ -16,8 +16,8 @@ from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
-import pyomo.environ as pe
-from pyomo.opt import TerminationCondition
+import pyomo.core as pe
+from pyomo.opt import SolverFactory, TerminationCondition
 
 from pivotspec import interrupt
 
@@ -185,7 +185,9 @@ class AmplEngine:
     def __init__(self, reform: MPECReformulation, executable: str, ipopt_options: dict[str, Any],
                  time_limit: float):
         self.reform = reform
-        self.solver = pe.SolverFactory("ipopt", executable=executable)
+        import pyomo.environ  # noqa: F401  the plugins behind SolverFactory("ipopt") and its NL/SOL files
+
+        self.solver = SolverFactory("ipopt", executable=executable)
         self.options = {**ipopt_options, "max_wall_time": float(time_limit)}
         self.options.pop("sb", None)  # a command-line flag of the executable, not an option
         model = reform.clone

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import pyomo.environ as pe
+import pyomo.core as pe
 from pyomo.common.collections import ComponentMap
 
 from .backends import build_engine

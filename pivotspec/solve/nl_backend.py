@@ -13,7 +13,7 @@ import tempfile
 
 import casadi as ca
 import numpy as np
-import pyomo.environ as pe
+import pyomo.core as pe
 from pyomo.repn.plugins.nl_writer import NLWriter
 
 from .nlp import CasadiNLP

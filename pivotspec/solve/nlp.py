@@ -13,7 +13,7 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
-import pyomo.environ as pe
+import pyomo.core as pe
 from pyomo.core.base.constraint import ConstraintData
 from pyomo.core.base.var import VarData
 

@@ -12,7 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import pyomo.environ as pe
+# pyomo.core, not pyomo.environ: environ imports and loads every Pyomo package's plugins (DAE,
+# APPSI, ...; 0.3 s of a compile-solve process, issue 15); mpec.simple_nonlinear is the only plugin
+# this engine needs (the NL writer is called directly)
+import pyomo.core as pe
+import pyomo.mpec.plugins.mpec1  # noqa: F401  registers the transformation "mpec.simple_nonlinear"
 from pyomo.core.base.constraint import ConstraintData
 from pyomo.core.expr.relational_expr import (
     EqualityExpression,

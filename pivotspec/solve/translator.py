@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import casadi as ca
 import numpy as np
-import pyomo.environ as pe
+import pyomo.core as pe
 from pyomo.common.numeric_types import native_numeric_types
 from pyomo.core.expr import numeric_expr as nx
 from pyomo.core.expr import relational_expr as rx

@@ -50,3 +50,16 @@ def test_closed_form_statuses():
     assert closed_form(math.nan).status == "infeasible" and closed_form(math.nan).value is None
     assert closed_form(math.inf).status == "unbounded"
     assert closed_form(0.25).status == "optimal" and closed_form(0.25).value == 0.25
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_an_lp_outcome_does_not_depend_on_the_lp_solved_before(solver):
+    # the problem of a row count is reused (issue 15); a solver warm-started from the last LP
+    # would reach this LP by another path, and then the certificate would depend on the order of
+    # the knots (and differ between threads)
+    first = [Row(2.0, 3.0, "A"), Row(-1.0, 0.5, "B"), Row(1.0, 10.0, "cap"), Row(-1.0, 0.0, "nonneg")]
+    other = [Row(0.5, 4.0, "A"), Row(-3.0, 0.2, "B"), Row(1.0, 2.0, "cap"), Row(-1.0, 0.0, "nonneg")]
+    alone = solve_lp(first, solver)
+    for _ in range(3):
+        solve_lp(other, solver)
+    assert solve_lp(first, solver) == alone

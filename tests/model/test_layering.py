@@ -15,11 +15,16 @@ ROOT = Path(__file__).resolve().parents[2]
 HEAVY = ("pyomo", "casadi", "cvxpy")
 
 
-def imported(args: list[str], cwd: Path = ROOT) -> set[str]:
-    """Top-level modules a fresh interpreter imports to run `python -X importtime ARGS`."""
+def imported_modules(args: list[str], cwd: Path = ROOT) -> set[str]:
+    """Modules (dotted names) a fresh interpreter imports to run `python -X importtime ARGS`."""
     done = subprocess.run([sys.executable, "-X", "importtime", *args], capture_output=True, text=True, cwd=cwd, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
-    return {m.group(1).split(".")[0] for m in re.finditer(r"\|\s+([\w.]+)\s*$", done.stderr, re.M)}
+    return {m.group(1) for m in re.finditer(r"\|\s+([\w.]+)\s*$", done.stderr, re.M)}
+
+
+def imported(args: list[str], cwd: Path = ROOT) -> set[str]:
+    """Top-level modules a fresh interpreter imports to run `python -X importtime ARGS`."""
+    return {name.split(".")[0] for name in imported_modules(args, cwd)}
 
 
 def test_the_model_imports_no_solver():
@@ -37,8 +42,12 @@ def test_spec_commands_import_no_solver(command):
 
 
 def test_compile_solve_without_check_imports_no_cvxpy(tmp_path):
-    modules = imported(["-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml", "--no-check", "--out", str(tmp_path)])
-    assert "cvxpy" not in modules and {"pyomo", "casadi"} <= modules
+    modules = imported_modules(["-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml", "--no-check", "--out", str(tmp_path)])
+    top = {name.split(".")[0] for name in modules}
+    assert "cvxpy" not in top and {"pyomo", "casadi"} <= top
+    # pyomo.core and the MPEC plugins, not pyomo.environ, which loads every Pyomo package (issue 15)
+    assert "pyomo.mpec.plugins.mpec1" in modules
+    assert not {"pyomo.environ", "pyomo.dae", "pyomo.contrib.appsi", "pyomo.contrib.solver"} & modules
 
 
 def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path):
