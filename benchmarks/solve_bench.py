@@ -227,16 +227,28 @@ def warm(repeats: int) -> list[str]:
     return table(["gear1-bilevel-mass", "status", "compile+solve", "solve_spec wall", "inside IPOPT", "compile+solve / IPOPT", "wall / IPOPT"], rows)
 
 
+def python_speed() -> float:
+    """Seconds this machine takes for 10^7 pure-Python additions: a yardstick between runs made on
+    machines of different speed (absolute times scale with it, ratios should not)."""
+    start = time.perf_counter()
+    total = 0
+    for i in range(10**7):
+        total += i
+    return time.perf_counter() - start
+
+
 def main(write: bool, quick: bool, runs: int) -> None:
     specs = [ROOT / "specs" / f"{TARGET}.yaml"] if quick else SPECS
     load = os.getloadavg()
+    speed = python_speed()
     lines = [
         "# Solve benchmark",
         "",
         f"Made by `{' '.join(['.venv/bin/python', 'benchmarks/solve_bench.py', *sys.argv[1:]])}` on "
         f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
-        f"load average at the start {load[0]:.1f} (other processes share the cores: compare ratios "
-        "from the same run, not absolute times). Times in s; the target spec's are medians of "
+        f"load average at the start {load[0]:.1f}; 10^7 pure-Python additions took {speed:.2f} s "
+        "(other processes share the cores: compare ratios from the same run, not absolute times). "
+        "Times in s; the target spec's are medians of "
         f"{runs} alternating rounds, the other specs' one round.",
         "",
         "## Shipped specs: whole process, split, and the ratio to the hand-written baseline",
