@@ -4,8 +4,9 @@ An LP here is ``maximise y s.t. a_j y <= b_j`` (rows from the registered kinds' 
 physics; non-negativity is one of the rows, so y itself is a free variable). Each row count gets
 one parametrised CVXPY problem (DPP), so re-solving at the next knot only changes parameter
 values. A problem also remembers only the last solver it was compiled for, so each solver gets its
-own: alternating solvers on one problem would canonicalise it again at every solve. Statuses are CVXPY's (``optimal``, ``infeasible``, ``unbounded``, ``*_inaccurate``,
-``user_limit``) plus ``solver_error``; an infeasible or unbounded LP never has a value.
+own: alternating solvers on one problem would canonicalise it again at every solve. Statuses are
+CVXPY's (``optimal``, ``infeasible``, ``unbounded``, ``*_inaccurate``, ``user_limit``) plus
+``solver_error``; an infeasible or unbounded LP never has a value.
 """
 
 from __future__ import annotations

@@ -3,8 +3,8 @@ benchmark and bilevel-mass: every plan is `optimal` and independently certified.
 
 The 42 solves run in two worker processes (check_support.solve_all). Each plan's LPs are re-solved
 with Clarabel only (with the closed forms and every residual check): the full three-solver
-certificate takes about 4x longer per plan (gear-1 bilevel-mass: 8.3 s against 2.1 s), and the three solvers' agreement is
-what tests/check/test_shipped.py checks on the shipped plans.
+certificate takes about 4x longer per plan (gear-1 bilevel-mass: 8.3 s against 2.1 s), and the
+three solvers' agreement is what tests/check/test_shipped.py checks on the shipped plans.
 """
 
 from __future__ import annotations

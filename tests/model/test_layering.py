@@ -22,9 +22,14 @@ def imported_modules(args: list[str], cwd: Path = ROOT) -> set[str]:
     return {m.group(1) for m in re.finditer(r"\|\s+([\w.]+)\s*$", done.stderr, re.M)}
 
 
+def top_level(modules: set[str]) -> set[str]:
+    """The top-level packages of dotted module names."""
+    return {name.split(".")[0] for name in modules}
+
+
 def imported(args: list[str], cwd: Path = ROOT) -> set[str]:
     """Top-level modules a fresh interpreter imports to run `python -X importtime ARGS`."""
-    return {name.split(".")[0] for name in imported_modules(args, cwd)}
+    return top_level(imported_modules(args, cwd))
 
 
 def test_the_model_imports_no_solver():
@@ -43,9 +48,9 @@ def test_spec_commands_import_no_solver(command):
 
 def test_compile_solve_without_check_imports_no_cvxpy(tmp_path):
     modules = imported_modules(["-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml", "--no-check", "--out", str(tmp_path)])
-    top = {name.split(".")[0] for name in modules}
+    top = top_level(modules)
     assert "cvxpy" not in top and {"pyomo", "casadi"} <= top
-    # pyomo.core and the MPEC plugins, not pyomo.environ, which loads every Pyomo package (issue 15)
+    # pyomo.core and the one MPEC plugin used, not pyomo.environ, which loads every Pyomo package (issue 15)
     assert "pyomo.mpec.plugins.mpec1" in modules
     assert not {"pyomo.environ", "pyomo.dae", "pyomo.contrib.appsi", "pyomo.contrib.solver"} & modules
 
