@@ -6,11 +6,15 @@ time limit) and *when a point counts as a solution* (certification tolerances).
 
 from __future__ import annotations
 
+import contextlib
+import io
+import json
+import re
 from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from pivotspec.inputfiles import InputFileError, read_bytes_bounded
 from pivotspec.paths import PROFILE_DIR
@@ -132,6 +136,14 @@ class SolverProfile(BaseModel):
     #: (``PIVOTSPEC_START_WORKERS`` overrides both: a batch worker sets it to 1).
     start_workers: int | None = Field(None, ge=1)
 
+    @field_validator("ipopt")
+    @classmethod
+    def _ipopt_accepts(cls, options: dict[str, Any]) -> dict[str, Any]:
+        refused = ipopt_refusals(options)
+        if refused:
+            raise ValueError("IPOPT refuses " + "; ".join(refused))
+        return options
+
     @model_validator(mode="after")
     def _distinct_starts(self) -> "SolverProfile":
         names = [s.name for s in self.starts]
@@ -147,6 +159,49 @@ class SolverProfile(BaseModel):
         if self.strategy == "direct":
             return [0.0]
         return self.schedule.values() + ([0.0] if self.schedule.polish else [])
+
+
+_REFUSALS: dict[str, list[str]] = {}  # IPOPT's verdict on an option set, by its JSON: profiles load often
+
+
+def ipopt_refusals(options: dict[str, Any]) -> list[str]:
+    """What IPOPT refuses of ``options`` (``name = value: reason`` each; empty if it takes them all).
+
+    Asked of IPOPT itself, by building a one-variable solver with the options (nothing is solved):
+    CasADi checks the names and types against IPOPT's registry, IPOPT the values. Without this a
+    misspelt or mistyped option would surface as a CasADi traceback at the first solve.
+    """
+    key = json.dumps(options, sort_keys=True, default=repr)
+    if key not in _REFUSALS:
+        _REFUSALS[key] = _refusals(options)
+    return _REFUSALS[key]
+
+
+def _refusals(options: dict[str, Any]) -> list[str]:
+    together = _ipopt_refuses(options)
+    if together is None:
+        return []
+    # name each option IPOPT refuses on its own; if none is, it is the combination
+    alone = {name: _ipopt_refuses({name: value}) for name, value in options.items()}
+    named = [f"{name} = {options[name]!r}: {why}" for name, why in alone.items() if why]
+    return named or [f"the options together: {together}"]
+
+
+def _ipopt_refuses(options: dict[str, Any]) -> str | None:
+    """IPOPT's reason for refusing ``options``, None if it takes them."""
+    import casadi as ca  # only when a profile is validated: spec commands import no solver
+
+    x = ca.SX.sym("x")
+    said = io.StringIO()  # IPOPT explains a bad value on stdout; it belongs in the message
+    try:
+        with contextlib.redirect_stdout(said):
+            ca.nlpsol("pivotspec_options", "ipopt", {"x": x, "f": x**2}, {"print_time": False, **{f"ipopt.{k}": v for k, v in options.items()}})
+    except RuntimeError as exc:
+        # IPOPT's own first line when it said something, else CasADi's last one without its source path
+        told = said.getvalue().strip().splitlines()
+        reason = told[0] if told else str(exc).strip().splitlines()[-1]
+        return re.sub(r"^.*?\.cpp:\d+: ", "", reason).strip()
+    return None
 
 
 def load_profile(profile: "str | Path | SolverProfile" = "default", **overrides: Any) -> SolverProfile:

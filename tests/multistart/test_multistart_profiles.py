@@ -77,6 +77,10 @@ def test_start_names():
         ("starts: [benchmark, {p_y: 7}]\n", ":1:22: starts[1].p_y: expected a value less than or equal to 1 (got 7)"),
         ("schedule: {eps_start: 1e-1}\nextends: default\n", ":2:1: extends: unknown field 'extends'; expected one of: name,"),
         ("starts: [benchmark, {p_y: \n", ":2:1: YAML syntax error"),
+        # what IPOPT itself refuses: a misspelt name, a wrong type, a value outside its settings
+        ("name: x\nipopt: {max_itr: 50}\n", ":2:1: ipopt: IPOPT refuses max_itr = 50: No such IPOPT option: max_itr"),
+        ("ipopt: {max_iter: many}\n", ":1:1: ipopt: IPOPT refuses max_iter = 'many': type mismatch"),
+        ("ipopt: {mu_strategy: fast, tol: 1.0e-8}\n", ":1:1: ipopt: IPOPT refuses mu_strategy = 'fast': Setting: \"fast\" is not a valid setting"),
     ],
 )
 def test_a_bad_profile_file_names_its_line_and_field(tmp_path, text, where):
