@@ -7,8 +7,9 @@ ROOT = Path(__file__).resolve().parents[1]
 def one(path):
     from pivotspec.api import solve_spec
     from pivotspec.spec import load_spec
+    from pivotspec.solve.multistart import score
     plan = solve_spec(load_spec(path)).plan
-    return Path(path).stem, {"status": plan.status, "margins": plan.margins.model_dump(mode="json")}
+    return Path(path).stem, {"status": plan.status, "margins": plan.margins.model_dump(mode="json"), "score": score(plan)}
 
 if __name__ == "__main__":
     paths = sorted(str(p) for p in (ROOT / "specs").glob("*.yaml"))

@@ -13,7 +13,9 @@ import math
 import pytest
 from batch_support import ROOT, SPECS, batch, complete_runs, leftovers, summary
 
+from pivotspec.api import solve_spec
 from pivotspec.batch import margin_columns
+from pivotspec.model.uncertainty import uncertainty_set
 from pivotspec.rundir import run_key
 from pivotspec.spec import load_specs
 
@@ -74,14 +76,21 @@ def test_summary_equals_the_run_files(shipped):
 
 
 def test_margins_match_the_plans_of_compile_solve(shipped):
-    """The batch runs the same pipeline as `compile-solve`: the shipped plans' worst cases are the reference ones."""
+    """The batch runs the same pipeline as `compile-solve`: the worst cases of the planned kind are
+    the reference ones (tests/compile/test_reference.py says why only those), and a plan solved in
+    this process is the batch's, every margin at every knot."""
     out, _ = shipped
     reference = json.loads((ROOT / "tests/data/reference-margins.json").read_text())
     rows = {r["name"]: r for r in summary(out)[1]["rows"]}
     for name, ref in reference.items():
-        for column, field, factor in MARGINS:
+        kind = load_specs(SPECS / f"{name}.yaml")[0].robustness.uncertainty
+        planned = () if kind == "none" else {m.field for m in uncertainty_set(kind).margins}
+        for column, field, factor in (m for m in MARGINS if m[1] in planned):
             want = ref["margins"]["worst"][field]["value"] * factor
             assert math.isclose(rows[name][column], want, rel_tol=1e-6, abs_tol=1e-9), (name, column, rows[name][column], want)
+    here = solve_spec(load_specs(SPECS / "gear1-bilevel-mass.yaml")[0]).plan
+    batch_plan = json.loads((out / rows["gear1-bilevel-mass"]["run"] / "plan.json").read_text())
+    assert batch_plan["margins"] == json.loads(here.margins.model_dump_json())
 
 
 def test_rerun_reuses_every_run_without_recomputing(shipped):

@@ -1,28 +1,49 @@
 """The 12 shipped specs give the plans they gave before the pivotspec/model refactor (issue 8):
-margins and worst-case knots against tests/data/reference-margins.json, made with
-benchmarks/make_reference_margins.py on the commit before the change."""
+against tests/data/reference-margins.json, made with benchmarks/make_reference_margins.py on the
+commit before the change.
+
+What is compared is what the optimisation determines: the status, the worst-case margins of the
+planned kind (the t+ and t- that eq. (17) maximises) and the objective of the plan's own problem
+(`multistart.score`: t+ + alpha t-, or minus the tracking cost (13a) of a benchmark plan; added to
+the file later, on 2026-12-18). The margins at the other knots, and the margins of kinds the plan
+was not made for, are not: the objective sees only the worst knot, so they are free within the
+feasible set, and IPOPT on another CPU lands elsewhere in it. Measured on two machines with the
+same pinned Pyomo, CasADi and IPOPT: gear-1 bilevel-mass eps+ at knot 58 1.055 N on one and
+1.373 N on the other, delta+* 0.242 against 0.205, while eps+* agreed to 1.6e-10 N.
+
+gear2-bilevel-com was recorded again on 2026-12-18, when IPOPT's BLAS was put on one thread
+(`engines.one_blas_thread`): with two threads it reached r-* 1.355525 mm, with one 1.354957 mm
+(r+* unchanged to 3e-12 mm), and which one a user got depended on the core count.
+"""
 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pytest
 
+from pivotspec.model.uncertainty import uncertainty_set
+from pivotspec.solve.multistart import score
+from pivotspec.spec import load_spec
+
 ROOT = Path(__file__).resolve().parents[2]
 REFERENCE = json.loads((ROOT / "tests" / "data" / "reference-margins.json").read_text())
-FIELDS = ("eps_plus", "eps_minus", "r_plus", "r_minus", "delta_plus", "delta_minus")
+
+
+def planned_fields(stem: str) -> tuple[str, ...]:
+    """The plan.json margin fields of the kind `stem` is planned for (none for a benchmark spec)."""
+    kind = load_spec(ROOT / "specs" / f"{stem}.yaml").robustness.uncertainty
+    return () if kind == "none" else tuple(m.field for m in uncertainty_set(kind).margins)
 
 
 @pytest.mark.parametrize("stem", sorted(REFERENCE))
 def test_shipped_plan_matches_the_reference(solved, stem):
     ref, plan = REFERENCE[stem], solved[stem].plan
     assert plan.status == ref["status"]
-    margins = plan.margins
-    assert margins.knots == ref["margins"]["knots"]
-    for field in FIELDS:
-        assert margins.of(field) == pytest.approx(ref["margins"][field], abs=1e-9, nan_ok=False), field
-        worst, expected = margins.worst[field], ref["margins"]["worst"][field]
-        assert worst.knot == expected["knot"], field
-        assert worst.value == pytest.approx(expected["value"], abs=1e-9), field
-    assert margins.eps_cap_active == ref["margins"]["eps_cap_active"]
+    assert plan.margins.knots == ref["margins"]["knots"]
+    for field in planned_fields(stem):
+        assert plan.margins.worst[field].value == pytest.approx(ref["margins"]["worst"][field]["value"], abs=1e-9), field
+    # relative 1e-6, issue 15's tolerance on results: the benchmark costs were recorded on one machine
+    assert math.isclose(score(plan), ref["score"], rel_tol=1e-6)
