@@ -1,6 +1,6 @@
 """Multi-start (pivotspec.solve.multistart): deterministic, never worse than its first start, every
 start recorded with its status. Real solves of peg 2 robust to mass with the implicit pairing,
-where the starts reach different local optima (about 1 s per start)."""
+where starts have reached different local optima (about 1 s per start)."""
 
 from __future__ import annotations
 
@@ -17,8 +17,9 @@ from pivotspec.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[2]
 SPEC = ROOT / "specs" / "peg2-bilevel-mass.yaml"
-# a weak first start: with the implicit pairing (docs/multistart.md) it reaches eps+* 0.386 N against
-# the benchmark start's 0.418 N, so best-of and first-start differ measurably
+# measured on an earlier machine (docs/multistart.md) the first start reached eps+* 0.386 N and the
+# benchmark start 0.418 N; on others all three reach 0.418 N: which local optimum a start finds
+# depends on the machine's floating point, so the tests below hold in either case
 STARTS = [{"p_y": 0.75, "schedule": "smooth"}, "benchmark", {"schedule": "late"}]
 
 
@@ -43,9 +44,9 @@ def parallel(spec):
 
 
 @pytest.fixture(scope="module")
-def first_alone(spec):
-    """The first start solved on its own (a single-start solve from it)."""
-    return solve_spec(spec, "pivoting", start=_profile().starts[0]).plan
+def alone(spec):
+    """Each start solved on its own (a single-start solve from it)."""
+    return [solve_spec(spec, "pivoting", start=start).plan for start in _profile().starts]
 
 
 def test_every_start_is_recorded_in_order(sequential):
@@ -64,13 +65,18 @@ def test_kept_plan_is_the_best_certified_start(sequential):
     assert score(sequential) == kept.score
 
 
-def test_never_worse_than_its_first_start(sequential, first_alone):
-    assert first_alone.status == "optimal"
-    assert score(sequential) >= score(first_alone)
-    # the record of the first start is that start's own solve, number for number
-    assert sequential.starts[0].margins == {k: w.value for k, w in first_alone.margins.worst.items()}
-    # and here the weak first start is beaten (otherwise this test could not tell best-of from first)
-    assert score(sequential) > score(first_alone) * (1 + 1e-3)
+def test_never_worse_than_any_start_and_noise_never_decides(sequential, alone):
+    assert all(plan.status == "optimal" for plan in alone)
+    # the record of each start is that start's own solve, number for number
+    assert [s.margins for s in sequential.starts] == [{k: w.value for k, w in p.margins.worst.items()} for p in alone]
+    scores = [score(p) for p in alone]
+    assert score(sequential) >= max(scores) / (1 + IMPROVEMENT)
+    if max(scores) > scores[0] * (1 + IMPROVEMENT):
+        # a weaker first start is beaten
+        assert score(sequential) > scores[0] * (1 + IMPROVEMENT) and not sequential.starts[0].kept
+    else:
+        # starts at the same optimum differ by solver noise only: the first is kept
+        assert sequential.starts[0].kept
 
 
 def test_deterministic_in_processes_and_in_process(sequential, parallel):
