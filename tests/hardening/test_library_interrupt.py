@@ -29,7 +29,9 @@ def test_ctrl_c_in_ipopt_raises_keyboard_interrupt():
     seen, lines = 0, []
     while seen < 2 and (line := proc.stderr.readline()):
         lines.append(line)
-        seen += "IPOPT stage 8/" in line  # the second one: the bilevel solve's (about 0.2 s of IPOPT)
+        # the second one: the bilevel solve's last stage (eps = 0), its longest IPOPT call (about 1 s;
+        # stage 8, 0.15 s, was missed under the load of the whole suite on a faster machine)
+        seen += "IPOPT stage 11/11: eps=0" in line
     time.sleep(0.05)  # into the stage's IPOPT call (the marker is logged just before it)
     proc.send_signal(signal.SIGINT)
     lines.append(proc.stderr.read())
