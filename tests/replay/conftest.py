@@ -15,19 +15,19 @@ REPO = Path(__file__).resolve().parents[2]
 SPEC = REPO / "specs" / "gear1-bilevel-mass.yaml"
 
 
-def _solve_once(tmp_path_factory) -> Path:
-    """Compile-solve-check the spec once, also under pytest-xdist (first worker solves, the others wait)."""
+def _solve_once(tmp_path_factory, spec: Path = SPEC) -> Path:
+    """Compile-solve-check `spec` once, also under pytest-xdist (first worker solves, the others wait)."""
     from pivotspec.api import run
     from pivotspec.spec import load_spec
 
     shared = os.environ.get("PYTEST_XDIST_WORKER")
     root = tmp_path_factory.getbasetemp().parent if shared else tmp_path_factory.getbasetemp()
-    out = root / "replay-runs"
-    with open(root / "replay-runs.lock", "w") as lock:
+    out = root / f"replay-runs-{spec.parent.name}"
+    with open(root / f"replay-runs-{spec.parent.name}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        done = sorted(out.glob("gear1-bilevel-mass-*/plan.json"))
+        done = sorted(out.glob(f"*{spec.stem}-*/plan.json"))
         if not done:
-            result = run(load_spec(SPEC), out=out)
+            result = run(load_spec(spec), out=out)
             assert result.certificate is not None and result.certificate.verdict == "certified"
             return result.path
     return done[0].parent
@@ -50,6 +50,12 @@ def gear1_copy(gear1_dir, tmp_path) -> Path:
 @pytest.fixture(scope="session")
 def gear1_run(gear1_dir):
     return load_run(gear1_dir)
+
+
+@pytest.fixture(scope="session")
+def gear1_exec_run(tmp_path_factory):
+    """The certified run of specs/exec/gear1-bilevel-mass.yaml: the plan with the execution limits."""
+    return load_run(_solve_once(tmp_path_factory, REPO / "specs" / "exec" / "gear1-bilevel-mass.yaml"))
 
 
 @pytest.fixture(scope="session")

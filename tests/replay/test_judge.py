@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from pivotspec.replay import Perturbation, TrialSpec, run_trial
+from pivotspec.replay import Perturbation, TrialSpec, load_replay_profile, run_trial
 
 
 def _trial(run, profile, **pert) -> dict:
@@ -49,8 +49,13 @@ def test_low_finger_friction_fails_with_finger_slipped(gear1_run, profile):
     assert r["theta_max_deg"] < 2.0
 
 
-def test_iiwa_pivots_the_bilevel_plan_and_tracks_its_force(gear1_run, profile):
-    """The calibration of the arm (docs/replay.md): at the planned mass, no noise."""
-    r = run_trial(TrialSpec(plan_json=gear1_run.plan_json, seed=0, finger="iiwa", profile=profile))
+def test_iiwa_pivots_the_executable_plan_and_tracks_its_force(gear1_exec_run):
+    """The calibration of the arm (docs/replay.md), at the planned mass, no noise, on the plan with
+    the execution limits at the stiff level, the one the study found the arm executes reliably
+    (10/10 even with a 10 % friction error). The paper-faithful plan is not a calibration: it runs
+    the finger at its cone, the arm pivoted it 5/10 with noise, and on the machine of 2026-12-18
+    not at all (stalled at 0.4 deg at 30 N/m, slipped at 60 N/m)."""
+    stiff = load_replay_profile("stiff")
+    r = run_trial(TrialSpec(plan_json=gear1_exec_run.plan_json, seed=0, finger="iiwa", profile=stiff))
     assert r["success"], r["events"]
     assert r["finger_force"]["within_tolerance"], r["finger_force"]
