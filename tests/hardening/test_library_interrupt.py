@@ -24,13 +24,19 @@ print("plan", solved.plan.status, file=sys.stderr, flush=True)
 """
 
 
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_in_ipopt_raises_keyboard_interrupt():
-    proc = subprocess.Popen([sys.executable, "-c", SCRIPT], cwd=ROOT, stderr=subprocess.PIPE, text=True)
+    # started as a terminal starts it, with SIGINT at its default: a suite run as a background job
+    # (a CI runner, `make test &`) ignores SIGINT, the child would inherit that and rightly ignore Ctrl-C
+    proc = subprocess.Popen([sys.executable, "-c", SCRIPT], cwd=ROOT, stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint)
     seen, lines = 0, []
     while seen < 2 and (line := proc.stderr.readline()):
         lines.append(line)
-        # the second one: the bilevel solve's last stage (eps = 0), its longest IPOPT call (about 1 s;
-        # stage 8, 0.15 s, was missed under the load of the whole suite on a faster machine)
+        # the second one: the bilevel solve's last stage (eps = 0), its longest IPOPT call (about 1 s),
+        # so the signal lands inside IPOPT however loaded the machine is
         seen += "IPOPT stage 11/11: eps=0" in line
     time.sleep(0.05)  # into the stage's IPOPT call (the marker is logged just before it)
     proc.send_signal(signal.SIGINT)
