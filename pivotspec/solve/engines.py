@@ -67,8 +67,10 @@ def one_blas_thread() -> int | None:
     OpenBLAS splits large products over one thread per core, and the split changes the rounding:
     gear-2 bilevel-com reached r-* 1.35552 mm with 2 threads and 1.35496 mm with 1 (a Dask worker
     sets OPENBLAS_NUM_THREADS=1), so a plan depended on the machine's core count and on who started
-    the process. One thread everywhere takes both out, at no measured cost (gear-1 bilevel-mass,
-    whole process: 4.56-4.80 s with 1 thread, 4.67-4.69 s with 2).
+    the process. One thread everywhere takes both out. Speed is the same on the specs measured
+    (gear-1 bilevel-mass whole process 4.56-4.80 s with 1 thread, 4.67-4.69 s with 2; the same
+    iterations on gear-1 bilevel-com and gear-2 bilevel-mass), except that gear-2 bilevel-com, whose
+    path is the most sensitive to rounding, takes 1703 iterations (28 s) where it took 1530 (14 s).
     """
     # the wheel holds copies (.so, .so.0, .so.0.3), not links: take the one already loaded
     for path in sorted(Path(ca.__file__).parent.glob("libcasadi-tp-openblas.so*")):

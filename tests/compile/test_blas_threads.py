@@ -10,6 +10,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = """
 from pivotspec.api import solve_spec
@@ -28,6 +30,8 @@ def _solve(threads: int) -> tuple[str, str]:
 
 
 def test_the_plan_is_the_same_whatever_the_blas_thread_count():
+    if len(os.sched_getaffinity(0)) < 2:
+        pytest.skip("OpenBLAS caps its threads at the core count: one core cannot run two")
     one, two = _solve(1), _solve(2)
     assert two[0] == "2" and one[0] == "1"  # OpenBLAS was set up with that many threads before the pin
     assert one[1] == two[1]  # every margin at every knot, byte for byte
