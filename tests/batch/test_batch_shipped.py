@@ -1,21 +1,19 @@
 """The 12 shipped specs and the gear-1 mass sweep (20 variants) as one batch on 2 local workers.
 
 One solved batch is shared by the tests of this file: every row certified, the summary equal to
-the per-run plans and certificates (and to the margins of the plans before the model refactor),
+the per-run plans and certificates (and to plans solved in the test's own process),
 stable run directories, and a rerun that reuses every run without recomputing any.
 """
 
 from __future__ import annotations
 
 import json
-import math
 
 import pytest
 from batch_support import ROOT, SPECS, batch, complete_runs, leftovers, summary
 
 from pivotspec.api import solve_spec
 from pivotspec.batch import margin_columns
-from pivotspec.model.uncertainty import uncertainty_set
 from pivotspec.rundir import run_key
 from pivotspec.spec import load_specs
 
@@ -75,21 +73,15 @@ def test_summary_equals_the_run_files(shipped):
         assert entry["backend"] == plan["solver"]["backend"] == row["backend"]
 
 
-def test_margins_match_the_plans_of_compile_solve(shipped):
-    """The batch runs the same pipeline as `compile-solve`: the worst cases of the planned kind are
-    the reference ones (tests/compile/test_reference.py says why only those), and a plan solved in
-    this process is the batch's, every margin at every knot."""
+@pytest.mark.parametrize("name", ["gear1-bilevel-mass", "peg2-bilevel-com"])
+def test_margins_match_the_plans_of_compile_solve(shipped, name):
+    """The batch runs the same pipeline as `compile-solve`: a plan solved in this process is the
+    batch's, every margin at every knot (how the plans compare with those of earlier commits is
+    tests/compile/test_reference.py's)."""
     out, _ = shipped
-    reference = json.loads((ROOT / "tests/data/reference-margins.json").read_text())
     rows = {r["name"]: r for r in summary(out)[1]["rows"]}
-    for name, ref in reference.items():
-        kind = load_specs(SPECS / f"{name}.yaml")[0].robustness.uncertainty
-        planned = () if kind == "none" else {m.field for m in uncertainty_set(kind).margins}
-        for column, field, factor in (m for m in MARGINS if m[1] in planned):
-            want = ref["margins"]["worst"][field]["value"] * factor
-            assert math.isclose(rows[name][column], want, rel_tol=1e-6, abs_tol=1e-9), (name, column, rows[name][column], want)
-    here = solve_spec(load_specs(SPECS / "gear1-bilevel-mass.yaml")[0]).plan
-    batch_plan = json.loads((out / rows["gear1-bilevel-mass"]["run"] / "plan.json").read_text())
+    here = solve_spec(load_specs(SPECS / f"{name}.yaml")[0]).plan
+    batch_plan = json.loads((out / rows[name]["run"] / "plan.json").read_text())
     assert batch_plan["margins"] == json.loads(here.margins.model_dump_json())
 
 
