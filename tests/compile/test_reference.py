@@ -25,18 +25,11 @@ from pathlib import Path
 
 import pytest
 
-from pivotspec.model.uncertainty import uncertainty_set
+from pivotspec.model import MARGIN_FIELDS
 from pivotspec.solve.multistart import score
-from pivotspec.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[2]
 REFERENCE = json.loads((ROOT / "tests" / "data" / "reference-margins.json").read_text())
-
-
-def planned_fields(stem: str) -> tuple[str, ...]:
-    """The plan.json margin fields of the kind `stem` is planned for (none for a benchmark spec)."""
-    kind = load_spec(ROOT / "specs" / f"{stem}.yaml").robustness.uncertainty
-    return () if kind == "none" else tuple(m.field for m in uncertainty_set(kind).margins)
 
 
 @pytest.mark.parametrize("stem", sorted(REFERENCE))
@@ -50,5 +43,5 @@ def test_shipped_plan_matches_the_reference(solved, stem):
     if math.isclose(got, want, rel_tol=1e-9):
         # the same optimum: the same worst cases of the planned kind (another local optimum, as
         # gear2-bilevel-com reaches with a different rounding, has its own)
-        for field in planned_fields(stem):
+        for field in MARGIN_FIELDS.get(plan.spec["robustness"]["uncertainty"], ()):  # none for a benchmark plan
             assert plan.margins.worst[field].value == pytest.approx(ref["margins"]["worst"][field]["value"], abs=1e-9), field

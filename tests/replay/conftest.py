@@ -22,10 +22,11 @@ def _solve_once(tmp_path_factory, spec: Path = SPEC) -> Path:
 
     shared = os.environ.get("PYTEST_XDIST_WORKER")
     root = tmp_path_factory.getbasetemp().parent if shared else tmp_path_factory.getbasetemp()
-    out = root / f"replay-runs-{spec.parent.name}"
-    with open(root / f"replay-runs-{spec.parent.name}.lock", "w") as lock:
+    out = root / "replay-runs" / spec.relative_to(REPO).with_suffix("").as_posix().replace("/", "-")
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out.with_suffix(".lock"), "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        done = sorted(out.glob(f"*{spec.stem}-*/plan.json"))
+        done = sorted(out.glob("*/plan.json"))
         if not done:
             result = run(load_spec(spec), out=out)
             assert result.certificate is not None and result.certificate.verdict == "certified"
