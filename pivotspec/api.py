@@ -149,7 +149,7 @@ def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: 
     if check:  # CVXPY and the LP solvers load only when a plan is checked
         from pivotspec.check import certify_plan
 
-        certificate = certify_plan(solved.plan)
+        certificate = certify_plan(solved.plan, profile)  # the profile solved with: a user's file is not in solvers/
     result = Run(run_path(spec, profile, out), solved, certificate)
     record = {
         "complete": True,

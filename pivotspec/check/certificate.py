@@ -19,11 +19,11 @@ from .tolerances import residual_tolerances
 log = logging.getLogger(__name__)
 
 
-def certify_plan(plan: Plan, profile: str | None = None, solvers: Sequence[str] = lp.SOLVERS) -> Certificate:
+def certify_plan(plan: Plan, profile: str | Path | None = None, solvers: Sequence[str] = lp.SOLVERS) -> Certificate:
     """Check ``plan`` independently of the solver that made it.
 
-    Tolerances come from the solver profile ``profile`` (default: the one named in
-    ``plan.solver["profile"]``, else "default"); LPs are re-solved with ``solvers`` (CVXPY names,
+    Tolerances come from the solver profile ``profile``, a name in ``solvers/`` or a YAML path
+    (default: the one named in ``plan.solver["profile"]``, else "default"); LPs are re-solved with ``solvers`` (CVXPY names,
     the first one is compared with every other). Verdict: ``certified`` iff no check fails
     (warnings do not fail). Raises `PlanInputError` for a plan that cannot be checked.
     """

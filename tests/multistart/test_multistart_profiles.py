@@ -94,3 +94,19 @@ def test_a_bad_profile_file_names_its_line_and_field(tmp_path, text, where):
                                       "--no-check", "--out", str(tmp_path / "runs")], catch_exceptions=False)
     flat = "".join(result.output.split())  # the console may fold a long line anywhere
     assert result.exit_code == 2 and "".join(f"{bad}{where}".split()) in flat and "Traceback" not in result.output
+
+
+def test_a_profile_file_of_ones_own_solves_and_is_checked_with_it(tmp_path):
+    """A user's profile file, named as no shipped profile is, holds through the check too (the
+    check used to look its tolerances up by name in solvers/ and stopped with a traceback)."""
+    from typer.testing import CliRunner
+
+    from pivotspec.cli import app
+
+    mine = tmp_path / "mine.yaml"
+    mine.write_text((ROOT / "pivotspec/solvers/pivoting.yaml").read_text().replace("name: pivoting", "name: mine"))
+    assert load_profile(mine).name == "mine"
+    result = CliRunner().invoke(app, ["compile-solve", str(ROOT / "specs/peg2-benchmark.yaml"), "--profile", str(mine),
+                                      "--no-figures", "--out", str(tmp_path / "runs")], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    assert "check: certified" in result.output
