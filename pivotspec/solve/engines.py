@@ -85,7 +85,8 @@ def one_blas_thread() -> int | None:
 
 
 class _StopCallback(ca.Callback):
-    """IPOPT's intermediate callback: ends the solve (User_Requested_Stop) once SIGINT/SIGTERM came.
+    """IPOPT's intermediate callback: ends the solve (User_Requested_Stop) once SIGINT/SIGTERM came,
+    or once the stage used the iterations it was `arm`ed with (`Schedule.stage_iter_limit`).
 
     Python signal handlers run while IPOPT is inside native code only when control comes back to
     Python; this callback brings it back every iteration, and `interrupt.deferred()` around the
@@ -97,6 +98,17 @@ class _StopCallback(ca.Callback):
     def __init__(self):
         ca.Callback.__init__(self)
         self.construct("pivotspec_stop", {})
+        self.limit: int | None = None  # iterations this stage may take (None: IPOPT's max_iter)
+        self.calls = 0
+
+    def arm(self, limit: int | None) -> None:
+        """Start a stage that may take `limit` iterations."""
+        self.limit, self.calls = limit, 0
+
+    @property
+    def exhausted(self) -> bool:
+        """Whether this stage was stopped by its iteration limit."""
+        return self.limit is not None and self.calls > self.limit
 
     def get_n_in(self) -> int:
         return ca.nlpsol_n_out()
@@ -114,7 +126,8 @@ class _StopCallback(ca.Callback):
         return ca.Sparsity(0, 0)
 
     def eval(self, arg) -> list[int]:
-        return [1 if interrupt.stop_requested() else 0]
+        self.calls += 1  # IPOPT calls back at iterations 0, 1, ...: call limit + 1 ends iteration `limit`
+        return [1 if interrupt.stop_requested() or self.exhausted else 0]
 
 
 class CasadiEngine:
@@ -154,9 +167,11 @@ class CasadiEngine:
     def backend(self) -> str:
         return self.nlp.backend
 
-    def run_stage(self, eps: float) -> StageRecord:
-        """Solve at ``eps`` from the last iterate and multipliers."""
+    def run_stage(self, eps: float, iter_limit: int | None = None) -> StageRecord:
+        """Solve at ``eps`` from the last iterate and multipliers, in at most ``iter_limit``
+        iterations if given (IPOPT's own max_iter is fixed when the solver is built)."""
         lbg, ubg = self._compensated(*self.nlp.row_bounds(eps))
+        self._stop.arm(iter_limit)
         start = time.perf_counter()
         try:
             with interrupt.deferred():  # a signal ends IPOPT through _StopCallback, then raises here
@@ -174,6 +189,8 @@ class CasadiEngine:
         self.lam_x = np.array(sol["lam_x"]).ravel()
         self.lam_g = np.array(sol["lam_g"]).ravel()
         status = stats.get("return_status", "unknown")
+        if status == "User_Requested_Stop" and self._stop.exhausted:  # a signal would have raised above
+            status = f"Stage_Iteration_Limit ({iter_limit})"
         return StageRecord(eps, int(stats.get("iter_count", 0)), elapsed, status, classify_ipopt(status))
 
     def _compensated(self, lbg: np.ndarray, ubg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -228,10 +245,13 @@ class AmplEngine:
         model.add_component("dual", pe.Suffix(direction=pe.Suffix.IMPORT_EXPORT))
         self._warm = False
 
-    def run_stage(self, eps: float) -> StageRecord:
+    def run_stage(self, eps: float, iter_limit: int | None = None) -> StageRecord:
+        """Solve at ``eps`` from the last solution and its multipliers, in at most ``iter_limit`` iterations if given."""
         model = self.reform.clone
         self.reform.set_eps(eps)
         options = dict(self.options)
+        if iter_limit is not None:
+            options["max_iter"] = min(iter_limit, int(options.get("max_iter", iter_limit)))
         if self._warm:
             model.ipopt_zL_in.update(model.ipopt_zL_out)
             model.ipopt_zU_in.update(model.ipopt_zU_out)

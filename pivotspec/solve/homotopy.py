@@ -20,13 +20,14 @@ Kept = list[tuple[StageRecord, object]]  # (successful stage, engine snapshot of
 
 
 def run_stages(
-    engine, stages: list[float], time_limit: float, polish: bool = False
+    engine, stages: list[float], time_limit: float, polish: bool = False, stage_iter_limit: int | None = None
 ) -> tuple[list[StageRecord], Outcome, Kept]:
     """Run ``engine.run_stage`` for every eps; return the history, the final outcome and the
     snapshots of the successful stages.
 
     With ``polish`` the last stage is optional: if it does not succeed, the engine goes back to
-    the previous stage's point and that stage's outcome stands.
+    the previous stage's point and that stage's outcome stands. ``stage_iter_limit`` caps the
+    IPOPT iterations of every stage before the eps_end stage (``Schedule.stage_iter_limit``).
 
     A stage that merely fails (iteration limit, restoration failure) does not stop the homotopy:
     the next, tighter stage starts from its iterate, and the last stage's outcome decides.
@@ -36,13 +37,14 @@ def run_stages(
     history: list[StageRecord] = []
     kept: Kept = []
     deadline = time.perf_counter() + time_limit
+    last_eps = len(stages) - (2 if polish else 1)  # the eps_end stage: never capped
     for i, eps in enumerate(stages):
         if time.perf_counter() > deadline:
             return history, "time_limit", kept
         log.info("IPOPT stage %d/%d: eps=%g", i + 1, len(stages), eps)
         if polish and i == len(stages) - 1 and history:
             return history, _polish(engine, eps, history, kept), kept
-        record = engine.run_stage(eps)
+        record = engine.run_stage(eps, stage_iter_limit if i < last_eps else None)
         history.append(record)
         if record.outcome == "success":
             kept.append((record, engine.snapshot()))

@@ -33,6 +33,12 @@ class Schedule(BaseModel):
     #: After eps_end, one more stage with the products <= 0 from the relaxed solution; it turns
     #: the sqrt(eps) of degenerate pairs into ~0 and is dropped (previous point kept) if it fails.
     polish: bool = True
+    #: IPOPT iterations allowed to each stage before eps_end's (None: IPOPT's max_iter). A stage
+    #: that uses them up ends as failed and the next, tighter stage starts from its iterate, as
+    #: after any failed stage; eps_end's stage and the polish always get the full max_iter.
+    #: An intermediate stage only has to bring the iterate near the next relaxation's solution,
+    #: so a jammed one (tiny steps at mu ~ 1e-11) need not run to max_iter (docs/reformulations.md).
+    stage_iter_limit: int | None = Field(None, gt=0)
 
     @model_validator(mode="after")
     def _ordered(self) -> "Schedule":

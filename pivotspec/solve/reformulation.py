@@ -82,12 +82,9 @@ def _is_constant(expr: Any) -> bool:
     return not hasattr(expr, "is_potentially_variable") or not expr.is_potentially_variable()
 
 
-def record_pairs(model: pe.Block) -> list[Pair]:
-    """Every active complementarity pair of ``model``, in a deterministic order."""
-    return [
-        Pair(data.name, split_side(data._args[0]), split_side(data._args[1]))
-        for data in _complementarity_data(model)
-    ]
+def record_pairs(datas: list) -> list[Pair]:
+    """The pairs of complementarity components ``datas`` (``_complementarity_data`` of a model)."""
+    return [Pair(data.name, split_side(data._args[0]), split_side(data._args[1])) for data in datas]
 
 
 def _complementarity_data(model: pe.Block) -> list:
@@ -127,15 +124,16 @@ class MPECReformulation:
 
     def __init__(self, model: pe.Block, in_place: bool = False):
         self.original = model
-        self.pairs = record_pairs(model)
+        orig_cc = _complementarity_data(model)  # once: a sorted walk of the whole model
+        self.pairs = record_pairs(orig_cc)
         self.user_rows = self._datas(pe.Constraint, model)
         self.user_vars = self._datas(pe.Var, model)
-        orig_cc = _complementarity_data(model)
         self.clone = model if in_place else model.clone()
-        clone_cc = _complementarity_data(self.clone)
+        clone_cc = orig_cc if in_place else _complementarity_data(self.clone)
         # clone() preserves component order, so zipping identical structures is exact.
         self._var_map = [] if in_place else list(zip(self._datas(pe.Var, self.clone), self.user_vars))
-        self._con_map = {id(c): o for c, o in zip(self._datas(pe.Constraint, self.clone), self.user_rows)}
+        clone_rows = self.user_rows if in_place else self._datas(pe.Constraint, self.clone)
+        self._con_map = {id(c): o for c, o in zip(clone_rows, self.user_rows)}
         pe.TransformationFactory("mpec.simple_nonlinear").apply_to(self.clone)
         self.product_rows: list[ConstraintData] = []
         for clone_data, orig_data in zip(clone_cc, orig_cc):

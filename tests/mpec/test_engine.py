@@ -179,6 +179,20 @@ def test_profiles_load_and_validate(tmp_path):
         load_profile("no-such-profile")
 
 
+def test_stage_iteration_limit_caps_the_stages_before_eps_end():
+    """`schedule.stage_iter_limit`: every stage before eps_end's stops at the limit as a failed
+    stage and the next starts from its iterate; eps_end's stage and the polish get IPOPT's max_iter."""
+    from mpec_problems import contact_mpec
+
+    free = solve_mpec(contact_mpec(30), "default")
+    capped = solve_mpec(contact_mpec(30), "default", schedule={"stage_iter_limit": 3})
+    assert all(h.iterations > 3 for h in free.history)  # so that the limit binds at every stage
+    *early, last, polish = capped.history
+    assert [(h.iterations, h.return_status, h.outcome) for h in early] == [(3, "Stage_Iteration_Limit (3)", "failed")] * 9
+    assert last.eps == 1e-10 and last.iterations > 3 and polish.eps == 0.0 and polish.iterations > 3
+    assert capped.status == "optimal", capped.message
+
+
 def test_time_limit_status():
     from mpec_problems import contact_mpec
 
