@@ -7,10 +7,11 @@ description: default homotopy with adaptive barrier and exact bounds, for pivoti
 backend: auto
 prefer_ampl: false
 strategy: homotopy
-# an intermediate stage gets 100 iterations: most need 5-40, and one that has not converged by
-# then is jammed (tiny steps at mu ~ 1e-11) and would run to max_iter; the next stage reaches
-# the same optimum from its iterate (docs/reformulations.md)
-schedule: {eps_start: 1.0e-1, eps_factor: 1.0e-1, eps_end: 1.0e-10, polish: true, stage_iter_limit: 100}
+# an intermediate stage gets 250 iterations: the converging ones of the shipped specs need at
+# most 211, and a jammed one (tiny steps at mu ~ 1e-11) would run to max_iter; the next stage
+# starts from its iterate. 100 cut converging stages too and sent kkt plans to worse optima
+# (docs/reformulations.md)
+schedule: {eps_start: 1.0e-1, eps_factor: 1.0e-1, eps_end: 1.0e-10, polish: true, stage_iter_limit: 250}
 ipopt:
   print_level: 0
   sb: "yes"
