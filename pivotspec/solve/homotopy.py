@@ -20,14 +20,16 @@ Kept = list[tuple[StageRecord, object]]  # (successful stage, engine snapshot of
 
 
 def run_stages(
-    engine, stages: list[float], time_limit: float, polish: bool = False, stage_iter_limit: int | None = None
+    engine, stages: list[float], time_limit: float, polish: bool = False,
+    stage_iter_limit: int | None = None, polish_iter_limit: int | None = None,
 ) -> tuple[list[StageRecord], Outcome, Kept]:
     """Run ``engine.run_stage`` for every eps; return the history, the final outcome and the
     snapshots of the successful stages.
 
     With ``polish`` the last stage is optional: if it does not succeed, the engine goes back to
     the previous stage's point and that stage's outcome stands. ``stage_iter_limit`` caps the
-    IPOPT iterations of every stage before the eps_end stage (``Schedule.stage_iter_limit``).
+    IPOPT iterations of every stage before the eps_end stage, ``polish_iter_limit`` those of the
+    polish (``Schedule``).
 
     A stage that merely fails (iteration limit, restoration failure) does not stop the homotopy:
     the next, tighter stage starts from its iterate, and the last stage's outcome decides.
@@ -43,7 +45,7 @@ def run_stages(
             return history, "time_limit", kept
         log.info("IPOPT stage %d/%d: eps=%g", i + 1, len(stages), eps)
         if polish and i == len(stages) - 1 and history:
-            return history, _polish(engine, eps, history, kept), kept
+            return history, _polish(engine, eps, history, kept, polish_iter_limit), kept
         record = engine.run_stage(eps, stage_iter_limit if i < last_eps else None)
         history.append(record)
         if record.outcome == "success":
@@ -56,13 +58,13 @@ def run_stages(
     return history, outcome, kept
 
 
-def _polish(engine, eps: float, history: list[StageRecord], kept: Kept) -> Outcome:
-    """Try the final stage; keep the previous point unless it succeeds."""
+def _polish(engine, eps: float, history: list[StageRecord], kept: Kept, iter_limit: int | None = None) -> Outcome:
+    """Try the final stage (in at most ``iter_limit`` iterations); keep the previous point unless it succeeds."""
     previous = history[-1].outcome
     if previous != "success":
         return previous
     state = engine.snapshot()
-    record = engine.run_stage(eps)
+    record = engine.run_stage(eps, iter_limit)
     history.append(record)
     if record.outcome != "success":
         engine.restore(state)

@@ -97,7 +97,8 @@ def solve_mpec(
 
     start = time.perf_counter()
     polish = prof.strategy == "homotopy" and prof.schedule.polish and len(stages) > 1
-    history, outcome, kept = run_stages(built.engine, stages, prof.time_limit, polish=polish, stage_iter_limit=prof.schedule.stage_iter_limit)
+    history, outcome, kept = run_stages(built.engine, stages, prof.time_limit, polish=polish,
+                                     stage_iter_limit=prof.schedule.stage_iter_limit, polish_iter_limit=prof.schedule.polish_iter_limit)
     solve_time = time.perf_counter() - start
 
     cert = _load_and_certify(built.engine, reform, model, prof)

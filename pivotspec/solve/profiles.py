@@ -39,6 +39,9 @@ class Schedule(BaseModel):
     #: An intermediate stage only has to bring the iterate near the next relaxation's solution,
     #: so a jammed one (tiny steps at mu ~ 1e-11) need not run to max_iter (docs/reformulations.md).
     stage_iter_limit: int | None = Field(None, gt=0)
+    #: IPOPT iterations allowed to the polish (None: max_iter). It starts from a solved point and
+    #: only has to close the degenerate pairs; one that uses them up is dropped, as a failed one is.
+    polish_iter_limit: int | None = Field(None, gt=0)
 
     @model_validator(mode="after")
     def _ordered(self) -> "Schedule":

@@ -11,7 +11,9 @@ strategy: homotopy
 # most 211, and a jammed one (tiny steps at mu ~ 1e-11) would run to max_iter; the next stage
 # starts from its iterate. 100 cut converging stages too and sent kkt plans to worse optima
 # (docs/reformulations.md)
-schedule: {eps_start: 1.0e-1, eps_factor: 1.0e-1, eps_end: 1.0e-10, polish: true, stage_iter_limit: 250}
+# the polish gets 500: it starts from a solved point, and the shipped ones converge in 24-319;
+# gear2-bilevel-com's wandered 1111 iterations (20 s) to a point 8.6e-8 worse than its start
+schedule: {eps_start: 1.0e-1, eps_factor: 1.0e-1, eps_end: 1.0e-10, polish: true, stage_iter_limit: 250, polish_iter_limit: 500}
 ipopt:
   print_level: 0
   sb: "yes"

@@ -193,6 +193,18 @@ def test_stage_iteration_limit_caps_the_stages_before_eps_end():
     assert capped.status == "optimal", capped.message
 
 
+def test_polish_iteration_limit_drops_a_long_polish():
+    """`schedule.polish_iter_limit`: a polish that uses it up is dropped, and the eps_end point stands."""
+    from mpec_problems import contact_mpec
+
+    result = solve_mpec(contact_mpec(30), "default", schedule={"polish_iter_limit": 3})
+    *_, last, polish = result.history
+    assert (polish.eps, polish.iterations, polish.outcome) == (0.0, 3, "failed")
+    assert polish.return_status == "Stage_Iteration_Limit (3) (polish dropped)"
+    assert last.eps == 1e-10 and last.outcome == "success" and last.iterations > 3  # only the polish is capped
+    assert result.status == "optimal" and result.final_relaxation == 1e-10, result.message
+
+
 def test_time_limit_status():
     from mpec_problems import contact_mpec
 
