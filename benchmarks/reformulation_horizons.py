@@ -3,9 +3,11 @@
     .venv/bin/python benchmarks/reformulation_horizons.py                 # print the table (~25 min)
     .venv/bin/python benchmarks/reformulation_horizons.py --horizons 120  # one horizon
     .venv/bin/python benchmarks/reformulation_horizons.py --jobs 1        # one solve at a time
+    .venv/bin/python benchmarks/reformulation_horizons.py --schedule '{"stage_iter_limit": 250, "polish_iter_limit": null}'
 
 Compared against: the same spec with `robustness: {reformulation: kkt}`, the paper's KKT form
-(eq. 16), solved with the same profile (the spec's, `pivoting`). Each cell is one in-process
+(eq. 16), solved with the same profile (the spec's, `pivoting`, its schedule overridden by
+`--schedule`: the table in docs/reformulations.md was made with the line above). Each cell is one in-process
 `pivotspec.api.solve_spec` in a fresh child process (imports excluded), `--jobs` children at a
 time; the spec is the shipped one extended with `task: {horizon: N}` (every dependent default
 follows). Printed per cell: status, IPOPT iterations, wall of the solve, the iterations of the
@@ -28,13 +30,13 @@ ROOT = Path(__file__).resolve().parents[1]
 SPECS = [ROOT / "specs" / f"{o}-bilevel-{k}.yaml" for o in ("gear1", "gear2", "peg1", "peg2") for k in ("mass", "com")]
 
 
-def solve(path: Path, horizon: int, reformulation: str) -> dict:
+def solve(path: Path, horizon: int, reformulation: str, schedule: str) -> dict:
     """One solve in a child process (`--child`); its record, or the crash."""
     fd, name = tempfile.mkstemp(suffix=".yaml", prefix=f"{path.stem}-{horizon}-")
     with os.fdopen(fd, "w") as fh:
         fh.write(f"pivotspec: 1\nextends: {path}\ntask: {{horizon: {horizon}}}\nrobustness: {{reformulation: {reformulation}}}\n")
     try:
-        proc = subprocess.run([sys.executable, __file__, "--child", name], capture_output=True, text=True, cwd=ROOT)
+        proc = subprocess.run([sys.executable, __file__, "--child", name, schedule], capture_output=True, text=True, cwd=ROOT)
     finally:
         os.unlink(name)
     if proc.returncode != 0:
@@ -42,26 +44,28 @@ def solve(path: Path, horizon: int, reformulation: str) -> dict:
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def child(name: str) -> dict:
+def child(name: str, schedule: str) -> dict:
     import time
 
     from pivotspec.api import solve_spec
+    from pivotspec.solve import load_profile
     from pivotspec.spec import load_spec
 
     spec = load_spec(name)
+    profile = load_profile(spec.solver, schedule=json.loads(schedule))
     start = time.perf_counter()
-    plan = solve_spec(spec).plan
+    plan = solve_spec(spec, profile).plan
     return {
         "status": plan.status, "wall": time.perf_counter() - start, "iterations": plan.solver["iterations"],
         "objective": plan.mpec.get("objective"), "stages": [h["iterations"] for h in plan.solver["stages"][-1]["history"]],
     }  # fmt: skip
 
 
-def main(horizons: list[int], jobs: int) -> int:
+def main(horizons: list[int], jobs: int, schedule: str) -> int:
     cells = [(path, n, reform) for n in horizons for path in SPECS for reform in ("aligned", "kkt")]
     with ThreadPoolExecutor(jobs) as pool:
-        results = dict(zip(cells, pool.map(lambda c: solve(*c), cells)))
-    print(f"aligned against kkt (the default), same profile; {jobs} solve(s) at a time on {os.cpu_count()} cores; times in s\n")
+        results = dict(zip(cells, pool.map(lambda c: solve(*c, schedule), cells)))
+    print(f"aligned against kkt (the default), same profile, schedule overrides {schedule}; {jobs} solve(s) at a time on {os.cpu_count()} cores; times in s\n")
     print("| spec | N | aligned | it | s | bilevel stages | kkt | it | s | bilevel stages | objective, aligned vs kkt (relative) |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     failed = 0
@@ -79,11 +83,12 @@ def main(horizons: list[int], jobs: int) -> int:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) == 3 and sys.argv[1] == "--child":
-        print(json.dumps(child(sys.argv[2])))
+    if len(sys.argv) == 4 and sys.argv[1] == "--child":
+        print(json.dumps(child(sys.argv[2], sys.argv[3])))
         sys.exit(0)
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--horizons", type=int, nargs="+", default=[30, 120, 240])
     ap.add_argument("--jobs", type=int, default=2, help="solves at a time (default 2: the times then share the cores)")
+    ap.add_argument("--schedule", default="{}", help="JSON overrides of the profile's schedule, e.g. stage_iter_limit")
     args = ap.parse_args()
-    sys.exit(main(args.horizons, args.jobs))
+    sys.exit(main(args.horizons, args.jobs, args.schedule))

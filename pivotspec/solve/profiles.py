@@ -35,9 +35,9 @@ class Schedule(BaseModel):
     polish: bool = True
     #: IPOPT iterations allowed to each stage before eps_end's (None: IPOPT's max_iter). A stage
     #: that uses them up ends as failed and the next, tighter stage starts from its iterate, as
-    #: after any failed stage; eps_end's stage and the polish always get the full max_iter.
-    #: An intermediate stage only has to bring the iterate near the next relaxation's solution,
-    #: so a jammed one (tiny steps at mu ~ 1e-11) need not run to max_iter (docs/reformulations.md).
+    #: after any failed stage; eps_end's stage always gets the full max_iter.
+    #: It cuts jammed stages (tiny steps at mu ~ 1e-11 until max_iter), but also slow converging
+    #: ones, which changes the homotopy's path: no shipped profile sets it (docs/reformulations.md).
     stage_iter_limit: int | None = Field(None, gt=0)
     #: IPOPT iterations allowed to the polish (None: max_iter). It starts from a solved point and
     #: only has to close the degenerate pairs; one that uses them up is dropped, as a failed one is.

@@ -7,13 +7,11 @@ description: pivoting profile, best of 8 deterministic starts (benchmark plan an
 backend: auto
 prefer_ampl: false
 strategy: homotopy
-# an intermediate stage gets 250 iterations: the converging ones of the shipped specs need at
-# most 211, and a jammed one (tiny steps at mu ~ 1e-11) would run to max_iter; the next stage
-# starts from its iterate. 100 cut converging stages too and sent kkt plans to worse optima
-# (docs/reformulations.md)
-# the polish gets 500: it starts from a solved point, and the shipped ones converge in 24-319;
-# gear2-bilevel-com's wandered 1111 iterations (20 s) to a point 8.6e-8 worse than its start
-schedule: {eps_start: 1.0e-1, eps_factor: 1.0e-1, eps_end: 1.0e-10, polish: true, stage_iter_limit: 250, polish_iter_limit: 500}
+# the polish gets 500 IPOPT iterations: it starts from a solved point, and the shipped ones converge
+# in 24-319; gear2-bilevel-com's wandered 1111 (20 s) to a point 8.6e-8 worse than its start.
+# No stage_iter_limit: cutting intermediate stages changes the homotopy's path, and sent the
+# execution-ready peg-1 mass plan to an optimum 29 % worse (docs/reformulations.md)
+schedule: {eps_start: 1.0e-1, eps_factor: 1.0e-1, eps_end: 1.0e-10, polish: true, polish_iter_limit: 500}
 ipopt:
   print_level: 0
   sb: "yes"
