@@ -22,9 +22,10 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+
+from solve_bench import spec_variant  # benchmarks/ is on sys.path when a script in it runs
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = [ROOT / "specs" / f"{o}-bilevel-{k}.yaml" for o in ("gear1", "gear2", "peg1", "peg2") for k in ("mass", "com")]
@@ -32,13 +33,11 @@ SPECS = [ROOT / "specs" / f"{o}-bilevel-{k}.yaml" for o in ("gear1", "gear2", "p
 
 def solve(path: Path, horizon: int, reformulation: str, schedule: str) -> dict:
     """One solve in a child process (`--child`); its record, or the crash."""
-    fd, name = tempfile.mkstemp(suffix=".yaml", prefix=f"{path.stem}-{horizon}-")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(f"pivotspec: 1\nextends: {path}\ntask: {{horizon: {horizon}}}\nrobustness: {{reformulation: {reformulation}}}\n")
+    variant = spec_variant(path, horizon=horizon, reformulation=reformulation)
     try:
-        proc = subprocess.run([sys.executable, __file__, "--child", name, schedule], capture_output=True, text=True, cwd=ROOT)
+        proc = subprocess.run([sys.executable, __file__, "--child", str(variant), schedule], capture_output=True, text=True, cwd=ROOT)
     finally:
-        os.unlink(name)
+        variant.unlink()
     if proc.returncode != 0:
         return {"status": f"crashed: {proc.stderr.strip().splitlines()[-1:]}"}
     return json.loads(proc.stdout.strip().splitlines()[-1])

@@ -37,7 +37,7 @@ PIVOTSPEC = str(Path(sys.executable).with_name("pivotspec"))
 BASELINE = ROOT / "benchmarks" / "opti_baseline.py"
 
 
-def _variant(path: Path, horizon: int | None = None, reformulation: str | None = None) -> Path:
+def spec_variant(path: Path, horizon: int | None = None, reformulation: str | None = None) -> Path:
     """A spec file that extends `path` with another horizon or reformulation (every dependent default
     follows), written next to the temporary outputs."""
     lines = ["pivotspec: 1", f"extends: {path.resolve()}"]
@@ -186,7 +186,7 @@ def reformulations(specs: list[Path]) -> list[str]:
         cells = [path.stem]
         primary = ("eps_plus", "eps_minus") if path.stem.endswith("mass") else ("r_plus", "r_minus")
         for reform in ("kkt", "aligned"):
-            variant = _variant(path, reformulation=reform)
+            variant = spec_variant(path, reformulation=reform)
             r = child(variant, 1).get("runs", [{}])[0]
             variant.unlink()
             worst = r.get("worst", {})
@@ -204,7 +204,7 @@ def horizons(ns: tuple[int, ...]) -> list[str]:
     for n in ns:
         cells = [n]
         for reform in (None, "aligned"):
-            variant = _variant(path, horizon=n, reformulation=reform)
+            variant = spec_variant(path, horizon=n, reformulation=reform)
             r = child(variant, 1).get("runs", [{}])[0]
             variant.unlink()
             cells += [r.get("status", "crashed"), fmt(r.get("iterations")), fmt(r.get("compile")), fmt(r.get("ipopt")), fmt(r.get("wall"))]
@@ -217,7 +217,7 @@ def warm(repeats: int) -> list[str]:
     """A batch worker's view: the same spec solved again in a warm process."""
     rows = []
     for reform in (None, "aligned"):
-        variant = _variant(ROOT / "specs" / f"{TARGET}.yaml", reformulation=reform)
+        variant = spec_variant(ROOT / "specs" / f"{TARGET}.yaml", reformulation=reform)
         runs = child(variant, repeats).get("runs", [])[1:]  # the first solve pays the imports' first calls
         variant.unlink()
         cs = _median([{"v": r["compile"] + r["solve"]} for r in runs], "v")

@@ -71,7 +71,7 @@ def one_blas_thread() -> int | None:
     (gear-1 bilevel-mass whole process 4.56-4.80 s with 1 thread, 4.67-4.69 s with 2; the same
     iterations on gear-1 bilevel-com and gear-2 bilevel-mass), except that gear-2 bilevel-com, whose
     path is the most sensitive to rounding, took 1703 iterations (28 s) where it took 1530 (14 s);
-    most of them in one jammed homotopy stage, which `Schedule.stage_iter_limit` now cuts (554).
+    1111 of them in a polish that wandered, which `Schedule.polish_iter_limit` now drops (1077).
     """
     # the wheel holds copies (.so, .so.0, .so.0.3), not links: take the one already loaded
     for path in sorted(Path(ca.__file__).parent.glob("libcasadi-tp-openblas.so*")):

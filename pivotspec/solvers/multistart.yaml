@@ -7,10 +7,7 @@ description: pivoting profile, best of 8 deterministic starts (benchmark plan an
 backend: auto
 prefer_ampl: false
 strategy: homotopy
-# the polish gets 500 IPOPT iterations: it starts from a solved point, and the shipped ones converge
-# in 24-319; gear2-bilevel-com's wandered 1111 (20 s) to a point 8.6e-8 worse than its start.
-# No stage_iter_limit: cutting intermediate stages changes the homotopy's path, and sent the
-# execution-ready peg-1 mass plan to an optimum 29 % worse (docs/reformulations.md)
+# the schedule of pivoting.yaml, whose comment says why a polish limit and no stage limit
 schedule: {eps_start: 1.0e-1, eps_factor: 1.0e-1, eps_end: 1.0e-10, polish: true, polish_iter_limit: 500}
 ipopt:
   print_level: 0
