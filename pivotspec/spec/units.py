@@ -9,8 +9,12 @@ from __future__ import annotations
 
 import math
 import re
+import shutil
 import sys
+import tempfile
+import uuid
 from functools import lru_cache
+from pathlib import Path
 from typing import Annotated
 
 from pydantic import BeforeValidator, Field
@@ -37,14 +41,44 @@ def _import_pint():
 
 @lru_cache(maxsize=1)
 def _registry():
-    pint = _import_pint()  # imported lazily: building the registry costs a few hundred ms
+    """pint's registry, its parsed definitions cached on disk: 0.07 s instead of 0.3 s per process.
 
-    # the parsed definitions are cached on disk (pint's cache_folder): 0.07 s instead of 0.3 s per
-    # process; without a writable cache folder pint parses them as before
+    pint writes its cache files in place, so a process that reads them while another writes (a
+    batch's workers, the test suite's) got a truncated pickle: `EOFError` in 2 of 36 processes
+    started together on an empty cache. Hence a cache folder of our own that appears whole, by
+    one rename of a folder built aside, and is only ever read; anything wrong with it, or no
+    writable cache, and the definitions are parsed as without a cache (and a bad folder is
+    removed, for the next process to build anew).
+    """
+    pint = _import_pint()  # imported lazily: building the registry costs a few hundred ms
+    import platformdirs  # pint's own dependency, which it uses for its cache folder
+
+    root = platformdirs.user_cache_path("pivotspec", appauthor=False)
+    folder = root / f"pint-{pint.__version__}"
     try:
-        return pint.UnitRegistry(cache_folder=":auto:")
-    except OSError:
+        if folder.is_dir():
+            return pint.UnitRegistry(cache_folder=folder)
+        root.mkdir(parents=True, exist_ok=True)
+        build = Path(tempfile.mkdtemp(prefix=".building-", dir=root))
+        registry = pint.UnitRegistry(cache_folder=build)
+        try:
+            build.rename(folder)
+        except OSError:  # another process renamed its folder first: the same content
+            shutil.rmtree(build, ignore_errors=True)
+        return registry
+    except Exception:  # unreadable cache (pint raises EOFError, UnpicklingError, ...) or no cache
+        _discard(folder)
         return pint.UnitRegistry()
+
+
+def _discard(folder: Path) -> None:
+    """Remove a cache folder: renamed aside first, so that no process reads it half removed."""
+    aside = folder.with_name(f".discarded-{uuid.uuid4().hex}")
+    try:
+        folder.rename(aside)
+    except OSError:  # gone already, or never made
+        return
+    shutil.rmtree(aside, ignore_errors=True)
 
 
 # dimension name -> (pint dimensionality, SI unit, an example users can copy)
