@@ -35,12 +35,14 @@ class CompiledMPEC:
     def solver_overrides(self) -> dict:
         """Solver-profile overrides this formulation needs (`solve_mpec(**overrides)`).
 
-        `aligned` skips the homotopy's polish stage (products <= 0): the polish exists for
-        degenerate pairs, such as the KKT form's w_j _|_ slack_j, and the aligned form's only pairs
-        are the finger's (5). Measured on gear1-bilevel-mass: the polish took 678 of 840 iterations,
-        and the eps = 1e-10 point certifies with the same worst cases (docs/reformulations.md).
+        A bilevel problem (17), in either reformulation, skips the homotopy's polish stage
+        (products <= 0): its eps = 1e-10 point certifies, pairs within 1e-5 included (issue 15).
+        The polish cost up to 60 % of the IPOPT time of a shipped kkt plan, gave up on 3 of 12
+        (gear1-bilevel-mass after 129 iterations, gear2-bilevel-com at its 500-iteration limit), and
+        where it finished it moved the objective by at most 6e-10 (docs/mpec-engine.md). The
+        benchmark plan (13) keeps it: it is cheap there, and the bilevel stage starts from that plan.
         """
-        if self.robust is not None and self.problem.reformulation == "aligned":
+        if self.robust is not None:
             return {"schedule": {"polish": False}}
         return {}
 

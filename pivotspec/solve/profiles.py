@@ -32,6 +32,7 @@ class Schedule(BaseModel):
     eps_end: float = Field(1e-10, gt=0)
     #: After eps_end, one more stage with the products <= 0 from the relaxed solution; it turns
     #: the sqrt(eps) of degenerate pairs into ~0 and is dropped (previous point kept) if it fails.
+    #: pivotspec's bilevel stage skips it whatever this says (CompiledMPEC.solver_overrides).
     polish: bool = True
     #: IPOPT iterations allowed to each stage before eps_end's (None: IPOPT's max_iter). A stage
     #: that uses them up ends as failed and the next, tighter stage starts from its iterate, as

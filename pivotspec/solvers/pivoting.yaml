@@ -9,6 +9,7 @@ prefer_ampl: false
 strategy: homotopy
 # the polish gets 500 IPOPT iterations: it starts from a solved point, and the shipped ones converge
 # in 24-319; gear2-bilevel-com's wandered 1111 (20 s) to a point 8.6e-8 worse than its start.
+# Only the benchmark stage polishes: the bilevel stage skips it (docs/mpec-engine.md).
 # No stage_iter_limit: cutting intermediate stages changes the homotopy's path, and sent the
 # execution-ready peg-1 mass plan to an optimum 29 % worse (docs/reformulations.md)
 schedule: {eps_start: 1.0e-1, eps_factor: 1.0e-1, eps_end: 1.0e-10, polish: true, polish_iter_limit: 500}

@@ -16,6 +16,7 @@ from check_support import ROOT, solve_all
 
 from pivotspec.check import Certificate
 from pivotspec.model import Plan
+from pivotspec.solve import load_profile
 
 MASSES_G = range(100, 301, 10)
 BASES = ("gear1-benchmark", "gear1-bilevel-mass")
@@ -43,12 +44,14 @@ def test_mass_sweep_every_plan_certified(sweep):
 
 
 def test_200_g_keeps_the_last_certified_stage(sweep):
-    """The issue's case: the eps = 1e-10 stage fails (Restoration_Failed); the plan is the 1e-9
-    stage's certified point, marked by its final relaxation, with a real margin (about 0.63 N)."""
+    """The issue's case, where the eps = 1e-10 stage once failed (Restoration_Failed): the plan is
+    certified, with a real margin (about 0.63 N); if a stage failed, the plan is the point of the
+    last certified stage, marked by its final relaxation and named in the message."""
     plan, cert = sweep["gear1-bilevel-mass-200g"]
     assert plan.status == "optimal" and cert.verdict == "certified"
     bilevel = plan.solver["stages"][-1]
+    eps_end = load_profile(bilevel["profile"]).schedule.eps_end
     assert bilevel["final_relaxation"] is not None
-    if bilevel["final_relaxation"] > 0:  # a later stage failed: the message says which one was kept
-        assert "kept the certified point of the stage at eps=" in plan.message
+    kept = "kept the certified point of the stage at eps=" in plan.message
+    assert kept == (bilevel["final_relaxation"] > eps_end), plan.message
     assert plan.margins.worst["eps_plus"].value > 0.5

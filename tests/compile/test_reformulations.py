@@ -30,8 +30,11 @@ def test_aligned_reaches_the_kkt_optimum(solved, stem):
     assert kkt.problem.reformulation == "kkt" and kkt.plan.status == "optimal"
     assert aligned.problem.reformulation == "aligned" and aligned.plan.status == "optimal", aligned.plan.message
     bilevel = aligned.plan.solver["stages"][-1]
-    # the aligned form's only pairs are the finger's: no polish stage (CompiledMPEC.solver_overrides)
+    # a bilevel stage, of either form, has no polish stage (CompiledMPEC.solver_overrides); the
+    # benchmark stage it starts from keeps its polish
     assert bilevel["history"][-1]["eps"] > 0 and bilevel["iterations"] < 600, bilevel["history"]
+    benchmark, kkt_bilevel = kkt.plan.solver["stages"]
+    assert kkt_bilevel["history"][-1]["eps"] > 0 and benchmark["history"][-1]["eps"] == 0.0
     unit = UNIT[kkt.problem.uncertainty]
     first, second = (aligned.plan.margins.worst[n].value for n in PRIMARY[kkt.problem.uncertainty])
     kkt_first, kkt_second = (kkt.plan.margins.worst[n].value for n in PRIMARY[kkt.problem.uncertainty])

@@ -88,7 +88,8 @@ TAMPER = {  # name of the executability check -> how a hand edit violates its li
     "execution.finger_cone_usage": lambda p, k: p.knots.f_tP.__setitem__(k, 0.8 * p.knots.f_nP[k]),
     "execution.edge_distance": lambda p, k: p.knots.p_y.__setitem__(k, 0.001),
     "execution.slide_rate": lambda p, k: p.intervals.p_dot_plus.__setitem__(k, 0.05),
-    "execution.force_rate": lambda p, k: p.knots.f_nP.__setitem__(k + 1, p.knots.f_nP[k] + 5.0),
+    # every knot after k raised: only interval k's rate changes (a single knot would change two)
+    "execution.force_rate": lambda p, k: p.knots.f_nP.__setitem__(slice(k + 1, None), [f + 5.0 for f in p.knots.f_nP[k + 1:]]),
     "execution.omega_rate": lambda p, k: p.intervals.omega.__setitem__(k, p.intervals.omega[k - 1] + 0.5),
 }
 RESIDUAL = {  # the table row of eq. (13) that the same edit violates (None: a bound or no row)

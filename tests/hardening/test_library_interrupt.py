@@ -10,13 +10,15 @@ import time
 
 from hardening_support import ROOT
 
-SCRIPT = f"""
+# the main spec at N = 240, whose bilevel stages are long enough (0.3-1 s each) to signal into
+SPEC = f"pivotspec: 1\nextends: {(ROOT / 'specs/gear1-bilevel-mass.yaml').as_posix()}\ntask: {{horizon: 240}}\n"
+SCRIPT = """
 import logging, sys
 logging.basicConfig(level=logging.INFO, format="%(message)s")
 from pivotspec.api import solve_spec
 from pivotspec.spec import load_spec
 try:
-    solved = solve_spec(load_spec({str(ROOT / "specs/gear1-bilevel-mass.yaml")!r}))
+    solved = solve_spec(load_spec(sys.argv[1]))
 except KeyboardInterrupt:
     print("KeyboardInterrupt", file=sys.stderr, flush=True)
     sys.exit(42)
@@ -28,16 +30,18 @@ def _default_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def test_ctrl_c_in_ipopt_raises_keyboard_interrupt():
+def test_ctrl_c_in_ipopt_raises_keyboard_interrupt(tmp_path):
+    spec = tmp_path / "long.yaml"
+    spec.write_text(SPEC)
     # started as a terminal starts it, with SIGINT at its default: a suite run as a background job
     # (a CI runner, `make test &`) ignores SIGINT, the child would inherit that and rightly ignore Ctrl-C
-    proc = subprocess.Popen([sys.executable, "-c", SCRIPT], cwd=ROOT, stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint)
+    proc = subprocess.Popen([sys.executable, "-c", SCRIPT, str(spec)], cwd=ROOT, stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint)
     seen, lines = 0, []
-    while seen < 2 and (line := proc.stderr.readline()):
+    while seen < 1 and (line := proc.stderr.readline()):
         lines.append(line)
-        # the second one: the bilevel solve's last stage (eps = 0), its longest IPOPT call (about 1 s),
-        # so the signal lands inside IPOPT however loaded the machine is
-        seen += "IPOPT stage 11/11: eps=0" in line
+        # the bilevel solve's first stage (the benchmark solve has 11 stages, the bilevel 10 without
+        # a polish): 0.8 s in IPOPT, so the signal lands inside IPOPT however loaded the machine is
+        seen += "IPOPT stage 1/10: eps=0.1" in line
     time.sleep(0.05)  # into the stage's IPOPT call (the marker is logged just before it)
     proc.send_signal(signal.SIGINT)
     lines.append(proc.stderr.read())
