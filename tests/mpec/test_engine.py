@@ -205,6 +205,20 @@ def test_polish_iteration_limit_drops_a_long_polish():
     assert result.status == "optimal" and result.final_relaxation == 1e-10, result.message
 
 
+def test_a_failed_last_stage_keeps_the_last_certified_point():
+    """No good plan is lost to a later stage (docs/mpec-engine.md): IPOPT's max_iter (80) cuts the
+    eps_end stage (1e-11), and the plan is the point of the newest stage that certifies (1e-10,
+    `optimal`), its eps the final relaxation and named in the message. 68-83 all end so."""
+    from mpec_problems import contact_mpec
+
+    result = solve_mpec(contact_mpec(30), "default", schedule={"polish": False, "eps_end": 1e-11}, ipopt={"max_iter": 80})
+    last = result.history[-1]
+    assert (last.eps, last.iterations, last.outcome) == (1e-11, 80, "failed")
+    assert result.status == "optimal" and result.final_relaxation == pytest.approx(1e-10), result.message
+    assert result.message.endswith("kept the certified point of the stage at eps=1e-10"), result.message
+    assert result.residuals.ok and result.residuals.max_complementarity <= 1e-5  # of the point kept
+
+
 def test_time_limit_status():
     from mpec_problems import contact_mpec
 
