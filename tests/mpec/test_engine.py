@@ -208,7 +208,8 @@ def test_polish_iteration_limit_drops_a_long_polish():
 def test_a_failed_last_stage_keeps_the_last_certified_point():
     """No good plan is lost to a later stage (docs/mpec-engine.md): IPOPT's max_iter (80) cuts the
     eps_end stage (1e-11), and the plan is the point of the newest stage that certifies (1e-10,
-    `optimal`), its eps the final relaxation and named in the message. 68-83 all end so."""
+    `optimal`), its eps the final relaxation and named in the message (max_iter 68 to 83 in steps
+    of 3 all end so)."""
     from mpec_problems import contact_mpec
 
     result = solve_mpec(contact_mpec(30), "default", schedule={"polish": False, "eps_end": 1e-11}, ipopt={"max_iter": 80})
