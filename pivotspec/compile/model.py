@@ -37,9 +37,10 @@ class CompiledMPEC:
 
         A bilevel problem (17), in either reformulation, skips the homotopy's polish stage
         (products <= 0): its eps = 1e-10 point certifies, pairs within 1e-5 included (issue 15).
-        The polish cost up to 60 % of the IPOPT time of a shipped kkt plan, gave up on 3 of 12
-        (gear1-bilevel-mass after 129 iterations, gear2-bilevel-com at its 500-iteration limit), and
-        where it finished it moved the objective by at most 6e-10 (docs/mpec-engine.md). The
+        The polish cost up to 60 % of the IPOPT time of a shipped kkt plan, gave up on 3 of the 18
+        shipped and execution-ready plans (gear1-bilevel-mass after 129 iterations, gear2-bilevel-com
+        and exec/peg1-bilevel-com at its 500-iteration limit), and where it finished it moved the
+        objective by at most 5.6e-10 (docs/mpec-engine.md). The
         benchmark plan (13) keeps it: it is cheap there, and the bilevel stage starts from that plan.
         """
         if self.robust is not None:

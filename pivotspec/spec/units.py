@@ -41,34 +41,39 @@ def _import_pint():
 
 @lru_cache(maxsize=1)
 def _registry():
-    """pint's registry, its parsed definitions cached on disk: 0.07 s instead of 0.3 s per process.
+    """pint's registry, its parsed definitions cached on disk: 0.02 s instead of 0.32 s per process.
 
-    pint writes its cache files in place, so a process that reads them while another writes (a
-    batch's workers, the test suite's) got a truncated pickle: `EOFError` in 2 of 36 processes
-    started together on an empty cache. Hence a cache folder of our own that appears whole, by
-    one rename of a folder built aside, and is only ever read; anything wrong with it, or no
-    writable cache, and the definitions are parsed as without a cache (and a bad folder is
-    removed, for the next process to build anew).
+    pint writes its cache files in place, so a process that reads them while another writes
+    (processes started together, such as the test suite's workers) got a truncated pickle:
+    `EOFError` in 2 of 36 processes started together on an empty cache. Hence a cache folder of
+    our own that appears whole, by one rename of a folder built aside, and is only ever read.
     """
     pint = _import_pint()  # imported lazily: building the registry costs a few hundred ms
     import platformdirs  # pint's own dependency, which it uses for its cache folder
 
     root = platformdirs.user_cache_path("pivotspec", appauthor=False)
     folder = root / f"pint-{pint.__version__}"
-    try:
-        if folder.is_dir():
+    if folder.is_dir():
+        try:
             return pint.UnitRegistry(cache_folder=folder)
+        except Exception:  # unreadable (pint raises EOFError, UnpicklingError, ...): parse without
+            _discard(folder)  # and let the next process build it anew
+            return pint.UnitRegistry()
+    try:
         root.mkdir(parents=True, exist_ok=True)
         build = Path(tempfile.mkdtemp(prefix=".building-", dir=root))
-        registry = pint.UnitRegistry(cache_folder=build)
-        try:
-            build.rename(folder)
-        except OSError:  # another process renamed its folder first: the same content
-            shutil.rmtree(build, ignore_errors=True)
-        return registry
-    except Exception:  # unreadable cache (pint raises EOFError, UnpicklingError, ...) or no cache
-        _discard(folder)
+    except OSError:  # no writable cache: parse without
         return pint.UnitRegistry()
+    try:
+        registry = pint.UnitRegistry(cache_folder=build)
+    except OSError:  # the cache could not be written (a full disk): parse without
+        shutil.rmtree(build, ignore_errors=True)
+        return pint.UnitRegistry()
+    try:
+        build.rename(folder)
+    except OSError:  # another process renamed its folder first: the same content
+        shutil.rmtree(build, ignore_errors=True)
+    return registry
 
 
 def _discard(folder: Path) -> None:
@@ -76,7 +81,7 @@ def _discard(folder: Path) -> None:
     aside = folder.with_name(f".discarded-{uuid.uuid4().hex}")
     try:
         folder.rename(aside)
-    except OSError:  # gone already, or never made
+    except OSError:  # gone already
         return
     shutil.rmtree(aside, ignore_errors=True)
 

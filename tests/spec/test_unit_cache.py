@@ -1,5 +1,6 @@
 """pint's on-disk definitions cache (`pivotspec.spec.units._registry`) under processes that start
-together on an empty cache, as a batch's workers do, and with a cache file that was cut short."""
+together on an empty cache, as parallel runs and the suite's workers do, and with a cache file
+that was cut short."""
 
 from __future__ import annotations
 
