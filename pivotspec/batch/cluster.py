@@ -15,7 +15,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 from .variants import BatchInputError
-from .worker import THREAD_LIMITS
+from .worker import LOCAL_WORKER, THREAD_LIMITS
 
 CONNECT_TIMEOUT = 5.0  # s to reach a --scheduler and to see its first worker
 
@@ -48,7 +48,7 @@ def batch_client(workers: int | None = None, scheduler: str | None = None, dashb
         finally:
             client.close()
         return
-    environ = {**dask.config.get("distributed.nanny.pre-spawn-environ"), **THREAD_LIMITS}
+    environ = {**dask.config.get("distributed.nanny.pre-spawn-environ"), **THREAD_LIMITS, LOCAL_WORKER: "1"}
     config = {
         "distributed.nanny.pre-spawn-environ": environ,
         "distributed.scheduler.worker-saturation": 1.0,

@@ -10,6 +10,7 @@ A solver process that dies (a crash, the OOM killer) gives a `killed` row the sa
 from __future__ import annotations
 
 import json
+import logging
 import os
 import select
 import signal
@@ -29,6 +30,7 @@ THREAD_LIMITS = {
     "NUMEXPR_NUM_THREADS": "1",
     "PIVOTSPEC_START_WORKERS": "1",  # a multi-start profile's starts run one after the other (pivotspec.solve.multistart)
 }
+LOCAL_WORKER = "PIVOTSPEC_LOCAL_WORKER"  # set for the workers of the driver's own LocalCluster
 READY_LIMIT = 120.0  # s for a new solver process to import pivotspec's solver stack
 
 
@@ -119,10 +121,25 @@ class SolverProcess:
 _solver: SolverProcess | None = None
 
 
+class _DriverGone(logging.Filter):
+    """Drops a local worker's "Failed to communicate with scheduler during heartbeat" record (an ERROR
+    with a traceback). A local cluster's scheduler lives in the driver, so its heartbeats fail only as
+    the driver ends (Ctrl-C, SIGTERM), which the driver reports itself; a worker still heartbeating
+    while the scheduler closed printed a traceback under the driver's "interrupted" line."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        lost = record.exc_info is not None and issubclass(record.exc_info[0], OSError)
+        return not (lost and str(record.msg).startswith("Failed to communicate with scheduler"))
+
+
 def dask_setup(worker) -> None:
     """Dask preload hook (`--preload pivotspec.batch.worker`): start the worker's solver process as
-    the worker starts, so its imports overlap the cluster's start instead of delaying the first spec."""
+    the worker starts, so its imports overlap the cluster's start instead of delaying the first spec.
+    On the driver's own cluster (LOCAL_WORKER set), also keep the driver's ending out of the log; a
+    worker of an existing cluster keeps reporting a scheduler it cannot reach."""
     global _solver
+    if os.environ.get(LOCAL_WORKER):
+        logging.getLogger("distributed.worker").addFilter(_DriverGone())
     _solver = SolverProcess()
 
 
