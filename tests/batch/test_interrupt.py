@@ -1,4 +1,5 @@
-"""Interrupting the driver: SIGKILL part-way then rerun, and SIGINT (Ctrl-C) part-way then rerun.
+"""Interrupting the driver: SIGKILL part-way then rerun, and SIGINT part-way then rerun, sent to the
+driver alone or, as Ctrl-C at a terminal does, to every process of its group.
 
 Every variant ends with exactly one complete, certified run; those completed before the
 interruption are not recomputed (their files' timestamps are unchanged); no process of the
@@ -7,8 +8,10 @@ interrupted batch survives it; no temporary directory is left behind.
 
 from __future__ import annotations
 
+import os
 import signal
 
+import pytest
 from batch_support import PEGS, batch, complete_runs, descendants, leftovers, start_batch, stop_session, summary, wait_for, wait_gone
 
 
@@ -16,13 +19,17 @@ def _stamps(folder):
     return {d.name: [(f.name, f.stat().st_mtime_ns) for f in sorted(d.iterdir())] for d in complete_runs(folder)}
 
 
-def _interrupt(out, sig, after: int):
-    """Start the peg batch, send `sig` to the driver once `after` runs are complete; return (process, stamps)."""
+def _interrupt(out, sig, after: int, group: bool = False):
+    """Start the peg batch, send `sig` to the driver (`group`: to its whole process group) once `after`
+    runs are complete; return (exit code, stdout, stderr)."""
     proc = start_batch(*PEGS, "--out", out, "--workers", 2)
     try:
         wait_for(lambda: len(complete_runs(out)) >= after, 300, f"{after} complete runs")
         family = descendants(proc.pid)
-        proc.send_signal(sig)
+        if group:
+            os.killpg(proc.pid, sig)  # the batch's own session: the driver's pid is its group's id
+        else:
+            proc.send_signal(sig)
         stdout, stderr = proc.communicate(timeout=120)
         assert wait_gone(family, 60) == [], "processes of the interrupted batch still running"
     finally:
@@ -53,11 +60,12 @@ def test_sigkill_of_the_driver_then_rerun(tmp_path):
     _finish(out, before)
 
 
-def test_sigint_writes_the_summary_so_far_then_rerun(tmp_path):
+@pytest.mark.parametrize("group", [False, True], ids=["driver", "process group"])
+def test_sigint_writes_the_summary_so_far_then_rerun(tmp_path, group):
     out = tmp_path / "batch"
-    code, stdout, stderr = _interrupt(out, signal.SIGINT, after=1)
+    code, stdout, stderr = _interrupt(out, signal.SIGINT, after=1, group=group)
     assert code == 130, stdout + stderr
-    assert "interrupted" in stderr and "Traceback" not in stderr
+    assert "interrupted" in stderr and "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
     rows = summary(out)[1]["rows"]
     assert any(r["status"] == "not_run" for r in rows)
     done = {r["run"] for r in rows if r["verdict"] == "certified"}
