@@ -128,7 +128,7 @@ class _DriverGone(logging.Filter):
     while the scheduler closed printed a traceback under the driver's "interrupted" line."""
 
     def filter(self, record: logging.LogRecord) -> bool:
-        lost = record.exc_info is not None and issubclass(record.exc_info[0], OSError)
+        lost = bool(record.exc_info) and isinstance(record.exc_info[1], OSError)  # a connection lost
         return not (lost and str(record.msg).startswith("Failed to communicate with scheduler"))
 
 
