@@ -49,7 +49,7 @@ def _registry():
     our own that appears whole, by one rename of a folder built aside, and is only ever read.
     """
     pint = _import_pint()  # imported lazily: building the registry costs a few hundred ms
-    import platformdirs  # pint's own dependency, which it uses for its cache folder
+    import platformdirs  # a declared dependency; pint uses it for its own cache folder too
 
     root = platformdirs.user_cache_path("pivotspec", appauthor=False)
     folder = root / f"pint-{pint.__version__}"
