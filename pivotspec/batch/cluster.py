@@ -5,14 +5,23 @@ which the nanny applies before it spawns the worker process (a limit set inside 
 too late: the libraries size their pools at import). Each worker then runs one task at a time
 (`worker-saturation` 1.0), so the longest-first order of the submissions holds, and starts its
 solver process as it starts (`pivotspec.batch.worker` as a preload).
+
+Only the driver handles Ctrl-C. At a terminal it reaches every process of the group, and a local
+worker stopped by it printed a KeyboardInterrupt traceback (while it starts, one from its imports),
+so the local workers are born with SIGINT blocked: threads, and processes forked from them, inherit
+the signal mask of the thread that starts them, and the cluster's threads start while the driver's
+main thread blocks SIGINT (`_sigint_held`). The driver itself still gets it: at once through its
+other threads, or as the block ends.
 """
 
 from __future__ import annotations
 
 import logging
+import signal
 import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
+from multiprocessing import resource_tracker
 
 from .variants import BatchInputError
 from .worker import LOCAL_WORKER, THREAD_LIMITS
@@ -54,15 +63,30 @@ def batch_client(workers: int | None = None, scheduler: str | None = None, dashb
         "distributed.scheduler.worker-saturation": 1.0,
         "distributed.worker.preload": ["pivotspec.batch.worker"],  # each worker starts its solver process at once
     }
-    with dask.config.set(config), warnings.catch_warnings():
-        # without a dashboard the scheduler still serves its health routes: on any free port, quietly
-        warnings.filterwarnings("ignore", message="Port .* is already in use", category=UserWarning)
-        cluster = LocalCluster(
-            n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
-            dashboard_address=":8787" if dashboard else None, silence_logs=logging.ERROR,
-        )  # fmt: skip
+    cluster = None
     try:
+        with _sigint_held(), dask.config.set(config), warnings.catch_warnings():
+            # without a dashboard the scheduler still serves its health routes: on any free port, quietly
+            warnings.filterwarnings("ignore", message="Port .* is already in use", category=UserWarning)
+            cluster = LocalCluster(
+                n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
+                dashboard_address=":8787" if dashboard else None, silence_logs=logging.ERROR,
+            )  # fmt: skip
         with Client(cluster, set_as_default=False) as client:
             yield client
     finally:
-        cluster.close()
+        if cluster is not None:
+            cluster.close()
+
+
+@contextmanager
+def _sigint_held() -> Iterator[None]:
+    """SIGINT blocked in this thread for the duration, so that the threads started meanwhile (and
+    the processes they start) are born with it blocked; a SIGINT held back arrives as it ends."""
+    # multiprocessing's resource tracker unblocks SIGINT in the thread that starts it: start it first
+    resource_tracker.ensure_running()
+    unblocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, unblocked)

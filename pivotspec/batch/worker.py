@@ -135,13 +135,10 @@ class _DriverGone(logging.Filter):
 def dask_setup(worker) -> None:
     """Dask preload hook (`--preload pivotspec.batch.worker`): start the worker's solver process as
     the worker starts, so its imports overlap the cluster's start instead of delaying the first spec.
-    On the driver's own cluster (LOCAL_WORKER set), leave Ctrl-C and the driver's ending to the
-    driver: Ctrl-C at a terminal reaches every process of the group, and a worker stopped by it
-    printed a KeyboardInterrupt traceback, while the driver closes the cluster anyway. A worker of
-    an existing cluster keeps both: Ctrl-C stops it, and it reports a scheduler it cannot reach."""
+    On the driver's own cluster (LOCAL_WORKER set), also keep the driver's ending out of the log; a
+    worker of an existing cluster keeps reporting a scheduler it cannot reach."""
     global _solver
     if os.environ.get(LOCAL_WORKER):
-        signal.signal(signal.SIGINT, signal.SIG_IGN)  # the preload runs in the worker's main thread
         logging.getLogger("distributed.worker").addFilter(_DriverGone())
     _solver = SolverProcess()
 

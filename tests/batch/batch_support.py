@@ -75,9 +75,14 @@ def _cmdline(proc: psutil.Process) -> str:
         return ""
 
 
+def running(pid: int, command: str) -> list[psutil.Process]:
+    """The live processes under the driver `pid` whose command line contains `command`."""
+    return [p for p in descendants(pid) if command in _cmdline(p) and p.status() != psutil.STATUS_ZOMBIE]
+
+
 def solver_processes(pid: int) -> list[psutil.Process]:
     """The live solver processes under the driver `pid`."""
-    return [p for p in descendants(pid) if "pivotspec.batch.solver" in _cmdline(p) and p.status() != psutil.STATUS_ZOMBIE]
+    return running(pid, "pivotspec.batch.solver")
 
 
 def busy(proc: psutil.Process, window: float = 0.5) -> bool:

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import os
 import signal
+import time
 
 import pytest
-from batch_support import PEGS, batch, complete_runs, descendants, leftovers, start_batch, stop_session, summary, wait_for, wait_gone
+from batch_support import PEGS, batch, complete_runs, descendants, leftovers, running, start_batch, stop_session, summary, wait_for, wait_gone
 
 
 def _stamps(folder):
@@ -73,3 +74,20 @@ def test_sigint_writes_the_summary_so_far_then_rerun(tmp_path, group):
     assert done <= set(before) and len(done) >= 1
     assert leftovers(out) == []
     _finish(out, before)
+
+
+def test_ctrl_c_at_a_terminal_while_the_workers_start(tmp_path):
+    """SIGINT to the whole group as soon as a Dask worker process exists (it is still importing,
+    before any preload runs): the driver exits 130 with its message, no worker prints a traceback."""
+    proc = start_batch(*PEGS, "--out", tmp_path / "batch", "--workers", 2)
+    try:
+        wait_for(lambda: running(proc.pid, "multiprocessing.spawn"), 120, "a Dask worker process", poll=0.01)
+        time.sleep(0.2)  # into its imports (Python's own start-up takes a few tens of ms)
+        family = descendants(proc.pid)
+        os.killpg(proc.pid, signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=120)
+        assert wait_gone(family, 60) == [], "processes of the interrupted batch still running"
+    finally:
+        stop_session(proc)
+    assert proc.returncode == 130, stdout + stderr
+    assert "interrupted" in stderr and "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
