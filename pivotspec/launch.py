@@ -8,10 +8,12 @@ interrupted command: run directories and certificates are only renamed into plac
 
 from __future__ import annotations
 
+import atexit
 import logging
 import os
 import signal
 import sys
+import threading
 
 from pivotspec import interrupt
 
@@ -23,6 +25,30 @@ def _stopped(signum: int) -> None:
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(interrupt.Interrupted(signum).exit_code)
+
+
+def _finished(done: SystemExit) -> None:
+    """End a finished command at once, with its exit code: its files are in place, its output is
+    flushed and the exit handlers (logging's, multiprocessing's, Dask's) have run. What this
+    skips is the interpreter's teardown of Pyomo's, CasADi's and CVXPY's objects: 0.25-0.35 s
+    after the last line of a compile-solve (issue 15, docs/solve-benchmark.md). The normal exit
+    where that is not safe: a thread still running, or no exit-handler runner (not CPython)."""
+    run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)
+    others = [t for t in threading.enumerate() if t is not threading.main_thread() and not t.daemon]
+    if run_exit_handlers is None or others:
+        raise done
+    signal.pthread_sigmask(signal.SIG_BLOCK, set(interrupt.SIGNALS))  # done: a signal can stop nothing now
+    code = done.code
+    if code is not None and not isinstance(code, int):  # SystemExit("message"): as Python does it
+        sys.stderr.write(f"{code}\n")
+        code = 1
+    try:
+        sys.stdout.flush()
+    except OSError:  # a reader that went away (`| head`): nothing more can reach it
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    sys.stderr.flush()
+    run_exit_handlers()
+    os._exit(code or 0)
 
 
 def _logging() -> None:
@@ -42,8 +68,8 @@ def main() -> None:
             cli_main()
         except interrupt.Interrupted as exc:
             _stopped(exc.signum)
-        except SystemExit:
-            raise
+        except SystemExit as done:
+            _finished(done)
         except BaseException:
             if interrupt.received() is None:
                 raise
