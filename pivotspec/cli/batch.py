@@ -40,11 +40,18 @@ def batch_command(
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except BatchInterrupted as stop:
         out.print(summary_table(stop.result.rows, f"batch {stop.result.folder} (interrupted)"))
-        left = sum(r["status"] == "not_run" for r in stop.result.rows)
-        err.print(f"[bold red]interrupted[/]: {left} of {len(stop.result.rows)} variants not run; the same command finishes the batch")
+        err.print(f"[bold red]interrupted[/]: {interrupted_line(stop.result.rows)}")
         raise typer.Exit(EXIT_INTERRUPTED) from None
     out.print(summary_table(result.rows, f"batch {result.folder}"))
     reused = sum(bool(r.get("reused")) for r in result.rows)
     out.print(f"{result.certified} of {len(result.rows)} certified ({reused} reused); summary: {result.folder / 'summary.csv'}, summary.json")
     if not result.ok:
         raise typer.Exit(EXIT_FAILED)
+
+
+def interrupted_line(rows: list[dict]) -> str:
+    """What an interrupted batch says of its variants (the signal may come once the last one ran)."""
+    left = sum(r["status"] == "not_run" for r in rows)
+    if not left:
+        return f"all {len(rows)} variants had run; the summary is complete"
+    return f"{left} of {len(rows)} variants not run; the same command finishes the batch"

@@ -91,3 +91,12 @@ def test_ctrl_c_at_a_terminal_while_the_workers_start(tmp_path):
         stop_session(proc)
     assert proc.returncode == 130, stdout + stderr
     assert "interrupted" in stderr and "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
+
+
+def test_the_interrupted_line_counts_the_variants_not_run():
+    from pivotspec.cli.batch import interrupted_line
+
+    rows = [{"status": "optimal"}, {"status": "not_run"}, {"status": "timeout"}, {"status": "not_run"}]
+    assert interrupted_line(rows) == "2 of 4 variants not run; the same command finishes the batch"
+    # a signal after the last variant ran: nothing is left to finish (it said "0 of 2 variants not run")
+    assert interrupted_line(rows[:1] + rows[2:3]) == "all 2 variants had run; the summary is complete"
