@@ -9,6 +9,7 @@ interrupted command: run directories and certificates are only renamed into plac
 from __future__ import annotations
 
 import atexit
+import errno
 import logging
 import os
 import signal
@@ -25,6 +26,20 @@ def _stopped(signum: int) -> None:
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(interrupt.Interrupted(signum).exit_code)
+
+
+#: a write the system refuses for good: a full disk or quota (`> /dev/full`), a file too large, a failed device
+_CANNOT_WRITE = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EIO}
+
+
+def _cannot_write(exc: OSError) -> None:
+    """Say so in one line and exit 1 (the temporaries are already removed, as for a signal)."""
+    try:
+        sys.stderr.write(f"pivotspec: cannot write: {exc.strerror} (errno {exc.errno})\n")
+        sys.stderr.flush()
+    except OSError:  # stderr is the full disk too: the exit code has to say it
+        pass
+    os._exit(1)
 
 
 def _finished(done: SystemExit) -> None:
@@ -44,9 +59,11 @@ def _finished(done: SystemExit) -> None:
         code = 1
     try:
         sys.stdout.flush()
-    except OSError:  # a reader that went away (`| head`): nothing more can reach it
+        sys.stderr.flush()
+    except BrokenPipeError:  # a reader that went away (`| head`): nothing more can reach it
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-    sys.stderr.flush()
+    except OSError as exc:
+        _cannot_write(exc)
     run_exit_handlers()
     os._exit(code or 0)
 
@@ -70,6 +87,12 @@ def main() -> None:
             _stopped(exc.signum)
         except SystemExit as done:
             _finished(done)
+        except OSError as exc:
+            if interrupt.received() is not None:
+                _stopped(interrupt.received())
+            if exc.errno not in _CANNOT_WRITE:
+                raise
+            _cannot_write(exc)
         except BaseException:
             if interrupt.received() is None:
                 raise

@@ -1,13 +1,16 @@
 """A finished command ends without the interpreter's teardown (pivotspec/launch.py `_finished`), and
-still exits as Python would: its exit code, its whole output, its exit handlers, its threads."""
+still exits as Python would: its exit code, its whole output, its exit handlers, its threads; output
+the system refuses (a full disk) is one line and exit 1, not a traceback."""
 
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 
-from hardening_support import ROOT, run_cli
+import pytest
+from hardening_support import PIVOTSPEC, ROOT, run_cli
 
 from pivotspec.spec.schema import json_schema
 
@@ -47,3 +50,12 @@ def test_a_running_thread_is_waited_for(tmp_path):
     result = _launch(tmp_path, prelude, "validate", "specs/no-such-spec.yaml")
     assert result.returncode == 2, result.stderr
     assert mark.read_text() == "done"  # the normal exit, which joins the thread, not the fast one
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full (Linux)")
+@pytest.mark.parametrize("args", [("--help",), ("schema",), ("validate", "specs/gear1-benchmark.yaml")])
+def test_output_to_a_full_disk_is_one_line_and_exit_1(args):
+    with open("/dev/full", "w") as full:  # every write fails with ENOSPC, as on a full disk
+        result = subprocess.run([*PIVOTSPEC, *args], cwd=ROOT, stdout=full, stderr=subprocess.PIPE, text=True, timeout=120)
+    assert result.returncode == 1
+    assert result.stderr == "pivotspec: cannot write: No space left on device (errno 28)\n"  # it was a traceback
