@@ -4,6 +4,8 @@ The handler is installed before the command line (and whatever it imports) is lo
 SIGINT or SIGTERM at any moment, start-up included, ends the command with exit code 130 or 143
 and a one-line message instead of a traceback (pivotspec/interrupt.py). Nothing is written by an
 interrupted command: run directories and certificates are only renamed into place when complete.
+A finished command ends as soon as its output is flushed and its exit handlers ran (`_finished`),
+and output the system refuses (a full disk) is one line, not a traceback (`_cannot_write`).
 """
 
 from __future__ import annotations
@@ -57,13 +59,13 @@ def _finished(done: SystemExit) -> None:
     if code is not None and not isinstance(code, int):  # SystemExit("message"): as Python does it
         sys.stderr.write(f"{code}\n")
         code = 1
-    try:
-        sys.stdout.flush()
-        sys.stderr.flush()
-    except BrokenPipeError:  # a reader that went away (`| head`): nothing more can reach it
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-    except OSError as exc:
-        _cannot_write(exc)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except BrokenPipeError:  # a reader that went away (`| head`): nothing more can reach it
+            os.dup2(os.open(os.devnull, os.O_WRONLY), stream.fileno())
+        except OSError as exc:
+            _cannot_write(exc)
     run_exit_handlers()
     os._exit(code or 0)
 
