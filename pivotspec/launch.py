@@ -89,13 +89,9 @@ def main() -> None:
             _stopped(exc.signum)
         except SystemExit as done:
             _finished(done)
-        except OSError as exc:
+        except BaseException as exc:
             if interrupt.received() is not None:
-                _stopped(interrupt.received())
-            if exc.errno not in _CANNOT_WRITE:
-                raise
-            _cannot_write(exc)
-        except BaseException:
-            if interrupt.received() is None:
-                raise
-            _stopped(interrupt.received())  # a native library turned the signal into its own error
+                _stopped(interrupt.received())  # a native library turned the signal into its own error
+            if isinstance(exc, OSError) and exc.errno in _CANNOT_WRITE:
+                _cannot_write(exc)
+            raise

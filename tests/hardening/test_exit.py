@@ -15,7 +15,7 @@ from hardening_support import PIVOTSPEC, ROOT, run_cli
 from pivotspec.spec.schema import json_schema
 
 
-def _launch(tmp_path, prelude: str, *args: str) -> subprocess.CompletedProcess:
+def _launch(prelude: str, *args: str) -> subprocess.CompletedProcess:
     """`pivotspec ARGS` through `pivotspec.launch.main`, after `prelude` ran in the same process."""
     code = f"import sys\n{prelude}\nsys.argv = ['pivotspec', *{list(args)!r}]\nfrom pivotspec.launch import main\nmain()\n"
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
@@ -29,14 +29,14 @@ def test_exit_codes_are_the_commands():
 
 
 def test_a_large_output_is_whole_through_a_pipe():
-    result = run_cli("schema")  # about 30 kB through a pipe: all of it flushed before the exit
+    result = run_cli("schema")  # 37 kB through a pipe: all of it flushed before the exit
     assert result.returncode == 0
     assert json.loads(result.stdout) == json_schema()
 
 
 def test_exit_handlers_run(tmp_path):
     mark = tmp_path / "atexit"
-    result = _launch(tmp_path, f"import atexit, pathlib\natexit.register(pathlib.Path({str(mark)!r}).write_text, 'ran')", "validate", "specs/gear1-benchmark.yaml")
+    result = _launch(f"import atexit, pathlib\natexit.register(pathlib.Path({str(mark)!r}).write_text, 'ran')", "validate", "specs/gear1-benchmark.yaml")
     assert result.returncode == 0, result.stderr
     assert mark.read_text() == "ran"
 
@@ -47,7 +47,7 @@ def test_a_running_thread_is_waited_for(tmp_path):
         "import pathlib, threading, time\n"
         f"threading.Thread(target=lambda: (time.sleep(1.0), pathlib.Path({str(mark)!r}).write_text('done'))).start()"
     )
-    result = _launch(tmp_path, prelude, "validate", "specs/no-such-spec.yaml")
+    result = _launch(prelude, "validate", "specs/no-such-spec.yaml")
     assert result.returncode == 2, result.stderr
     assert mark.read_text() == "done"  # the normal exit, which joins the thread, not the fast one
 
