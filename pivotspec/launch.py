@@ -5,7 +5,9 @@ SIGINT or SIGTERM at any moment, start-up included, ends the command with exit c
 and a one-line message instead of a traceback (pivotspec/interrupt.py). Nothing is written by an
 interrupted command: run directories and certificates are only renamed into place when complete.
 A finished command ends as soon as its output is flushed and its exit handlers ran (`_finished`),
-and output the system refuses (a full disk) is one line, not a traceback (`_cannot_write`).
+and output the system refuses (a full disk) is one line, not a traceback (`_cannot_write`). A
+reader that goes away (`| head`) drops the rest of the output and changes nothing else: the command
+runs to its end and keeps its exit code (`_ReaderMayLeave`).
 """
 
 from __future__ import annotations
@@ -44,6 +46,38 @@ def _cannot_write(exc: OSError) -> None:
     os._exit(1)
 
 
+class _ReaderMayLeave:
+    """sys.stdout or sys.stderr, where a reader that went away (`| head -1`) gets nothing more and
+    the command goes on. Without it the first write after the reader left raised BrokenPipeError,
+    and Click ended the command with exit 1: a batch whose variants all certified, or `validate`
+    of a bad spec (2), said 1 under `set -o pipefail`."""
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except BrokenPipeError:
+            self._to_devnull()
+            return len(text)
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            self._to_devnull()
+
+    def _to_devnull(self) -> None:
+        """Point the descriptor at /dev/null: what is still buffered, and all that follows, goes there."""
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, self._stream.fileno())
+        os.close(null)
+
+    def __getattr__(self, name: str):
+        return getattr(self._stream, name)
+
+
 def _finished(done: SystemExit) -> None:
     """End a finished command at once, with its exit code: its files are in place, its output is
     flushed and the exit handlers (logging's, multiprocessing's, Dask's) have run. What this
@@ -62,8 +96,6 @@ def _finished(done: SystemExit) -> None:
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
-        except BrokenPipeError:  # a reader that went away (`| head`): nothing more can reach it
-            os.dup2(os.open(os.devnull, os.O_WRONLY), stream.fileno())
         except OSError as exc:
             _cannot_write(exc)
     run_exit_handlers()
@@ -79,6 +111,7 @@ def _logging() -> None:
 
 def main() -> None:
     """Run the command line under `interrupt.handling()`; a signal exits 128 + its number."""
+    sys.stdout, sys.stderr = _ReaderMayLeave(sys.stdout), _ReaderMayLeave(sys.stderr)
     _logging()
     with interrupt.handling():
         try:

@@ -1,11 +1,15 @@
-"""Issue 9 item 3: off a terminal, machine-readable output is exact and tables are never wrapped."""
+"""Issue 9 item 3: off a terminal, machine-readable output is exact and tables are never wrapped; a
+reader that goes away (`| head`) changes nothing but what it reads."""
 
 from __future__ import annotations
 
 import json
+import os
+import subprocess
 
+import pytest
 import yaml
-from hardening_support import run_cli, spec_over
+from hardening_support import PIVOTSPEC, ROOT, run_cli, spec_over
 
 from pivotspec.spec import load_spec, with_defaults
 from pivotspec.spec.schema import json_schema
@@ -38,3 +42,27 @@ def test_validate_table_keeps_names_whole(tmp_path):
     assert len(rows) == 2, result.stdout  # one line per spec: no row split over lines
     assert LONG_NAME in rows[0] and "gear1-bilevel-mass" in rows[1]
     assert "\x1b[" not in result.stdout
+
+
+def _to_a_gone_reader(*args: str, both: bool) -> subprocess.CompletedProcess:
+    """`pivotspec ARGS | true` at its worst: the pipe's reader is gone before the first write, so
+    every write fails (EPIPE). `both`: stderr into the same pipe (`2>&1 |`)."""
+    read, write = os.pipe()
+    os.close(read)
+    try:
+        return subprocess.run([*PIVOTSPEC, *args], cwd=ROOT, stdout=write, stderr=write if both else subprocess.PIPE, text=True, timeout=120)
+    finally:
+        os.close(write)
+
+
+@pytest.mark.parametrize("spec, code", [("specs/gear1-benchmark.yaml", 0), ("specs/no-such-spec.yaml", 2)])
+def test_a_gone_reader_keeps_the_exit_code(spec, code):
+    result = _to_a_gone_reader("validate", spec, both=True)
+    assert result.returncode == code  # Click made it 1: `set -o pipefail` reported a good spec as failed
+
+
+def test_a_gone_reader_does_not_stop_a_solve(tmp_path):
+    result = _to_a_gone_reader("compile-solve", "specs/peg1-benchmark.yaml", "--no-check", "--no-figures", "-o", str(tmp_path), both=False)
+    assert result.returncode == 0 and result.stderr == ""
+    (run,) = tmp_path.iterdir()
+    assert json.loads((run / "run.json").read_text())["status"] == "optimal"
