@@ -55,6 +55,18 @@ class _ReaderMayLeave:
     def __init__(self, stream):
         self._stream = stream
 
+    @classmethod
+    def around(cls, fd: int, stream):
+        """The stream of descriptor `fd`; one that was closed at the start (`>&-`, Python's None)
+        becomes /dev/null, as a reader gone at once, so that children inherit an open descriptor."""
+        if stream is None:
+            null = os.open(os.devnull, os.O_WRONLY)  # the lowest free descriptor: `fd` if it alone is closed
+            if null != fd:
+                os.dup2(null, fd)
+                os.close(null)
+            stream = open(fd, "w", closefd=False)
+        return cls(stream)
+
     def write(self, text: str) -> int:
         try:
             return self._stream.write(text)
@@ -111,7 +123,7 @@ def _logging() -> None:
 
 def main() -> None:
     """Run the command line under `interrupt.handling()`; a signal exits 128 + its number."""
-    sys.stdout, sys.stderr = _ReaderMayLeave(sys.stdout), _ReaderMayLeave(sys.stderr)
+    sys.stdout, sys.stderr = _ReaderMayLeave.around(1, sys.stdout), _ReaderMayLeave.around(2, sys.stderr)
     _logging()
     with interrupt.handling():
         try:

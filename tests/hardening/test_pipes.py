@@ -66,3 +66,12 @@ def test_a_gone_reader_does_not_stop_a_solve(tmp_path):
     assert result.returncode == 0 and result.stderr == ""
     (run,) = tmp_path.iterdir()
     assert json.loads((run / "run.json").read_text())["status"] == "optimal"
+
+
+@pytest.mark.parametrize("closed", [1, 2])
+@pytest.mark.parametrize("spec, code", [("specs/gear1-benchmark.yaml", 0), ("specs/no-such-spec.yaml", 2)])
+def test_a_closed_descriptor_is_a_gone_reader(closed, spec, code):
+    """`pivotspec validate SPEC >&-` (or `2>&-`): Python starts with no sys.stdout, which was a traceback and exit 1."""
+    result = subprocess.run([*PIVOTSPEC, "validate", spec], cwd=ROOT, capture_output=True, text=True, timeout=120, preexec_fn=lambda: os.close(closed))
+    assert result.returncode == code
+    assert "Traceback" not in result.stdout + result.stderr
