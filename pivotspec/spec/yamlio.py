@@ -2,7 +2,8 @@
 
 PyYAML's composer gives nodes with marks; we convert them ourselves so that duplicate keys are an
 error (not last-wins), alias expansion is bounded (no "billion laughs"), nesting depth is bounded
-before the recursive composer sees it, and every field path maps to its line and column.
+before the recursive composer sees it and again through aliases (which must not form a cycle), and
+every field path maps to its line and column.
 """
 
 from __future__ import annotations
@@ -89,6 +90,7 @@ class _Converter:
         self.loader = loader
         self.budget = MAX_NODES
         self.positions: dict[Path_, Position] = {}
+        self.open: set[int] = set()  # ids of the collection nodes being converted: the path's ancestors
 
     def pos(self, node) -> Position:
         return _mark_position(self.name, node.start_mark)
@@ -97,17 +99,27 @@ class _Converter:
         self.budget -= 1
         if self.budget < 0:  # blame the top-level entry whose aliases blew up
             raise _issue(self.positions.get(path[:1], self.pos(node)), "YAML aliases expand to too many nodes (alias bomb?); write the data out", path[:1])
-        if not isinstance(node, yaml.ScalarNode) and node.tag not in _PLAIN_TAGS:
+        if isinstance(node, yaml.ScalarNode):
+            return self.loader.construct_object(node, deep=True)
+        if node.tag not in _PLAIN_TAGS:
             raise _issue(self.pos(node), f"unsupported YAML tag {node.tag!r}; a spec holds plain data", path)
-        if isinstance(node, yaml.MappingNode):
-            return self._mapping(node, path)
-        if isinstance(node, yaml.SequenceNode):
-            items = []
-            for i, child in enumerate(node.value):
-                self.positions.setdefault(path + (i,), self.pos(child))
-                items.append(self.convert(child, path + (i,)))
-            return items
-        return self.loader.construct_object(node, deep=True)
+        # the prescan bounded the text's nesting; aliases can still nest deeper, or in a circle
+        if id(node) in self.open:
+            raise _issue(self.positions.get(path, self.pos(node)), "a YAML alias refers to a node that contains it (a cycle); write the data out", path)
+        if len(path) >= MAX_DEPTH:  # blamed on the top-level entry, as the alias bomb is
+            raise _issue(self.positions.get(path[:1], self.pos(node)), f"nesting deeper than {MAX_DEPTH} levels through YAML aliases; a spec is shallow", path[:1])
+        self.open.add(id(node))
+        try:
+            return self._mapping(node, path) if isinstance(node, yaml.MappingNode) else self._sequence(node, path)
+        finally:
+            self.open.discard(id(node))
+
+    def _sequence(self, node, path: Path_) -> list:
+        items = []
+        for i, child in enumerate(node.value):
+            self.positions.setdefault(path + (i,), self.pos(child))
+            items.append(self.convert(child, path + (i,)))
+        return items
 
     def _mapping(self, node, path: Path_) -> dict:
         if any(k.tag == "tag:yaml.org,2002:merge" for k, _ in node.value):

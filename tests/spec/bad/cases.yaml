@@ -15,6 +15,8 @@ tabs.yaml: {line: 4, message: "YAML syntax error"}
 duplicate-key.yaml: {line: 8, field: object.mass, message: "duplicate key 'mass' (first defined at line 6)"}
 deep-nesting.yaml: {line: 3, message: "nesting deeper than 32 levels"}
 alias-bomb.yaml: {line: 7, field: e, message: "too many nodes"}
+alias-cycle.yaml: {line: 5, field: object.inside, message: "refers to a node that contains it (a cycle)"}
+alias-deep.yaml: {line: 6, field: a3, message: "nesting deeper than 32 levels through YAML aliases"}
 extends-cycle-a.yaml: {line: 2, file: extends-cycle-b.yaml, field: extends, message: "'extends' cycle"}
 extends-missing.yaml: {line: 3, field: extends, message: "not found"}
 sweep-unknown-field.yaml: {line: 6, field: sweep.object.colour, message: "does not exist"}
