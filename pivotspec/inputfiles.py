@@ -1,4 +1,5 @@
-"""Bounded, typed reads of input files (specs and their bases, plan.json, solver profiles): a leaf.
+"""Bounded, typed reads of input files (specs and their bases, plan.json, certificates, replay
+trials, solver profiles): a leaf.
 
 An input file must be a regular file (not a directory, a device such as /dev/zero, a FIFO or a
 socket) and at most a fixed size; at most `cap` + 1 bytes are ever read, so a hostile or mistaken
@@ -7,9 +8,11 @@ path cannot make pivotspec allocate more memory than the cap, or block on a pipe
 
 from __future__ import annotations
 
+import json
 import os
 import stat
 from pathlib import Path
+from typing import Any
 
 #: what a non-regular file is called in messages
 _KINDS = (
@@ -60,3 +63,26 @@ def read_bytes_bounded(path: Path | str, cap: int, what: str = "file") -> bytes:
     if size > cap:
         raise InputFileError(f"file is larger than {cap} bytes, the limit for a {what}")
     return b"".join(chunks)
+
+
+def read_text_bounded(path: Path | str, cap: int, what: str = "file") -> str:
+    """The UTF-8 text of the regular file `path`, at most `cap` bytes (`read_bytes_bounded`)."""
+    try:
+        return read_bytes_bounded(path, cap, what).decode("utf-8")
+    except UnicodeDecodeError:
+        raise InputFileError(f"is not UTF-8 text; expected a {what}") from None
+
+
+def parse_json(text: str) -> Any:
+    """JSON text as data, or `InputFileError` naming the line and column of the defect."""
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputFileError(f"not valid JSON (truncated or hand-edited?): {exc.msg} at line {exc.lineno} column {exc.colno}") from None
+    except RecursionError:  # arrays or objects nested thousands deep: no file pivotspec writes
+        raise InputFileError("not valid JSON for pivotspec: nested too deeply to read") from None
+
+
+def read_json_bounded(path: Path | str, cap: int, what: str = "file") -> Any:
+    """The JSON data of the regular file `path`, at most `cap` bytes; `InputFileError` saying why not."""
+    return parse_json(read_text_bounded(path, cap, what))

@@ -24,7 +24,7 @@ from pathlib import Path
 import yaml
 
 from pivotspec import interrupt
-from pivotspec.inputfiles import InputFileError, read_bytes_bounded
+from pivotspec.inputfiles import InputFileError, read_json_bounded
 from pivotspec.outputfiles import umask_mode, write_text_atomic
 from pivotspec.spec import Spec, with_defaults
 
@@ -54,8 +54,8 @@ def run_status(solve_status: str, verdict: str | None) -> str:
 def _record(path: Path) -> dict:
     """run.json of a run directory ({} if there is none or it is unreadable)."""
     try:
-        data = json.loads(read_bytes_bounded(path / RUN_FILE, 1 << 20, "run.json"))
-    except (InputFileError, ValueError):
+        data = read_json_bounded(path / RUN_FILE, 1 << 20, RUN_FILE)
+    except InputFileError:
         return {}
     return data if isinstance(data, dict) else {}
 

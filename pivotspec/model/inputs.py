@@ -9,14 +9,14 @@ the certificate instead.
 
 from __future__ import annotations
 
-import json
 import math
+import os
 from pathlib import Path
 from typing import TypeVar
 
 from pydantic import BaseModel, ValidationError
 
-from pivotspec.inputfiles import InputFileError, read_bytes_bounded
+from pivotspec.inputfiles import InputFileError, parse_json, read_text_bounded
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
 
@@ -41,7 +41,7 @@ def plan_path(path: Path) -> Path:
     """The plan.json of a run directory, or the given file itself."""
     if path.is_dir():
         candidate = path / PLAN_FILE
-        if not candidate.is_file():
+        if not os.path.lexists(candidate):  # one that is not a regular file is refused by its read, by name
             raise PlanInputError(str(path), [f"run directory has no {PLAN_FILE}"])
         return candidate
     if not path.exists():
@@ -69,15 +69,13 @@ def read_model(path: Path, model: type[M]) -> M:
     """Parse and type-check a JSON file as the pydantic `model` (strict types: a number written as a
     string is an error); PlanInputError naming the file and every defect."""
     try:
-        text = read_bytes_bounded(path, MAX_PLAN_BYTES, path.name).decode("utf-8")
-    except (InputFileError, UnicodeDecodeError) as exc:
+        text = read_text_bounded(path, MAX_PLAN_BYTES, path.name)
+    except InputFileError as exc:
         raise PlanInputError(str(path), [f"cannot read: {exc}"]) from None
     try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise PlanInputError(
-            str(path), [f"not valid JSON (truncated or hand-edited?): {exc.msg} at line {exc.lineno} column {exc.colno}"]
-        ) from None
+        data = parse_json(text)
+    except InputFileError as exc:
+        raise PlanInputError(str(path), [str(exc)]) from None
     if not isinstance(data, dict):
         raise PlanInputError(str(path), [f"expected a JSON object, got {type(data).__name__}"])
     expected = model.model_fields["format"].default if "format" in model.model_fields else None

@@ -17,9 +17,8 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
-from pydantic import ValidationError
-
-from pivotspec.model import Plan
+from pivotspec.inputfiles import InputFileError, read_json_bounded
+from pivotspec.model import CERTIFICATE_FILE, MAX_PLAN_BYTES, PLAN_FILE, Plan, PlanInputError, read_plan
 
 from .profiles import ReplayProfile
 from .store import write_trial_files
@@ -46,28 +45,24 @@ class RunPlan:
 
 def load_run(run_dir: Path) -> RunPlan:
     """Read `plan.json` and `certificate.json` of a run directory; ReplayInputError if unusable."""
-    plan_file = run_dir / "plan.json"
+    plan_file = run_dir / PLAN_FILE
     if not run_dir.is_dir():
         raise ReplayInputError(f"{run_dir}: not a run directory (expected a folder holding plan.json)")
-    try:
-        text = plan_file.read_text()
-        plan = Plan.model_validate_json(text)
-    except OSError as exc:
-        raise ReplayInputError(f"{plan_file}: cannot read: {exc.strerror or exc}") from None
-    except ValidationError as exc:
-        first = exc.errors()[0]
-        where = ".".join(str(x) for x in first["loc"])
-        raise ReplayInputError(f"{plan_file}: not a pivotspec plan: {where}: {first['msg']}") from None
+    try:  # bounded and typed, as `pivotspec check` reads it: a FIFO or /dev/zero is an error, not a hang
+        plan = read_plan(plan_file)
+    except PlanInputError as exc:
+        more = f" (and {len(exc.problems) - 1} more)" if len(exc.problems) > 1 else ""
+        raise ReplayInputError(f"{plan_file}: not a pivotspec plan: {exc.problems[0]}{more}") from None
     if plan.status != "optimal":
         raise ReplayInputError(f"{plan_file}: the solve did not succeed (status {plan.status!r}); nothing to replay")
     verdict = None
     cert = run_dir / "certificate.json"
     if cert.exists():
         try:
-            verdict = json.loads(cert.read_text()).get("verdict")
-        except (OSError, ValueError, AttributeError) as exc:
+            verdict = read_json_bounded(cert, MAX_PLAN_BYTES, CERTIFICATE_FILE).get("verdict")
+        except (InputFileError, AttributeError) as exc:
             raise ReplayInputError(f"{cert}: cannot read the certificate: {exc}") from None
-    return RunPlan(run_dir, text, plan, verdict)
+    return RunPlan(run_dir, plan.model_dump_json(), plan, verdict)
 
 
 def record_path(record: Path | None, seed: int, n: int) -> str | None:

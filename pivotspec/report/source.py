@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import copy
 import json
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from pydantic import ValidationError
 
+from pivotspec.inputfiles import InputFileError, read_json_bounded
 from pivotspec.model import (
-    CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan, PlanInputError, Problem, load_plan, plan_problem, read_model, uncertainty_sets,
+    CERTIFICATE_FILE, MAX_PLAN_BYTES, PLAN_FILE, Certificate, Plan, PlanInputError, Problem, load_plan, plan_problem, read_model, uncertainty_sets,
 )
 from pivotspec.spec import Spec, with_defaults
 
@@ -60,7 +62,9 @@ class RunData:
 
 
 def is_run_dir(path: Path) -> bool:
-    return (path / PLAN_FILE).is_file()
+    """A folder with a plan.json; one that is not a regular file (a FIFO, a device, a dangling
+    link) is for `load_run` to refuse by name."""
+    return os.path.lexists(path / PLAN_FILE)
 
 
 def load_run(path: Path) -> RunData:
@@ -82,11 +86,9 @@ def load_run(path: Path) -> RunData:
 
 def _read_json(path: Path):
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ReportInputError(str(path), [f"cannot read: {exc}"]) from None
-    except json.JSONDecodeError as exc:
-        raise ReportInputError(str(path), [f"not valid JSON (truncated or hand-edited?): {exc.msg} at line {exc.lineno} column {exc.colno}"]) from None
+        return read_json_bounded(path, MAX_PLAN_BYTES, path.name)
+    except InputFileError as exc:
+        raise ReportInputError(str(path), [str(exc)]) from None
 
 
 def _read_trials(path: Path) -> dict | None:

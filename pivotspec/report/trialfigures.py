@@ -12,7 +12,6 @@ A trial without its series or frames is drawn as far as it goes; `notes` says wh
 from __future__ import annotations
 
 import io
-import json
 import math
 from dataclasses import dataclass, field
 
@@ -20,6 +19,8 @@ import numpy as np
 from PIL import Image
 
 from pivotspec import mechanics
+from pivotspec.inputfiles import read_json_bounded
+from pivotspec.model import MAX_PLAN_BYTES
 
 from .runfigures import CAP_STYLE, failed_note
 from .source import TRIALS_FILE, ReportInputError, RunData
@@ -75,9 +76,9 @@ def _series(run: RunData, record: dict, notes: list[str]) -> dict[str, np.ndarra
         return None
     path = run.path / str(name)
     try:
-        columns = json.loads(path.read_text(encoding="utf-8"))["columns"]
+        columns = read_json_bounded(path, MAX_PLAN_BYTES, "trial series")["columns"]
         arrays = {c: np.asarray(columns[c], dtype=float) for c in SERIES_COLUMNS}
-    except (OSError, UnicodeDecodeError, ValueError, KeyError, TypeError) as exc:
+    except (ValueError, KeyError, TypeError) as exc:  # InputFileError is a ValueError
         notes.append(f"{path}: cannot read the trial's time series ({type(exc).__name__}: {exc}): no measured-against-planned figure")
         return None
     if len({a.shape for a in arrays.values()}) != 1 or arrays["t"].ndim != 1 or not arrays["t"].size:

@@ -71,3 +71,24 @@ def test_check_reads_plans_bounded(tmp_path):
 def test_profile_that_is_a_device():
     result = run_cli("compile-solve", str(ROOT / "specs/gear1-benchmark.yaml"), "--profile", "/dev/zero", preexec_fn=_limit_memory)
     assert result.returncode == 2 and "character device" in result.stderr, result.stderr
+
+
+@pytest.mark.parametrize("command", ["replay", "report"])
+@pytest.mark.parametrize("kind", ["fifo", "dev-zero", "deep-json"])
+def test_run_directories_are_read_bounded(tmp_path, command, kind):
+    """`replay` read plan.json whole, unbounded: a FIFO hung it, /dev/zero was a MemoryError; and
+    JSON nested 100000 deep was a RecursionError traceback from `report`."""
+    run = tmp_path / "run"
+    run.mkdir()
+    plan = run / "plan.json"
+    if kind == "fifo":
+        os.mkfifo(plan)
+    elif kind == "dev-zero":
+        plan.symlink_to("/dev/zero")
+    else:
+        plan.write_text("[" * 100_000 + "]" * 100_000)
+    result = run_cli(command, str(run), preexec_fn=_limit_memory, timeout=60)
+    assert result.returncode == 2, result.stderr
+    expected = {"fifo": "is a FIFO (named pipe)", "dev-zero": "is a character device", "deep-json": "nested too deeply"}[kind]
+    assert f"{plan}: " in result.stderr and expected in result.stderr, result.stderr
+    assert "Traceback" not in result.stderr
