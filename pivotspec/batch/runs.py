@@ -7,13 +7,11 @@ with each other) and reuses it only if all of that holds. Only `pivotspec.model`
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from pydantic import ValidationError
-
-from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan
+from pivotspec.inputfiles import InputFileError, read_json_bounded, read_text_bounded
+from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan, PlanInputError, read_model
 from pivotspec.rundir import RUN_FILE, SPEC_FILE, spec_yaml
 from pivotspec.spec import Spec
 
@@ -39,12 +37,12 @@ class RunFiles:
 
 def read_run(path: Path, spec: Spec) -> RunFiles:
     """Parse a run directory of `spec` and check that its files belong together; raise InvalidRun."""
-    try:
-        record = json.loads((path / RUN_FILE).read_text())
-        written = (path / SPEC_FILE).read_text()
-        plan = Plan.model_validate_json((path / PLAN_FILE).read_text(), strict=True)
-        certificate = Certificate.model_validate_json((path / CERTIFICATE_FILE).read_text())
-    except (OSError, ValueError, ValidationError) as exc:
+    try:  # bounded reads: a FIFO or a device in the folder is an invalid run, not a hang
+        record = read_json_bounded(path / RUN_FILE, 1 << 20, RUN_FILE)
+        written = read_text_bounded(path / SPEC_FILE, 1 << 20, SPEC_FILE)
+        plan = read_model(path / PLAN_FILE, Plan)
+        certificate = read_model(path / CERTIFICATE_FILE, Certificate)
+    except (InputFileError, PlanInputError) as exc:
         raise InvalidRun(f"{path.name}: {exc}") from None
     if not isinstance(record, dict) or record.get("complete") is not True:
         raise InvalidRun(f"{path.name}: {RUN_FILE} does not mark the run complete")
