@@ -10,7 +10,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from .console import EXIT_BAD_INPUT, err, out
+from .console import EXIT_BAD_INPUT, err, out, print_spec_error
 
 MU_PAIRS = ("wall", "floor", "finger")
 
@@ -98,9 +98,8 @@ def replay_command(
     frames: Annotated[int, typer.Option("--frames", min=0, help="rendered frames per trial, in RUN_DIR/replay/ (0: none)")] = 6,  # = replay.trials.FRAMES (not imported for --help)
 ) -> None:
     """Replay a plan in PyBullet on a part whose true parameters may differ from the planned ones."""
-    from pydantic import ValidationError
-
     from pivotspec.replay import FINGERS, Perturbation, ReplayInputError, load_replay_profile, load_run, replay_run
+    from pivotspec.spec import SpecError
 
     if finger not in FINGERS:
         _fail(f"--finger: expected one of {', '.join(FINGERS)}, got {finger!r}")
@@ -110,9 +109,9 @@ def replay_command(
         pert = Perturbation(mass=mass, com=parse_com(true_com), mu=parse_mu(true_mu), mu_noise=mu_noise,
                             force_noise=parse_quantity(force_noise, "force", "--force-noise"))
         run = load_run(run_dir)
-    except ValidationError as exc:
-        first = exc.errors()[0]
-        _fail(f"replay profile {profile}: {'.'.join(str(x) for x in first['loc'])}: {first['msg']}")
+    except SpecError as exc:  # the replay profile, with the line and field of each problem
+        print_spec_error(exc)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
     except (ValueError, ReplayInputError) as exc:
         _fail(str(exc))
     if pert.mass is not None and not pert.mass > 0:

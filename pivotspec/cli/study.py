@@ -59,6 +59,9 @@ def mass_mismatch_command(
             raise ValueError(f"--fingers: expected some of {', '.join(FINGERS)}, got {fingers!r}")
         for name in cfg.profiles:
             load_replay_profile(name)
+    except SpecError as exc:  # a replay profile file, with its lines
+        print_spec_error(exc)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
     except (ValueError, ValidationError) as exc:
         err.print(f"[bold red]error[/] {escape(str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None

@@ -10,8 +10,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import yaml
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from pivotspec.spec import SpecError
+from pivotspec.spec.loader import validation_issues
+from pivotspec.spec.yamlio import read_yaml
 
 PROFILES = Path(__file__).resolve().parent / "profiles"
 
@@ -121,11 +124,10 @@ def load_replay_profile(name: str | Path = "default") -> ReplayProfile:
         path = PROFILES / f"{name}.yaml"
         if not path.exists():
             raise ValueError(f"no replay profile {str(name)!r} (shipped: {', '.join(profile_names())})")
+    # read as a spec is (bounded, no alias bombs): every problem is a SpecError with its line and field
+    doc = read_yaml(path, "replay profile", "a mapping of replay settings (engine, floating, iiwa, force_loop, judge, ...)")
+    doc.data.setdefault("name", path.stem)
     try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except (OSError, yaml.YAMLError) as exc:
-        raise ValueError(f"{path}: cannot read replay profile: {exc}") from None
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: a replay profile must be a mapping")
-    data.setdefault("name", path.stem)
-    return ReplayProfile.model_validate(data)
+        return ReplayProfile.model_validate(doc.data)
+    except ValidationError as exc:
+        raise SpecError(validation_issues(doc, exc, ReplayProfile)) from None

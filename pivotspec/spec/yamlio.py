@@ -139,16 +139,21 @@ class _Converter:
         return out
 
 
-def read_yaml(path: Path | str) -> Document:
-    """Read one YAML file into a `Document`; any problem becomes a `SpecError` with its line."""
+#: what a spec file must hold, in messages
+SPEC_MAPPING = "a mapping starting with 'pivotspec: 1'"
+
+
+def read_yaml(path: Path | str, what: str = "spec", expected: str = SPEC_MAPPING) -> Document:
+    """Read one YAML file into a `Document`; any problem becomes a `SpecError` with its line.
+    `what` and `expected` name the kind of file and its content in messages (a spec by default)."""
     name = str(path)
     try:
-        raw = read_bytes_bounded(path, MAX_BYTES, "spec (a short YAML file)")
+        raw = read_bytes_bounded(path, MAX_BYTES, f"{what} (a short YAML file)")
     except InputFileError as exc:
         raise _issue(file_position(name), str(exc)) from None
     text = _decode(name, raw)
     if not text.strip() or all(not ln.strip() or ln.lstrip().startswith("#") for ln in text.splitlines()):
-        raise _issue(file_position(name), "file is empty; expected a mapping starting with 'pivotspec: 1'")
+        raise _issue(file_position(name), f"file is empty; expected {expected}")
     try:
         _prescan(name, text)
         loader = yaml.SafeLoader(text)
@@ -170,5 +175,5 @@ def read_yaml(path: Path | str) -> Document:
     except yaml.YAMLError as exc:  # any other parser complaint, still reported with the file
         raise _issue(file_position(name), f"YAML error: {exc}") from None
     if not isinstance(data, dict):
-        raise _issue(file_position(name), f"the document is a {type(data).__name__}; expected a mapping starting with 'pivotspec: 1'")
+        raise _issue(file_position(name), f"the document is a {type(data).__name__}; expected {expected}")
     return Document(data, converter.positions)

@@ -82,6 +82,21 @@ def test_bad_input_exits_2_with_a_message(gear1_copy, tmp_path):
     assert res.exit_code == 2 and "not a pivotspec plan" in res.output
 
 
+def test_a_bad_replay_profile_names_its_lines(gear1_copy, tmp_path):
+    """A replay profile is read as a spec is: every problem with its file, line and field (it was
+    the first pydantic error, without a line; a FIFO hung it, /dev/zero was a MemoryError)."""
+    profile = tmp_path / "mine.yaml"
+    profile.write_text("engine:\n  timestep: 0.001\njudge: {fall_deg: -5, bogus: 1}\n")
+    res = _cli("replay", str(gear1_copy), "--profile", str(profile))
+    assert res.exit_code == 2, res.output
+    lines = res.output.splitlines()
+    assert f"error {profile}:2:3: engine.timestep: unknown field 'timestep'; expected one of: time_step" in lines[0]
+    assert any(f"{profile}:3:" in line and "judge.bogus: unknown field 'bogus'" in line for line in lines), res.output
+    (tmp_path / "dev.yaml").symlink_to("/dev/zero")
+    res = _cli("replay", str(gear1_copy), "--profile", str(tmp_path / "dev.yaml"))
+    assert res.exit_code == 2 and "is a character device; expected a regular replay profile" in res.output, res.output
+
+
 def test_replay_does_not_import_the_solver_stack(gear1_dir):
     code = ("import sys; import pivotspec.replay, pivotspec.replay.record, pivotspec.replay.trial; from pivotspec.replay import load_run; "
             f"load_run(__import__('pathlib').Path({str(gear1_dir)!r})); "
