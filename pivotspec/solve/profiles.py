@@ -13,10 +13,8 @@ import re
 from pathlib import Path
 from typing import Any, Literal
 
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from pivotspec.inputfiles import InputFileError, read_bytes_bounded
 from pivotspec.paths import PROFILE_DIR
 
 #: Profiles shipped with the repository (``<repo>/solvers``), found relative to the package.
@@ -254,21 +252,16 @@ def _profile_path(profile: "str | Path") -> Path:
     return candidate
 
 
-#: solver profile read cap: a profile is a few dozen lines
-MAX_PROFILE_BYTES = 1 << 20
-
-
 def _read_yaml(path: Path) -> dict[str, Any]:
+    """A profile's settings, read as a spec is: bounded, and with aliases bounded (a YAML alias bomb
+    in `ipopt:` held pydantic's validation for minutes, deaf to Ctrl-C); a problem is a ValueError
+    with the file and line."""
+    from pivotspec.spec import SpecError
+    from pivotspec.spec.yamlio import read_yaml
+
     try:
-        text = read_bytes_bounded(path, MAX_PROFILE_BYTES, "solver profile (YAML)").decode("utf-8")
-    except (InputFileError, UnicodeDecodeError) as exc:
-        raise ValueError(f"solver profile {path}: {exc}") from None
-    try:
-        data = yaml.safe_load(text) or {}
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark
-        raise ValueError(f"{path}:{mark.line + 1}:{mark.column + 1}: YAML syntax error: {exc.problem}") from None
-    if not isinstance(data, dict):
-        raise ValueError(f"solver profile {path} must be a mapping, got {type(data).__name__}")
+        data = read_yaml(path, "solver profile", "a mapping of solver settings (schedule, ipopt, tolerances, ...)").data
+    except SpecError as exc:
+        raise ValueError(str(exc)) from None
     data.setdefault("name", path.stem)
     return data

@@ -92,3 +92,15 @@ def test_run_directories_are_read_bounded(tmp_path, command, kind):
     expected = {"fifo": "is a FIFO (named pipe)", "dev-zero": "is a character device", "deep-json": "nested too deeply"}[kind]
     assert f"{plan}: " in result.stderr and expected in result.stderr, result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_an_alias_bomb_in_a_solver_profile_is_refused_at_once(tmp_path):
+    """safe_load built the shared lists in no time, then pydantic walked the 10^8 items of
+    `ipopt.print_level` for minutes, deaf to Ctrl-C; the profile is now read as a spec is."""
+    lines = ["name: bomb", "a: &a [x, x, x, x, x, x, x, x, x, x]"]
+    lines += [f"{n}: &{n} [{', '.join(['*' + p] * 10)}]" for p, n in zip("abcdefg", "bcdefgh")]
+    profile = tmp_path / "bomb.yaml"
+    profile.write_text("\n".join(lines + ["ipopt:", "  print_level: *h", ""]))
+    result = run_cli("compile-solve", str(ROOT / "specs/peg1-benchmark.yaml"), "--profile", str(profile), "-o", str(tmp_path / "runs"), timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert f"{profile}:" in result.stderr and "alias bomb" in result.stderr and "Traceback" not in result.stderr
