@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import itertools
+import math
 import re
 import types
 import typing
@@ -20,6 +21,9 @@ from .units import to_si
 from .yamlio import Document
 
 SWEEP = "sweep"
+#: variants one sweep may expand to: 10000 plans are hours of batch on a 2-core machine, and more is
+#: a slip (three ranges of 1000 values are 10^9 variants, which validate would expand for days)
+MAX_VARIANTS = 10_000
 
 
 def _data_path(data, loc: tuple) -> tuple:
@@ -218,6 +222,10 @@ def sweep_variants(doc: Document) -> list[Spec]:
         if not vals:
             issues.append(SpecIssue(doc.position((SWEEP, key)), f"{SWEEP}.{key}", "expected at least one value"))
         axes.append((key, path, vals))
+    count = math.prod(len(vals) for _, _, vals in axes)
+    if count > MAX_VARIANTS:
+        counts = " x ".join(str(len(vals)) for _, _, vals in axes)
+        issues.append(SpecIssue(doc.position((SWEEP,)), SWEEP, f"expands to {counts} = {count} variants; at most {MAX_VARIANTS} (split it into several sweep files)"))
     if issues:
         raise SpecError(issues)
     variants = []
