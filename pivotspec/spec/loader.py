@@ -114,7 +114,24 @@ def _format(err: dict) -> str:
     msg = err["msg"]
     for theirs, ours in _REWORDING:
         msg = msg.replace(theirs, ours)
-    return _MESSAGES.get(err["type"]) or msg
+    return (_MESSAGES.get(err["type"]) or msg) + _yaml_number_hint(err)
+
+
+def _yaml_number_hint(err: dict) -> str:
+    """Why a number the user wrote is text: YAML 1.1 reads `1e-3` (no dot in the mantissa) as a string."""
+    value = err.get("input")
+    if not (err["type"].startswith(("float_", "int_")) and isinstance(value, str)):
+        return ""
+    try:
+        number = float(value)
+    except ValueError:
+        return ""
+    if not math.isfinite(number):
+        return ""
+    if err["type"].startswith("int_"):
+        return f"; YAML reads {value} as text, not a number: write {int(number)}" if number.is_integer() else ""
+    mantissa = "" if "." in value else f" or {re.sub('[eE]', '.0e', value, count=1)}"
+    return f"; YAML reads {value} as text, not a number: write {number!r}{mantissa}"
 
 
 def validation_issues(doc: Document, exc: ValidationError, model: type[BaseModel] = Spec) -> list[SpecIssue]:

@@ -34,6 +34,7 @@ not-a-mapping.yaml: {line: 1, message: "expected a mapping"}
 margin-knots-range.yaml: {line: 5, field: robustness.margin_knots, message: "0 <= first <= last <= N = 60"}
 bool-quantity.yaml: {line: 6, field: object.mass, message: "expected a mass"}
 sweep-bad-value.yaml: {line: 5, field: object.mass, message: "greater than 0"}
+yaml-number-as-text.yaml: {line: 5, field: contacts.finger.mu, message: "YAML reads 1e-1 as text, not a number: write 0.1 or 1.0e-1"}
 sweep-too-many.yaml: {line: 5, field: sweep, message: "expands to 1000 x 1000 x 1000 = 1000000000 variants; at most 10000"}
 multi-document.yaml: {line: 4, message: "expected a single document"}
 bad-name.yaml: {line: 3, field: name, message: "expected a string matching the pattern"}
