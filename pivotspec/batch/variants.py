@@ -6,10 +6,10 @@ of every file listed (exit 2), not after the good ones have been solved.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from pivotspec.outputfiles import folder_problem
 from pivotspec.paths import PROFILE_DIR
 from pivotspec.rundir import run_key
 from pivotspec.spec import Spec, SpecError, build_spec, parse_path, sweep_variants
@@ -122,10 +122,6 @@ def load_variants(paths: list[Path]) -> tuple[list[Variant], list[str]]:
 
 def check_writable(out: Path) -> None:
     """Refuse a batch folder that cannot be created or written, without creating anything."""
-    existing = out
-    while not existing.exists() and existing != existing.parent:
-        existing = existing.parent
-    if not existing.is_dir():
-        raise BatchInputError([f"--out {out}: cannot create it ({existing} is not a folder)"])
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise BatchInputError([f"--out {out}: {existing} is not writable"])
+    problem = folder_problem(out)
+    if problem:
+        raise BatchInputError([f"--out {out}: {problem}"])

@@ -8,8 +8,12 @@ altogether (`print_data`), so that it parses whatever the line length.
 
 from __future__ import annotations
 
+import os
 import sys
+from pathlib import Path
 from typing import TYPE_CHECKING
+
+import typer
 
 from rich.console import Console
 from rich.markup import escape
@@ -46,3 +50,15 @@ def print_spec_error(exc: SpecError) -> None:
     """One line per issue: `file:line:col: field: message (got value)`, as compilers print them."""
     for issue in exc.issues:
         err.print(f"[bold red]error[/] {escape(str(issue))}")
+
+
+def writable_folder(folder: Path, option: str) -> None:
+    """Create `folder` (the output of `option`) or exit 2 saying why it cannot be, before any work."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        err.print(f"[bold red]error[/] {option} {escape(str(folder))}: cannot create it ({escape(exc.strerror or str(exc))})")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        err.print(f"[bold red]error[/] {option} {escape(str(folder))}: not writable")
+        raise typer.Exit(EXIT_BAD_INPUT)

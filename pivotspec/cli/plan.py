@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Annotated
 
@@ -10,7 +9,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out, print_spec_error
+from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out, print_spec_error, writable_folder
 from .report import draw_margin_figure
 
 SpecPath = Annotated[Path, typer.Argument(help="a spec file (YAML)", show_default=False)]
@@ -42,18 +41,6 @@ def _profile(name: str):
     except (FileNotFoundError, ValueError) as exc:
         err.print(f"[red]error[/] solver profile: {positioned(name, exc) if isinstance(exc, ValidationError) else exc}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
-
-
-def _writable(folder: Path) -> None:
-    """Refuse, before any solving, a run folder that cannot be created or written (exit 2)."""
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        err.print(f"[bold red]error[/] --out / output.dir {escape(str(folder))}: cannot create it ({escape(exc.strerror or str(exc))})")
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    if not os.access(folder, os.W_OK | os.X_OK):
-        err.print(f"[bold red]error[/] --out / output.dir {escape(str(folder))}: not writable")
-        raise typer.Exit(EXIT_BAD_INPUT)
 
 
 def margins_table(plan) -> Table:
@@ -119,7 +106,7 @@ def compile_solve_command(
 
     resolved = _load(spec)
     _profile(profile or resolved.solver)
-    _writable(out_dir if out_dir is not None else Path(resolved.output.dir))
+    writable_folder(out_dir if out_dir is not None else Path(resolved.output.dir), "--out / output.dir")
     try:
         result = run(resolved, profile, out_dir, check=check)
     except OSError as exc:  # the disk filled up or the folder vanished while solving

@@ -10,7 +10,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from .console import EXIT_BAD_INPUT, err, out, print_spec_error
+from .console import EXIT_BAD_INPUT, err, out, print_spec_error, writable_folder
 
 MU_PAIRS = ("wall", "floor", "finger")
 
@@ -114,6 +114,10 @@ def replay_command(
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except (ValueError, ReplayInputError) as exc:
         _fail(str(exc))
+    if record is not None:  # before any trial: a recording that cannot be written is not found out at the end
+        if record.is_dir():
+            _fail(f"--record {record}: is a folder; expected an MCAP file path (FILE.mcap)")
+        writable_folder(record.parent, "--record's folder")
     if pert.mass is not None and not pert.mass > 0:
         _fail(f"--true-mass: must be > 0, got {true_mass!r}")
     if pert.force_noise < 0:

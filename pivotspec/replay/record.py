@@ -12,6 +12,7 @@ Log times are simulated time (ns from the start of the replay), never the wall c
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import foxglove
@@ -20,6 +21,7 @@ from foxglove.messages import (ArrowPrimitive, Color, CubePrimitive, FrameTransf
                                SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, Vector3)
 
 from pivotspec.model import Problem
+from pivotspec.outputfiles import umask_mode
 
 from .judge import ReplayJudge
 from .scene import SLAB, ContactSum, PartState, Scene
@@ -73,18 +75,25 @@ class Recorder:
     def __init__(self, path: Path, scene: Scene, finger, prob: Problem, hz: float):
         self.ctx = foxglove.Context()
         path.parent.mkdir(parents=True, exist_ok=True)
-        self.writer = foxglove.open_mcap(str(path), allow_overwrite=True, context=self.ctx)
-        self.tf = FrameTransformsChannel(TOPICS["tf"], context=self.ctx)
-        self.scene_ch = SceneUpdateChannel(TOPICS["scene"], context=self.ctx)
-        self.forces = foxglove.Channel(TOPICS["forces"], schema=FORCES_SCHEMA, context=self.ctx)
-        self.knot = foxglove.Channel(TOPICS["knot"], schema=KNOT_SCHEMA, context=self.ctx)
-        self.judge_ch = foxglove.Channel(TOPICS["judge"], schema=JUDGE_SCHEMA, context=self.ctx)
-        self.scene, self.finger, self.prob = scene, finger, prob
-        self.period = 1.0 / hz
-        self.next_t = 0.0
-        self.logged_events = 0
-        self.last_t = 0.0
-        self._log_static()
+        # written beside it and renamed at the end: an interrupted trial leaves no half recording,
+        # and a previous one at `path` stays whole until the new one is
+        self.path, self.tmp = path, path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        self.writer = foxglove.open_mcap(str(self.tmp), allow_overwrite=True, context=self.ctx)
+        try:
+            self.tf = FrameTransformsChannel(TOPICS["tf"], context=self.ctx)
+            self.scene_ch = SceneUpdateChannel(TOPICS["scene"], context=self.ctx)
+            self.forces = foxglove.Channel(TOPICS["forces"], schema=FORCES_SCHEMA, context=self.ctx)
+            self.knot = foxglove.Channel(TOPICS["knot"], schema=KNOT_SCHEMA, context=self.ctx)
+            self.judge_ch = foxglove.Channel(TOPICS["judge"], schema=JUDGE_SCHEMA, context=self.ctx)
+            self.scene, self.finger, self.prob = scene, finger, prob
+            self.period = 1.0 / hz
+            self.next_t = 0.0
+            self.logged_events = 0
+            self.last_t = 0.0
+            self._log_static()
+        except BaseException:
+            self.abort()
+            raise
 
     def _entity(self, t: float, frame: str, id: str, **prims) -> SceneEntity:
         return SceneEntity(timestamp=self._stamp(t), frame_id=frame, id=id, frame_locked=True, **prims)
@@ -160,3 +169,12 @@ class Recorder:
         self.judge_ch.log({"kind": kind, "t": self.last_t, "theta_deg": v["theta_max_deg"], "detail": "verdict"},
                           log_time=int(round(self.last_t * 1e9)))
         self.writer.close()
+        os.chmod(self.tmp, umask_mode(directory=False))
+        os.replace(self.tmp, self.path)
+
+    def abort(self) -> None:
+        """A trial that did not end: close and remove the unfinished file."""
+        try:
+            self.writer.close()
+        finally:
+            self.tmp.unlink(missing_ok=True)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pivotspec import interrupt
 from pivotspec.model import Plan, problem_from_spec
 from pivotspec.spec import Spec
 
@@ -93,8 +94,16 @@ def run_trial(ts: TrialSpec) -> dict:
         ctrl = FingerController(sched, ts.profile, ts.finger)
         t_max = ts.profile.judge.time_factor * sched.duration + 2.0
         judge = ReplayJudge(ts.profile.judge, prob.geom, sched.theta_goal, t_max, dt)
-        observers = _observers(ts, scene, finger, prob, judge, dt)
-        steps = _simulate(ts, scene, finger, ctrl, judge, rng, list(observers.values()), dt)
+        observers = {}
+        try:
+            with interrupt.deferred():  # a signal while the recorder opens its file: raised once `observers` holds it
+                observers = _observers(ts, scene, finger, prob, judge, dt)
+            steps = _simulate(ts, scene, finger, ctrl, judge, rng, list(observers.values()), dt)
+        except BaseException:  # an interrupt or an error: nothing half-written stays (the recording)
+            for obs in observers.values():
+                if hasattr(obs, "abort"):
+                    obs.abort()
+            raise
         for obs in observers.values():
             obs.close(judge)
     finally:

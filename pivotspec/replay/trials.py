@@ -8,9 +8,7 @@ worker ran a trial or in which order.
 from __future__ import annotations
 
 import json
-import os
 import statistics
-import tempfile
 import time
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
@@ -19,6 +17,7 @@ from pathlib import Path
 
 from pivotspec.inputfiles import InputFileError, read_json_bounded
 from pivotspec.model import CERTIFICATE_FILE, MAX_PLAN_BYTES, PLAN_FILE, Plan, PlanInputError, read_plan
+from pivotspec.outputfiles import write_text_atomic
 
 from .profiles import ReplayProfile
 from .store import write_trial_files
@@ -111,17 +110,9 @@ def summarize(results: list[dict], wall: float, workers: int) -> dict:
 
 
 def write_trials(run_dir: Path, payload: dict) -> Path:
-    """trials.json in the run directory, written to a temporary file and renamed into place."""
-    path = run_dir / TRIALS_FILE
-    fd, tmp = tempfile.mkstemp(prefix=".trials.", suffix=".json", dir=run_dir)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            json.dump(payload, fh, indent=1)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+    """trials.json in the run directory, written to a temporary file and renamed into place (with
+    the umask's mode: mkstemp's 0600 made it unreadable to the group, unlike the run's other files)."""
+    return write_text_atomic(run_dir / TRIALS_FILE, json.dumps(payload, indent=1))
 
 
 def replay_run(run: RunPlan, trials: int, seed: int, finger: str, profile: ReplayProfile, pert: Perturbation,

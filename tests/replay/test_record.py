@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import json
+import signal
+import subprocess
+import sys
+import time
 from collections import Counter
 
 from mcap.reader import make_reader
@@ -52,3 +56,28 @@ def test_recording_reads_back(gear1_run, profile, tmp_path):
     assert max(times["/tf"]) <= r["sim_time"] * 1e9 and max(times["/tf"]) > (r["sim_time"] - 2 / HZ) * 1e9
     assert [e["kind"] for e in judge[:-1]] == [e["kind"] for e in r["events"]]
     assert judge[-1]["kind"] == "failure:dropped"
+
+
+def test_an_interrupted_recording_leaves_the_previous_one_whole(gear1_copy, tmp_path):
+    """SIGINT in the middle of a recorded trial: exit 130, the recording already at the path is
+    untouched and no temporary is left (the MCAP was written in place, truncating the old one)."""
+    target = tmp_path / "recordings" / "trial.mcap"
+    target.parent.mkdir()
+    target.write_bytes(b"the previous recording")
+    proc = subprocess.Popen([sys.executable, "-m", "pivotspec", "replay", str(gear1_copy), "--trials", "1", "--workers", "1",
+                             "--record", str(target)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not list(target.parent.glob(".trial.mcap.*")):  # the trial has started recording
+        assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read() if proc.poll() is not None else "timeout"
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=60) == 130, proc.stderr.read()
+    assert target.read_bytes() == b"the previous recording"
+    assert sorted(p.name for p in target.parent.iterdir()) == ["trial.mcap"]
+
+
+def test_record_into_a_folder_is_refused_before_any_trial(gear1_copy, tmp_path):
+    result = subprocess.run([sys.executable, "-m", "pivotspec", "replay", str(gear1_copy), "--record", str(tmp_path)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and "is a folder; expected an MCAP file path" in result.stderr, result.stderr  # was IsADirectoryError after the trials
+    assert not (gear1_copy / "trials.json").exists()

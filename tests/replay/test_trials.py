@@ -9,6 +9,7 @@ import sys
 from typer.testing import CliRunner
 
 from pivotspec.cli import app
+from pivotspec.outputfiles import umask_mode
 from pivotspec.replay import Perturbation, run_specs, trial_specs
 
 NOISY = Perturbation(mu_noise=0.1, force_noise=0.05)
@@ -40,6 +41,7 @@ def test_replay_command_writes_trials_json(gear1_copy):
                "--workers", "2")
     assert res.exit_code == 0, res.output
     data = json.loads((gear1_copy / "trials.json").read_text())
+    assert (gear1_copy / "trials.json").stat().st_mode & 0o777 == umask_mode(directory=False)  # was mkstemp's 0600
     assert data["format"] == "pivotspec-trials/1"
     assert [t["seed"] for t in data["trials"]] == [5, 6]
     for t in data["trials"]:
