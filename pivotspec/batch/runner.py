@@ -164,7 +164,10 @@ def run_batch(
     todo = [v for v in variants if v.key not in results]
     interrupted = False
     with _cluster(todo, workers, scheduler, dashboard) as client:
-        out.mkdir(parents=True, exist_ok=True)
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:  # what check_writable cannot foresee: root, to whom os.access says /proc is writable
+            raise BatchInputError([f"--out {out}: cannot create it ({exc.strerror or exc})"]) from None
         with _locked(out), _sigterm_interrupts(), _progress(console) as progress:
             task = progress.add_task("batch", total=len(variants), certified=0, failed=0, running=0)
 

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import socket
 import subprocess
+from pathlib import Path
 
+import pytest
 from batch_support import PIVOTSPEC, ROOT, SPECS, batch
 
 
@@ -39,6 +41,14 @@ def test_unwritable_out(tmp_path):
     blocker.write_text("not a folder")
     result = batch(SPECS / "peg1-benchmark.yaml", "--out", blocker / "runs")
     _refused(result, blocker / "runs", "--out", "is not a folder")
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc (Linux)")
+def test_out_that_cannot_be_created():
+    """/proc takes no new folder; to root, os.access calls it writable, so only the mkdir finds out
+    (that was a FileNotFoundError traceback after the workers started)."""
+    out = Path("/proc/pivotspec-batch")
+    _refused(batch(SPECS / "peg1-benchmark.yaml", "--out", out), out, f"--out {out}:")
 
 
 def test_scheduler_that_does_not_answer(tmp_path):
