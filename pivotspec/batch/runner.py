@@ -23,7 +23,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from pivotspec.interrupt import Interrupted
 from pivotspec.rundir import remove_leftovers
 
-from .cluster import batch_client
+from .cluster import batch_client, default_workers
 from .runs import reusable, run_result
 from .summary import ERROR, KILLED, NOT_RUN, columns, failure, variant_row, write_summary
 from .variants import BatchInputError, Variant, check_writable, load_variants
@@ -200,9 +200,14 @@ def _certified(row: dict) -> bool:
 
 @contextmanager
 def _cluster(todo: list[Variant], workers: int | None, scheduler: str | None, dashboard: bool):
-    """The batch's Dask client; none when nothing is left to run on a local cluster."""
+    """The batch's Dask client; none when nothing is left to run on a local cluster. A local
+    cluster has no more workers than variants to run: each is a process with its solver process
+    (75 + 169 MiB at their peak for gear1-bilevel-mass), so `--workers 500` for 2 variants started
+    500 of them."""
     if not todo and scheduler is None:
         yield None
         return
+    if scheduler is None:
+        workers = min(workers or default_workers(), len(todo))
     with batch_client(workers, scheduler, dashboard) as client:
         yield client
