@@ -84,7 +84,7 @@ def _table(payload: dict) -> Table:
 def replay_command(
     run_dir: Annotated[Path, typer.Argument(help="a run directory holding plan.json and certificate.json", show_default=False)],
     trials: Annotated[int, typer.Option("--trials", "-n", min=1, help="number of seeded trials")] = 1,
-    seed: Annotated[int, typer.Option("--seed", help="trial i uses seed S + i")] = 0,
+    seed: Annotated[int, typer.Option("--seed", min=0, help="trial i uses seed S + i")] = 0,
     true_mass: Annotated[str | None, typer.Option("--true-mass", help="simulated mass, e.g. 140g (default: the plan's)")] = None,
     true_com: Annotated[str | None, typer.Option("--true-com", help="CoM shift dx,dy in the body frame, e.g. 2mm,0")] = None,
     true_mu: Annotated[str | None, typer.Option("--true-mu", help="simulated frictions, e.g. wall=0.3,floor=0.3,finger=0.8")] = None,

@@ -26,7 +26,7 @@ def mass_mismatch_command(
     out_dir: Annotated[Path, typer.Option("--out", help="folder of the run directories and mass-mismatch.json")] = Path("runs"),
     true_mass: Annotated[str, typer.Option("--true-mass", help="the simulated part's mass")] = "140g",
     trials: Annotated[int, typer.Option("--trials", "-n", min=1)] = 10,
-    seed: Annotated[int, typer.Option("--seed")] = 0,
+    seed: Annotated[int, typer.Option("--seed", min=0, help="trial i uses seed S + i")] = 0,
     fingers: Annotated[str, typer.Option("--fingers", help="comma-separated: floating, iiwa")] = "floating,iiwa",
     profiles: Annotated[str, typer.Option("--profiles", help="comma-separated replay profiles (stiffness levels)")] = "soft,default,stiff",
     mu_noise: Annotated[float, typer.Option("--mu-noise", min=0, help="relative friction error (std)")] = 0.1,

@@ -74,6 +74,7 @@ def test_bad_input_exits_2_with_a_message(gear1_copy, tmp_path):
         ((str(gear1_copy), "--true-com", "1mm"), "--true-com"),
         ((str(gear1_copy), "--finger", "tentacle"), "--finger"),
         ((str(gear1_copy), "--profile", "nope"), "no replay profile"),
+        ((str(gear1_copy), "--seed", "-1"), "--seed"),  # was numpy's ValueError traceback: seeds are >= 0
     ]
     for args, expected in cases:
         res = _cli("replay", *args)
