@@ -189,11 +189,12 @@ def _summary_rows(path: Path, runs: dict[str, RunData]) -> tuple[list[BatchRow],
     """Rows of `pivotspec batch`'s summary.json (format pivotspec-batch-summary/1): the swept
     columns stand between `source` and `status`; a row's run directory is `<batch>/<run>`."""
     data = _read_json(path)
-    try:
-        cols, rows = data["columns"], data["rows"]
-        swept_cols = cols[cols.index("source") + 1 : cols.index("status")]
-    except (TypeError, KeyError, ValueError):
-        raise ReportInputError(str(path), ['expected {"columns": ["name", "source", <swept fields>, "status", ...], "rows": [...]}']) from None
+    cols, rows = (data.get("columns"), data.get("rows")) if isinstance(data, dict) else (None, None)
+    # a hand-edited file may hold anything: check every type the rows are read with
+    if not (isinstance(cols, list) and all(isinstance(c, str) for c in cols) and {"source", "status"} <= set(cols)
+            and isinstance(rows, list) and all(isinstance(r, dict) for r in rows)):
+        raise ReportInputError(str(path), ['expected {"columns": ["name", "source", <swept fields>, "status", ...], "rows": [{...}, ...]}'])
+    swept_cols = cols[cols.index("source") + 1 : cols.index("status")]
     out = []
     for row in rows:
         swept = {c: row.get(c) for c in swept_cols}

@@ -166,6 +166,17 @@ def test_a_folder_of_runs_draws_margins_against_the_differing_field(batch_dir):
     assert_self_contained(report.html, 1)
 
 
+@pytest.mark.parametrize("summary", ['{"columns": 5, "rows": 3}', '{"columns": ["name", "source", "status"], "rows": [1, "x"]}', "[]"])
+def test_a_hand_edited_summary_json_exits_2(batch_dir, tmp_path, summary):
+    """A summary.json of the wrong shape: it was an AttributeError traceback for the first two."""
+    folder = tmp_path / "b"
+    shutil.copytree(batch_dir, folder)
+    (folder / "summary.json").write_text(summary)
+    done = cli("report", str(folder))
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert f"{folder / 'summary.json'}: expected" in done.stderr and "Traceback" not in done.stderr
+
+
 def test_a_batch_summary_json_gives_the_swept_columns_and_rows(batch_dir, tmp_path):
     folder = tmp_path / "b"
     shutil.copytree(batch_dir, folder)
