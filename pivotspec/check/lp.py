@@ -30,23 +30,24 @@ from pivotspec.versions import package_versions
 #: statuses. Its default rho update interval is timed from the setup time, which on these tiny
 #: problems is noise: some CoM LPs then stall at max_iter with a dual residual of 1
 #: (docs/certificate.md), a fixed interval converges in a few hundred iterations and makes the
-#: result deterministic. Clarabel is an interior-point method, HiGHS a simplex code (its dual
-#: simplex, through SciPy: CVXPY's own HiGHS interface prints a banner to file descriptor 1 when
-#: the first instance is made, and silencing it needs a redirection every thread would see).
+#: result deterministic. Clarabel is an interior-point method, HiGHS a simplex code (its serial
+#: dual simplex, one thread, through CVXPY's own HiGHS interface: 1.8x faster per LP than SciPy's
+#: `linprog`, docs/solve-benchmark.md; with the pinned cvxpy>=1.9 and highspy>=1.16 HiGHS prints no
+#: banner to file descriptor 1, which older pairs did when the first instance was made).
 _POLISH = "polishing" if int(metadata.version("osqp").split(".")[0]) >= 1 else "polish"  # renamed in OSQP 1.0
 SOLVER_OPTIONS: dict[str, dict] = {
     "OSQP": {"eps_abs": 1e-10, "eps_rel": 1e-10, _POLISH: True, "max_iter": 200_000, "adaptive_rho_interval": 25},
     # 1e-10, not tighter: at the degenerate vertices a bilevel optimum creates (two rows active at
     # once, e.g. the cap and contact A), 1e-11 and 1e-12 end "almost solved" (optimal_inaccurate)
     "CLARABEL": {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10},
-    "HIGHS": {"scipy_options": {"method": "highs-ds"}},
+    "HIGHS": {"highs_options": {"solver": "simplex", "simplex_strategy": 1, "threads": 1}},
 }
 SOLVERS = tuple(SOLVER_OPTIONS)
-CVXPY_SOLVER = {"OSQP": "OSQP", "CLARABEL": "CLARABEL", "HIGHS": "SCIPY"}
+CVXPY_SOLVER = {"OSQP": "OSQP", "CLARABEL": "CLARABEL", "HIGHS": "HIGHS"}
 OPTIMAL = "optimal"
 
 #: Python distributions whose versions a certificate records.
-VERSIONED = ("cvxpy", "osqp", "clarabel", "scipy", "highspy", "numpy")
+VERSIONED = ("cvxpy", "osqp", "clarabel", "highspy", "numpy")
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,7 @@ def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolution:
     a.value = np.array([float(r.a) for r in rows])
     b.value = np.array([float(r.b) for r in rows])
     try:
-        # a copy: CVXPY's SciPy interface pops entries of the options it is given; no warm start,
+        # a copy: CVXPY's interfaces pop entries of the options they are given; no warm start,
         # so each LP is solved from scratch and its outcome does not depend on the one before
         problem.solve(solver=CVXPY_SOLVER[solver], warm_start=False, **copy.deepcopy(SOLVER_OPTIONS[solver]))
     except cp.error.SolverError:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -63,3 +65,20 @@ def test_an_lp_outcome_does_not_depend_on_the_lp_solved_before(solver):
     for _ in range(3):
         solve_lp(other, solver)
     assert solve_lp(first, solver) == alone
+
+
+def test_the_lp_solvers_write_nothing_to_standard_output():
+    # HiGHS writes its banner to file descriptor 1, past sys.stdout, when the first instance is
+    # made and its options come too late (cvxpy < 1.9 with older highspy): `pivotspec check`'s
+    # own output, and anything piped from it, would start with it. A fresh process, so that this
+    # is the first instance.
+    code = (
+        "from pivotspec import mechanics\n"
+        "from pivotspec.check import SOLVERS, solve_lp\n"
+        "rows = [mechanics.Row(2.0, 3.0, 'A'), mechanics.Row(-1.0, 0.0, 'nonneg')]\n"
+        "for solver in SOLVERS:\n"
+        "    assert solve_lp(rows, solver).status == 'optimal'\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True)
+    assert done.returncode == 0, done.stderr.decode()
+    assert done.stdout == b""
