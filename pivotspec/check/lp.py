@@ -12,17 +12,39 @@ CVXPY's (``optimal``, ``infeasible``, ``unbounded``, ``*_inaccurate``, ``user_li
 from __future__ import annotations
 
 import copy
+import sys
 import threading
 import warnings
 from dataclasses import dataclass
 from importlib import metadata
 from typing import Sequence
 
-import cvxpy as cp
 import numpy as np
 
 from pivotspec import mechanics
 from pivotspec.versions import package_versions
+
+
+def _import_cvxpy():
+    """CVXPY, imported without Pyomo's post-import hook on SciPy.
+
+    In a process that has Pyomo (compile-solve, a batch's solver), the first import of SciPy, which
+    is CVXPY's, makes Pyomo import scipy.stats, .spatial and .integrate, which nothing here uses:
+    170 modules and most of the check's import time (docs/solve-benchmark.md). The hook is put
+    back afterwards, so Pyomo still loads them the first time it asks for SciPy itself.
+    """
+    finder = getattr(sys.modules.get("pyomo.common.dependencies"), "DeferredImportCallbackFinder", None)
+    hooks = getattr(finder, "_callbacks", {})
+    held = hooks.pop("scipy", None)
+    try:
+        import cvxpy
+    finally:
+        if held is not None:
+            hooks["scipy"] = held
+    return cvxpy
+
+
+cp = _import_cvxpy()
 
 #: The solvers and their settings, by our name (the certificate's key, lower-cased). OSQP is a
 #: first-order QP method: an LP is a QP with P = 0; tight eps with polishing (an active-set

@@ -55,6 +55,25 @@ def test_compile_solve_without_check_imports_no_cvxpy(tmp_path):
     assert not {"pyomo.environ", "pyomo.dae", "pyomo.contrib.appsi", "pyomo.contrib.solver"} & modules
 
 
+def test_compile_solve_with_check_imports_no_scipy_stats(tmp_path):
+    # Pyomo's post-import hook on SciPy would load scipy.stats, .spatial and .integrate with CVXPY's
+    # SciPy: 170 modules the check never uses (issue 15)
+    modules = imported_modules(["-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml", "--no-figures", "--out", str(tmp_path)])
+    assert {"cvxpy", "pyomo"} <= top_level(modules)
+    assert not {"scipy.stats", "scipy.spatial", "scipy.integrate"} & modules
+
+
+def test_pyomo_still_gets_scipy_stats_when_it_asks_after_the_check():
+    code = (
+        "import sys, pyomo.core, pivotspec.check\n"
+        "assert 'scipy.stats' not in sys.modules\n"
+        "from pyomo.common.dependencies import scipy, scipy_available\n"
+        "assert scipy_available and scipy.stats.norm.cdf(0.0) == 0.5\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+
+
 def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path):
     """Build the wheel, install it (no deps: they come from this venv) into a scratch venv whose
     path sees this venv's packages but not its editable pivotspec, and solve a shipped spec from
