@@ -17,6 +17,7 @@ IPOPT is stopped the same way and KeyboardInterrupt is raised when it returns.
 
 from __future__ import annotations
 
+import multiprocessing
 import signal
 import threading
 from contextlib import contextmanager
@@ -104,3 +105,14 @@ def deferred(raise_after: bool = True) -> Iterator[None]:
         raise KeyboardInterrupt
     if raise_after:
         check()
+
+
+def fork_by_default() -> None:
+    """The initializer of a spawned process pool: fork becomes its processes' own start method.
+
+    Under spawn, a `multiprocessing.Lock()` made in them (Pyomo makes one at import) is a named
+    semaphore registered with the parent's resource tracker, and a process stopped by `terminate()`
+    never unregisters it: the tracker then warns of "leaked semaphore objects" after a Ctrl-C.
+    Defined in this leaf, so that unpickling it in a new process imports no Pyomo before it runs.
+    """
+    multiprocessing.set_start_method("fork", force=True)

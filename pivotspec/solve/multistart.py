@@ -25,6 +25,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from typing import Callable
 
+from pivotspec import interrupt
 from pivotspec.model import Plan, StartOutcome, uncertainty_set
 from pivotspec.spec import Spec
 
@@ -117,7 +118,8 @@ def solve_starts(spec: Spec, profile: "str | SolverProfile", prof: SolverProfile
 def _in_processes(args: list[tuple], workers: int) -> list[tuple[Plan, float]]:
     """Every start in a pool of fresh (spawned) processes, results in the starts' order; on any
     interruption the pool's processes are stopped before it propagates."""
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=interrupt.fork_by_default)
     try:
         futures = [pool.submit(_timed, *a) for a in args]
         results = [f.result() for f in futures]

@@ -10,7 +10,9 @@ import signal
 import subprocess
 import threading
 import time
+from pathlib import Path
 
+import psutil
 import pytest
 from hardening_support import PIVOTSPEC, ROOT, run_cli, tree_digest
 
@@ -106,3 +108,31 @@ def test_uncertified_rerun_is_written_beside_the_certified_run(certified_run, tm
     beside = run_dir.with_name(run_dir.name + ".uncertified")
     assert beside.is_dir() and (beside / "plan.json").is_file() and not (beside / "certificate.json").exists()
     assert tree_digest(run_dir) == before
+
+
+def _starts_with_pyomo(main: "psutil.Process") -> list:
+    """The spawned start processes of `main` that have loaded CasADi (so Pyomo, imported first, too)."""
+    def loaded(p: psutil.Process) -> bool:
+        try:
+            return "spawn_main" in " ".join(p.cmdline()) and "casadi" in Path(f"/proc/{p.pid}/maps").read_text()
+        except (OSError, psutil.Error):  # it ended meanwhile
+            return False
+
+    return [p for p in main.children() if loaded(p)]
+
+
+def test_a_signal_during_multistart_leaves_no_leaked_semaphores(tmp_path):
+    # the starts are spawned processes, stopped by terminate(): a named semaphore made in them would
+    # stay registered with the resource tracker, which then warns of "leaked semaphore objects"
+    proc = subprocess.Popen([*PIVOTSPEC, "compile-solve", str(ROOT / "specs/gear2-bilevel-com.yaml"), "--profile", "multistart",
+                             "--no-figures", "--out", str(tmp_path)], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    main = psutil.Process(proc.pid)
+    deadline = time.monotonic() + 300
+    while len(_starts_with_pyomo(main)) < 2:
+        assert proc.poll() is None and time.monotonic() < deadline, "the starts did not begin"
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert "stopped, nothing written" in stderr and "leaked" not in stderr, stderr
+    assert list(tmp_path.iterdir()) == []
