@@ -53,9 +53,9 @@ cp = _import_cvxpy()
 #: problems is noise: some CoM LPs then stall at max_iter with a dual residual of 1
 #: (docs/certificate.md), a fixed interval converges in a few hundred iterations and makes the
 #: result deterministic. Clarabel is an interior-point method, HiGHS a simplex code (its serial
-#: dual simplex, one thread, through CVXPY's own HiGHS interface: about twice as fast per LP as SciPy's
-#: `linprog`, docs/solve-benchmark.md; with the pinned cvxpy>=1.9 and highspy>=1.16 HiGHS prints no
-#: banner to file descriptor 1, which older pairs did when the first instance was made).
+#: dual simplex, one thread, through CVXPY's own HiGHS interface: about twice as fast per LP as
+#: SciPy's `linprog`, docs/solve-benchmark.md; with the pinned cvxpy>=1.9 and highspy>=1.16 HiGHS
+#: prints no banner to file descriptor 1, which older pairs did when the first instance was made).
 _POLISH = "polishing" if int(metadata.version("osqp").split(".")[0]) >= 1 else "polish"  # renamed in OSQP 1.0
 SOLVER_OPTIONS: dict[str, dict] = {
     "OSQP": {"eps_abs": 1e-10, "eps_rel": 1e-10, _POLISH: True, "max_iter": 200_000, "adaptive_rho_interval": 25},
