@@ -13,7 +13,7 @@ from .initial import quasi_static_sweep, set_trajectory, trajectory_values, traj
 from pivotspec.model import Intervals, Plan, Problem, closed_form_margins, knots_from_arrays
 from pivotspec.model.uncertainty import uncertainty_set
 from .joint import add_joint_objective, start_joint
-from .robust import SIGNS, RobustComponents, add_robust_objective, margin_lp
+from .robust import SIGNS, RobustComponents, add_robust_objective
 from .trajectory import build_trajectory, tracking_cost
 
 
@@ -78,7 +78,7 @@ def _start_lower_levels(c: CompiledMPEC) -> None:
     for side, sign in SIGNS.items():
         best = {}
         for k in prob.margin_knots:
-            rows = [mechanics.Row(pyo.value(r.a), pyo.value(r.b), r.name) for r in margin_lp(c.model, prob, prob.uncertainty, k).rows(sign)]
+            rows = [mechanics.Row(pyo.value(r.a), pyo.value(r.b), r.name) for r in robust.lps[k].rows(sign)]
             value = mechanics.lp1d_max(rows)
             best[k] = max(0.0, float(value)) if np.isfinite(value) else 0.0
             robust.y[side][k].set_value(best[k])

@@ -36,13 +36,14 @@ def margin_lp(m: pyo.ConcreteModel, prob: Problem, kind: str, k: int) -> mechani
 class RobustComponents:
     """The Pyomo components of the robust objective, by role (no look-up by name needed).
 
-    `t`: worst-case margins t["plus"], t["minus"] over K (N, m or -, by kind); `y[side][k]` the
-    lower-level value at knot k (for `kkt` its LP optimum, for `aligned` a feasible value in
-    [t, y*_k]); for `kkt`, `w[side][k]` the multipliers of its LP rows; for `aligned`, `rows[side]`
-    the LP rows imposed on y.
+    `t`: worst-case margins t["plus"], t["minus"] over K (N, m or -, by kind); `lps[k]` knot k's
+    "+" and "-" LPs as Pyomo expressions; `y[side][k]` the lower-level value at knot k (for `kkt` its
+    LP optimum, for `aligned` a feasible value in [t, y*_k]); for `kkt`, `w[side][k]` the
+    multipliers of its LP rows; for `aligned`, `rows[side]` the LP rows imposed on y.
     """
 
     t: pyo.Var
+    lps: dict[int, mechanics.MarginLP] = field(default_factory=dict)
     y: dict[str, pyo.Var] = field(default_factory=dict)
     w: dict[str, dict[int, pyo.Var]] = field(default_factory=dict)
     rows: dict[str, pyo.Constraint] = field(default_factory=dict)
@@ -92,7 +93,7 @@ def add_robust_objective(m: pyo.ConcreteModel, prob: Problem) -> RobustComponent
     lps = {k: margin_lp(m, prob, prob.uncertainty, k) for k in prob.margin_knots}
     build = {"aligned": _aligned, "kkt": _kkt}[prob.reformulation]
     m.t = pyo.Var(list(SIGNS), bounds=(0.0, None), doc="worst-case margins t+ and t- over K (N, m or -, by type)")
-    parts = RobustComponents(m.t)
+    parts = RobustComponents(m.t, lps)
     for side in SIGNS:
         build(m, side, lps, parts)
     m.objective = pyo.Objective(expr=m.t["plus"] + prob.alpha * m.t["minus"], sense=pyo.maximize)
