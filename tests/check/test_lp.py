@@ -69,9 +69,9 @@ def test_an_lp_outcome_does_not_depend_on_the_lp_solved_before(solver):
 
 def test_the_lp_solvers_write_nothing_to_standard_output():
     # HiGHS writes its banner to file descriptor 1, past sys.stdout, when the first instance is
-    # made and its options come too late (cvxpy < 1.9 with older highspy): `pivotspec check`'s
-    # own output, and anything piped from it, would start with it. A fresh process, so that this
-    # is the first instance.
+    # made and its options come too late (older cvxpy and highspy, cvxpy pull request 2714):
+    # `pivotspec check`'s own output, and anything piped from it, would start with it. A fresh
+    # process, so that this is the first instance.
     code = (
         "from pivotspec import mechanics\n"
         "from pivotspec.check import SOLVERS, solve_lp\n"
