@@ -28,6 +28,15 @@ class InputFileError(ValueError):
     """An input file that cannot be read as one: missing, not a regular file, too large, unreadable."""
 
 
+class InputProblems(Exception):
+    """Input that cannot be used: `where` (a path or a name) and `problems`, one human-readable line each."""
+
+    def __init__(self, where: str, problems: list[str]):
+        self.where = where
+        self.problems = problems
+        super().__init__(f"{where}: " + "; ".join(problems))
+
+
 def _kind(mode: int) -> str:
     return next((name for test, name in _KINDS if test(mode)), "not a regular file")
 

@@ -16,7 +16,7 @@ from typing import TypeVar
 
 from pydantic import BaseModel, ValidationError
 
-from pivotspec.inputfiles import InputFileError, parse_json, read_text_bounded
+from pivotspec.inputfiles import InputFileError, InputProblems, parse_json, read_text_bounded
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
 
@@ -28,13 +28,8 @@ M = TypeVar("M", bound=BaseModel)
 MAX_PLAN_BYTES = 64 << 20
 
 
-class PlanInputError(Exception):
+class PlanInputError(InputProblems):
     """A plan that cannot be checked; ``problems`` holds one human-readable line per defect."""
-
-    def __init__(self, where: str, problems: list[str]):
-        self.where = where
-        self.problems = problems
-        super().__init__(f"{where}: " + "; ".join(problems))
 
 
 def plan_path(path: Path) -> Path:

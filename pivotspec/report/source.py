@@ -15,7 +15,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from pivotspec.inputfiles import InputFileError, read_json_bounded
+from pivotspec.inputfiles import InputFileError, InputProblems, read_json_bounded
 from pivotspec.model import (
     CERTIFICATE_FILE, MAX_PLAN_BYTES, PLAN_FILE, Certificate, Plan, PlanInputError, Problem, load_plan, plan_problem, read_model, uncertainty_sets,
 )
@@ -26,13 +26,8 @@ SUMMARY_FILE = "summary.json"  # written by `pivotspec batch` into the batch fol
 FORMULATION_FIELDS = ("robustness.uncertainty", "robustness.reformulation")  # what tells formulations apart
 
 
-class ReportInputError(Exception):
+class ReportInputError(InputProblems):
     """A folder the report cannot draw: `where` (a path) and one line per problem."""
-
-    def __init__(self, where: str, problems: list[str]):
-        self.where = where
-        self.problems = problems
-        super().__init__(f"{where}: " + "; ".join(problems))
 
 
 @dataclass(frozen=True)
