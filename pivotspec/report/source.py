@@ -214,7 +214,7 @@ def load_batch(path: Path) -> BatchData:
         notes.append(f"no {SUMMARY_FILE} (not written by `pivotspec batch`): the swept fields are the spec fields that differ between the run directories")
         swept = _differing([r.plan.spec for r in runs.values()])
         rows = [_row_of_run(r, {p: _flatten(r.plan.spec).get(p) for p in swept}) for r in runs.values()]
-    if not rows:
-        raise ReportInputError(str(path), [f"no run directories and no rows in {SUMMARY_FILE}: nothing to draw"])
+    if not rows:  # only a summary without rows: a folder without one is a batch only if it holds runs
+        raise ReportInputError(str(path), [f"{SUMMARY_FILE} has no rows: nothing to draw (its rows, not the run directories beside it, are the batch)"])
     parameters = [p for p in swept if p not in FORMULATION_FIELDS]
     return BatchData(path, rows, parameters, notes)

@@ -177,6 +177,16 @@ def test_a_hand_edited_summary_json_exits_2(batch_dir, tmp_path, summary):
     assert f"{folder / 'summary.json'}: expected" in done.stderr and "Traceback" not in done.stderr
 
 
+def test_a_summary_json_without_rows_says_so(batch_dir, tmp_path):
+    # it said "no run directories and no rows in summary.json" beside two run directories
+    folder = tmp_path / "b"
+    shutil.copytree(batch_dir, folder)
+    (folder / "summary.json").write_text('{"columns": ["name", "source", "status"], "rows": []}')
+    done = cli("report", str(folder))
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert f"{folder}: summary.json has no rows: nothing to draw" in done.stderr and "Traceback" not in done.stderr
+
+
 def test_a_batch_summary_json_gives_the_swept_columns_and_rows(batch_dir, tmp_path):
     folder = tmp_path / "b"
     shutil.copytree(batch_dir, folder)
