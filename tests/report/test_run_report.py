@@ -166,25 +166,25 @@ def test_a_folder_of_runs_draws_margins_against_the_differing_field(batch_dir):
     assert_self_contained(report.html, 1)
 
 
-@pytest.mark.parametrize("summary", ['{"columns": 5, "rows": 3}', '{"columns": ["name", "source", "status"], "rows": [1, "x"]}', "[]"])
-def test_a_hand_edited_summary_json_exits_2(batch_dir, tmp_path, summary):
-    """A summary.json of the wrong shape: it was an AttributeError traceback for the first two."""
+SHAPE = "/summary.json: expected"  # what follows the folder's path in the message
+NO_ROWS = ": summary.json has no rows: nothing to draw"
+
+
+@pytest.mark.parametrize("summary, message", [
+    ('{"columns": 5, "rows": 3}', SHAPE),  # was an AttributeError traceback
+    ('{"columns": ["name", "source", "status"], "rows": [1, "x"]}', SHAPE),  # was an AttributeError traceback
+    ("[]", SHAPE),
+    # said "no run directories and no rows in summary.json" beside two run directories
+    ('{"columns": ["name", "source", "status"], "rows": []}', NO_ROWS),
+])  # fmt: skip
+def test_a_summary_json_that_cannot_be_drawn_exits_2(batch_dir, tmp_path, summary, message):
+    """A hand-edited summary.json: the wrong shape, or no rows."""
     folder = tmp_path / "b"
     shutil.copytree(batch_dir, folder)
     (folder / "summary.json").write_text(summary)
     done = cli("report", str(folder))
     assert done.returncode == 2, done.stdout + done.stderr
-    assert f"{folder / 'summary.json'}: expected" in done.stderr and "Traceback" not in done.stderr
-
-
-def test_a_summary_json_without_rows_says_so(batch_dir, tmp_path):
-    # it said "no run directories and no rows in summary.json" beside two run directories
-    folder = tmp_path / "b"
-    shutil.copytree(batch_dir, folder)
-    (folder / "summary.json").write_text('{"columns": ["name", "source", "status"], "rows": []}')
-    done = cli("report", str(folder))
-    assert done.returncode == 2, done.stdout + done.stderr
-    assert f"{folder}: summary.json has no rows: nothing to draw" in done.stderr and "Traceback" not in done.stderr
+    assert f"{folder}{message}" in done.stderr and "Traceback" not in done.stderr
 
 
 def test_a_batch_summary_json_gives_the_swept_columns_and_rows(batch_dir, tmp_path):
