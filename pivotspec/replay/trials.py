@@ -55,7 +55,7 @@ def load_run(run_dir: Path) -> RunPlan:
     if plan.status != "optimal":
         raise ReplayInputError(f"{plan_file}: the solve did not succeed (status {plan.status!r}); nothing to replay")
     verdict = None
-    cert = run_dir / "certificate.json"
+    cert = run_dir / CERTIFICATE_FILE
     if cert.exists():
         try:
             verdict = read_json_bounded(cert, MAX_PLAN_BYTES, CERTIFICATE_FILE).get("verdict")
