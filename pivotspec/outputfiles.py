@@ -7,7 +7,9 @@ result renamed into place from them would keep those modes. Results get the mode
 
 from __future__ import annotations
 
+import errno
 import os
+import stat
 import tempfile
 from pathlib import Path
 
@@ -19,19 +21,51 @@ def umask_mode(directory: bool) -> int:
     return (0o777 if directory else 0o666) & ~mask
 
 
-def write_text_atomic(path: Path | str, text: str) -> Path:
-    """Write `path` through a temporary file in the same folder and `os.replace`: never half-written."""
+def not_replaceable(path: Path | str) -> str | None:
+    """Why a result may not be renamed onto `path` (None: it may): `os.replace` would swap a
+    device, a FIFO, a socket, a folder or a symbolic link for a regular file (run as root, an
+    audit turned /dev/null into a file), so only a regular file or a new name is replaced."""
+    try:
+        mode = os.lstat(path).st_mode
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    if stat.S_ISREG(mode):
+        return None
+    if stat.S_ISLNK(mode):
+        return "is a symbolic link; expected a regular file or a new file name"
+    if stat.S_ISDIR(mode):
+        return "is a folder; expected a file name"
+    return "is not a regular file (a device, FIFO or socket); expected a regular file or a new file name"
+
+
+def replace_into(tmp: Path | str, path: Path | str) -> None:
+    """`os.replace(tmp, path)` unless `path` is not replaceable (`not_replaceable`): then OSError."""
+    why = not_replaceable(path)
+    if why:
+        raise OSError(errno.EEXIST, why, str(path))
+    os.replace(tmp, path)
+
+
+def write_bytes_atomic(path: Path | str, data: bytes) -> Path:
+    """Write `path` through a temporary file in the same folder and a rename: never half-written."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
         os.chmod(tmp, umask_mode(directory=False))
-        os.replace(tmp, path)
+        replace_into(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def write_text_atomic(path: Path | str, text: str) -> Path:
+    """`write_bytes_atomic` of `text` in UTF-8."""
+    return write_bytes_atomic(path, text.encode("utf-8"))
 
 
 def folder_problem(folder: Path | str) -> str | None:

@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from collections import defaultdict
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from pivotspec.mechanics import G
+from pivotspec.outputfiles import write_text_atomic
 from pivotspec.replay import Perturbation, load_replay_profile, load_run, run_specs, summarize, trial_specs
 from pivotspec.rundir import is_complete, run_path
 from pivotspec.spec import Spec
@@ -38,6 +37,11 @@ class StudyConfig:
     profiles: tuple[str, ...] = ("soft", "default", "stiff")
     mu_noise: float = 0.1  # relative friction error (std) per pair and trial
     force_noise: float = 0.05  # N per axis (std)
+
+    @property
+    def perturbation(self) -> Perturbation:
+        """The true part every plan is replayed on (ValueError for a mass or noise no part has)."""
+        return Perturbation(mass=self.true_mass, mu_noise=self.mu_noise, force_noise=self.force_noise)
 
 
 def _solve(spec: Spec, out: Path) -> str:
@@ -86,7 +90,7 @@ def plan_row(run, true_mass: float) -> dict:
 def run_study(specs: list[Spec], out: Path, cfg: StudyConfig, workers: int) -> dict:
     """Plan, replay and summarise; returns the study record (also written to out/mass-mismatch.json)."""
     paths = plan_all(specs, out, workers)
-    pert = Perturbation(mass=cfg.true_mass, mu_noise=cfg.mu_noise, force_noise=cfg.force_noise)
+    pert = cfg.perturbation
     rows, batch, owners = [], [], []
     for path in paths:
         run = load_run(path)
@@ -108,16 +112,9 @@ def run_study(specs: list[Spec], out: Path, cfg: StudyConfig, workers: int) -> d
                                                                  "trials": res}
     record = {"format": "pivotspec-study/1", "config": asdict(cfg), "rows": rows,
               "speed": summarize(results, wall, workers) if results else None}
-    _write_json(out / STUDY_FILE, record)
+    out.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(out / STUDY_FILE, json.dumps(record, indent=1))
     return record
-
-
-def _write_json(path: Path, payload: dict) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".json", dir=path.parent)
-    with os.fdopen(fd, "w") as fh:
-        json.dump(payload, fh, indent=1)
-    os.replace(tmp, path)
 
 
 def success_cells(row: dict, cfg: StudyConfig) -> list[str]:

@@ -10,7 +10,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,6 +17,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from pivotspec.model import uncertainty_sets
+from pivotspec.outputfiles import write_text_atomic
 
 from .variants import Variant
 
@@ -84,12 +84,6 @@ def table_rows(rows: list[dict], cols: list[str]) -> list[dict]:
     return [{c: row.get(c) for c in cols} for row in rows]
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")  # a fixed name: a rerun overwrites what a kill left
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
-
-
 def write_summary(folder: Path, rows: list[dict], cols: list[str]) -> tuple[Path, Path]:
     """Write summary.csv and summary.json (the same table) atomically into the batch folder."""
     full = table_rows(rows, cols)
@@ -97,8 +91,8 @@ def write_summary(folder: Path, rows: list[dict], cols: list[str]) -> tuple[Path
     writer = csv.DictWriter(buf, fieldnames=cols, lineterminator="\n")
     writer.writeheader()
     writer.writerows({c: "" if v is None else v for c, v in row.items()} for row in full)
-    _atomic_write(folder / CSV_FILE, buf.getvalue())
-    _atomic_write(folder / JSON_FILE, json.dumps({"format": SUMMARY_FORMAT, "columns": cols, "rows": full}, indent=1))
+    write_text_atomic(folder / CSV_FILE, buf.getvalue())
+    write_text_atomic(folder / JSON_FILE, json.dumps({"format": SUMMARY_FORMAT, "columns": cols, "rows": full}, indent=1))
     return folder / CSV_FILE, folder / JSON_FILE
 
 

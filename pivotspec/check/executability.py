@@ -32,7 +32,7 @@ SOURCE = "docs/execution.md"
 def _check(name: str, values: np.ndarray, index, limit: float | None, tol: Tolerance, unit: str, *, at: str,
            upper: bool, what: str) -> Check:  # fmt: skip
     """Worst value of `values` (largest if `upper`, else smallest) against the spec's limit or the warning threshold."""
-    if values.size == 0:
+    if values.size == 0 or np.isnan(values).all():  # e.g. no knot where the finger pushes (a hand-written plan)
         return Check(name=name, value=None, tolerance=limit or 0.0, unit=unit, verdict="pass", knot=None, at=None,
                      source=SOURCE, detail=f"{what}: nothing to measure")  # fmt: skip
     i = int(np.nanargmax(values) if upper else np.nanargmin(values))
@@ -49,13 +49,13 @@ def executability_checks(plan: Plan, prob: Problem, x: dict[str, np.ndarray], to
     """The executability section of a certificate (arrays `x` by plan field name, SI)."""
     knots, intervals = np.arange(prob.N + 1), np.arange(prob.N)
     f_nP, f_tP, dt = x["f_nP"], x["f_tP"], prob.dt
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # a hand-written plan's 1e308 N is inf here
         usage = np.where(f_nP > 0, np.abs(f_tP) / (prob.mu_P * f_nP), np.nan)  # 1 - the finger margin, real mu_P
+        force_rate = np.maximum(np.abs(np.diff(f_nP)), np.abs(np.diff(f_tP))) / dt
+        omega_rate = np.abs(np.diff(x["omega"])) / dt
     margin_limit = None if prob.finger_margin is None else 1.0 - prob.finger_margin
     edge = np.minimum(x["p_y"], prob.geom.w_F - x["p_y"])
     slide = np.maximum(x["p_dot_plus"], x["p_dot_minus"])
-    force_rate = np.maximum(np.abs(np.diff(f_nP)), np.abs(np.diff(f_tP))) / dt
-    omega_rate = np.abs(np.diff(x["omega"])) / dt
     b, c = tol["bounds"], tol["constraint"]
     checks = [
         _check("execution.finger_cone_usage", usage, knots, margin_limit, c, "-", at="knot", upper=True,

@@ -118,8 +118,8 @@ def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolution:
         # a copy: CVXPY's interfaces pop entries of the options they are given; no warm start,
         # so each LP is solved from scratch and its outcome does not depend on the one before
         problem.solve(solver=CVXPY_SOLVER[solver], warm_start=False, **copy.deepcopy(SOLVER_OPTIONS[solver]))
-    except cp.error.SolverError:
-        return LPSolution("solver_error", None)
+    except (cp.error.SolverError, ValueError):  # ValueError: CVXPY cannot read the solver's answer
+        return LPSolution("solver_error", None)  # (HiGHS's UNKNOWN status on rows of 1e308 N)
     stats = problem.solver_stats
     iters = None if stats is None or stats.num_iters is None else int(stats.num_iters)
     value = float(y.value) if problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) and y.value is not None else None

@@ -37,17 +37,30 @@ def _table(cert) -> Table:
     return table
 
 
-def _refuse_unwritable(path: Path) -> None:
-    """Exit 2 before any check runs if the certificate file cannot be written at `path`."""
+def _unwritable(path: Path, plan_file: Path | None) -> str | None:
+    """Why the certificate may not be written at `path` (None: it may): not a file's place, or it
+    would replace the plan being checked or another file of a run directory."""
+    from pivotspec.model import PLAN_FILE
+    from pivotspec.outputfiles import not_replaceable
+    from pivotspec.rundir import RUN_FILE, SPEC_FILE
+
     folder = path.parent
-    why = None
-    if path.is_dir():
-        why = "is a directory"
-    elif not folder.is_dir():
-        why = f"folder {folder} does not exist"
-    elif not os.access(folder, os.W_OK | os.X_OK):
-        why = f"folder {folder} is not writable"
-    if why:
+    if why := not_replaceable(path):
+        return why
+    if plan_file is not None and path.exists() and os.path.samefile(path, plan_file):
+        return "is the plan being checked"
+    if path.name in (RUN_FILE, SPEC_FILE, PLAN_FILE) and (folder / RUN_FILE).exists():
+        return f"would replace the run directory's own {path.name}"
+    if not folder.is_dir():
+        return f"folder {folder} does not exist"
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return f"folder {folder} is not writable"
+    return None
+
+
+def _refuse_unwritable(path: Path, plan_file: Path | None = None) -> None:
+    """Exit 2 before any check runs if the certificate file cannot be written at `path`."""
+    if why := _unwritable(path, plan_file):
         err.print(f"[bold red]error[/] cannot write the certificate {escape(str(path))}: {escape(why)}")
         raise typer.Exit(EXIT_BAD_INPUT)
 
@@ -67,7 +80,7 @@ def check_command(
         plan, plan_file = load_plan(target)
         path = output or certificate_path(plan_file)
         if write:
-            _refuse_unwritable(path)
+            _refuse_unwritable(path, plan_file)
         cert = certify_plan(plan, profile=profile)
     except PlanInputError as exc:
         for problem in exc.problems:
@@ -95,8 +108,12 @@ def _write(cert, path: Path, plan_file: Path) -> None:
 
     try:
         write_certificate(cert, path)
-        if path == certificate_path(plan_file) and plan_file.name == PLAN_FILE and record_verdict(plan_file.parent, cert.verdict):
-            err.print(f"updated {escape(str(plan_file.parent / RUN_FILE))}: verdict {cert.verdict}")
+        run_file = plan_file.parent / RUN_FILE
+        if path == certificate_path(plan_file) and plan_file.name == PLAN_FILE:
+            if record_verdict(plan_file.parent, cert.verdict):
+                err.print(f"updated {escape(str(run_file))}: verdict {cert.verdict}")
+            elif run_file.exists():  # unreadable: it keeps its old verdict, and the user should know
+                err.print(f"[yellow]warning[/] {escape(str(run_file))} is not a readable run record: its verdict was not updated")
     except OSError as exc:
         err.print(f"[bold red]error[/] cannot write {escape(str(path))}: {escape(exc.strerror or str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None

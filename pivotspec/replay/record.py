@@ -21,7 +21,7 @@ from foxglove.messages import (ArrowPrimitive, Color, CubePrimitive, FrameTransf
                                SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, Vector3)
 
 from pivotspec.model import Problem
-from pivotspec.outputfiles import umask_mode
+from pivotspec.outputfiles import replace_into, umask_mode
 
 from .judge import ReplayJudge
 from .scene import SLAB, ContactSum, PartState, Scene
@@ -169,8 +169,12 @@ class Recorder:
         self.judge_ch.log({"kind": kind, "t": self.last_t, "theta_deg": v["theta_max_deg"], "detail": "verdict"},
                           log_time=int(round(self.last_t * 1e9)))
         self.writer.close()
-        os.chmod(self.tmp, umask_mode(directory=False))
-        os.replace(self.tmp, self.path)
+        try:
+            os.chmod(self.tmp, umask_mode(directory=False))
+            replace_into(self.tmp, self.path)
+        except BaseException:
+            self.tmp.unlink(missing_ok=True)
+            raise
 
     def abort(self) -> None:
         """A trial that did not end: close and remove the unfinished file."""

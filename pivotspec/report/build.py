@@ -10,11 +10,12 @@ import yaml
 
 from pivotspec.model import PLAN_FILE, uncertainty_sets
 from pivotspec.model.constraints import pairing
+from pivotspec.outputfiles import write_bytes_atomic
 
 from . import batchfigures, filmstrip, replayfigures, runfigures, trialfigures
 from .document import Document, Drawn, markdown, to_html
 from .source import SUMMARY_FILE, TRIALS_FILE, BatchData, ReportInputError, RunData, is_batch_dir, is_run_dir, load_batch, load_run
-from .style import FORMATS, figure_bytes, paper_style, save, write_atomic
+from .style import FORMATS, figure_bytes, paper_style, save
 
 MD_FILE, HTML_FILE = "report.md", "report.html"
 MARGINS = "report-margins"  # the margin figure's file name, without the extension
@@ -45,7 +46,7 @@ def _draw(fig, folder: Path, name: str, fmt: str, caption: str) -> Drawn:
 
 def _write_drawn(folder: Path, file: str, data: bytes, caption: str, inline_fmt: str) -> Drawn:
     """An image made outside matplotlib's savefig (the GIF), written atomically and inlined as is."""
-    write_atomic(folder / file, data)
+    write_bytes_atomic(folder / file, data)
     return Drawn(file, caption, data, inline_fmt)
 
 
@@ -206,6 +207,6 @@ def write_report(folder: Path, fmt: str = "png", trial: int | None = None) -> Re
         raise ReportInputError(str(folder), ["no such directory (expected a run directory or a batch folder)"])
     else:
         raise ReportInputError(str(folder), [f"neither a run directory (no {PLAN_FILE}) nor a batch folder (no {SUMMARY_FILE}, no run directory inside)"])
-    md = write_atomic(folder / MD_FILE, markdown(doc).encode())
-    page = write_atomic(folder / HTML_FILE, to_html(doc).encode())
+    md = write_bytes_atomic(folder / MD_FILE, markdown(doc).encode())
+    page = write_bytes_atomic(folder / HTML_FILE, to_html(doc).encode())
     return Report(folder, kind, [folder / d.file for d in doc.figures()], md, page, notes, failed)

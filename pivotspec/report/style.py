@@ -9,8 +9,6 @@ the same run drawn twice gives byte-identical SVGs.
 from __future__ import annotations
 
 import io
-import os
-import threading
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -20,6 +18,8 @@ matplotlib.use("Agg")  # headless: the report never opens a window
 
 import matplotlib.pyplot as plt  # noqa: E402
 from cycler import cycler  # noqa: E402
+
+from pivotspec.outputfiles import write_bytes_atomic  # noqa: E402
 
 FORMATS = ("png", "svg", "pdf")
 SINGLE, DOUBLE = 3.5, 7.16  # column widths of a two-column paper [in]
@@ -87,16 +87,4 @@ def save(fig, path: Path, fmt: str) -> Path:
     """Write the figure to `path` atomically (a temporary file, then a rename) and close it."""
     data = figure_bytes(fig, fmt)
     plt.close(fig)
-    return write_atomic(path, data)
-
-
-def write_atomic(path: Path, data: bytes) -> Path:
-    """Write `data` to `path` through a temporary file in the same folder and a rename (the
-    temporary file is opened normally, so the umask sets the permissions as for any file)."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{threading.get_ident()}.tmp")
-    try:
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    return write_bytes_atomic(path, data)

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import stat
 
 import pytest
 import typer
@@ -10,6 +12,7 @@ from typer.testing import CliRunner
 
 from pivotspec.check import Certificate
 from pivotspec.cli.check import check_command
+from pivotspec.outputfiles import write_text_atomic
 
 app = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
 app.command("check")(check_command)
@@ -109,3 +112,55 @@ def test_json_that_is_not_an_object_exits_2(tmp_path):
     (tmp_path / "plan.json").write_text("[1, 2, 3]")
     result = run(str(tmp_path))
     assert result.exit_code == 2 and "expected a JSON object" in result.output
+
+
+def test_the_certificate_never_replaces_a_device_a_fifo_a_link_or_the_run_s_own_files(run_dir, tmp_path_factory):
+    """`-o` onto such a path exits 2 before any check and leaves it as it was: `os.replace` would
+    have swapped it for a regular file (run as root, `-o /dev/full` turned /dev/full into one), and
+    `-o RUN/plan.json` replaced the plan with its own certificate."""
+    other = tmp_path_factory.mktemp("targets")
+    fifo, link, target = other / "fifo", other / "link.json", other / "target.json"
+    os.mkfifo(fifo)
+    target.write_text("kept")
+    link.symlink_to(target)
+    (run_dir / "run.json").write_text('{"complete": true}')
+    plan_bytes = (run_dir / "plan.json").read_bytes()
+    cases = {fifo: "is not a regular file", link: "is a symbolic link", other: "is a folder",
+             run_dir / "plan.json": "would replace the run directory's own plan.json",
+             run_dir / "run.json": "would replace the run directory's own run.json"}
+    for path, why in cases.items():
+        result = run(str(run_dir), "-o", str(path))
+        assert result.exit_code == 2, (path, result.output)
+        assert f"cannot write the certificate {path}: {why}" in result.output, result.output
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode) and link.is_symlink() and target.read_text() == "kept"
+    assert (run_dir / "plan.json").read_bytes() == plan_bytes and (run_dir / "run.json").read_text() == '{"complete": true}'
+    assert not list(run_dir.glob("certificate*")) and not list(other.glob(".*.tmp"))
+
+
+def test_an_atomic_write_refuses_what_is_not_a_regular_file(tmp_path):
+    """The library's own guard, under every result file (run directories, summaries, figures)."""
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(OSError, match="is not a regular file"):
+        write_text_atomic(fifo, "x")
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode) and sorted(p.name for p in tmp_path.iterdir()) == ["fifo"]
+    assert write_text_atomic(tmp_path / "new.txt", "x").read_text() == "x"
+
+
+@pytest.mark.parametrize("change", [
+    lambda d: d["knots"]["f_nP"].__setitem__(3, 1e308),  # HiGHS answered UNKNOWN: CVXPY's ValueError
+    lambda d: d["knots"].update(f_nP=[0.0] * len(d["knots"]["f_nP"]), f_tP=[0.0] * len(d["knots"]["f_tP"])),  # All-NaN slice
+], ids=["a_force_of_1e308_N", "no_finger_force_at_all"])
+def test_a_hand_edited_plan_that_crashed_the_check_is_not_certified(run_dir, change):
+    edit(run_dir, change)
+    result = run(str(run_dir), "--no-write")
+    assert result.exit_code == 1, result.output
+    assert "not certified" in result.output
+
+
+def test_a_run_record_that_cannot_be_read_is_named_not_skipped(run_dir):
+    (run_dir / "run.json").write_text("{bad")
+    result = run(str(run_dir))
+    assert result.exit_code == 0, result.output
+    assert f"{run_dir / 'run.json'} is not a readable run record: its verdict was not updated" in result.output
+    assert (run_dir / "run.json").read_text() == "{bad"
