@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 
 from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out
 
@@ -25,8 +26,6 @@ def batch_command(
     dashboard: Annotated[bool, typer.Option("--dashboard", help="serve the local cluster's Dask dashboard on :8787")] = False,
 ) -> None:
     """Run many specs and sweep variants on Dask workers; print the summary (exit 0 all certified, 1 some not, 2 bad input, 130 interrupted)."""
-    from rich.markup import escape
-
     from pivotspec.batch import BatchInputError, BatchInterrupted, run_batch, summary_table
 
     if scheduler is not None and workers is not None:
@@ -39,12 +38,12 @@ def batch_command(
             err.print(f"[bold red]error[/] {escape(line)}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except BatchInterrupted as stop:
-        out.print(summary_table(stop.result.rows, f"batch {stop.result.folder} (interrupted)"))
+        out.print(summary_table(stop.result.rows, f"batch {escape(str(stop.result.folder))} (interrupted)"))
         err.print(f"[bold red]interrupted[/]: {interrupted_line(stop.result.rows)}")
         raise typer.Exit(EXIT_INTERRUPTED) from None
-    out.print(summary_table(result.rows, f"batch {result.folder}"))
+    out.print(summary_table(result.rows, f"batch {escape(str(result.folder))}"))
     reused = sum(bool(r.get("reused")) for r in result.rows)
-    out.print(f"{result.certified} of {len(result.rows)} certified ({reused} reused); summary: {result.folder / 'summary.csv'}, summary.json")
+    out.print(f"{result.certified} of {len(result.rows)} certified ({reused} reused); summary: {escape(str(result.folder / 'summary.csv'))}, summary.json")
     if not result.ok:
         raise typer.Exit(EXIT_FAILED)
 

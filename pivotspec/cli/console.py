@@ -8,7 +8,6 @@ altogether (`print_data`), so that it parses whatever the line length.
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -54,11 +53,13 @@ def print_spec_error(exc: SpecError) -> None:
 
 def writable_folder(folder: Path, option: str) -> None:
     """Create `folder` (the output of `option`) or exit 2 saying why it cannot be, before any work."""
+    from pivotspec.outputfiles import folder_problem
+
+    if why := folder_problem(folder):  # says which part of the path is a file, or not writable
+        err.print(f"[bold red]error[/] {option} {escape(str(folder))}: {escape(why)}")
+        raise typer.Exit(EXIT_BAD_INPUT)
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         err.print(f"[bold red]error[/] {option} {escape(str(folder))}: cannot create it ({escape(exc.strerror or str(exc))})")
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    if not os.access(folder, os.W_OK | os.X_OK):
-        err.print(f"[bold red]error[/] {option} {escape(str(folder))}: not writable")
-        raise typer.Exit(EXIT_BAD_INPUT)

@@ -25,7 +25,7 @@ def _load(path: Path):
         print_spec_error(exc)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     if spec.sweep:
-        err.print(f"[red]error[/] {path}: has a sweep of several specs; run it with `pivotspec batch`, or pick one with `pivotspec show`")
+        err.print(f"[red]error[/] {escape(str(path))}: has a sweep of several specs; run it with `pivotspec batch`, or pick one with `pivotspec show`")
         raise typer.Exit(EXIT_BAD_INPUT)
     return spec
 
@@ -37,10 +37,18 @@ def _profile(name: str):
     from pivotspec.solve.profiles import load_profile, positioned
 
     try:
-        return load_profile(name)
+        prof = load_profile(name)
     except (FileNotFoundError, ValueError) as exc:
-        err.print(f"[red]error[/] solver profile: {positioned(name, exc) if isinstance(exc, ValidationError) else exc}")
+        err.print(f"[red]error[/] solver profile: {escape(str(positioned(name, exc) if isinstance(exc, ValidationError) else exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
+    if prof.backend == "ampl":  # found out before the model is built, not as the solve's traceback
+        from pivotspec.solve.backends import find_ampl_ipopt
+
+        if find_ampl_ipopt() is None:
+            err.print(f"[red]error[/] solver profile {escape(name)}: backend: 'ampl' needs an AMPL ipopt executable "
+                      "(PIVOTSPEC_IPOPT, or an ASL-linked ipopt on PATH), and none was found; use backend 'nl' or 'auto'")
+            raise typer.Exit(EXIT_BAD_INPUT)
+    return prof
 
 
 def margins_table(plan) -> Table:
@@ -130,7 +138,7 @@ def compile_solve_command(
             err.print(f"[yellow]warning[/] {escape(line)}")
     if figures:
         draw_margin_figure(result.path)
-    out.print(f"run directory: {result.path}")
+    out.print(f"run directory: {escape(str(result.path))}")
     if result.path.name.endswith(UNCERTIFIED):
         kept = result.path.with_name(result.path.name.removesuffix(UNCERTIFIED))
         err.print(f"[yellow]kept[/] the certified run {escape(str(kept))}: this run ({result.status}) is not certified and was written beside it")
@@ -167,4 +175,4 @@ def compile_command(
         except OSError as exc:
             err.print(f"[bold red]error[/] --nl {escape(str(nl))}: {escape(exc.strerror or str(exc))}")
             raise typer.Exit(EXIT_BAD_INPUT) from None
-        out.print(f"wrote {nl}")
+        out.print(f"wrote {escape(str(nl))}")

@@ -95,11 +95,14 @@ def replay_command(
     finger: Annotated[str, typer.Option("--finger", help="floating (gantry fingertip) or iiwa (torque-controlled arm)")] = "floating",
     profile: Annotated[str, typer.Option("--profile", help="replay profile (pivotspec/replay/profiles) or a YAML file")] = "default",
     force: Annotated[bool, typer.Option("--force", help="replay a plan that is not certified")] = False,
-    frames: Annotated[int, typer.Option("--frames", min=0, help="rendered frames per trial, in RUN_DIR/replay/ (0: none)")] = 6,  # = replay.trials.FRAMES (not imported for --help)
+    frames: Annotated[int, typer.Option("--frames", min=0, max=60, help="rendered frames per trial, in RUN_DIR/replay/ (0: none)")] = 6,  # = replay.trials.FRAMES, MAX_FRAMES (not imported for --help)
 ) -> None:
     """Replay a plan in PyBullet on a part whose true parameters may differ from the planned ones."""
+    from pivotspec.model import problem_from_spec
+    from pivotspec.outputfiles import not_replaceable
     from pivotspec.replay import FINGERS, Perturbation, ReplayInputError, load_replay_profile, load_run, replay_run
-    from pivotspec.spec import SpecError
+    from pivotspec.replay.trials import record_path
+    from pivotspec.spec import Spec, SpecError
 
     if finger not in FINGERS:
         _fail(f"--finger: expected one of {', '.join(FINGERS)}, got {finger!r}")
@@ -115,13 +118,13 @@ def replay_command(
     except (ValueError, ReplayInputError) as exc:
         _fail(str(exc))
     if record is not None:  # before any trial: a recording that cannot be written is not found out at the end
-        if record.is_dir():
-            _fail(f"--record {record}: is a folder; expected an MCAP file path (FILE.mcap)")
+        for seed_i in range(seed, seed + trials):
+            path = Path(record_path(record, seed_i, trials))
+            if why := not_replaceable(path):
+                _fail(f"--record {path}: {why} (an MCAP file path, FILE.mcap)")
         writable_folder(record.parent, "--record's folder")
-    if pert.mass is not None and not pert.mass > 0:
-        _fail(f"--true-mass: must be > 0, got {true_mass!r}")
-    if pert.force_noise < 0:
-        _fail(f"--force-noise: must be >= 0, got {force_noise!r}")
+    if why := pert.com_problem(problem_from_spec(Spec.model_validate(run.plan.spec)).geom):
+        _fail(f"--true-com: {why}")
     if run.verdict != "certified" and not force:
         _fail(f"{run_dir}: the plan is not certified (certificate verdict: {run.verdict or 'no certificate.json'}); "
               "run `pivotspec check` on it, or pass --force to replay it anyway")

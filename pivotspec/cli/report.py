@@ -42,7 +42,7 @@ def draw_margin_figure(run_dir: Path) -> None:
     from pivotspec.report import ReportInputError, draw_margins  # matplotlib loads here
 
     try:
-        out.print(f"margin figure: {draw_margins(run_dir)}")
+        out.print(f"margin figure: {escape(str(draw_margins(run_dir)))}")
     except ReportInputError as exc:
         err.print(f"note: no margin figure: {escape(exc.where)}: {escape('; '.join(exc.problems)[:300])}")
     except OSError as exc:

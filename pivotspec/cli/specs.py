@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from .console import EXIT_BAD_INPUT, err, out, print_data, print_spec_error
@@ -83,6 +84,6 @@ def schema_command(
     try:
         output.write_text(text)
     except OSError as exc:
-        err.print(f"[red]error[/] cannot write {output}: {exc.strerror}")
+        err.print(f"[red]error[/] cannot write {escape(str(output))}: {escape(exc.strerror or str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    err.print(f"wrote {output}")
+    err.print(f"wrote {escape(str(output))}")

@@ -10,7 +10,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from .console import EXIT_BAD_INPUT, err, out, print_spec_error
+from .console import EXIT_BAD_INPUT, err, out, print_spec_error, writable_folder
 
 study_app = typer.Typer(help="Studies that plan and replay several specs.", no_args_is_help=True)
 SWEEP = Path(__file__).resolve().parents[2] / "specs" / "sweeps" / "gear1-mass-mismatch.yaml"
@@ -54,6 +54,7 @@ def mass_mismatch_command(
         cfg = StudyConfig(true_mass=parse_quantity(true_mass, "mass", "--true-mass"), trials=trials, seed=seed,
                           fingers=_split(fingers), profiles=_split(profiles), mu_noise=mu_noise,
                           force_noise=parse_quantity(force_noise, "force", "--force-noise"))
+        cfg.perturbation  # built once here for its checks: a bad mass or noise is found before anything is planned
         bad = [f for f in cfg.fingers if f not in FINGERS]
         if bad or not cfg.fingers:
             raise ValueError(f"--fingers: expected some of {', '.join(FINGERS)}, got {fingers!r}")
@@ -65,6 +66,7 @@ def mass_mismatch_command(
     except (ValueError, ValidationError) as exc:
         err.print(f"[bold red]error[/] {escape(str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
+    writable_folder(out_dir, "--out")  # before the plans: a study that cannot write is not found out at the end
     record = run_study(loaded, out_dir, cfg, workers or os.cpu_count() or 1)
     table = Table(title=f"mass mismatch: plans replayed on a {1e3 * cfg.true_mass:g} g part, {cfg.trials} trials each, "
                         f"friction error {cfg.mu_noise:g}, force noise {cfg.force_noise:g} N", title_justify="left")

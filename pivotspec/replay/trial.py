@@ -38,6 +38,31 @@ class Perturbation:
     force_noise: float = 0.0  # finger-force noise, N per axis (std), white per step, 50 Hz filtered
     withdraw_at_deg: float | None = None  # test hook: the finger lets go (force 0) and backs off at this angle
 
+    def __post_init__(self):
+        """ValueError for what no part or noise can be (trials.json would hold NaN, or the
+        inertia overflow): every value finite, the mass > 0, frictions and noises >= 0."""
+        values = {"true mass": self.mass, "true CoM shift dx": self.com[0], "true CoM shift dy": self.com[1],
+                  "friction noise": self.mu_noise, "force noise": self.force_noise, **{f"true mu {k}": v for k, v in self.mu.items()}}
+        for name, value in values.items():
+            if value is not None and not math.isfinite(value):
+                raise ValueError(f"{name}: expected a finite number, got {value}")
+        if self.mass is not None and self.mass <= 0:
+            raise ValueError(f"true mass: expected a number > 0 kg, got {self.mass}")
+        for name in ("friction noise", "force noise", *(f"true mu {k}" for k in self.mu)):
+            if values[name] < 0:
+                raise ValueError(f"{name}: expected a number >= 0, got {values[name]}")
+
+    def com_problem(self, geom) -> str | None:
+        """Why the shifted CoM is no CoM of the part `geom` (None: it lies in the box that holds its
+        rectangles, body frame)."""
+        lo_x, hi_x = min(X for X, _, _, _ in geom.rects), max(X + l for X, _, l, _ in geom.rects)
+        lo_y, hi_y = min(y for _, y, _, _ in geom.rects), max(y + w for _, y, _, w in geom.rects)
+        x, y = geom.c_x + self.com[0], geom.c_y + self.com[1]
+        if lo_x <= x <= hi_x and lo_y <= y <= hi_y:
+            return None
+        return (f"the shifted CoM ({1e3 * x:g}, {1e3 * y:g}) mm lies outside the part "
+                f"({1e3 * lo_x:g}..{1e3 * hi_x:g} mm along x_B, {1e3 * lo_y:g}..{1e3 * hi_y:g} mm along y_B)")
+
 
 @dataclass(frozen=True)
 class TrialSpec:

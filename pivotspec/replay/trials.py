@@ -26,6 +26,7 @@ from .trial import Perturbation, TrialSpec, run_trial
 TRIALS_FILE = "trials.json"
 TRIALS_FORMAT = "pivotspec-trials/1"
 FRAMES = 6  # rendered frames per trial by default (`pivotspec replay --frames`); about 4 % of a trial's time
+MAX_FRAMES = 60  # at most: each costs about 0.7 % of a trial, and the report lays them out as one filmstrip
 
 
 class ReplayInputError(ValueError):
@@ -119,6 +120,8 @@ def replay_run(run: RunPlan, trials: int, seed: int, finger: str, profile: Repla
                record: Path | None = None, workers: int = 1, write: bool = True, frames: int = FRAMES) -> dict:
     """Run the trials of one plan and (optionally) write trials.json with every trial's series and
     `frames` rendered frames in replay/ beside it (store.py); returns the trials.json content."""
+    if not 0 <= frames <= MAX_FRAMES:
+        raise ValueError(f"frames: expected 0 to {MAX_FRAMES} rendered frames per trial, got {frames}")
     specs = trial_specs(run, trials, seed, finger, profile, pert, record, series=write, frames=frames if write else 0)
     results, wall = run_specs(specs, workers)
     payload = {

@@ -3,8 +3,13 @@
 from __future__ import annotations
 
 import json
+import os
+import stat
 import subprocess
 import sys
+import typing
+
+import pytest
 
 from typer.testing import CliRunner
 
@@ -75,6 +80,15 @@ def test_bad_input_exits_2_with_a_message(gear1_copy, tmp_path):
         ((str(gear1_copy), "--finger", "tentacle"), "--finger"),
         ((str(gear1_copy), "--profile", "nope"), "no replay profile"),
         ((str(gear1_copy), "--seed", "-1"), "--seed"),  # was numpy's ValueError traceback: seeds are >= 0
+        # non-finite values ran and wrote NaN into trials.json; 1e308 overflowed the inertia (a traceback)
+        ((str(gear1_copy), "--true-mass", "inf"), "true mass: expected a finite number, got inf"),
+        ((str(gear1_copy), "--true-mass", "-1"), "true mass: expected a number > 0 kg, got -1.0"),
+        ((str(gear1_copy), "--true-mu", "wall=inf"), "true mu wall: expected a finite number"),
+        ((str(gear1_copy), "--mu-noise", "inf"), "friction noise: expected a finite number"),
+        ((str(gear1_copy), "--force-noise", "nan"), "force noise: expected a finite number"),
+        ((str(gear1_copy), "--true-com", "1e308,0"), "--true-com: the shifted CoM"),
+        ((str(gear1_copy), "--true-com", "0,1m"), "lies outside the part"),
+        ((str(gear1_copy), "--frames", "61"), "--frames"),  # 2e7 frames took over a minute and 1 GB
     ]
     for args, expected in cases:
         res = _cli("replay", *args)
@@ -106,3 +120,21 @@ def test_replay_does_not_import_the_solver_stack(gear1_dir):
             "bad = [m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', 'pivotspec.solve', 'pivotspec.check') if m in sys.modules]; "
             "print(bad); assert not bad")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_a_recording_never_replaces_a_fifo(gear1_copy, tmp_path):
+    """`--record` onto a FIFO (or a device: /dev/null became a file) exits 2 before any trial."""
+    fifo = tmp_path / "trial.mcap"
+    os.mkfifo(fifo)
+    res = _cli("replay", str(gear1_copy), "--record", str(fifo))
+    assert res.exit_code == 2 and f"--record {fifo}: is not a regular file" in res.output, res.output
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode) and not (gear1_copy / "trials.json").exists()
+
+
+def test_the_frames_option_and_the_library_share_one_limit(gear1_run, profile):
+    from pivotspec.cli.replay import replay_command
+    from pivotspec.replay.trials import MAX_FRAMES, replay_run
+
+    assert typing.get_type_hints(replay_command, include_extras=True)["frames"].__metadata__[0].max == MAX_FRAMES
+    with pytest.raises(ValueError, match=f"frames: expected 0 to {MAX_FRAMES}"):
+        replay_run(gear1_run, 1, 0, "floating", profile, Perturbation(), frames=MAX_FRAMES + 1)
