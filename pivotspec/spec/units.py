@@ -134,10 +134,18 @@ def to_si(value: object, dimension: str | None = None) -> float:
         except Exception:  # pint raises many types (undefined unit, dimensionality, syntax)
             raise ValueError(f"cannot read {value!r}; expected {expected}") from None
     else:
-        magnitude = float(value)
+        magnitude = _float(value)
     if not math.isfinite(magnitude):
         raise ValueError(f"expected a finite {dimension}")
     return magnitude
+
+
+def _float(number: int | float) -> float:
+    """A number as a float; an integer beyond a double's range (10**400) becomes inf, as 1e400 does."""
+    try:
+        return float(number)
+    except OverflowError:
+        return math.inf if number > 0 else -math.inf
 
 
 def quantity(dimension: str, description: str, **constraints):

@@ -8,6 +8,7 @@ every field path maps to its line and column.
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -16,7 +17,7 @@ import yaml
 
 from pivotspec.inputfiles import InputFileError, read_bytes_bounded
 
-from .errors import Position, SpecError, SpecIssue, file_position, path_str
+from .errors import Position, SpecError, SpecIssue, file_position, path_str, short_value
 
 MAX_BYTES = 1 << 20
 MAX_DEPTH = 32
@@ -95,12 +96,22 @@ class _Converter:
     def pos(self, node) -> Position:
         return _mark_position(self.name, node.start_mark)
 
+    def construct(self, node, path: Path_) -> Any:
+        """A scalar's value; one that YAML's resolver matched but cannot build (`2001-13-45` as a
+        date, an integer of 5000 digits, `!!int 12a`) is an error at its node, not a traceback."""
+        try:
+            return self.loader.construct_object(node, deep=True)
+        except yaml.YAMLError:  # the constructor's own errors carry their mark: read_yaml reports them
+            raise
+        except Exception as exc:  # the constructors raise ValueError, OverflowError, binascii.Error, ...
+            raise _issue(self.pos(node), _unbuildable(node, exc), path) from None
+
     def convert(self, node, path: Path_) -> Any:
         self.budget -= 1
         if self.budget < 0:  # blame the top-level entry whose aliases blew up
             raise _issue(self.positions.get(path[:1], self.pos(node)), "YAML aliases expand to too many nodes (alias bomb?); write the data out", path[:1])
         if isinstance(node, yaml.ScalarNode):
-            return self.loader.construct_object(node, deep=True)
+            return self.construct(node, path)
         if node.tag not in _PLAIN_TAGS:
             raise _issue(self.pos(node), f"unsupported YAML tag {node.tag!r}; a spec holds plain data", path)
         # the prescan bounded the text's nesting; aliases can still nest deeper, or in a circle
@@ -128,7 +139,7 @@ class _Converter:
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
                 raise _issue(self.pos(key_node), "mapping keys must be plain names", path)
-            key = self.loader.construct_object(key_node)
+            key = self.construct(key_node, path)
             if not isinstance(key, str):
                 key = str(key)
             if key in out:
@@ -137,6 +148,16 @@ class _Converter:
             self.positions[path + (key,)] = self.pos(key_node)
             out[key] = self.convert(value_node, path + (key,))
         return out
+
+
+def _unbuildable(node, exc: Exception) -> str:
+    """Why a scalar could not be built, in our words: what was expected."""
+    kind = node.tag.rsplit(":", 1)[-1]  # int, float, timestamp, ...
+    digits, limit = sum(c.isdigit() for c in node.value), sys.get_int_max_str_digits()  # 0: no limit
+    if kind == "int" and 0 < limit < digits:  # Python refuses to convert so many digits
+        return f"an integer of {digits} digits; expected a number of at most {limit} digits"
+    quote = "; quote it to write text" if node.style is None else ""  # YAML guessed the type of a plain scalar
+    return f"cannot read {short_value(node.value)} as a YAML {kind} ({exc}){quote}"
 
 
 #: what a spec file must hold, in messages

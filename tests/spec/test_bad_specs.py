@@ -77,3 +77,29 @@ def test_several_errors_in_one_file_are_collected(tmp_path):
     assert result.exit_code == 2
     for field in ("object.mass", "object.length", "object.width", "task.horizon"):
         assert f": {field}: " in result.output
+
+
+HEAD = "pivotspec: 1\nextends: {base}\nname: huge\n"
+
+
+@pytest.mark.parametrize(
+    "body, line, field, message",
+    [
+        ("object: {mass: 1" + "0" * 400 + "}\n", 4, "object.mass", "expected a finite mass"),
+        ("object: {mass: 1" + "0" * 5000 + "}\n", 4, "object.mass", "an integer of 5001 digits; expected a number of at most 4300 digits"),
+        ("sweep:\n  object.mass: [0.1, 1" + "0" * 5000 + "]\n", 5, "sweep.object.mass[1]", "an integer of 5001 digits"),
+        ("task: {horizon: 2" + "0" * 5000 + "}\n", 4, "task.horizon", "an integer of 5001 digits"),
+    ],
+    ids=["400-digits", "5000-digits", "5000-digits-in-sweep", "5000-digit-int-field"],
+)
+@pytest.mark.parametrize("command", ["validate", "show", "compile-solve", "batch"])
+def test_huge_integers_are_spec_errors_in_every_command(tmp_path, command, body, line, field, message):
+    path = tmp_path / "huge.yaml"
+    path.write_text(HEAD.format(base=BAD.parents[2] / "specs/base/gear1.yaml") + body)
+    others = [str(BAD / "zero-mass.yaml")] if command == "batch" else []
+    extra = ["--out", str(tmp_path / "batch")] if command == "batch" else []
+    result = runner.invoke(app, [command, *extra, str(path), *others])
+    assert result.exit_code == 2, result.output
+    assert_points_at(result.output, "huge.yaml", line, message, field)
+    if command == "batch":  # the other file's errors are still listed
+        assert_points_at(result.output, "zero-mass.yaml", 6, "greater than 0", "object.mass")

@@ -55,3 +55,5 @@ mass-huge.yaml: {line: 5, field: object.mass, message: "less than or equal to 10
 finger-mu-zero.yaml: {line: 5, field: contacts.finger.mu, message: "raise the finger's mu_P or lower the wall's mu_A"}
 goal-below-start.yaml: {line: 6, field: task.goal.theta, message: "a goal angle above the start angle 1.047 rad"}
 friction-mu-a-zero.yaml: {line: 5, field: contacts.wall.mu, message: "the friction LPs' cap delta_max defaults to mu_A"}
+int-huge.yaml: {line: 5, field: object.mass, message: "expected a finite mass"}
+timestamp-invalid.yaml: {line: 5, field: description, message: "cannot read '2001-13-45' as a YAML timestamp (month must be in 1..12); quote it to write text"}
