@@ -241,12 +241,16 @@ def positioned(profile: "str | Path", exc: ValidationError) -> str:
 
 
 def _profile_path(profile: "str | Path") -> Path:
-    """A path as given, or the shipped profile of that name."""
+    """A path as given, or the shipped profile of that name (FileNotFoundError if none)."""
     path = Path(profile)
-    if path.suffix in (".yaml", ".yml") or path.exists():
-        return path
-    candidate = PROFILE_DIR / f"{profile}.yaml"
-    if not candidate.exists():
+    try:
+        if path.suffix in (".yaml", ".yml") or path.exists():
+            return path  # read_yaml reports a path it cannot read
+        candidate = PROFILE_DIR / f"{profile}.yaml"
+        found = candidate.exists()
+    except (OSError, ValueError):  # a name no file system takes (too long, a NUL byte): no such profile
+        found = False
+    if not found:
         known = sorted(p.stem for p in PROFILE_DIR.glob("*.yaml"))
         raise FileNotFoundError(f"no solver profile {profile!r} in {PROFILE_DIR} (known: {known})")
     return candidate

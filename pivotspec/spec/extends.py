@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .errors import SpecError, SpecIssue
+from .errors import SpecError, SpecIssue, short_value
 from .yamlio import Document, read_yaml
 
 EXTENDS = "extends"
@@ -37,13 +37,27 @@ def _get(data, path: tuple):
     return data
 
 
-def _base_paths(doc: Document, path: Path) -> list[Path]:
-    """The files named by `extends:` (a string or a list), relative to the extending file."""
+def _base_names(doc: Document) -> list[str]:
+    """The files named by `extends:` (a string or a list)."""
     value = doc.data.get(EXTENDS)
     names = value if isinstance(value, list) else [value]
     if not names or not all(isinstance(n, str) and n.strip() for n in names):
         raise SpecError([SpecIssue(doc.position((EXTENDS,)), EXTENDS, "expected a file name or a list of file names", repr(value))])
-    return [(path.parent / n).resolve() for n in names]
+    return names
+
+
+def _base_path(doc: Document, path: Path, name: str) -> Path:
+    """The base `name` names, relative to the extending file; a name the file system refuses (a NUL
+    byte, too long, a symlink loop) is an error at `extends:`, as a missing base is."""
+    try:
+        base = (path.parent / name).resolve()
+        found = base.exists()
+    except (OSError, RuntimeError, ValueError) as exc:  # RuntimeError: a symlink loop before Python 3.13
+        why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise SpecError([SpecIssue(doc.position((EXTENDS,)), EXTENDS, f"cannot open base spec {short_value(name)}: {why}")]) from None
+    if not found:  # a base that is no regular file is refused by read_yaml
+        raise SpecError([SpecIssue(doc.position((EXTENDS,)), EXTENDS, f"base spec {base} not found")])
+    return base
 
 
 def resolve_extends(path: Path | str, _chain: tuple[Path, ...] = ()) -> Document:
@@ -56,13 +70,11 @@ def resolve_extends(path: Path | str, _chain: tuple[Path, ...] = ()) -> Document
         return doc
     chain = _chain + (path.resolve(),)
     merged: Document | None = None
-    for base_path in _base_paths(doc, path):
-        where = doc.position((EXTENDS,))
+    for name in _base_names(doc):
+        base_path = _base_path(doc, path, name)
         if base_path in chain:
             cycle = " -> ".join(p.name for p in chain + (base_path,))
-            raise SpecError([SpecIssue(where, EXTENDS, f"'extends' cycle: {cycle}")])
-        if not base_path.exists():  # a base that is no regular file is refused by read_yaml
-            raise SpecError([SpecIssue(where, EXTENDS, f"base spec {base_path} not found")])
+            raise SpecError([SpecIssue(doc.position((EXTENDS,)), EXTENDS, f"'extends' cycle: {cycle}")])
         base = resolve_extends(base_path, chain)
         if merged is None:
             merged = base

@@ -122,13 +122,21 @@ def _state_issues(spec: Spec, written: Written) -> list[Issue]:
         issues.append(
             (("task", "limits", "omega_max"), f"omega_max * dt * N >= {task.goal.theta - task.start.theta:.4g} rad so that the goal is reachable", f"{reach:.4g} rad")
         )
-    if not (PROFILE_DIR / f"{spec.solver}.yaml").is_file():
+    if not _is_shipped_profile(spec.solver):
         known = ", ".join(sorted(p.stem for p in PROFILE_DIR.glob("*.yaml")))
         issues.append((("solver",), f"the name of a solver profile in solvers/ ({known})", spec.solver))
     knots = rob.margin_knots
     if not knots.first <= knots.last <= task.horizon:
         issues.append((("robustness", "margin_knots"), f"0 <= first <= last <= N = {task.horizon}", f"first={knots.first}, last={knots.last}"))
     return issues
+
+
+def _is_shipped_profile(name: str) -> bool:
+    """Whether solvers/ holds the profile `name`; a name too long for a file name names none."""
+    try:
+        return (PROFILE_DIR / f"{name}.yaml").is_file()
+    except OSError:  # is_file() answers False for a missing file, but raises for a name too long
+        return False
 
 
 #: the far face's extent in each p_y origin, in units of its width w_F

@@ -110,3 +110,17 @@ def test_a_profile_file_of_ones_own_solves_and_is_checked_with_it(tmp_path):
                                       "--no-figures", "--out", str(tmp_path / "runs")], catch_exceptions=False)
     assert result.exit_code == 0, result.output
     assert "check: certified" in result.output
+
+
+@pytest.mark.parametrize("name", ["a" * 300, "a" * 300 + ".yaml", "a\0b"], ids=["too-long", "too-long-yaml", "nul-byte"])
+def test_a_profile_name_no_file_system_takes_is_a_clear_error(tmp_path, name):
+    from typer.testing import CliRunner
+
+    from pivotspec.cli import app
+
+    result = CliRunner().invoke(app, ["compile-solve", str(ROOT / "specs/peg1-bilevel-mass.yaml"), "--profile", name,
+                                      "--no-check", "--out", str(tmp_path / "runs")])
+    assert result.exit_code == 2, result.output
+    assert "error solver profile:" in result.output and "Traceback" not in result.output
+    flat = "".join(result.output.split())
+    assert "nosolverprofile" in flat or "Filenametoolong" in flat

@@ -103,3 +103,21 @@ def test_huge_integers_are_spec_errors_in_every_command(tmp_path, command, body,
     assert_points_at(result.output, "huge.yaml", line, message, field)
     if command == "batch":  # the other file's errors are still listed
         assert_points_at(result.output, "zero-mass.yaml", 6, "greater than 0", "object.mass")
+
+
+def test_extends_through_a_symlink_loop(tmp_path):
+    (tmp_path / "a.yaml").symlink_to("b.yaml")
+    (tmp_path / "b.yaml").symlink_to("a.yaml")
+    spec = tmp_path / "loop.yaml"
+    spec.write_text("pivotspec: 1\nname: loop\nextends: a.yaml\n")
+    result = validate(spec)
+    assert result.exit_code == 2, result.output
+    assert_points_at(result.output, "loop.yaml", 3, "cannot open base spec 'a.yaml'", "extends")
+
+
+def test_a_solver_name_too_long_for_a_file_name(tmp_path):
+    spec = tmp_path / "long.yaml"
+    spec.write_text(HEAD.format(base=BAD.parents[2] / "specs/base/gear1.yaml") + f"solver: {'a' * 300}\n")
+    result = validate(spec)
+    assert result.exit_code == 2, result.output
+    assert_points_at(result.output, "long.yaml", 4, "the name of a solver profile in solvers/", "solver")

@@ -57,3 +57,5 @@ goal-below-start.yaml: {line: 6, field: task.goal.theta, message: "a goal angle 
 friction-mu-a-zero.yaml: {line: 5, field: contacts.wall.mu, message: "the friction LPs' cap delta_max defaults to mu_A"}
 int-huge.yaml: {line: 5, field: object.mass, message: "expected a finite mass"}
 timestamp-invalid.yaml: {line: 5, field: description, message: "cannot read '2001-13-45' as a YAML timestamp (month must be in 1..12); quote it to write text"}
+extends-nul.yaml: {line: 4, field: extends, message: "cannot open base spec 'base\\x00.yaml': embedded null byte"}
+extends-name-too-long.yaml: {line: 3, field: extends, message: "File name too long"}
