@@ -7,6 +7,7 @@ dependent defaults are filled in.
 
 from __future__ import annotations
 
+import sys
 from typing import Callable
 
 from pivotspec import mechanics
@@ -83,7 +84,42 @@ def resolve(spec: Spec, written: Written | None = None) -> tuple[Spec, list[Issu
             widths = ", ".join(f"{w * 1e3:g} mm" for _, w in rects)
             why = "the wall-end (first) rectangle must be the widest so that A and B are the extreme corners (model.md 1.4)"
             return spec, [(("object", "rectangles"), why, widths)]  # no geometry to check further
-    return spec, _state_issues(with_defaults(spec), written or (lambda path: False))
+    written = written or (lambda path: False)
+    too_small = _scale_issues(spec, written)
+    if too_small:
+        return spec, too_small  # the defaults would divide by zero
+    return spec, _state_issues(with_defaults(spec), written)
+
+
+#: the smallest normal double: a size below it has lost its precision (or is 0), and what divides
+#: by it overflows or raises ZeroDivisionError
+_TINY = sys.float_info.min
+
+
+def _scale_issues(spec: Spec, written: Written) -> list[Issue]:
+    """Sizes double precision cannot divide by: the force limits' defaults and the start's statics
+    divide by the weight |mg|, the default joint box by the CoM's distance c_x from the wall face."""
+    issues: list[Issue] = []
+    mass, g = spec.object.mass, spec.gravity
+    if abs(spec.mg) < _TINY:
+        cause = ("gravity",) if written(("gravity",)) and not written(("object", "mass")) else ("object", "mass")
+        why = f"a weight m |g| of at least {_TINY:.3g} N, the least double precision holds in full (the force limits' defaults divide by it)"
+        issues.append((cause, why, f"{mass:g} kg x {abs(g):g} m/s^2 = {abs(spec.mg):g} N"))
+    c_x = _lever_arm(spec.object)
+    if c_x < _TINY:
+        field = ("object", "length") if isinstance(spec.object, Box) else ("object", "rectangles")
+        why = f"a CoM at least {_TINY:.3g} m from the wall face, the least length double precision holds in full (robustness.joint.eps_per_mm's default divides by it)"
+        issues.append((field, why, f"c_x = {c_x:g} m"))
+    return issues
+
+
+def _lever_arm(obj: Box | Peg) -> float:
+    """The CoM's distance c_x from the wall face, 0 where it underflows: a peg's CoM divides by the
+    sum of its rectangles' areas, which is 0 for rectangles too small for double precision."""
+    try:
+        return object_geometry(obj).c_x
+    except ZeroDivisionError:
+        return 0.0
 
 
 def _lp_kinds() -> list[str]:

@@ -59,3 +59,6 @@ int-huge.yaml: {line: 5, field: object.mass, message: "expected a finite mass"}
 timestamp-invalid.yaml: {line: 5, field: description, message: "cannot read '2001-13-45' as a YAML timestamp (month must be in 1..12); quote it to write text"}
 extends-nul.yaml: {line: 4, field: extends, message: "cannot open base spec 'base\\x00.yaml': embedded null byte"}
 extends-name-too-long.yaml: {line: 3, field: extends, message: "File name too long"}
+length-tiny.yaml: {line: 5, field: object.length, message: "a CoM at least 2.23e-308 m from the wall face, the least length double precision holds in full"}
+weight-tiny.yaml: {line: 5, field: object.mass, message: "a weight m |g| of at least 2.23e-308 N, the least double precision holds in full (the force limits' defaults divide by it) (got 1e-30 kg x 1e-300 m/s^2 = 0 N)"}
+peg-tiny.yaml: {line: 5, field: object.rectangles, message: "a CoM at least 2.23e-308 m from the wall face"}
