@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import math
 import re
 from pathlib import Path
 from typing import Any, Literal
@@ -20,10 +21,16 @@ from pivotspec.paths import PROFILE_DIR
 #: Profiles shipped with the repository (``<repo>/solvers``), found relative to the package.
 
 
+#: homotopy stages a schedule may have: the shipped profiles have 10 (0.1 down to 1e-10 by 0.1);
+#: 1000 step down those 9 decades by a factor of 0.979, and at 0.3 s a stage take the default
+#: time_limit (300 s) already. An eps_factor of 0.999999999999 had 2e13 stages: a hang eating GBs.
+MAX_STAGES = 1000
+
+
 class Schedule(BaseModel):
     """Relaxation schedule: products ``a*b <= eps``, eps_start, eps_start*eps_factor, ... down to eps_end."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)  # eps_start: .inf failed only at the solve
 
     eps_start: float = Field(1e-1, gt=0)
     eps_factor: float = Field(0.1, gt=0, lt=1)
@@ -46,7 +53,18 @@ class Schedule(BaseModel):
     def _ordered(self) -> "Schedule":
         if self.eps_end > self.eps_start:
             raise ValueError(f"eps_end ({self.eps_end}) must not exceed eps_start ({self.eps_start})")
+        count = self.stage_count()
+        if count > MAX_STAGES:
+            raise ValueError(f"eps_factor {self.eps_factor} takes {count} stages from eps_start {self.eps_start} to eps_end "
+                             f"{self.eps_end}; at most {MAX_STAGES} (a smaller eps_factor, or a nearer eps_end)")
         return self
+
+    def stage_count(self) -> int:
+        """How many eps `values` has (one more where they underflow), without listing them: a factor
+        near 1 makes billions."""
+        # the log of eps_end / eps_start, with the slack of `values` (the ratio itself may underflow)
+        span = math.log(self.eps_end) + math.log1p(1e-9) - math.log(self.eps_start)
+        return 1 if span >= 0 else math.ceil(span / math.log(self.eps_factor)) + 1
 
     def values(self) -> list[float]:
         """The eps of every stage, eps_end included exactly once."""

@@ -81,6 +81,9 @@ def test_start_names():
         ("name: x\nipopt: {max_itr: 50}\n", ":2:1: ipopt: IPOPT refuses max_itr = 50: No such IPOPT option: max_itr"),
         ("ipopt: {max_iter: many}\n", ":1:1: ipopt: IPOPT refuses max_iter = 'many': type mismatch"),
         ("ipopt: {mu_strategy: fast, tol: 1.0e-8}\n", ":1:1: ipopt: IPOPT refuses mu_strategy = 'fast': Setting: \"fast\" is not a valid setting"),
+        # a schedule whose stage list would not end (eps_factor near 1), or an eps that is no number
+        ("schedule: {eps_factor: 0.999999999999}\n", ":1:1: schedule: eps_factor 0.999999999999 takes 20723724280366 stages"),
+        ("name: x\nschedule:\n  eps_start: .inf\n", ":3:3: schedule.eps_start: expected a finite number (got inf)"),
     ],
 )
 def test_a_bad_profile_file_names_its_line_and_field(tmp_path, text, where):
@@ -94,6 +97,16 @@ def test_a_bad_profile_file_names_its_line_and_field(tmp_path, text, where):
                                       "--no-check", "--out", str(tmp_path / "runs")], catch_exceptions=False)
     flat = "".join(result.output.split())  # the console may fold a long line anywhere
     assert result.exit_code == 2 and "".join(f"{bad}{where}".split()) in flat and "Traceback" not in result.output
+
+
+def test_stage_count_is_the_schedule_length_and_the_shipped_profiles_are_far_below_the_cap():
+    from pivotspec.solve.profiles import MAX_STAGES, Schedule
+
+    for factor, end in [(0.1, 1e-10), (0.5, 1e-10), (0.9, 1e-4), (0.3, 1e-1), (0.979, 1e-10)]:
+        schedule = Schedule(eps_start=0.1, eps_factor=factor, eps_end=end)
+        assert schedule.stage_count() == len(schedule.values()) <= MAX_STAGES
+    for name in ("default", "multistart", "pivoting", "translator"):
+        assert load_profile(name).schedule.stage_count() * 10 <= MAX_STAGES
 
 
 def test_a_profile_file_of_ones_own_solves_and_is_checked_with_it(tmp_path):
