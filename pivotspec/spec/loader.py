@@ -17,7 +17,7 @@ from .errors import SpecError, SpecIssue, path_str, short_value
 from .extends import resolve_extends
 from .models import RangeSweep, Spec
 from .physical import resolve
-from .units import to_si
+from .units import number_as_text_hint, to_si
 from .yamlio import Document
 
 SWEEP = "sweep"
@@ -118,20 +118,11 @@ def _format(err: dict) -> str:
 
 
 def _yaml_number_hint(err: dict) -> str:
-    """Why a number the user wrote is text: YAML 1.1 reads `1e-3` (no dot in the mantissa) as a string."""
+    """Why a number the user wrote is text (`number_as_text_hint`), for a pydantic number error."""
     value = err.get("input")
     if not (err["type"].startswith(("float_", "int_")) and isinstance(value, str)):
         return ""
-    try:
-        number = float(value)
-    except ValueError:
-        return ""
-    if not math.isfinite(number):
-        return ""
-    if err["type"].startswith("int_"):
-        return f"; YAML reads {value} as text, not a number: write {int(number)}" if number.is_integer() else ""
-    mantissa = "" if "." in value else f" or {re.sub('[eE]', '.0e', value, count=1)}"
-    return f"; YAML reads {value} as text, not a number: write {number!r}{mantissa}"
+    return number_as_text_hint(value, integer=err["type"].startswith("int_"))
 
 
 def validation_issues(doc: Document, exc: ValidationError, model: type[BaseModel] = Spec) -> list[SpecIssue]:

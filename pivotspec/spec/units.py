@@ -132,12 +132,28 @@ def to_si(value: object, dimension: str | None = None) -> float:
         try:
             magnitude = _parse(value, si)
         except Exception:  # pint raises many types (undefined unit, dimensionality, syntax)
-            raise ValueError(f"cannot read {value!r}; expected {expected}") from None
+            hint = number_as_text_hint(value)  # a number YAML read as text: say so, not "cannot read"
+            raise ValueError(f"expected {expected}{hint}" if hint else f"cannot read {value!r}; expected {expected}") from None
     else:
         magnitude = _float(value)
     if not math.isfinite(magnitude):
         raise ValueError(f"expected a finite {dimension}")
     return magnitude
+
+
+def number_as_text_hint(text: str, integer: bool = False) -> str:
+    """'; YAML reads 1e-3 as text, ...' if `text` is a finite number YAML 1.1 read as a string (a
+    mantissa without a dot, or quotes), else ''; `integer`: the field takes an integer."""
+    try:
+        number = float(text)
+    except ValueError:
+        return ""
+    if not math.isfinite(number):
+        return ""
+    if integer:
+        return f"; YAML reads {text} as text, not a number: write {int(number)}" if number.is_integer() else ""
+    mantissa = "" if "." in text else f" or {re.sub('[eE]', '.0e', text, count=1)}"
+    return f"; YAML reads {text} as text, not a number: write {number!r}{mantissa}"
 
 
 def _float(number: int | float) -> float:

@@ -62,3 +62,5 @@ extends-name-too-long.yaml: {line: 3, field: extends, message: "File name too lo
 length-tiny.yaml: {line: 5, field: object.length, message: "a CoM at least 2.23e-308 m from the wall face, the least length double precision holds in full"}
 weight-tiny.yaml: {line: 5, field: object.mass, message: "a weight m |g| of at least 2.23e-308 N, the least double precision holds in full (the force limits' defaults divide by it) (got 1e-30 kg x 1e-300 m/s^2 = 0 N)"}
 peg-tiny.yaml: {line: 5, field: object.rectangles, message: "a CoM at least 2.23e-308 m from the wall face"}
+quantity-number-as-text.yaml: {line: 5, field: object.mass, message: "expected a mass: a number in kg or a number with a unit such as '140 g'; YAML reads 1e-1 as text, not a number: write 0.1 or 1.0e-1"}
+quantity-quoted-number.yaml: {line: 5, field: object.mass, message: "expected a mass: a number in kg or a number with a unit such as '140 g'; YAML reads 0.1 as text, not a number: write 0.1"}
