@@ -54,6 +54,14 @@ def spec_files(paths: list[Path]) -> tuple[list[Path], list[str]]:
     """The spec files `paths` stand for (a folder: its *.yaml/*.yml files, not its subfolders), and problems."""
     files, problems = [], []
     for path in paths:
+        try:
+            path.stat()
+        except OSError as exc:  # missing, or a name no file system takes (too long, a link loop)
+            problems.append(f"{path}: {'no such file or folder' if isinstance(exc, FileNotFoundError) else exc.strerror or exc}")
+            continue
+        except ValueError:  # a NUL byte
+            problems.append(f"{path}: not a file name (it holds a NUL byte)")
+            continue
         if path.is_dir():
             found = sorted(p for p in path.iterdir() if p.suffix in SPEC_SUFFIXES and p.is_file())
             if not found:

@@ -65,6 +65,11 @@ def test_missing_spec_file(tmp_path):
     _refused(batch(tmp_path / "nope.yaml", "--out", out), out, "nope.yaml: no such file or folder")
 
 
+def test_a_spec_name_no_file_system_takes_is_listed_with_the_other_problems(tmp_path):
+    out, long = tmp_path / "out", tmp_path / ("a" * 300 + ".yaml")  # was OSError's traceback in is_dir()
+    _refused(batch(long, tmp_path / "nope.yaml", "--out", out), out, f"{long}: File name too long", "nope.yaml: no such file or folder")
+
+
 def test_help_does_not_import_dask_or_the_solver_stack():
     heavy = "('dask', 'distributed', 'pyomo', 'casadi', 'cvxpy')"
     code = f"import sys; from pivotspec.cli import app; import pivotspec.cli.batch; print(sorted(m for m in {heavy} if m in sys.modules))"
