@@ -50,6 +50,7 @@ def certify_plan(plan: Plan, profile: str | Path | None = None, solvers: Sequenc
         verdict="failed" if failures else "certified",
         plan=prob.name,
         plan_status=plan.status,
+        plan_digest=plan.digest(),
         uncertainty=prob.uncertainty,
         profile=str(name),
         failures=failures,

@@ -65,6 +65,7 @@ class Certificate(_Strict):
     verdict: Literal["certified", "failed"]
     plan: str = Field(description="the plan's spec name")
     plan_status: str = Field(description="status the solver gave the plan (recorded, not trusted)")
+    plan_digest: str | None = Field(None, description="Plan.digest() of the plan checked: replay trusts the verdict only for that plan")
     uncertainty: str
     profile: str = Field(description="solver profile whose tolerances apply")
     failures: list[str] = Field(description="one line per failed check")

@@ -55,14 +55,20 @@ def load_run(run_dir: Path) -> RunPlan:
         raise ReplayInputError(f"{plan_file}: not a pivotspec plan: {exc.problems[0]}{more}") from None
     if plan.status != "optimal":
         raise ReplayInputError(f"{plan_file}: the solve did not succeed (status {plan.status!r}); nothing to replay")
-    verdict = None
-    cert = run_dir / CERTIFICATE_FILE
-    if cert.exists():
-        try:
-            verdict = read_json_bounded(cert, MAX_PLAN_BYTES, CERTIFICATE_FILE).get("verdict")
-        except (InputFileError, AttributeError) as exc:
-            raise ReplayInputError(f"{cert}: cannot read the certificate: {exc}") from None
-    return RunPlan(run_dir, plan.model_dump_json(), plan, verdict)
+    return RunPlan(run_dir, plan.model_dump_json(), plan, _verdict(run_dir / CERTIFICATE_FILE, plan))
+
+
+def _verdict(cert: Path, plan: Plan) -> str | None:
+    """The certificate's verdict on `plan` (None: no certificate.json); one made for another plan
+    (plan.json edited since, a certificate without its plan's digest) is `stale`, not `certified`."""
+    if not cert.exists():
+        return None
+    try:
+        data = read_json_bounded(cert, MAX_PLAN_BYTES, CERTIFICATE_FILE)
+        verdict, digest = data.get("verdict"), data.get("plan_digest")
+    except (InputFileError, AttributeError) as exc:
+        raise ReplayInputError(f"{cert}: cannot read the certificate: {exc}") from None
+    return verdict if digest == plan.digest() else f"stale: {CERTIFICATE_FILE} was made for another {PLAN_FILE}"
 
 
 def record_path(record: Path | None, seed: int, n: int) -> str | None:

@@ -138,3 +138,21 @@ def test_the_frames_option_and_the_library_share_one_limit(gear1_run, profile):
     assert typing.get_type_hints(replay_command, include_extras=True)["frames"].__metadata__[0].max == MAX_FRAMES
     with pytest.raises(ValueError, match=f"frames: expected 0 to {MAX_FRAMES}"):
         replay_run(gear1_run, 1, 0, "floating", profile, Perturbation(), frames=MAX_FRAMES + 1)
+
+
+def test_a_certificate_vouches_only_for_the_plan_it_checked(gear1_copy):
+    """replay trusted any certificate.json: one left from before plan.json was edited, or a
+    hand-written {"verdict": "certified"}. The certificate names its plan by `Plan.digest()`."""
+    from pivotspec.replay import load_run
+
+    plan_file, cert_file = gear1_copy / "plan.json", gear1_copy / "certificate.json"
+    doc = json.loads(plan_file.read_text())
+    plan_file.write_text(json.dumps(doc, indent=4, sort_keys=True))  # the same plan, written otherwise
+    assert load_run(gear1_copy).verdict == "certified"
+    doc["knots"]["f_nP"][5] *= 1.001
+    plan_file.write_text(json.dumps(doc))
+    assert load_run(gear1_copy).verdict.startswith("stale")
+    res = _cli("replay", str(gear1_copy), "--trials", "1")
+    assert res.exit_code == 2 and "certificate.json was made for another plan.json" in res.output, res.output
+    cert_file.write_text('{"verdict": "certified"}')
+    assert load_run(gear1_copy).verdict.startswith("stale")
