@@ -17,7 +17,7 @@ from .errors import SpecError, SpecIssue, path_str, short_value
 from .extends import resolve_extends
 from .models import RangeSweep, Spec
 from .physical import resolve
-from .units import number_as_text_hint, to_si
+from .units import number_as_text_hint, range_si
 from .yamlio import Document
 
 SWEEP = "sweep"
@@ -190,12 +190,15 @@ def load_specs(path: Path | str) -> list[Spec]:
     return sweep_variants(doc) if spec.sweep else [spec]
 
 
-def _sweep_values(values) -> list:
-    """The list of values one sweep entry stands for (a range becomes SI numbers)."""
+def _sweep_values(values) -> list[tuple]:
+    """(value, label) of every value one sweep entry stands for: a range's values are SI numbers,
+    given to the field with their SI unit (`range_si`) and named by the number."""
     if isinstance(values, list):
-        return values
+        return [(v, v) for v in values]
     rng = RangeSweep.model_validate(values)
-    return [float(x) for x in np.linspace(to_si(rng.start), to_si(rng.stop), rng.num)]
+    lo, hi, unit = range_si(rng.start, rng.stop)
+    numbers = [float(x) for x in np.linspace(lo, hi, rng.num)]
+    return [(x if unit is None else f"{x!r} {unit}", x) for x in numbers]
 
 
 def parse_path(text: str) -> tuple:
@@ -242,11 +245,11 @@ def sweep_variants(doc: Document) -> list[Spec]:
         del data[SWEEP]
         positions = dict(doc.positions)
         label = []
-        for key, path, value in combo:
+        for key, path, (value, shown) in combo:
             _set(data, path, value)
             positions.update({p: doc.position((SWEEP, key)) for p in list(positions) if p[: len(path)] == path})
             positions[path] = doc.position((SWEEP, key))
-            label.append(f"{path[-1]}={value}")
+            label.append(f"{path[-1]}={shown}")
         data["name"] = re.sub(r"[^A-Za-z0-9_.=-]", "", f"{data.get('name', 'spec')}--" + "--".join(label))
         try:
             variants.append(build_spec(Document(data, positions)))

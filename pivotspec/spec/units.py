@@ -108,13 +108,18 @@ _UNIT = rf"{_FACTOR}(?:\s*[*/]\s*{_FACTOR}|\s+{_FACTOR})*"
 QUANTITY = rf"^\s*({_NUMBER})\s*({_UNIT})\s*$"
 
 
-def _parse(text: str, si: str | None) -> float:
-    """The SI magnitude of a `QUANTITY` string (ValueError for anything else or a wrong dimension)."""
+def _pint_quantity(text: str):
+    """A `QUANTITY` string as a pint quantity (ValueError for anything else)."""
     match = re.match(QUANTITY, text)
     if match is None:
         raise ValueError(text)
     registry = _registry()
-    quantity = registry.Quantity(float(match[1]), registry.Unit(match[2]))
+    return registry.Quantity(float(match[1]), registry.Unit(match[2]))
+
+
+def _parse(text: str, si: str | None) -> float:
+    """The SI magnitude of a `QUANTITY` string (ValueError for anything else or a wrong dimension)."""
+    quantity = _pint_quantity(text)
     return float((quantity.to(si) if si else quantity.to_base_units()).magnitude)
 
 
@@ -139,6 +144,27 @@ def to_si(value: object, dimension: str | None = None) -> float:
     if not math.isfinite(magnitude):
         raise ValueError(f"expected a finite {dimension}")
     return magnitude
+
+
+def range_si(start: object, stop: object) -> tuple[float, float, str | None]:
+    """A sweep range's ends as SI magnitudes and the SI base unit they share (None: two plain
+    numbers, SI already). A plain number at one end is in the other's unit; two units of different
+    dimensions are a ValueError. The unit goes onto the values, so that the field they set still
+    checks its dimension (a mass swept from 1 m to 2 m was 1 to 2 kg)."""
+    ends = [(value, _quantity(value)) for value in (start, stop)]
+    units = {str(q.units) for _, q in ends if q is not None}
+    if len(units) > 1:
+        raise ValueError(f"start {start!r} and stop {stop!r} are quantities of different kinds; expected two of one kind")
+    magnitudes = [to_si(value) if q is None else float(q.magnitude) for value, q in ends]
+    return magnitudes[0], magnitudes[1], units.pop() if units else None
+
+
+def _quantity(value: object):
+    """`value` in SI base units if it is a unit string (None for a number); ValueError as `to_si`."""
+    if not isinstance(value, str) or number_as_text_hint(value):
+        return None
+    to_si(value)  # its message for a string that is no quantity
+    return _pint_quantity(value).to_base_units()
 
 
 def number_as_text_hint(text: str, integer: bool = False) -> str:

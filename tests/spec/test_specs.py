@@ -111,6 +111,24 @@ def test_sweep_range(tmp_path):
     assert [v.task.dt for v in load_specs(path)] == pytest.approx([0.05, 0.10, 0.15])
 
 
+def test_a_sweep_range_keeps_its_unit_for_the_field_to_check(tmp_path):
+    """A range was turned into bare SI numbers first: a mass from 1 m to 2 m was 1 to 2 kg, and
+    1 g to 2 m was valid. Its values now reach the field with their SI unit, named by the number."""
+    base = (ROOT / "specs/base/gear1.yaml").as_posix()
+    head = f"pivotspec: 1\nextends: {base}\nname: r\nsweep:\n"
+    good = write(tmp_path, "good.yaml", head + "  object.mass: {start: 100 g, stop: 200 g, num: 3}\n  task.dt: {start: 0.05, stop: 0.1, num: 2}\n")
+    variants = load_specs(good)
+    assert [(v.object.mass, v.task.dt) for v in variants] == [(m, dt) for m in (0.1, 0.15000000000000002, 0.2) for dt in (0.05, 0.1)]
+    assert variants[0].name == "r--mass=0.1--dt=0.05"  # the names of before
+    for name, body, message in [
+        ("metres.yaml", "  object.mass: {start: 1 m, stop: 2 m, num: 3}\n", "object.mass: cannot read '1.0 meter'; expected a mass"),
+        ("mixed.yaml", "  object.mass: {start: 1 g, stop: 2 m, num: 3}\n", "sweep.object.mass: start '1 g' and stop '2 m' are quantities of different kinds"),
+    ]:
+        result = runner.invoke(app, ["validate", str(write(tmp_path, name, head + body))])
+        assert result.exit_code == 2, result.output
+        assert f"{name}:5:3: {message}" in result.output, result.output
+
+
 def test_field_exists_knows_the_language():
     data = {"object": {"shape": "peg", "rectangles": [{}, {}]}}
     assert field_exists(data, ("object", "rectangles", 1, "width"))
