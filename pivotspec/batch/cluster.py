@@ -36,6 +36,27 @@ def default_workers() -> int:
     return CPU_COUNT
 
 
+def _scheduler_answers(scheduler: str) -> None:
+    """BatchInputError unless a Dask scheduler at `scheduler` tells its identity within
+    CONNECT_TIMEOUT. Client's own timeout does not bound the handshake: a port that accepts and
+    never answers held it past 45 s, and another peer's bytes made it allocate 3 EiB."""
+    import asyncio
+
+    from distributed.core import rpc
+
+    async def identity() -> dict:
+        async with rpc(scheduler) as remote:
+            return await asyncio.wait_for(remote.identity(), CONNECT_TIMEOUT)
+
+    try:
+        answer = asyncio.run(identity())
+    except Exception as exc:  # noqa: BLE001 - whatever the peer did, it is no scheduler
+        why = str(exc) or f"no answer within {CONNECT_TIMEOUT:g} s"
+        raise BatchInputError([f"--scheduler {scheduler}: no Dask scheduler answers there ({type(exc).__name__}: {why})"]) from None
+    if not isinstance(answer, dict) or answer.get("type") != "Scheduler":
+        raise BatchInputError([f"--scheduler {scheduler}: what answers there is no Dask scheduler"])
+
+
 @contextmanager
 def batch_client(workers: int | None = None, scheduler: str | None = None, dashboard: bool = False) -> Iterator:
     """A Dask client on a new LocalCluster (`workers` processes) or on the cluster at `scheduler`."""
@@ -43,6 +64,7 @@ def batch_client(workers: int | None = None, scheduler: str | None = None, dashb
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
+        _scheduler_answers(scheduler)
         try:
             client = Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
         except (OSError, TimeoutError, ValueError) as exc:

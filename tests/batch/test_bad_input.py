@@ -60,6 +60,17 @@ def test_scheduler_that_does_not_answer(tmp_path):
     _refused(result, out, f"--scheduler tcp://127.0.0.1:{port}: no Dask scheduler answers there")
 
 
+def test_scheduler_port_that_accepts_and_never_answers(tmp_path):
+    """Dask's Client waited past 45 s on a peer that accepts the connection and says nothing."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()  # the kernel accepts connections; nobody reads or writes
+        port = s.getsockname()[1]
+        out = tmp_path / "out"
+        result = batch(SPECS / "peg1-benchmark.yaml", "--out", out, "--scheduler", f"tcp://127.0.0.1:{port}", timeout=60)
+    _refused(result, out, f"--scheduler tcp://127.0.0.1:{port}: no Dask scheduler answers there (TimeoutError: no answer within 5 s)")
+
+
 def test_missing_spec_file(tmp_path):
     out = tmp_path / "out"
     _refused(batch(tmp_path / "nope.yaml", "--out", out), out, "nope.yaml: no such file or folder")
