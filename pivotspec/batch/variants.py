@@ -69,8 +69,8 @@ def spec_files(paths: list[Path]) -> tuple[list[Path], list[str]]:
             files.extend(found)
         elif path.is_file():
             files.append(path)
-        else:
-            problems.append(f"{path}: no such file or folder")
+        else:  # it exists (stat above): a FIFO, a device, a socket
+            problems.append(f"{path}: neither a spec file nor a folder")
     return list(dict.fromkeys(p.resolve() for p in files)), problems
 
 

@@ -155,13 +155,13 @@ class Plan(_Strict):
     mpec: dict = Field(default_factory=dict, description="the MPEC's own t+, t-, lower-level values")
     solver: dict = Field(default_factory=dict)
     versions: dict = Field(default_factory=dict)
+    starts: list[StartOutcome] | None = Field(None, description="every start's outcome of a multi-start solve; absent otherwise")
 
     def digest(self) -> str:
         """sha256 of the plan's canonical JSON (keys sorted, no spaces), what a certificate names as
         the plan it checked: a file's formatting and key order do not change it, an edited number does."""
         canonical = json.dumps(self.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(canonical.encode()).hexdigest()
-    starts: list[StartOutcome] | None = Field(None, description="every start's outcome of a multi-start solve; absent otherwise")
 
 
 def _clean(values) -> list[float | None]:
