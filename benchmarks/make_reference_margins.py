@@ -1,15 +1,22 @@
-"""Reference margins of the 12 shipped specs, made before the pivotspec/model refactor (issue 8)."""
+"""Reference plans of the 12 shipped specs (tests/compile/test_reference.py): status, the objective
+the starts are ranked by, the margins and, since the plans are canonical (docs/selection.md), every
+knot's angle, finger position and forces.
+
+    .venv/bin/python benchmarks/make_reference_margins.py [OUT.json]
+"""
 import json, sys, multiprocessing
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
+KNOTS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB")
 
 def one(path):
     from pivotspec.api import solve_spec
     from pivotspec.spec import load_spec
     from pivotspec.solve.multistart import score
     plan = solve_spec(load_spec(path)).plan
-    return Path(path).stem, {"status": plan.status, "margins": plan.margins.model_dump(mode="json"), "score": score(plan)}
+    knots = {name: getattr(plan.knots, name) for name in KNOTS}
+    return Path(path).stem, {"status": plan.status, "margins": plan.margins.model_dump(mode="json"), "score": score(plan), "knots": knots}
 
 if __name__ == "__main__":
     paths = sorted(str(p) for p in (ROOT / "specs").glob("*.yaml"))

@@ -14,9 +14,10 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from pivotspec.compile import compile_problem, plan_from_model
-from pivotspec.compile.initial import quasi_static_sweep, trajectory_values
-from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan, Problem, problem_from_spec
+from pivotspec.compile import CompiledMPEC, compile_problem, plan_from_model
+from pivotspec.compile.initial import quasi_static_sweep, trajectory_values, trajectory_vars
+from pivotspec.compile.selection import SLACK, build_selection, held_margins, selection_claims
+from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan, Problem, Selection, problem_from_spec
 from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_run
 from pivotspec.solve import MPECResult, SolverProfile, load_profile, solve_mpec
 from pivotspec.solve.profiles import Start
@@ -74,7 +75,7 @@ def solve_spec(spec: Spec, profile: "str | SolverProfile | None" = None, time_li
     `time_limit` (s) bounds the wall time of all solves together (batch timeouts): each IPOPT solve
     gets what remains of it, and a solve that runs out is a Plan with status `time_limit`.
     A profile with two or more `starts` solves from each (`pivotspec.solve.multistart`); `start`
-    solves from that one start only (None: the benchmark start).
+    solves from that one start only (None: the profile's `start`).
     """
     begin = time.perf_counter()
     prob = problem_from_spec(spec)
@@ -85,7 +86,8 @@ def solve_spec(spec: Spec, profile: "str | SolverProfile | None" = None, time_li
         plan = solve_starts(spec, profile, load_profile(profile), time_limit, solve_start)
         return Solved(plan, prob, [], time.perf_counter() - begin)
     # a sweep start solves the problem itself from its sweep; the benchmark start goes through (13)
-    sweep = None if start is None or start.kind == "benchmark" else quasi_static_sweep(prob, start.p_y, start.schedule)
+    start = start or load_profile(profile).start
+    sweep = None if start.kind == "benchmark" else quasi_static_sweep(prob, start.p_y, start.schedule)
     warm, stages = sweep, []
     if prob.uncertainty == "none" or sweep is None:
         bench = dataclasses.replace(prob, uncertainty="none")
@@ -104,7 +106,11 @@ def solve_spec(spec: Spec, profile: "str | SolverProfile | None" = None, time_li
 
         result, held = solve_lexicographic(compiled.model, prob.primary_fraction, prob.alpha, profile, in_place=True, **compiled.solver_overrides, **_ipopt_limit(profile, time_limit, begin))
         stages.append(("lexicographic", prob, result))
-    final = stages[-1][2]
+    selection = None
+    if prob.selection != "none" and prob.uncertainty != "none" and stages[-1][2].ok:
+        compiled, selection = _select(compiled, warm, stages, profile, time_limit, begin)
+    # a failed selection leaves the primary plan in place: its stage's status is the plan's
+    final = stages[-2 if selection is not None and selection.status != "optimal" else -1][2]
     solver = {
         "status": final.status,
         "backend": final.backend,
@@ -115,11 +121,36 @@ def solve_spec(spec: Spec, profile: "str | SolverProfile | None" = None, time_li
         "stages": [_record(name, r) for name, _, r in stages],
     }
     if held is not None:  # what the lexicographic stage held: t+ >= fraction x first_optimum (docs/beyond.md)
-        solver["stages"][-1]["primary_hold"] = held
+        solver["stages"][[name for name, _, _ in stages].index("lexicographic")]["primary_hold"] = held
     plan = plan_from_model(
         compiled, status=final.status, message=final.message, spec=with_defaults(spec).model_dump(mode="json"), solver=solver, versions=versions()
     )
-    return Solved(plan, prob, stages, time.perf_counter() - begin)
+    if selection is not None and selection.status == "optimal":
+        plan = plan.model_copy(update={"mpec": {**plan.mpec, **selection_claims(prob, selection.held)}})
+    return Solved(plan.model_copy(update={"selection": selection}), prob, stages, time.perf_counter() - begin)
+
+
+def _select(compiled: CompiledMPEC, start: "dict | None", stages: list, profile: "str | SolverProfile", time_limit: float | None,
+            begin: float) -> tuple[CompiledMPEC, Selection]:  # fmt: skip
+    """The selection stage (docs/selection.md) after the primary solve of `compiled`: the plan of least
+    (13a) cost with the primary worst case held, solved from `start`, the primary solve's own start
+    (the benchmark plan or a sweep: where the primary plan lands in its optimal set is an accident of
+    rounding, its start is not), else from the primary plan. Appends its MPEC result to `stages`;
+    returns the compiled selection problem (the primary one when the selection fails) and its record."""
+    prob, t = compiled.problem, compiled.robust.t
+    primary = {side: float(t[side].value) for side in ("plus", "minus")}
+    held = held_margins(primary["plus"], primary["minus"])
+    model = build_selection(prob, trajectory_values(compiled.trajectory) if start is None else start, held)
+    prof = load_profile(profile)
+    eps_start = min(max(prof.selection.eps_start, prof.schedule.eps_end), prof.schedule.eps_start)
+    result = solve_mpec(model, prof, in_place=True, schedule={"eps_start": eps_start, "polish": False},
+                        ipopt={"tol": prof.selection.tol}, **_ipopt_limit(profile, time_limit, begin))  # fmt: skip
+    stages.append(("selection", prob, result))
+    record = Selection(rule=prob.selection, slack=SLACK, primary=primary, held=held, status=result.status, message=result.message,
+                       value=result.objective if result.ok else None)  # fmt: skip
+    if not result.ok:
+        return compiled, record
+    return CompiledMPEC(model, prob, trajectory_vars(model), None), record
 
 
 def solve_start(spec: Spec, profile: "str | SolverProfile", start: Start, time_limit: float | None) -> Plan:

@@ -13,6 +13,7 @@ from . import lp
 from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
 from .executability import executability_checks
 from .joint import joint_checks
+from .selection import selection_checks
 from .residuals import plan_arrays, residual_checks
 from .tolerances import residual_tolerances
 
@@ -41,6 +42,7 @@ def certify_plan(plan: Plan, profile: str | Path | None = None, solvers: Sequenc
         + plan_margin_checks(plan, table, solvers)
         + mpec_checks(plan, table, solvers)
         + joint_checks(plan, prob, table, tol)
+        + selection_checks(plan, prob)
     )
     executable = executability_checks(plan, prob, plan_arrays(plan), tol)
     failures = [c.line() for c in checks + executable if c.verdict == "fail"]

@@ -187,8 +187,10 @@ def mpec_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[str]) -
     if kind not in MARGIN_FIELDS:
         return []
     recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]
-    # the KKT form makes every y_k the LP optimum; the aligned form only keeps y_k feasible (y_k <= y*_k)
-    kkt = plan.mpec.get("reformulation") == "kkt"
+    # the KKT form makes every y_k the LP optimum; the aligned form and the selection problem
+    # (docs/selection.md) only keep y_k feasible (y_k <= y*_k)
+    selected = plan.mpec.get("stage") == "selection"
+    kkt = plan.mpec.get("reformulation") == "kkt" and not selected
     checks = []
     for sign, side in (("+", "plus"), ("-", "minus")):
         t_claims, y_claims = [], []
@@ -196,7 +198,8 @@ def mpec_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[str]) -
             lp_worst, by_knot = _lp_worst(recs, s, sign)
             t_claims.append((None, plan.mpec.get(f"t_{side}"), lp_worst))
             y_claims += [(r.knot, r.mpec, by_knot[r.knot]) for r in recs if r.sign == sign]
-        checks.append(claim_check(f"mpec.t_{side}", t_claims, tol, unit, warn_below=True,
+        # a selected plan's t is the held margin, a lower bound by design (docs/selection.md)
+        checks.append(claim_check(f"mpec.t_{side}", t_claims, tol, unit, warn_below=not selected,
                                   what=f"MPEC t{sign} vs LP worst case over K"))  # fmt: skip
         checks.append(claim_check(f"mpec.y_{side}", y_claims, tol, unit, warn_below=kkt,
                                   what=f"MPEC y{sign}_k vs LP optimum ({plan.mpec.get('reformulation')} reformulation)"))  # fmt: skip

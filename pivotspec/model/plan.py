@@ -142,6 +142,25 @@ class StartOutcome(_Strict):
     kept: bool = False
 
 
+class Selection(_Strict):
+    """Which of the plans with the optimal worst case this plan is (docs/selection.md).
+
+    `rule` the spec's `robustness.selection`; `primary` the worst-case margins t+*, t-* the primary
+    solve reached and `held` what the selection problem held them at ((1 - slack) t*), by side
+    ("plus", "minus") in the planned kind's SI unit; `value` the selection criterion of this plan
+    (the (13a) cost, SI as Q and R are given); `status`, `message` the selection solve's outcome
+    (a failed one leaves the primary plan in place, and the certificate says it is no canonical plan).
+    """
+
+    rule: str
+    slack: float
+    primary: dict[str, float]
+    held: dict[str, float]
+    value: float | None = None
+    status: str
+    message: str = ""
+
+
 class Plan(_Strict):
     """A plan: status, the resolved spec, trajectory, margins, solver record and versions."""
 
@@ -156,6 +175,7 @@ class Plan(_Strict):
     solver: dict = Field(default_factory=dict)
     versions: dict = Field(default_factory=dict)
     starts: list[StartOutcome] | None = Field(None, description="every start's outcome of a multi-start solve; absent otherwise")
+    selection: Selection | None = Field(None, description="the selection among the optimal plans (docs/selection.md); absent for a plan made without one")
 
     def digest(self) -> str:
         """sha256 of the plan's canonical JSON (keys sorted, no spaces), what a certificate names as

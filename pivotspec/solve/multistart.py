@@ -65,13 +65,23 @@ def score(plan: Plan) -> float | None:
 IMPROVEMENT = 1e-6
 
 
-def _best(scores: list[float | None]) -> int:
-    """Index of the kept start: the first certified one, replaced only by a clearly better one."""
+def _best(scores: list[float | None], values: list[float | None]) -> int:
+    """Index of the kept start: the first certified one, replaced only by a clearly better one, or
+    by one as good whose selection value (docs/selection.md: the (13a) cost, lower is better) is
+    lower by more than `IMPROVEMENT` relative: the best canonical plan among the starts."""
     best = None
     for i, s in enumerate(scores):
-        if s is not None and (best is None or s > scores[best] + IMPROVEMENT * abs(scores[best])):
+        if s is None:
+            continue
+        if best is None or s > scores[best] + IMPROVEMENT * abs(scores[best]):
+            best = i
+        elif s >= scores[best] - IMPROVEMENT * abs(scores[best]) and _lower(values[i], values[best]):
             best = i
     return 0 if best is None else best
+
+
+def _lower(value: float | None, than: float | None) -> bool:
+    return value is not None and than is not None and value < than - IMPROVEMENT * abs(than)
 
 
 def _timed(solve_one: SolveOne, spec: Spec, profile, start: Start, time_limit: float | None) -> tuple[Plan, float]:
@@ -108,7 +118,7 @@ def solve_starts(spec: Spec, profile: "str | SolverProfile", prof: SolverProfile
         results = _in_processes(args, workers)
     scores = [score(plan) for plan, _ in results]
     ranked = [i for i, s in enumerate(scores) if s is not None]
-    best = _best(scores)
+    best = _best(scores, [plan.selection.value if plan.selection else None for plan, _ in results])
     outcomes = [_outcome(s, plan, wall, i == best) for i, (s, (plan, wall)) in enumerate(zip(prof.starts, results))]
     plan = results[best][0]
     note = f"kept start {prof.starts[best].name} ({len(ranked)} of {len(prof.starts)} starts certified)"

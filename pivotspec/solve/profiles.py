@@ -136,6 +136,23 @@ class Start(BaseModel):
         return f"sweep({','.join(parts)})" if parts else "sweep"
 
 
+class SelectionSolve(BaseModel):
+    """The selection stage's schedule and stopping test (docs/selection.md).
+
+    ``eps_start``: its first eps; the finger's complementarity is re-relaxed that far from the start,
+    so the least-cost member of the optimal set is reached across the finger's stick/slide changes;
+    the schedule then goes on by ``schedule.eps_factor`` down to ``schedule.eps_end``, without polish.
+    ``tol``: IPOPT's ``tol`` for the stage. Its criterion is flat along some directions of the held
+    set: at 1e-8 peg1-bilevel-com's plan moved 0.67 of the 1e-6 a 1e-9 change of the mass may move
+    it, at 1e-11 0.018, for 0-30 % more iterations on the shipped specs.
+    """
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    eps_start: float = Field(1e-4, gt=0)
+    tol: float = Field(1e-11, gt=0)
+
+
 class SolverProfile(BaseModel):
     """How to solve an MPEC and when to trust the answer."""
 
@@ -155,8 +172,15 @@ class SolverProfile(BaseModel):
     #: Start from the current values of the model's variables (otherwise from the backend's
     #: default, the projection of 0 onto the bounds).
     warm_start: bool = True
+    #: How the selection stage is solved (docs/selection.md).
+    selection: SelectionSolve = Field(default_factory=lambda: SelectionSolve())
+    #: The start of a single-start solve (pivotspec specs only): ``sweep`` solves the problem from
+    #: the quasi-static sweep, ``benchmark`` first solves the benchmark (13) and starts from its plan
+    #: (the paper's two stages, profile ``paper``). Both reach the same canonical plan on every
+    #: shipped spec (docs/selection.md); the sweep skips a stage.
+    start: Start = Field(default_factory=lambda: Start(kind="benchmark"))
     #: Multi-start (pivotspec specs only): solve from each start, keep the best plan the solver
-    #: certifies; with fewer than two starts the solve is the one start ``benchmark``.
+    #: certifies; with fewer than two starts the solve is the one start ``start``.
     starts: list[Start] = Field(default_factory=list)
     #: Processes for the starts; None: one per start up to the cores this process may use
     #: (``PIVOTSPEC_START_WORKERS`` overrides both: a batch worker sets it to 1).

@@ -7,12 +7,12 @@ description: default homotopy with adaptive barrier and exact bounds, for pivoti
 backend: auto
 prefer_ampl: false
 strategy: homotopy
-# the polish gets 500 IPOPT iterations: it starts from a solved point, and the shipped ones converge
-# in 24-319; gear2-bilevel-com's wandered 1111 (20 s) to a point 8.6e-8 worse than its start.
-# Only the benchmark stage polishes: the bilevel stage skips it (docs/mpec-engine.md).
+# No polish (products <= 0 after eps_end): whether it succeeds or is dropped flips with the last
+# digit of the input (gear1-benchmark at a mass 1e-9 heavier: kept in one, dropped in the other,
+# 25x the 1e-6 a plan may move, docs/selection.md); without it every benchmark plan is reproducible.
 # No stage_iter_limit: cutting intermediate stages changes the homotopy's path, and sent the
 # execution-ready peg-1 mass plan to an optimum 29 % worse (docs/reformulations.md)
-schedule: {eps_start: 1.0e-1, eps_factor: 1.0e-1, eps_end: 1.0e-10, polish: true, polish_iter_limit: 500}
+schedule: {eps_start: 1.0e-1, eps_factor: 1.0e-1, eps_end: 1.0e-10, polish: false}
 ipopt:
   print_level: 0
   sb: "yes"
@@ -23,6 +23,10 @@ ipopt:
   mu_strategy: adaptive
   # keep bounds exact: a normal force of -6e-9 N would make its margin LP infeasible
   bound_relax_factor: 0
+# the problem is solved from the quasi-static sweep, not from the benchmark plan (13): every path
+# reaches the same canonical plan (docs/selection.md), and this one skips a stage. `paper` keeps
+# the paper's two stages.
+start: sweep
 time_limit: 300
 tolerances: {constraint_violation: 1.0e-7, complementarity: 1.0e-5, bound_violation: 1.0e-8}
 warm_start: true

@@ -55,12 +55,12 @@ def test_lexicographic_keeps_the_primary_and_never_loses_the_secondary(plans):
 def test_both_stages_are_in_the_solver_record(plans):
     name, weighted, _, part = plans
     stages = [s["stage"] for s in part.solver["stages"]]
-    assert stages == ["benchmark", "bilevel", "lexicographic"]
-    assert [s["stage"] for s in weighted.solver["stages"]] == ["benchmark", "bilevel"]
-    hold = part.solver["stages"][-1]["primary_hold"]
+    assert stages == ["bilevel", "lexicographic", "selection"]
+    assert [s["stage"] for s in weighted.solver["stages"]] == ["bilevel", "selection"]
+    hold = part.solver["stages"][1]["primary_hold"]
     plus, _, tol = CASES[name]
     assert hold["fraction"] == F and hold["held_at"] == pytest.approx(F * hold["first_optimum"])
-    assert hold["first_optimum"] == pytest.approx(weighted.margins.worst[plus].value, abs=tol)  # stage 1 is the weighted solve
+    assert hold["first_optimum"] == pytest.approx(weighted.selection.primary["plus"], abs=tol)  # stage 1 is the weighted solve
     assert part.margins.worst[plus].value >= hold["held_at"] - tol
 
 

@@ -40,6 +40,8 @@ def test_quasi_static_sweep_written_by_hand_is_certified(tmp_path, spec_name):
     cert = certify_plan(read)
     assert cert.verdict == "certified", cert.failures
     assert not any(c.name.startswith("mpec.") for c in cert.checks)  # no MPEC values to compare
+    if "bilevel" in spec_name:  # a hand-written plan is certified, and said to be no canonical plan (docs/selection.md)
+        assert cert.check("selection.solved").verdict == "warn"
 
 
 def test_minimal_literal_plan_with_spec_defaults_left_out(tmp_path):

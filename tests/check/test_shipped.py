@@ -66,7 +66,7 @@ def test_mpec_worst_case_matches_the_lp_worst_case(shipped, name):
         gap = plan.mpec[f"t_{side}"] - lp_worst
         check = cert.check(f"mpec.t_{side}")
         assert gap <= tol, "the MPEC must never claim more than the LP worst case"
-        # the MPEC's t- carries IPOPT's epigraph slack (about mu / alpha): a conservative gap is a warning
-        assert check.verdict == ("pass" if abs(gap) <= tol else "warn")
+        # a selected plan's t is its held margin, a lower bound (docs/selection.md): no gap warning
+        assert plan.mpec["stage"] == "selection" and check.verdict == "pass"
         assert cert.check(f"mpec.y_{side}").verdict == "pass"
     assert cert.check("mpec.t_plus").verdict == "pass"

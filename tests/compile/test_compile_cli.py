@@ -23,7 +23,7 @@ def only_run(out: Path) -> Path:
 def test_compile_solve_prints_margins_and_writes_a_certified_run(tmp_path):
     result = runner.invoke(app, ["compile-solve", str(ROOT / "specs/peg2-bilevel-mass.yaml"), "--out", str(tmp_path)])
     assert result.exit_code == 0, result.output
-    for label in ("eps+*", "eps-*", "r+*", "r-*", "benchmark", "bilevel", "check: certified"):
+    for label in ("eps+*", "eps-*", "r+*", "r-*", "bilevel", "selection", "check: certified"):
         assert label in result.output
     run = only_run(tmp_path)
     assert sorted(p.name for p in run.iterdir()) == ["certificate.json", "plan.json", "report-margins.png", "run.json", "spec.yaml"]

@@ -7,6 +7,10 @@ import numpy as np
 import pytest
 
 from pivotspec import mechanics
+from pivotspec.api import solve_spec
+from pivotspec.spec import load_spec
+
+from canonical_support import ROOT
 
 OBJECTS = ("gear1", "gear2", "peg1", "peg2")
 KINDS = ("benchmark", "bilevel-mass", "bilevel-com")
@@ -17,6 +21,20 @@ PRIMARY = {"mass": ("eps_plus", "eps_minus"), "com": ("r_plus", "r_minus")}
 def arrays(plan):
     k = plan.knots
     return {name: np.asarray(getattr(k, name)) for name in ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB")}
+
+
+@pytest.mark.parametrize("stem", [s for s in SPECS if "bilevel" in s])
+def test_the_selected_plan_claims_only_the_held_margins(solved, stem):
+    """A selected plan's `mpec` is the selection problem's: t = the held margins, a lower bound of the
+    worst case (which the selection may leave above it) and y_k = t at every knot, feasible for every
+    knot's LP (docs/selection.md)."""
+    s = solved[stem]
+    first, second = PRIMARY[s.problem.uncertainty]
+    mpec, margins, held = s.plan.mpec, s.plan.margins, s.plan.selection.held
+    assert mpec["stage"] == "selection" and (mpec["t_plus"], mpec["t_minus"]) == (held["plus"], held["minus"])
+    for side, field in (("plus", first), ("minus", second)):
+        assert all(y <= c + 1e-12 for y, c in zip(mpec[f"y_{side}"], getattr(margins, field)))
+        assert mpec[f"t_{side}"] <= margins.worst[field].value + 1e-12
 
 
 @pytest.mark.parametrize("stem", SPECS)
@@ -88,18 +106,22 @@ def test_bilevel_plan_at_least_as_robust_as_benchmark(solved, obj, kind):
         return plan.margins.worst[name].value
 
     bench_obj = worst(bench, first) + alpha * worst(bench, second)
-    assert bilevel.mpec["objective"] >= bench_obj - 1e-9
-    assert worst(bilevel, first) + alpha * worst(bilevel, second) == pytest.approx(bilevel.mpec["objective"], abs=1e-8)
+    primary = bilevel.selection.primary  # the bilevel optimum; the selected plan holds it (docs/selection.md)
+    objective = primary["plus"] + alpha * primary["minus"]
+    assert objective >= bench_obj - 1e-9
+    assert worst(bilevel, first) + alpha * worst(bilevel, second) == pytest.approx(objective, rel=2 * bilevel.selection.slack)
     assert worst(bilevel, first) >= worst(bench, first) - alpha * abs(worst(bilevel, second) - worst(bench, second)) - 1e-9
 
 
-@pytest.mark.parametrize("stem", [s for s in SPECS if "bilevel" in s])
-def test_mpec_lower_levels_equal_closed_forms(solved, stem):
-    """The MPEC's own lower-level values are the LP optima: y_k = closed form (1e-6), t = worst case."""
-    s = solved[stem]
+@pytest.mark.parametrize("stem", ["gear1-bilevel-mass", "peg2-bilevel-com"])
+def test_mpec_lower_levels_equal_closed_forms(stem):
+    """The kkt MPEC's own lower-level values are the LP optima: y_k = closed form (1e-6), t = worst
+    case (the plan of the bilevel stage itself: no selection)."""
+    spec = load_spec(ROOT / "specs" / f"{stem}.yaml")
+    s = solve_spec(spec.model_copy(update={"robustness": spec.robustness.model_copy(update={"selection": "none"})}))
     first, second = PRIMARY[s.problem.uncertainty]
     mpec, margins = s.plan.mpec, s.plan.margins
-    assert s.problem.reformulation == "kkt"
+    assert s.problem.reformulation == "kkt" and s.plan.selection is None
     np.testing.assert_allclose(mpec["y_plus"], getattr(margins, first), atol=1e-6)
     np.testing.assert_allclose(mpec["y_minus"], getattr(margins, second), atol=1e-6)
     assert mpec["t_plus"] == pytest.approx(margins.worst[first].value, abs=1e-6)

@@ -1,6 +1,9 @@
-"""`kkt` and `aligned` have the same optimal worst case (docs/reformulations.md): the whole pipeline
-(benchmark stage, then the bilevel stage warm-started from it) with each reformulation reaches the
-same worst-case margins, and the aligned solve needs no more than a few hundred iterations."""
+"""`kkt` and `aligned` have the same optimal worst case (docs/reformulations.md), and since the
+selection stage (docs/selection.md) the same plan: the whole pipeline (the bilevel stage from the
+quasi-static sweep, then the selection from the sweep) with each reformulation reaches
+the same primary optimum and, per knot, the same selected plan, where the bilevel stages alone
+landed 0.66 rad apart on gear 1. The aligned bilevel stage needs no more than a few hundred
+iterations."""
 
 from __future__ import annotations
 
@@ -8,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from canonical_support import moved, plan_arrays
 from pivotspec.api import solve_spec
 from pivotspec.spec import load_spec
 
@@ -15,7 +19,6 @@ ROOT = Path(__file__).resolve().parents[2]
 
 BILEVEL = [f"{o}-bilevel-{k}" for o in ("gear1", "gear2", "peg1", "peg2") for k in ("mass", "com")]
 UNIT = {"mass": 1.0, "com": 1e3}  # compare eps in N and r in mm, both to 1e-6
-PRIMARY = {"mass": ("eps_plus", "eps_minus"), "com": ("r_plus", "r_minus")}
 
 
 def _aligned(stem: str):
@@ -25,25 +28,15 @@ def _aligned(stem: str):
 
 
 @pytest.mark.parametrize("stem", BILEVEL)
-def test_aligned_reaches_the_kkt_optimum(solved, stem):
+def test_aligned_reaches_the_kkt_optimum_and_plan(solved, stem):
     kkt, aligned = solved[stem], _aligned(stem)
     assert kkt.problem.reformulation == "kkt" and kkt.plan.status == "optimal"
     assert aligned.problem.reformulation == "aligned" and aligned.plan.status == "optimal", aligned.plan.message
-    bilevel = aligned.plan.solver["stages"][-1]
-    # a bilevel stage, of either form, has no polish stage (CompiledMPEC.solver_overrides); the
-    # benchmark stage it starts from keeps its polish
+    names = [s["stage"] for s in aligned.plan.solver["stages"]]
+    assert names == ["bilevel", "selection"], names
+    bilevel = aligned.plan.solver["stages"][0]
     assert bilevel["history"][-1]["eps"] > 0 and bilevel["iterations"] < 600, bilevel["history"]
-    benchmark, kkt_bilevel = kkt.plan.solver["stages"]
-    assert kkt_bilevel["history"][-1]["eps"] > 0 and benchmark["history"][-1]["eps"] == 0.0
     unit = UNIT[kkt.problem.uncertainty]
-    first, second = (aligned.plan.margins.worst[n].value for n in PRIMARY[kkt.problem.uncertainty])
-    kkt_first, kkt_second = (kkt.plan.margins.worst[n].value for n in PRIMARY[kkt.problem.uncertainty])
-    assert first * unit == pytest.approx(kkt_first * unit, abs=1e-6)
-    assert aligned.plan.mpec["objective"] * unit == pytest.approx(kkt.plan.mpec["objective"] * unit, abs=1e-6)
-    # the secondary margin enters the objective times alpha, so both solves pin it only to 1e-6 / alpha
-    assert second * unit == pytest.approx(kkt_second * unit, abs=1e-6 / kkt.problem.alpha)
-    # y_k is feasible for its LP: never above the closed-form optimum, never below the worst case t
-    for side, field in zip(("plus", "minus"), PRIMARY[kkt.problem.uncertainty]):
-        y, closed = aligned.plan.mpec[f"y_{side}"], aligned.plan.margins.of(field)
-        t = aligned.plan.mpec[f"t_{side}"]
-        assert all(t - 1e-7 <= yk <= ck + 1e-7 for yk, ck in zip(y, closed)), side
+    assert aligned.plan.selection.primary["plus"] * unit == pytest.approx(kkt.plan.selection.primary["plus"] * unit, abs=1e-6)
+    change = moved(plan_arrays(kkt.plan), plan_arrays(aligned.plan))
+    assert max(change.values()) <= 1.0, change

@@ -1,0 +1,112 @@
+"""The selection problem (docs/selection.md): which of the plans with the optimal worst case is *the* plan.
+
+The robust objective (eq. 17, or the benchmark's 13a for none of them) sees only the worst knot, so
+the optimal plans form a set, and the point IPOPT lands on in it moves with rounding (a 1e-9 change
+of the mass moved gear 1's plan by 0.075 rad and 7.4 N). The selection problem keeps the primary
+optimum and picks one member of that set by a strictly convex criterion:
+
+    minimise   (13a): sum_k (x_k - x_g)' Q (x_k - x_g) + u_k' R u_k      (tracking and finger effort)
+    subject to (13b), (13c)                                               (the trajectory of model.md 2)
+               a_j(x_k) t_held <= b_j(x_k)   for every k in K, row j, side (every knot's LP admits t_held)
+
+with t_held = (1 - SLACK) t* from the primary solve. "Every LP admits t_held" is the primary's own
+feasible set at t = t_held written without lower-level variables: each knot's LP (15c, d) is
+`max y s.t. a_j y <= b_j`, whose optimum is >= t_held iff y = t_held is feasible (one-dimensional,
+feasible sets are intervals [0, y*]). So the selection problem is the same for the `kkt` and the
+`aligned` path and carries no lower-level multipliers, the degenerate ones that made the kkt path
+chaotic. A joint box (vertex kinds) holds its box size s = t- the same way through its vertex rows.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pyomo.core as pyo
+
+from pivotspec.model import Problem
+from pivotspec.model.constraints import finger_force, positions
+from pivotspec.model.uncertainty import uncertainty_set
+
+from .initial import set_trajectory, trajectory_vars
+from .robust import SIGNS, margin_lp
+from .trajectory import build_trajectory, tracking_cost
+
+#: the primary optimum t* is held at (1 - SLACK) t*: a margin 1e-7 below the optimum (relative),
+#: well inside the 1e-6 that results may differ by, gives the held set an interior where the
+#: optimal set itself may be a single point (docs/selection.md)
+SLACK = 1e-7
+
+
+def held_margins(t_plus: float, t_minus: float) -> dict[str, float]:
+    """t_held by side ("plus", "minus"; N, m or -, the kind's unit) from the primary optimum t*."""
+    return {"plus": (1.0 - SLACK) * max(t_plus, 0.0), "minus": (1.0 - SLACK) * max(t_minus, 0.0)}
+
+
+def _held_lp_rows(m: pyo.ConcreteModel, prob: Problem, held: dict[str, float]) -> pyo.Constraint:
+    """a_j(x_k) t_held - b_j(x_k) <= 0 for every k in K and both sides (rows that hold for any x,
+    the cap and y >= 0 with a constant right side, are left out: Pyomo refuses a trivial row)."""
+    lps = {k: margin_lp(m, prob, prob.uncertainty, k) for k in prob.margin_knots}
+
+    def rule(m, side, k, j):
+        rows = lps[k].rows(SIGNS[side])
+        if j >= len(rows):
+            return pyo.Constraint.Skip
+        return _nontrivial(rows[j].a * held[side] - rows[j].b)
+
+    n_rows = max(len(lp.rows(sign)) for lp in lps.values() for sign in SIGNS.values())
+    return pyo.Constraint(list(SIGNS), list(lps), range(n_rows), rule=rule)
+
+
+def _held_vertex_rows(m: pyo.ConcreteModel, prob: Problem, held: dict[str, float]) -> pyo.Constraint:
+    """A joint box of size s = t-_held tolerated at every knot of K (its vertex conditions g >= 0)."""
+    u = uncertainty_set(prob.uncertainty)
+    rows = {k: u.vertex_conditions(prob, positions(m, prob, k), *finger_force(m, k), held["minus"]) for k in prob.margin_knots}
+    n_rows = len(next(iter(rows.values())))
+    return pyo.Constraint(list(rows), range(n_rows), rule=lambda m, k, j: _nontrivial(-rows[k][j][1]))
+
+
+def _nontrivial(expr):
+    """expr <= 0 as a Pyomo row, skipped where it does not depend on the plan (a cap against a held
+    margin: true for every plan, and Pyomo refuses a constant row)."""
+    if not hasattr(expr, "is_constant") or expr.is_constant():
+        return pyo.Constraint.Skip
+    return expr <= 0
+
+
+def selection_claims(prob: Problem, held: dict[str, float]) -> dict:
+    """What the selection MPEC claims of its plan, in plan.json's `mpec` form: every knot's LP admits
+    t_held (y_k = t_held is feasible for it, as an aligned y_k is), so the worst case is at least it.
+    The check holds these claims to the LP re-solves like any MPEC's (docs/certificate.md)."""
+    K = list(prob.margin_knots)
+    return {"stage": "selection", "uncertainty": prob.uncertainty, "reformulation": prob.reformulation,
+            "t_plus": held["plus"], "t_minus": held["minus"], "y_plus": [held["plus"]] * len(K), "y_minus": [held["minus"]] * len(K)}  # fmt: skip
+
+
+def smoothness_cost(m: pyo.ConcreteModel, prob: Problem):
+    """(13a) plus the changes of the finger force and of the rotation rate, weighted as (13a) weighs
+    the force and the angle: sum_k R (u_k+1 - u_k)^2 + Q_theta (theta_k+1 - 2 theta_k + theta_k-1)^2 (SI)."""
+    r_n, r_t = prob.R
+    steps = list(prob.intervals)
+    force = sum(r_n * (m.f_nP[k + 1] - m.f_nP[k]) ** 2 + r_t * (m.f_tP[k + 1] - m.f_tP[k]) ** 2 for k in steps)
+    turn = sum(prob.Q[0] * (m.theta[k + 1] - 2 * m.theta[k] + m.theta[k - 1]) ** 2 for k in steps[1:])
+    return tracking_cost(m, prob) + force + turn
+
+
+#: the selection criteria by the spec's `robustness.selection` (docs/selection.md), each strictly
+#: convex in the angle and the finger force
+CRITERIA = {"effort": tracking_cost, "smooth": smoothness_cost}
+
+
+def build_selection(prob: Problem, start: dict[str, np.ndarray], held: dict[str, float]) -> pyo.ConcreteModel:
+    """The selection problem of `prob` at the held margins, started from the primary plan `start`."""
+    m = build_trajectory(prob)
+    m.objective = pyo.Objective(expr=CRITERIA[prob.selection](m, prob), sense=pyo.minimize)
+    if prob.uncertainty != "none":
+        u = uncertainty_set(prob.uncertainty)
+        hold = _held_vertex_rows if u.lower_level == "vertex" else _held_lp_rows
+        m.held_margins = hold(m, prob, held)
+        # the rows are in the margins' units (CoM: O(1e-3) m): scaled as the robust objective's
+        m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
+        for data in m.held_margins.values():
+            m.scaling_factor[data] = 1.0 / u.scale(prob)
+    set_trajectory(trajectory_vars(m), start)
+    return m
