@@ -1,12 +1,14 @@
 """Independent re-solve of one-dimensional lower-level LPs with CVXPY and several solvers.
 
 An LP here is ``maximise y s.t. a_j y <= b_j`` (rows from the registered kinds' ``rows``, the shared
-physics; non-negativity is one of the rows, so y itself is a free variable). Each row count gets
-one parametrised CVXPY problem (DPP), so re-solving at the next knot only changes parameter
-values. A problem also remembers only the last solver it was compiled for, so each solver gets its
-own: alternating solvers on one problem would canonicalise it again at every solve. Statuses are
-CVXPY's (``optimal``, ``infeasible``, ``unbounded``, ``*_inaccurate``, ``user_limit``) plus
-``solver_error``; an infeasible or unbounded LP never has a value.
+physics; non-negativity is one of the rows, so y itself is a free variable). The LPs of one kind
+and direction at every knot are solved as one stacked problem (`solve_lps`), an ill-posed one
+alone (`solve_lp`). Each row count (stacked: and knot count) gets one parametrised CVXPY problem
+(DPP), so the next LPs only change parameter values. A problem also remembers only the last
+solver it was compiled for, so each solver gets its own: alternating solvers on one problem would
+canonicalise it again at every solve. Statuses are CVXPY's (``optimal``, ``infeasible``,
+``unbounded``, ``*_inaccurate``, ``user_limit``) plus ``solver_error``; an infeasible or unbounded
+LP never has a value.
 """
 
 from __future__ import annotations
@@ -98,13 +100,50 @@ warnings.filterwarnings("ignore", message="Solution may be inaccurate", category
 _local = threading.local()  # one set of CVXPY problems per thread: a solve mutates its problem
 
 
+def _cached(key: tuple, build) -> tuple:
+    """This thread's CVXPY problem for ``key``, built by ``build()`` the first time (DPP: later solves
+    only set parameter values, no canonicalisation)."""
+    cache = _local.__dict__.setdefault("problems", {})
+    if key not in cache:
+        cache[key] = build()
+    return cache[key]
+
+
 def _parametrised(m: int, solver: str) -> tuple[cp.Problem, cp.Parameter, cp.Parameter, cp.Variable]:
     """max y s.t. a * y <= b with m rows, a and b parameters (built once per row count, solver and thread)."""
-    cache = _local.__dict__.setdefault("problems", {})
-    if (m, solver) not in cache:
+
+    def build():
         a, b, y = cp.Parameter(m), cp.Parameter(m), cp.Variable()
-        cache[m, solver] = cp.Problem(cp.Maximize(y), [cp.multiply(a, y) <= b]), a, b, y
-    return cache[m, solver]
+        return cp.Problem(cp.Maximize(y), [cp.multiply(a, y) <= b]), a, b, y
+
+    return _cached((m, solver), build)
+
+
+def _stacked(m: int, n: int, solver: str) -> tuple[cp.Problem, list[cp.Parameter], list[cp.Parameter], cp.Variable]:
+    """max sum_k y_k s.t. a_jk * y_k <= b_jk for rows j < m and blocks k < n; a_j, b_j parameters of
+    shape n (built once per row count, block count, solver and thread)."""
+
+    def build():
+        a, b, y = [cp.Parameter(n) for _ in range(m)], [cp.Parameter(n) for _ in range(m)], cp.Variable(n)
+        rows = [cp.multiply(a_j, y) <= b_j for a_j, b_j in zip(a, b)]
+        return cp.Problem(cp.Maximize(cp.sum(y)), rows), a, b, y
+
+    return _cached(("stacked", m, n, solver), build)
+
+
+def _run(problem: cp.Problem, solver: str) -> bool:
+    """Solve ``problem`` with ``solver``'s settings; False if the solver failed (no status to read)."""
+    try:
+        # a copy: CVXPY's interfaces pop entries of the options they are given; no warm start,
+        # so each LP is solved from scratch and its outcome does not depend on the one before
+        problem.solve(solver=CVXPY_SOLVER[solver], warm_start=False, **copy.deepcopy(SOLVER_OPTIONS[solver]))
+    except (cp.error.SolverError, ValueError):  # ValueError: CVXPY cannot read the solver's answer
+        return False  # (HiGHS's UNKNOWN status on rows of 1e308 N)
+    return True
+
+
+def _iterations(stats) -> int | None:
+    return None if stats is None or stats.num_iters is None else int(stats.num_iters)
 
 
 def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolution:
@@ -114,16 +153,47 @@ def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolution:
     problem, a, b, y = _parametrised(len(rows), solver)
     a.value = np.array([float(r.a) for r in rows])
     b.value = np.array([float(r.b) for r in rows])
-    try:
-        # a copy: CVXPY's interfaces pop entries of the options they are given; no warm start,
-        # so each LP is solved from scratch and its outcome does not depend on the one before
-        problem.solve(solver=CVXPY_SOLVER[solver], warm_start=False, **copy.deepcopy(SOLVER_OPTIONS[solver]))
-    except (cp.error.SolverError, ValueError):  # ValueError: CVXPY cannot read the solver's answer
-        return LPSolution("solver_error", None)  # (HiGHS's UNKNOWN status on rows of 1e308 N)
+    if not _run(problem, solver):
+        return LPSolution("solver_error", None)
     stats = problem.solver_stats
-    iters = None if stats is None or stats.num_iters is None else int(stats.num_iters)
     value = float(y.value) if problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) and y.value is not None else None
-    return LPSolution(str(problem.status), value, iters, _polished(solver, stats))
+    return LPSolution(str(problem.status), value, _iterations(stats), _polished(solver, stats))
+
+
+def solve_lps(lps: Sequence[Sequence[mechanics.Row]], solver: str) -> list[LPSolution]:
+    """Solve LPs ``max y s.t. a_j y <= b_j`` of one row count m: one outcome per LP, as `solve_lp` gives.
+
+    The LPs are separable, so the well-posed ones are solved as ONE stacked problem (model.md 3.3:
+    the LP of every knot in K at once), max sum_k y_k s.t. a_jk y_k <= b_jk, whose block k has LP
+    k's optimum: one solve instead of one per LP. An infeasible or unbounded LP would make the whole
+    stack infeasible or unbounded, so `mechanics.lp1d_max` sorts them out first and they are solved
+    alone. The closed form only routes, it decides no outcome: if the stack is not ``optimal`` (a
+    routing mistake, or no convergence), each of its LPs is solved alone, so every status stays
+    CVXPY's. The stack's iteration count and OSQP polish flag are recorded on each of its LPs.
+    Thread-safe like `solve_lp`.
+    """
+    if not lps:
+        return []
+    a, b = (np.array([[float(getattr(r, f)) for r in rows] for rows in lps]).T for f in "ab")  # (m, |lps|)
+    well = np.flatnonzero(np.isfinite(np.atleast_1d(mechanics.lp1d_max([mechanics.Row(*ab, "") for ab in zip(a, b)]))))
+    stacked = dict(zip(well, _solve_stacked(a[:, well], b[:, well], solver)))
+    return [stacked.get(k) or solve_lp(rows, solver) for k, rows in enumerate(lps)]
+
+
+def _solve_stacked(a: np.ndarray, b: np.ndarray, solver: str) -> list[LPSolution | None]:
+    """Block k's outcome of the stacked problem with rows a[j, k] y_k <= b[j, k] (unit of y); all
+    None unless the stack is ``optimal`` (each LP then has to be solved alone for its own status)."""
+    m, n = a.shape
+    if n == 0:
+        return []
+    problem, a_par, b_par, y = _stacked(m, n, solver)
+    for par, value in zip(a_par + b_par, [*a, *b]):
+        par.value = value
+    if not _run(problem, solver) or problem.status != cp.OPTIMAL or y.value is None:
+        return [None] * n
+    stats = problem.solver_stats
+    iters, polished = _iterations(stats), _polished(solver, stats)
+    return [LPSolution(OPTIMAL, float(v), iters, polished) for v in y.value]
 
 
 def _polished(solver: str, stats) -> bool | None:

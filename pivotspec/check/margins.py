@@ -4,8 +4,9 @@ For each margin knot k in K, each registered uncertainty kind (mass eps in N, co
 delta, and any kind added to the registry) and both directions, the LP rows come from the kind's
 ``rows`` (the shared physics of ``mechanics``) at the plan's own angle, finger
 position and finger force (the shared physics); the optimum is computed by several CVXPY solvers
-and by the closed form, and compared with the margins stored in plan.json and, for bilevel plans,
-with the MPEC's own values t+, t-, y+_k, y-_k (model.md 3.3, 3.6 item 7).
+(one stacked problem over K per kind, direction and solver: `lp.solve_lps`) and by the closed
+form, and compared with the margins stored in plan.json and, for bilevel plans, with the MPEC's
+own values t+, t-, y+_k, y-_k (model.md 3.3, 3.6 item 7).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from typing import Sequence
 import numpy as np
 
 from pivotspec import mechanics
-from pivotspec.model import MARGIN_FIELDS, Check, LPRecord, LPSolve, Plan, Problem, uncertainty_sets
+from pivotspec.model import MARGIN_FIELDS, Check, LPRecord, LPSolve, Plan, Problem, UncertaintySet, uncertainty_sets
 
 from . import lp
 from .tolerances import MARGIN_UNIT, Tolerance, margin_tolerance
@@ -30,41 +31,61 @@ def _solve(sol: lp.LPSolution) -> LPSolve:
     return LPSolve(status=sol.status, value=sol.value, iterations=sol.iterations, polished=sol.polished)
 
 
-def lp_table(plan: Plan, prob: Problem, solvers: Sequence[str]) -> list[LPRecord]:
-    """Every LP at every knot of K, kind and direction: closed form, each solver, plan and MPEC values."""
+def _knot_inputs(plan: Plan, prob: Problem) -> tuple[mechanics.Positions, np.ndarray, np.ndarray]:
+    """Positions (m, relative to B) and world finger force (f_x, f_y) (N) at every knot of K, the plan's own."""
     K = list(prob.margin_knots)
     kn = plan.knots
     theta, p_y = np.asarray(kn.theta)[K], np.asarray(kn.p_y)[K]
     f_x, f_y = mechanics.finger_force(theta, np.asarray(kn.f_nP)[K], np.asarray(kn.f_tP)[K])
-    pos = mechanics.fk(prob.geom, theta, p_y)
+    return mechanics.fk(prob.geom, theta, p_y), f_x, f_y
+
+
+def knot_lps(plan: Plan, prob: Problem, u: UncertaintySet) -> list[mechanics.MarginLP]:
+    """The "+" and "-" LPs of kind ``u`` at each knot of K (float rows, model.md 3.3)."""
+    pos, f_x, f_y = _knot_inputs(plan, prob)
+    at = [mechanics.Positions(*(float(v) for v in knot)) for knot in zip(*(np.atleast_1d(v) for v in pos))]
+    return [u.rows(prob, pos_k, float(fx), float(fy)) for pos_k, fx, fy in zip(at, f_x, f_y)]
+
+
+def lp_table(plan: Plan, prob: Problem, solvers: Sequence[str]) -> list[LPRecord]:
+    """Every LP at every knot of K, kind and direction: closed form, each solver, plan and MPEC values."""
+    K = list(prob.margin_knots)
+    pos, f_x, f_y = _knot_inputs(plan, prob)
     planned = plan.mpec.get("uncertainty")
     records = []
     for u in uncertainty_sets():
-        defined = not u.undefined(prob)  # e.g. CoM (12b) with mu_B >= 1: no LP exists
-        closed = [np.atleast_1d(v) for v in u.closed_forms(prob, pos, f_x, f_y)] if defined else None
+        if u.undefined(prob):  # e.g. CoM (12b) with mu_B >= 1: no LP exists
+            outcomes = {sign: [_undefined(solvers) for _ in K] for sign in SIGNS}
+        else:
+            closed = [np.atleast_1d(v) for v in u.closed_forms(prob, pos, f_x, f_y)]
+            lps = knot_lps(plan, prob, u)
+            outcomes = {sign: _solved(lps, sign, closed[j], solvers) for sign, j in SIGNS.items()}
         for i, k in enumerate(K):
-            pos_k = mechanics.Positions(*(float(np.atleast_1d(v)[i]) for v in pos))
-            rows = u.rows(prob, pos_k, float(f_x[i]), float(f_y[i])) if defined else None
             for sign, j in SIGNS.items():
-                outcome = _solved(rows, sign, closed[j][i], solvers) if defined else _undefined(solvers)
                 mpec_y = plan.mpec.get(("y_plus", "y_minus")[j]) if u.name == planned else None
                 records.append(LPRecord(
-                    knot=k, kind=u.name, sign=sign, **outcome,
+                    knot=k, kind=u.name, sign=sign, **outcomes[sign][i],
                     plan=plan.margins.of(u.margins[j].field)[i],
                     mpec=None if mpec_y is None else mpec_y[i],
                 ))  # fmt: skip
     return records
 
 
-def _solved(rows: mechanics.MarginLP, sign: str, closed: float, solvers: Sequence[str]) -> dict:
-    """Closed form, binding row and every solver's outcome of one LP."""
-    exact = _solve(lp.closed_form(closed))
-    binding = mechanics.binding_row(rows.rows(sign))
-    return dict(
-        closed_form=exact,
-        binding=rows.rows(sign)[binding].name if exact.status == lp.OPTIMAL and binding >= 0 else None,
-        solvers={s.lower(): _solve(lp.solve_lp(rows.rows(sign), s)) for s in solvers},
-    )
+def _solved(lps: Sequence[mechanics.MarginLP], sign: str, closed: np.ndarray, solvers: Sequence[str]) -> list[dict]:
+    """Closed form, binding row and every solver's outcome of the ``sign`` LP at each knot (one
+    stacked solve per solver, `lp.solve_lps`)."""
+    rows = [lps_k.rows(sign) for lps_k in lps]
+    by_solver = {s.lower(): lp.solve_lps(rows, s) for s in solvers}
+    out = []
+    for i, rows_k in enumerate(rows):
+        exact = _solve(lp.closed_form(closed[i]))
+        binding = mechanics.binding_row(rows_k)
+        out.append(dict(
+            closed_form=exact,
+            binding=rows_k[binding].name if exact.status == lp.OPTIMAL and binding >= 0 else None,
+            solvers={s: _solve(sols[i]) for s, sols in by_solver.items()},
+        ))  # fmt: skip
+    return out
 
 
 def _undefined(solvers: Sequence[str]) -> dict:
