@@ -11,7 +11,7 @@ import pytest
 
 from pivotspec import mechanics
 from pivotspec.check import SOLVERS, solve_lp
-from pivotspec.check.lp import closed_form
+from pivotspec.check.lp import closed_form, solve_lps
 
 Row = mechanics.Row
 
@@ -82,3 +82,44 @@ def test_the_lp_solvers_write_nothing_to_standard_output():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True)
     assert done.returncode == 0, done.stderr.decode()
     assert done.stdout == b""
+
+
+def _unbounded_rows() -> list[Row]:
+    # the "-" mass LP without a cap at theta = 85 deg (C_x < 0): no row bounds eps above (model.md 3.6 item 1)
+    geom = mechanics.box_geometry(0.084, 0.02)
+    theta = np.deg2rad(85.0)
+    pos = mechanics.fk(geom, theta, 0.005)
+    f_x, f_y = mechanics.finger_force(theta, 1.0, 0.2)
+    return list(mechanics.mass_rows(pos, f_x, f_y, 0.3, -1.3734, eps_max=math.inf).rows("-"))
+
+
+MIXED = [  # four rows each: bounded, infeasible, bounded, unbounded, bounded
+    [Row(2.0, 3.0, "A"), Row(-1.0, 0.5, "B"), Row(1.0, 10.0, "cap"), Row(-1.0, 0.0, "nonneg")],
+    [Row(1.0, -1e-3, "B"), Row(0.5, 1.0, "A"), Row(1.0, 1.0, "cap"), Row(-1.0, 0.0, "nonneg")],
+    [Row(0.5, 4.0, "A"), Row(-3.0, 0.2, "B"), Row(1.0, 2.0, "cap"), Row(-1.0, 0.0, "nonneg")],
+    _unbounded_rows() + [Row(0.0, 1.0, "A")],
+    [Row(-0.2, 0.1, "A"), Row(4.0, 0.3, "B"), Row(1.0, 1.0, "cap"), Row(-1.0, 0.0, "nonneg")],
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_stacked_lps_equal_the_lps_solved_alone_also_infeasible_and_unbounded_ones(solver):
+    # an infeasible or unbounded block would make the whole stack so: those LPs are solved alone
+    stacked, alone = solve_lps(MIXED, solver), [solve_lp(rows, solver) for rows in MIXED]
+    assert [s.status for s in stacked] == [s.status for s in alone] == ["optimal", "infeasible", "optimal", "unbounded", "optimal"]
+    for s, a, rows in zip(stacked, alone, MIXED):
+        assert (s.value is None) == (a.value is None)
+        if a.value is not None:
+            assert abs(s.value - a.value) <= 1e-9 and abs(s.value - mechanics.lp1d_max(rows)) <= 1e-9
+    # the three well-posed LPs were one solve: they share its iteration count (and OSQP's polish flag)
+    assert len({(stacked[i].iterations, stacked[i].polished) for i in (0, 2, 4)}) == 1
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_a_stack_that_is_not_optimal_is_solved_lp_by_lp(solver, monkeypatch):
+    # the closed form only routes: if it called an infeasible LP well-posed, the stack ends
+    # infeasible and every LP of it is solved alone, so each status is still the solver's own
+    monkeypatch.setattr(mechanics, "lp1d_max", lambda rows: np.ones(np.shape(rows[0].a)))
+    stacked = solve_lps(MIXED, solver)
+    assert [s.status for s in stacked] == [solve_lp(rows, solver).status for rows in MIXED]
+    assert stacked[1].status == "infeasible" and stacked[1].value is None

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from pivotspec import mechanics
-from pivotspec.check import PlanInputError, certify_plan, plan_problem
-from pivotspec.model import Plan, problem_from_spec
+from pivotspec.check import SOLVERS, PlanInputError, certify_plan, plan_problem, solve_lp
+from pivotspec.check.margins import knot_lps
+from pivotspec.model import Plan, problem_from_spec, uncertainty_set
 from pivotspec.model import closed_form_margins
 from pivotspec.spec import Spec
 
@@ -132,3 +133,21 @@ def test_lost_floor_contact_makes_the_lower_levels_infeasible_not_zero(good):
     recert = certify_plan(good)
     assert recert.check("margins.mass.plan").verdict == "pass"
     assert failed(recert)["bounds.f_nB"] == k
+
+
+def test_one_infeasible_knot_is_solved_alone_and_the_others_stay_stacked(good):
+    # an infeasible block would make the stacked problem of its kind and direction infeasible as a
+    # whole; the check solves that knot's LP alone, so only that knot is reported infeasible
+    k = 6
+    _rebalance(good, k, f_nB=-0.02)
+    prob = plan_problem(good)
+    cert = certify_plan(good)
+    rows = {r.knot: r for r in cert.lp if (r.kind, r.sign) == ("mass", "+")}
+    lps = {j: lp.rows("+") for j, lp in zip(prob.margin_knots, knot_lps(good, prob, uncertainty_set("mass")))}
+    for s in SOLVERS:
+        assert rows[k].solvers[s.lower()].status == solve_lp(lps[k], s).status == "infeasible"
+        others = [rows[j].solvers[s.lower()] for j in rows if j != k]
+        assert all(o.status == "optimal" for o in others)
+        assert len({o.iterations for o in others}) == 1  # one stacked solve: its iteration count on each knot
+        for j in (j for j in rows if j != k):
+            assert abs(rows[j].solvers[s.lower()].value - solve_lp(lps[j], s).value) <= 1e-9
