@@ -6,11 +6,12 @@ that the selection stage minimises, lower is better), the IPOPT iterations, the 
 solve in this process and the largest per-knot distance to the default path's plan (theta in rad,
 p_y in mm, f_nP in N). Paths:
 
-- `kkt/benchmark`: the KKT reformulation (16), started from the benchmark plan (13);
-- `aligned/benchmark`: the aligned reformulation, from the benchmark plan;
-- `kkt/sweep`, `aligned/sweep`: the same from the quasi-static sweep, no benchmark stage;
+- `kkt/sweep` (the default pipeline, profile `pivoting`): the KKT reformulation (16), solved from
+  the quasi-static sweep, the selection from the same sweep;
+- `aligned/sweep`: the aligned reformulation, from the sweep;
+- `kkt/benchmark` (profile `paper`), `aligned/benchmark`: the same started from the benchmark plan (13);
 - `kkt/<start>`: each other start of the `multistart` profile (finger positions, angle schedules);
-- `kkt/benchmark, no selection` and `aligned/benchmark, no selection`: the plans before the
+- `kkt/sweep, no selection` and `aligned/sweep, no selection`: the plans before the
   selection stage, for the distance between the two reformulations' primary plans.
 
 What it compares against: the first row of each spec (the default pipeline); a path is as good when
@@ -48,9 +49,9 @@ def edited(spec, reformulation: str, selection: str = "effort"):
 
 def paths(spec):
     """(label, spec, start) of every path."""
-    out = [(f"{r}/{s}", edited(spec, r), None if s == "benchmark" else Start(kind="sweep")) for s in ("benchmark", "sweep") for r in ("kkt", "aligned")]
+    out = [(f"{r}/{s}", edited(spec, r), Start(kind=s)) for s in ("sweep", "benchmark") for r in ("kkt", "aligned")]
     out += [(f"kkt/{s.name}", edited(spec, "kkt"), s) for s in load_profile("multistart").starts if s.name not in ("benchmark", "sweep")]
-    out += [(f"{r}/benchmark, no selection", edited(spec, r, "none"), None) for r in ("kkt", "aligned")]
+    out += [(f"{r}/sweep, no selection", edited(spec, r, "none"), Start(kind="sweep")) for r in ("kkt", "aligned")]
     return out
 
 
@@ -82,7 +83,7 @@ def main() -> None:
     parser.add_argument("--specs", nargs="*", default=None, help="spec files (default: every shipped bilevel spec)")
     args = parser.parse_args()
     specs = [Path(p) for p in args.specs] if args.specs else sorted(ROOT.glob("specs/*-bilevel-*.yaml")) + sorted(ROOT.glob("specs/exec/*-bilevel-*.yaml"))
-    print("compared against: the first row of each spec (kkt/benchmark with selection, the default pipeline)")
+    print("compared against: the first row of each spec (kkt/sweep with selection, the default pipeline)")
     header = ["| spec | path | status | score t+ + alpha t- | selection value (13a) | iterations | solve [s] | max dtheta [rad] | max dp_y [mm] | max df_nP [N] |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]  # fmt: skip
     print("\n".join(header))

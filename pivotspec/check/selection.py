@@ -23,6 +23,7 @@ pivotspec.check` and the check of a plan without a selection stay free of it.
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 import scipy.sparse
@@ -31,6 +32,7 @@ from pivotspec.model import Check, Plan, Problem, uncertainty_set
 
 from .tolerances import Tolerance
 
+_PYOMO = threading.Lock()
 #: largest slack a plan may claim to hold its primary optimum with: results may differ by 1e-6
 MAX_SLACK = 1e-6
 #: a row, bound or complementarity side this close to its bound (SI, relative to 1 + |bound|) counts
@@ -52,8 +54,10 @@ def selection_checks(plan: Plan, prob: Problem) -> list[Check]:
         return [Check(name="selection.solved", value=None, tolerance=0.0, verdict="warn", source="docs/selection.md", unit="-",
                       knot=None, at=None, detail=f"robustness.selection is {prob.selection!r} but {why}: not the canonical plan")]  # fmt: skip
     try:
-        m = _selection_model(plan, prob)
-        return [_primary(plan, prob), _value(plan, m), _stationarity(m)]
+        with _PYOMO:  # Pyomo's expression building is not thread-safe (a Dask worker certifies in threads)
+            m = _selection_model(plan, prob)
+            value, kkt = _value(plan, m), _stationarity(m)
+        return [_primary(plan, prob), value, kkt]
     except (OverflowError, ValueError, ZeroDivisionError) as exc:  # a hand-edited 1e308 N: the criterion overflows
         return [_primary(plan, prob), Check(name="selection.kkt", value=None, tolerance=KKT.value, unit="-", verdict="fail", knot=None,
                                             at=None, source=KKT.source, detail=f"the selection problem cannot be evaluated at the plan: {exc}")]  # fmt: skip

@@ -97,16 +97,15 @@ CRITERIA = {"effort": tracking_cost, "smooth": smoothness_cost}
 
 
 def build_selection(prob: Problem, start: dict[str, np.ndarray], held: dict[str, float]) -> pyo.ConcreteModel:
-    """The selection problem of `prob` at the held margins, started from the primary plan `start`."""
+    """The selection problem of `prob` at the held margins, started from `start` (trajectory arrays)."""
     m = build_trajectory(prob)
-    m.objective = pyo.Objective(expr=CRITERIA[prob.selection](m, prob), sense=pyo.minimize)
     if prob.uncertainty != "none":
         u = uncertainty_set(prob.uncertainty)
-        hold = _held_vertex_rows if u.lower_level == "vertex" else _held_lp_rows
-        m.held_margins = hold(m, prob, held)
+        m.held_margins = (_held_vertex_rows if u.lower_level == "vertex" else _held_lp_rows)(m, prob, held)
         # the rows are in the margins' units (CoM: O(1e-3) m): scaled as the robust objective's
         m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
         for data in m.held_margins.values():
             m.scaling_factor[data] = 1.0 / u.scale(prob)
+    m.objective = pyo.Objective(expr=CRITERIA[prob.selection](m, prob), sense=pyo.minimize)
     set_trajectory(trajectory_vars(m), start)
     return m

@@ -6,10 +6,7 @@ keeps its own warm-start state and reports each stage as a ``StageRecord``.
 
 from __future__ import annotations
 
-import ctypes
-import functools
 import logging
-import os
 import re
 import tempfile
 import time
@@ -56,33 +53,6 @@ def classify_ipopt(status: str) -> Outcome:
     if status in _IPOPT_TIME:
         return "time_limit"
     return "failed"
-
-
-@functools.cache
-def one_blas_thread() -> int | None:
-    """Put IPOPT's linear algebra (MUMPS on CasADi's bundled OpenBLAS) on one thread; return the
-    thread count it had (None where that OpenBLAS is not found). Call after a first `nlpsol`: the
-    library is loaded with the IPOPT plugin.
-
-    OpenBLAS splits large products over one thread per core, and the split changes the rounding:
-    gear-2 bilevel-com reached r-* 1.35552 mm with 2 threads and 1.35496 mm with 1 (a Dask worker
-    sets OPENBLAS_NUM_THREADS=1), so a plan depended on the machine's core count and on who started
-    the process. One thread everywhere takes both out. Speed is the same on the specs measured
-    (gear-1 bilevel-mass whole process 4.56-4.80 s with 1 thread, 4.67-4.69 s with 2; the same
-    iterations on gear-1 bilevel-com and gear-2 bilevel-mass), except that gear-2 bilevel-com, whose
-    path is the most sensitive to rounding, took 1703 iterations (28 s) where it took 1530 (14 s);
-    1111 of them in a polish that wandered, which `Schedule.polish_iter_limit` now drops (1077).
-    """
-    # the wheel holds copies (.so, .so.0, .so.0.3), not links: take the one already loaded
-    for path in sorted(Path(ca.__file__).parent.glob("libcasadi-tp-openblas.so*")):
-        try:
-            blas = ctypes.CDLL(str(path), mode=os.RTLD_NOLOAD | os.RTLD_LAZY)
-        except OSError:
-            continue
-        threads = blas.openblas_get_num_threads()
-        blas.openblas_set_num_threads(1)
-        return threads
-    return None
 
 
 class _StopCallback(ca.Callback):
@@ -152,7 +122,6 @@ class CasadiEngine:
         self.solver = ca.nlpsol(
             "pivotspec_mpec", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts
         )
-        one_blas_thread()
         self.x = x0
         self.lam_x = np.zeros(len(x0))
         self.lam_g = np.zeros(nlp.g.shape[0])

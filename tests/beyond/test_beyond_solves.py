@@ -101,5 +101,7 @@ def test_a_claimed_box_larger_than_the_plan_tolerates_fails_the_check(joint):
     bigger.margins.box_mc_r = [v * 1.001 for v in bigger.margins.box_mc_r]
     checks = {c.name: c for c in joint_checks(bigger, prob, cert.lp, residual_tolerances("pivoting"))}
     assert checks["joint.grid"].verdict == "fail" and checks["joint.vertices"].verdict == "fail"
-    assert checks["joint.grid"].knot == worst.knot
+    # the failing knot is one the claimed box exceeds (the selection leaves many knots tied at the worst)
+    k = checks["joint.grid"].knot
+    assert plan.margins.box_mc_r[plan.margins.knots.index(k)] < worst.value
     assert checks["joint.box"].verdict == "fail"

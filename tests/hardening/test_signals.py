@@ -79,9 +79,11 @@ def interrupt_run(out, sig: int, marker: str | None, occurrence: int = 1, delay:
     "moment, sig, marker, occurrence, delay, code",
     [
         ("start-up", signal.SIGINT, None, 1, 0.0, 130),
-        ("benchmark IPOPT", signal.SIGTERM, "IPOPT stage 2/", 1, 0.0, 143),
-        ("bilevel IPOPT", signal.SIGINT, "IPOPT stage 8/", 2, 0.05, 130),
-        ("check", signal.SIGINT, "check: re-solving", 1, 1.0, 130),
+        ("first IPOPT stage", signal.SIGTERM, "IPOPT stage 2/", 1, 0.0, 143),
+        ("bilevel IPOPT", signal.SIGINT, "IPOPT stage 8/10", 1, 0.05, 130),
+        ("selection IPOPT", signal.SIGINT, "IPOPT stage 3/7", 1, 0.0, 130),
+        # the stacked check takes about 0.5 s: the signal lands early in it
+        ("check", signal.SIGINT, "check: re-solving", 1, 0.05, 130),
     ],
 )
 def test_signal_stops_the_run_and_writes_nothing(certified_run, moment, sig, marker, occurrence, delay, code):

@@ -1,4 +1,8 @@
-"""Fixtures of the replay tests: the gear-1 bilevel-mass plan, solved once per session (real IPOPT)."""
+"""Fixtures of the replay tests: the gear-1 bilevel-mass plans, solved once per session (real IPOPT).
+
+The tests that need the part to pivot replay the execution-limited plan (specs/exec/): the canonical
+paper-faithful plan (docs/selection.md) stalls at 0.4 deg with the floating finger at 30 N/m and
+slips at 60 N/m, as the arm did on it before (docs/replay.md)."""
 
 from __future__ import annotations
 
@@ -54,9 +58,15 @@ def gear1_run(gear1_dir):
 
 
 @pytest.fixture(scope="session")
-def gear1_exec_run(tmp_path_factory):
-    """The certified run of specs/exec/gear1-bilevel-mass.yaml: the plan with the execution limits."""
-    return load_run(_solve_once(tmp_path_factory, REPO / "specs" / "exec" / "gear1-bilevel-mass.yaml"))
+def gear1_exec_dir(tmp_path_factory) -> Path:
+    """The certified run directory of specs/exec/gear1-bilevel-mass.yaml, the plan with the execution
+    limits (read-only: copy before writing)."""
+    return _solve_once(tmp_path_factory, REPO / "specs" / "exec" / "gear1-bilevel-mass.yaml")
+
+
+@pytest.fixture(scope="session")
+def gear1_exec_run(gear1_exec_dir):
+    return load_run(gear1_exec_dir)
 
 
 @pytest.fixture(scope="session")

@@ -20,10 +20,10 @@ STABLE = ("success", "reason", "time_of_failure", "theta_max_deg", "time_to_goal
 
 
 @pytest.fixture(scope="module")
-def replayed(gear1_dir, tmp_path_factory):
-    """A copy of the gear-1 run directory replayed once (seed 0, no noise, 6 frames): (dir, trials.json)."""
-    dest = tmp_path_factory.mktemp("frames") / gear1_dir.name
-    shutil.copytree(gear1_dir, dest)
+def replayed(gear1_exec_dir, tmp_path_factory):
+    """A copy of the execution-limited gear-1 run replayed once (seed 0, no noise, 6 frames): (dir, trials.json)."""
+    dest = tmp_path_factory.mktemp("frames") / gear1_exec_dir.name
+    shutil.copytree(gear1_exec_dir, dest)
     payload = replay_run(load_run(dest), 1, 0, "floating", load_replay_profile("default"), Perturbation(), frames=6)
     return dest, payload
 

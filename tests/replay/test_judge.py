@@ -12,8 +12,8 @@ def _trial(run, profile, **pert) -> dict:
     return run_trial(TrialSpec(plan_json=run.plan_json, seed=0, finger="floating", profile=profile, perturbation=Perturbation(**pert)))
 
 
-def test_bilevel_plan_pivots_at_its_planned_mass(gear1_run, profile):
-    r = _trial(gear1_run, profile)
+def test_bilevel_plan_pivots_at_its_planned_mass(gear1_exec_run, profile):
+    r = _trial(gear1_exec_run, profile)
     assert r["success"], r["events"]
     assert r["reason"] is None and r["time_of_failure"] is None
     assert r["theta_max_deg"] >= 90 - profile.judge.goal_tolerance_deg
@@ -32,8 +32,8 @@ def test_withdrawn_finger_fails_with_finger_lost(gear1_run, profile):
     assert r["time_of_failure"] < 0.1 and r["theta_max_deg"] < 1.0
 
 
-def test_dropped_part_fails_with_dropped(gear1_run, profile):
-    r = _trial(gear1_run, profile, withdraw_at_deg=40.0)
+def test_dropped_part_fails_with_dropped(gear1_exec_run, profile):
+    r = _trial(gear1_exec_run, profile, withdraw_at_deg=40.0)
     assert not r["success"]
     assert r["reason"] == "dropped"
     kinds = [e["kind"] for e in r["events"]]

@@ -16,6 +16,13 @@ def gear1_run(tmp_path_factory) -> Path:
     return solve(ROOT / "specs/gear1-bilevel-mass.yaml", tmp_path_factory.mktemp("gear1"))
 
 
+@pytest.fixture(scope="session")
+def gear1_exec_run(tmp_path_factory) -> Path:
+    """A solved, certified run directory of specs/exec/gear1-bilevel-mass.yaml, the plan the replay
+    pivots (the canonical paper-faithful plan stalls at 0.4 deg, docs/replay.md)."""
+    return solve(ROOT / "specs/exec/gear1-bilevel-mass.yaml", tmp_path_factory.mktemp("gear1-exec"))
+
+
 @pytest.fixture(scope="module")
 def peg2_run(tmp_path_factory) -> Path:
     """A solved, certified peg2 mass-robust run directory."""

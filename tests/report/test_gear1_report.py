@@ -44,10 +44,10 @@ def test_a_gear1_report_has_every_file_decoding_linked_and_self_contained(gear1_
 
 
 @pytest.fixture(scope="module")
-def replayed(gear1_run, tmp_path_factory) -> Path:
-    """A copy of the solved gear-1 run replayed by the CLI: one trial, seed 0, 6 frames (read-only)."""
-    dest = tmp_path_factory.mktemp("replayed") / gear1_run.name
-    shutil.copytree(gear1_run, dest)
+def replayed(gear1_exec_run, tmp_path_factory) -> Path:
+    """A copy of the solved execution-limited gear-1 run replayed by the CLI: one trial, seed 0, 6 frames (read-only)."""
+    dest = tmp_path_factory.mktemp("replayed") / gear1_exec_run.name
+    shutil.copytree(gear1_exec_run, dest)
     done = cli("replay", str(dest), "--trials", "1", "--seed", "0", "--workers", "1", "--frames", "6")
     assert done.returncode == 0, done.stdout + done.stderr
     return dest
