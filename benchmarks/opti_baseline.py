@@ -1,25 +1,36 @@
 """The fair baseline of benchmarks/solve_bench.py: gear-1 bilevel-mass written by hand with CasADi's Opti.
 
-What a competent CasADi user writes for the robust plan (issue 15): the eq. (13) trajectory with
-cos/sin of theta inline, the finger's slip paired with knot k (`finger_pairing: explicit`, which on
-gear 1 gives the same margins as pivotspec's default), and the *aligned* lower levels: a margin
-variable y_k per knot k in K and direction with its LP rows a_j y_k <= b_j, and t <= y_k. The only
-complementarity, the finger's (5), is relaxed as p_dot * cone <= eps with eps = 1e-2 .. 1e-6, each
-stage warm-started from the last; IPOPT (the casadi wheel's) with its defaults and tol = 1e-8.
+What a competent CasADi user writes for the plan pivotspec's default pipeline computes (issue 25):
 
-Run as a user would, one process, numbers of the problem in a JSON file:
+1. **Primary**: the bilevel problem (17), max t+ + alpha t-, over the eq. (13) trajectory with
+   cos/sin of theta inline, the finger's slip rates of interval k complementing the cone of knot
+   k+1 (`finger_pairing: implicit`, pivotspec's default; knot 0 gets the plain cone
+   |f_tP| <= mu_P f_nP), and the *aligned* lower levels: a margin variable y_k per knot k in K and
+   direction with its LP rows a_j y_k <= b_j, and t <= y_k.
+2. **Selection** (docs/selection.md): a second Opti problem over the same trajectory, holding
+   t_held = (1 - 1e-7) t* of the primary through the rows a_j(x_k) t_held <= b_j(x_k) of every knot
+   of K and both directions (no lower-level variables), minimising (13a) =
+   sum_{k<N} Q_theta (theta_k - theta_goal)^2 + R_n f_nP,k^2 + R_t f_tP,k^2.
+
+The only complementarity, the finger's (5), is relaxed as p_dot * cone <= eps: the primary from
+eps = 1e-1 down to 1e-10 (x 0.1), the selection from 1e-4 down to 1e-10, each homotopy stage warm
+started from the last one's primal point *and* multipliers (IPOPT `warm_start_init_point`). IPOPT
+(the casadi wheel's) with pivotspec's pivoting profile: constr_viol_tol 1e-8, compl_inf_tol 1e-9,
+mu_strategy adaptive, bound_relax_factor 0, max_iter 3000; tol 1e-8 (IPOPT's default) for the
+primary, 1e-11 for the selection. Both stages start from the same quasi-static sweep pivotspec
+starts from (pivotspec.compile.initial.quasi_static_sweep), read in the un-timed `--numbers` step.
+
+Run as a user would, one process, the numbers of the problem in a JSON file:
 
     .venv/bin/python benchmarks/opti_baseline.py --numbers specs/gear1-bilevel-mass.yaml > /tmp/g1.json
-    .venv/bin/python benchmarks/opti_baseline.py /tmp/g1.json
-    .venv/bin/python benchmarks/opti_baseline.py /tmp/g1.json --tol 1e-10   # t- to 2e-7, see below
+    .venv/bin/python benchmarks/opti_baseline.py /tmp/g1.json [--out /tmp/g1-sol.json]
+    .venv/bin/python benchmarks/opti_baseline.py --plan specs/gear1-bilevel-mass.yaml /tmp/g1-sol.json /tmp/g1-plan.json
+    .venv/bin/python -m pivotspec check /tmp/g1-plan.json
 
-The first command is the only one that uses pivotspec (for the spec's numbers: geometry, mass,
-frictions, limits); the timed second one imports only casadi and numpy. It prints one JSON line:
-wall time of build + solve, IPOPT iterations and time, status, and the worst-case margins t+, t- [N].
-
-t- enters the objective times alpha = 1e-3, so IPOPT's tol = 1e-8 pins it only to about tol/alpha:
-on gear 1 the baseline's t- is 4.8e-6 N below pivotspec's eps-* (t+ agrees to 1.4e-7); with
-`--tol 1e-10` it agrees to 2e-7 after the same 259 iterations.
+The first and third commands use pivotspec (the spec's numbers and sweep; the plan.json format,
+docs/plan-format.md); the timed second one imports only casadi and numpy. It prints one JSON line:
+wall time of build + solve, the time per stage (build, IPOPT), IPOPT iterations, status, and the
+worst-case margins t+, t- [N]; `--out` writes the solution arrays after the timing.
 """
 
 from __future__ import annotations
@@ -29,37 +40,51 @@ import math
 import sys
 import time
 
-#: relaxation of the finger's complementarity, stage by stage
-SCHEDULE = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
+#: relaxation of the finger's complementarity, stage by stage (pivotspec's pivoting profile)
+SCHEDULE = tuple(10.0 ** -e for e in range(1, 11))  # 1e-1 .. 1e-10
+#: the selection stage's (pivotspec's `selection.eps_start` 1e-4, down to the same eps_end)
+SELECTION_SCHEDULE = tuple(10.0 ** -e for e in range(4, 11))  # 1e-4 .. 1e-10
+#: the primary optimum is held at (1 - SLACK) t* (docs/selection.md)
+SLACK = 1e-7
+#: pivotspec's pivoting profile (pivotspec/solvers/pivoting.yaml)
+IPOPT = {"constr_viol_tol": 1e-8, "compl_inf_tol": 1e-9, "mu_strategy": "adaptive", "bound_relax_factor": 0.0,
+         "max_iter": 3000, "warm_start_init_point": "yes", "print_level": 0, "sb": "yes"}  # fmt: skip
+PRIMARY_TOL, SELECTION_TOL = 1e-8, 1e-11
+KNOT_VARS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB")
+INTERVAL_VARS = ("omega", "p_dot_plus", "p_dot_minus")
 
 
 def problem_numbers(spec_path: str) -> dict:
-    """The numbers a hand-written model needs, read from a pivotspec spec (SI units)."""
+    """The numbers a hand-written model needs, read from a pivotspec spec (SI units), and the
+    quasi-static sweep pivotspec starts from."""
+    from pivotspec.compile.initial import quasi_static_sweep
     from pivotspec.model import problem_from_spec
     from pivotspec.spec import load_spec
 
     p = problem_from_spec(load_spec(spec_path))
+    assert p.implicit_pairing and p.p_y_goal is None and p.selection == "effort", "the baseline writes gear 1's defaults"
     g = p.geom
+    sweep = quasi_static_sweep(p)
     return {
         "name": p.name, "N": p.N, "dt": p.dt, "w_wall": g.w_wall, "L": g.L, "y_F": g.y_F, "w_F": g.w_F,
-        "c_x": g.c_x, "c_y": g.c_y, "mu_A": p.mu_A, "mu_B": p.mu_B, "mu_P": p.mu_P, "mg": p.mg,
+        "c_x": g.c_x, "c_y": g.c_y, "mu_A": p.mu_A, "mu_B": p.mu_B, "mu_P": p.mu_P_plan, "mg": p.mg,
         "f_P_max": p.f_P_max, "f_u": p.f_u, "omega_max": p.omega_max, "theta_start": p.theta_start,
         "theta_goal": p.theta_goal, "p_y_start": p.p_y_start, "K": list(p.margin_knots), "alpha": p.alpha,
-        "eps_max": p.caps["mass"],
-    }
+        "eps_max": p.caps["mass"], "Q_theta": p.Q[0], "R_n": p.R[0], "R_t": p.R[1],
+        "sweep": {name: sweep[name].tolist() for name in KNOT_VARS + INTERVAL_VARS},
+    }  # fmt: skip
 
 
-def build(p: dict):
-    """The Opti problem: (opti, eps parameter, t+, t-, trajectory variables)."""
+def _trajectory(opti, p: dict, eps):
+    """Variables and rows of (13b), (13c) with the implicit finger pairing; per knot the mass LP's
+    rows (a_y, b) as functions of the margin y: [(a, b)] for "+" and "-"."""
     import casadi as ca
 
-    opti = ca.Opti()
-    N, mg, mu_A, mu_B = p["N"], p["mg"], p["mu_A"], p["mu_B"]
-    theta, p_y, f_nP, f_tP, f_nA, f_nB = (opti.variable(N + 1) for _ in range(6))
-    omega, pd_p, pd_m = (opti.variable(N) for _ in range(3))
-    t_p, t_m = opti.variable(), opti.variable()
-    y_p, y_m = opti.variable(N + 1), opti.variable(N + 1)  # margin variables, used at k in K
-    eps = opti.parameter()
+    N, mg, mu_A, mu_B, mu_P = p["N"], p["mg"], p["mu_A"], p["mu_B"], p["mu_P"]
+    v = {name: opti.variable(N + 1) for name in KNOT_VARS} | {name: opti.variable(N) for name in INTERVAL_VARS}
+    theta, p_y, f_nP, f_tP, f_nA, f_nB = (v[n] for n in KNOT_VARS)
+    omega, pd_p, pd_m = (v[n] for n in INTERVAL_VARS)
+    rows = {}
     for k in range(N + 1):
         c, s = ca.cos(theta[k]), ca.sin(theta[k])
         A_x, A_y = -p["w_wall"] * s, p["w_wall"] * c
@@ -76,8 +101,7 @@ def build(p: dict):
         if k in p["K"]:
             b1 = C_x * mg + moment  # contact A kept
             b2 = mu_A * f_x - f_y - mg  # contact B kept
-            opti.subject_to([-C_x * y_p[k] <= b1, y_p[k] <= b2, y_p[k] <= p["eps_max"], y_p[k] >= 0, t_p <= y_p[k]])
-            opti.subject_to([C_x * y_m[k] <= b1, -y_m[k] <= b2, y_m[k] <= p["eps_max"], y_m[k] >= 0, t_m <= y_m[k]])
+            rows[k] = {"plus": [(-C_x, b1), (1.0, b2)], "minus": [(C_x, b1), (-1.0, b2)]}
     opti.subject_to(opti.bounded(0, theta, math.pi / 2))
     opti.subject_to(opti.bounded(0, p_y, p["w_F"]))
     opti.subject_to(opti.bounded(0, f_nP, p["f_P_max"]))
@@ -85,33 +109,61 @@ def build(p: dict):
     opti.subject_to(opti.bounded(0, f_nA, p["f_u"]))
     opti.subject_to(opti.bounded(0, f_nB, p["f_u"]))
     opti.subject_to(opti.bounded(0, omega, p["omega_max"]))
-    opti.subject_to([pd_p >= 0, pd_m >= 0, t_p >= 0, t_m >= 0])
-    mu_P = p["mu_P"]
+    opti.subject_to([pd_p >= 0, pd_m >= 0])
     for k in range(N):
         opti.subject_to(theta[k + 1] == theta[k] + p["dt"] * omega[k])
         opti.subject_to(p_y[k + 1] == p_y[k] + p["dt"] * (pd_p[k] - pd_m[k]))
-        cone_p, cone_m = mu_P * f_nP[k] - f_tP[k], mu_P * f_nP[k] + f_tP[k]  # explicit pairing: knot k
+        cone_p, cone_m = mu_P * f_nP[k + 1] - f_tP[k + 1], mu_P * f_nP[k + 1] + f_tP[k + 1]  # implicit: knot k+1
         opti.subject_to([cone_p >= 0, cone_m >= 0, pd_p[k] * cone_p <= eps, pd_m[k] * cone_m <= eps])
-    opti.subject_to([mu_P * f_nP[N] - f_tP[N] >= 0, mu_P * f_nP[N] + f_tP[N] >= 0])
+    opti.subject_to([mu_P * f_nP[0] - f_tP[0] >= 0, mu_P * f_nP[0] + f_tP[0] >= 0])  # the unpaired knot 0
     opti.subject_to([theta[0] == p["theta_start"], p_y[0] == p["p_y_start"], theta[N] == p["theta_goal"]])
-    opti.minimize(-(t_p + p["alpha"] * t_m))
-    traj = {"theta": theta, "p_y": p_y, "omega": omega}
-    return opti, eps, t_p, t_m, traj
+    return v, rows
 
 
-def solve(p: dict, schedule=SCHEDULE, tol: float = 1e-8) -> dict:
-    """Build and solve from the simple start (theta linear, finger still, forces 0) with the homotopy."""
-    import numpy as np
+def build_primary(p: dict):
+    """The bilevel problem (17), aligned lower levels: (opti, eps, t+, t-, trajectory variables)."""
+    import casadi as ca
 
-    began = time.perf_counter()
-    opti, eps, t_p, t_m, traj = build(p)
+    opti = ca.Opti()
+    eps = opti.parameter()
+    v, rows = _trajectory(opti, p, eps)
+    t = {"plus": opti.variable(), "minus": opti.variable()}
+    for side in ("plus", "minus"):
+        y = opti.variable(len(p["K"]))
+        v[f"y_{side}"] = y
+        for i, k in enumerate(p["K"]):
+            opti.subject_to([a * y[i] <= b for a, b in rows[k][side]])
+            opti.subject_to([y[i] <= p["eps_max"], y[i] >= 0, t[side] <= y[i]])
+        opti.subject_to(t[side] >= 0)
+    opti.minimize(-(t["plus"] + p["alpha"] * t["minus"]))
+    return opti, eps, t, v
+
+
+def build_selection(p: dict, held: dict):
+    """The selection problem: (13a) over the trajectory with every knot's LP admitting t_held."""
+    import casadi as ca
+
+    opti = ca.Opti()
+    eps = opti.parameter()
+    v, rows = _trajectory(opti, p, eps)
+    for k in p["K"]:
+        for side in ("plus", "minus"):
+            opti.subject_to([a * held[side] <= b for a, b in rows[k][side]])
     N = p["N"]
-    opti.set_initial(traj["theta"], np.linspace(p["theta_start"], p["theta_goal"], N + 1))
-    opti.set_initial(traj["p_y"], p["p_y_start"])
-    opti.set_initial(traj["omega"], (p["theta_goal"] - p["theta_start"]) / (N * p["dt"]))
-    opti.solver("ipopt", {"expand": True, "print_time": False, "record_time": True, "error_on_fail": False},
-                {"tol": tol, "print_level": 0, "sb": "yes"})
-    iterations, ipopt_time, status = 0, 0.0, "not run"
+    opti.minimize(p["Q_theta"] * ca.sumsqr(v["theta"][:N] - p["theta_goal"]) + p["R_n"] * ca.sumsqr(v["f_nP"][:N])
+                  + p["R_t"] * ca.sumsqr(v["f_tP"][:N]))  # fmt: skip
+    return opti, eps, v
+
+
+def _from_sweep(opti, v: dict, p: dict) -> None:
+    for name in KNOT_VARS + INTERVAL_VARS:
+        opti.set_initial(v[name], p["sweep"][name])
+
+
+def _homotopy(opti, eps, schedule, tol: float) -> tuple[object, dict]:
+    """The relaxation schedule, every stage from the last one's primal point and multipliers."""
+    opti.solver("ipopt", {"expand": True, "print_time": False, "record_time": True, "error_on_fail": False}, {**IPOPT, "tol": tol})
+    iterations, ipopt_time, status, sol = 0, 0.0, "not run", None
     for e in schedule:
         opti.set_value(eps, e)
         sol = opti.solve_limited()  # a failed stage is recorded, the next starts from its iterate
@@ -121,18 +173,87 @@ def solve(p: dict, schedule=SCHEDULE, tol: float = 1e-8) -> dict:
         status = stats["return_status"]
         opti.set_initial(opti.x, sol.value(opti.x))
         opti.set_initial(opti.lam_g, sol.value(opti.lam_g))
-    return {
-        "problem": p["name"], "time": time.perf_counter() - began, "ipopt_time": ipopt_time,
-        "iterations": iterations, "status": status,
-        "t_plus": float(sol.value(t_p)), "t_minus": float(sol.value(t_m)),
-    }
+    return sol, {"iterations": iterations, "ipopt_time": ipopt_time, "status": status}
+
+
+def solve(p: dict) -> tuple[dict, dict]:
+    """Build and solve both stages from the sweep; (the printed record, the solution arrays)."""
+    import numpy as np
+
+    began = time.perf_counter()
+    opti, eps, t, v = build_primary(p)
+    _from_sweep(opti, v, p)
+    built = time.perf_counter()
+    sol, primary = _homotopy(opti, eps, SCHEDULE, PRIMARY_TOL)
+    t_star = {side: float(sol.value(t[side])) for side in t}
+    primary["build_time"] = built - began
+    primary["objective"] = float(sol.value(opti.f))
+
+    began2 = time.perf_counter()
+    held = {side: (1.0 - SLACK) * max(t_star[side], 0.0) for side in t_star}
+    opti2, eps2, v2 = build_selection(p, held)
+    _from_sweep(opti2, v2, p)  # the primary's own start, not its plan (docs/selection.md)
+    built2 = time.perf_counter()
+    sol2, selection = _homotopy(opti2, eps2, SELECTION_SCHEDULE, SELECTION_TOL)
+    selection["build_time"] = built2 - began2
+    selection["value"] = float(sol2.value(opti2.f))
+    record = {
+        "problem": p["name"], "time": time.perf_counter() - began,
+        "ipopt_time": primary["ipopt_time"] + selection["ipopt_time"],
+        "iterations": primary["iterations"] + selection["iterations"],
+        "status": selection["status"], "t_plus": t_star["plus"], "t_minus": t_star["minus"],
+        "stages": {"primary": primary, "selection": selection},
+    }  # fmt: skip
+    arrays = {name: np.atleast_1d(sol2.value(v2[name])).tolist() for name in KNOT_VARS + INTERVAL_VARS}
+    arrays["primary"] = {name: np.atleast_1d(sol.value(v[name])).tolist() for name in KNOT_VARS + INTERVAL_VARS}
+    return record, {**arrays, "t_star": t_star, "held": held, "value": selection["value"], "status": selection["status"]}
+
+
+def write_plan(spec_path: str, solution_path: str, plan_path: str) -> None:
+    """Un-timed: the baseline's selected plan as a plan.json (docs/plan-format.md) for `pivotspec check`."""
+    import numpy as np
+
+    from pivotspec.model import Intervals, Plan, Selection, closed_form_margins, knots_from_arrays, problem_from_spec
+    from pivotspec.spec import load_spec, with_defaults
+
+    spec = load_spec(spec_path)
+    # the baseline's primary has aligned lower levels: its plan says so (the selection problem is
+    # the same for kkt and aligned, docs/selection.md)
+    spec = spec.model_copy(update={"robustness": spec.robustness.model_copy(update={"reformulation": "aligned"})})
+    prob = problem_from_spec(spec)
+    with open(solution_path) as fh:
+        s = json.load(fh)
+    values = {name: np.asarray(s[name], dtype=float) for name in KNOT_VARS + INTERVAL_VARS}
+    knots = knots_from_arrays(prob, values)
+    K = list(prob.margin_knots)
+    ok = s["status"] == "Solve_Succeeded"
+    plan = Plan(
+        status="optimal" if ok else "failed",
+        message=f"benchmarks/opti_baseline.py: {s['status']}",
+        spec=with_defaults(spec).model_dump(mode="json"),
+        knots=knots,
+        intervals=Intervals(omega=values["omega"].tolist(), p_dot_plus=values["p_dot_plus"].tolist(), p_dot_minus=values["p_dot_minus"].tolist()),
+        margins=closed_form_margins(prob, knots),
+        mpec={"objective": s["value"], "stage": "selection", "uncertainty": "mass", "reformulation": "aligned",
+              "t_plus": s["held"]["plus"], "t_minus": s["held"]["minus"],
+              "y_plus": [s["held"]["plus"]] * len(K), "y_minus": [s["held"]["minus"]] * len(K)},
+        solver={"profile": "pivoting", "status": "optimal" if ok else "failed", "backend": "casadi-opti (hand-written)"},
+        selection=Selection(rule="effort", slack=SLACK, primary=s["t_star"], held=s["held"], value=s["value"],
+                            status="optimal" if ok else "failed", message=s["status"]),
+    )  # fmt: skip
+    with open(plan_path, "w") as fh:
+        fh.write(plan.model_dump_json(indent=1))
 
 
 if __name__ == "__main__":
     if sys.argv[1:2] == ["--numbers"]:
         print(json.dumps(problem_numbers(sys.argv[2])))
+    elif sys.argv[1:2] == ["--plan"]:
+        write_plan(*sys.argv[2:5])
     else:
-        tol = float(sys.argv[sys.argv.index("--tol") + 1]) if "--tol" in sys.argv else 1e-8
         with open(sys.argv[1]) as fh:
-            result = solve(json.load(fh), tol=tol)
+            result, solution = solve(json.load(fh))
         print(json.dumps(result))
+        if "--out" in sys.argv:  # after the timing: the solution for --plan
+            with open(sys.argv[sys.argv.index("--out") + 1], "w") as fh:
+                json.dump(solution, fh)
