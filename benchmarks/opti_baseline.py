@@ -23,14 +23,21 @@ starts from (pivotspec.compile.initial.quasi_static_sweep), read in the un-timed
 Run as a user would, one process, the numbers of the problem in a JSON file:
 
     .venv/bin/python benchmarks/opti_baseline.py --numbers specs/gear1-bilevel-mass.yaml > /tmp/g1.json
-    .venv/bin/python benchmarks/opti_baseline.py /tmp/g1.json [--out /tmp/g1-sol.json]
+    .venv/bin/python benchmarks/opti_baseline.py /tmp/g1.json [--out /tmp/g1-sol.json] [--tol 1e-10]
     .venv/bin/python benchmarks/opti_baseline.py --plan specs/gear1-bilevel-mass.yaml /tmp/g1-sol.json /tmp/g1-plan.json
     .venv/bin/python -m pivotspec check /tmp/g1-plan.json
 
 The first and third commands use pivotspec (the spec's numbers and sweep; the plan.json format,
 docs/plan-format.md); the timed second one imports only casadi and numpy. It prints one JSON line:
 wall time of build + solve, the time per stage (build, IPOPT), IPOPT iterations, status, and the
-worst-case margins t+, t- [N]; `--out` writes the solution arrays after the timing.
+worst-case margins t+, t- [N]; `--out` writes the solution arrays after the timing; `--tol` is the
+primary stage's IPOPT tol (default 1e-8, pivotspec's).
+
+t- enters the objective times alpha = 1e-3, so tol = 1e-8 pins the primary's t- only to about
+tol/alpha: on gear 1 the baseline's t-* is 2e-7 N below pivotspec's, the selection holds that, and
+the selected plans differ by up to 1.9e-6 rad, 2.3e-3 mm, 2e-5 N (the same optimum, 13a equal to
+2.3e-8 relative); with `--tol 1e-10` they agree to 4e-12 rad, 1.3e-13 m and 4.4e-11 N at every knot but
+N, whose finger force (outside (13a), both mass margins capped there) differs by 2.3e-5 N.
 """
 
 from __future__ import annotations
@@ -176,7 +183,7 @@ def _homotopy(opti, eps, schedule, tol: float) -> tuple[object, dict]:
     return sol, {"iterations": iterations, "ipopt_time": ipopt_time, "status": status}
 
 
-def solve(p: dict) -> tuple[dict, dict]:
+def solve(p: dict, primary_tol: float = PRIMARY_TOL) -> tuple[dict, dict]:
     """Build and solve both stages from the sweep; (the printed record, the solution arrays)."""
     import numpy as np
 
@@ -184,7 +191,7 @@ def solve(p: dict) -> tuple[dict, dict]:
     opti, eps, t, v = build_primary(p)
     _from_sweep(opti, v, p)
     built = time.perf_counter()
-    sol, primary = _homotopy(opti, eps, SCHEDULE, PRIMARY_TOL)
+    sol, primary = _homotopy(opti, eps, SCHEDULE, primary_tol)
     t_star = {side: float(sol.value(t[side])) for side in t}
     primary["build_time"] = built - began
     primary["objective"] = float(sol.value(opti.f))
@@ -252,7 +259,8 @@ if __name__ == "__main__":
         write_plan(*sys.argv[2:5])
     else:
         with open(sys.argv[1]) as fh:
-            result, solution = solve(json.load(fh))
+            tol = float(sys.argv[sys.argv.index("--tol") + 1]) if "--tol" in sys.argv else PRIMARY_TOL
+            result, solution = solve(json.load(fh), tol)
         print(json.dumps(result))
         if "--out" in sys.argv:  # after the timing: the solution for --plan
             with open(sys.argv[sys.argv.index("--out") + 1], "w") as fh:
