@@ -5,10 +5,13 @@ kkt vs aligned, and a warm in-process re-solve.
     .venv/bin/python benchmarks/solve_bench.py --write           # also write docs/solve-benchmark.md
     .venv/bin/python benchmarks/solve_bench.py --quick           # gear1-bilevel-mass only, N = 15, 60, 240
     .venv/bin/python benchmarks/solve_bench.py --runs 5          # rounds of the target spec (default 3)
+    .venv/bin/python benchmarks/solve_bench.py --targets --runs 5 --write   # only the targets section (issue 25)
 
-Compared against: benchmarks/opti_baseline.py, the same robust plan written by hand with CasADi's
-Opti (aligned form, homotopy 1e-2 .. 1e-6, IPOPT defaults with tol 1e-8), run as its own process
-alternating with pivotspec's in the same session. Every pivotspec figure is a whole process as a
+Compared against: benchmarks/opti_baseline.py, the same problem pivotspec's default pipeline solves,
+written by hand with CasADi's Opti: the bilevel problem (17) with aligned lower levels from the
+quasi-static sweep (eps 1e-1 .. 1e-10), then the selection problem of docs/selection.md (held rows,
+(13a), eps 1e-4 .. 1e-10, tol 1e-11), the implicit finger pairing and the pivoting profile's IPOPT
+options; run as its own process alternating with pivotspec's in the same session. Every pivotspec figure is a whole process as a
 user runs it: `pivotspec compile-solve SPEC --no-check --no-figures` and the same with the check;
 the split comes from the run's plan.json (compile = Pyomo model, NL, CasADi, both stages; IPOPT =
 time inside the solver calls) and run.json (wall of the solve). The target spec (gear1-bilevel-mass)
@@ -53,10 +56,11 @@ def _ipopt_time(plan: dict) -> float:
     return sum(h["time"] for stage in plan["solver"]["stages"] for h in stage["history"])
 
 
-def whole_process(spec: Path, check: bool) -> dict:
+def whole_process(spec: Path, check: bool, profile: str | None = None) -> dict:
     """`pivotspec compile-solve` in a fresh process: its wall and the split from its run directory."""
     with tempfile.TemporaryDirectory(prefix="pivotspec-bench-") as out:
         cmd = [PIVOTSPEC, "compile-solve", str(spec), "--no-figures", "-o", out] + ([] if check else ["--no-check"])
+        cmd += ["--profile", profile] if profile else []
         start = time.perf_counter()
         proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
         wall = time.perf_counter() - start
@@ -73,7 +77,17 @@ def whole_process(spec: Path, check: bool) -> dict:
         "ipopt": _ipopt_time(plan),
         "iterations": plan["solver"]["iterations"],
         "worst": {k: v["value"] for k, v in plan["margins"]["worst"].items()},
+        "stages": [_stage_split(st) for st in plan["solver"]["stages"]],
+        "knots": plan["knots"],
+        "selection": plan.get("selection"),
+        "verdict": record.get("verdict"),
     }
+
+
+def _stage_split(stage: dict) -> dict:
+    """One solver stage of plan.json: its name, iterations, compile time and time inside IPOPT."""
+    return {"stage": stage["stage"], "iterations": stage["iterations"], "compile": stage["compile_time"],
+            "ipopt": sum(h["time"] for h in stage["history"])}  # fmt: skip
 
 
 def baseline_process(numbers: Path) -> dict:
@@ -84,6 +98,30 @@ def baseline_process(numbers: Path) -> dict:
     if proc.returncode != 0:
         return {"status": f"crashed: {proc.stderr.strip()[-200:]}", "wall": wall}
     return {**json.loads(proc.stdout.strip().splitlines()[-1]), "wall": wall}
+
+
+def baseline_plan(spec: Path, numbers: Path, out: Path) -> dict:
+    """Un-timed: the baseline's selected plan as a plan.json (its --out and --plan steps), checked by
+    `pivotspec check` in its own process; the plan and the check's verdict."""
+    solution, plan = out / "baseline-solution.json", out / "baseline-plan.json"
+    subprocess.run([sys.executable, str(BASELINE), str(numbers), "--out", str(solution)], capture_output=True, check=True, cwd=ROOT)
+    subprocess.run([sys.executable, str(BASELINE), "--plan", str(spec), str(solution), str(plan)], capture_output=True, check=True, cwd=ROOT)
+    proc = subprocess.run([PIVOTSPEC, "check", str(plan), "-o", str(out / "baseline-certificate.json")], capture_output=True, text=True, cwd=ROOT)
+    verdict = (proc.stdout.strip().splitlines() or ["?"])[-2 if "wrote" in proc.stdout else -1]
+    return {"plan": json.loads(plan.read_text()), "check_exit": proc.returncode, "check": verdict}
+
+
+def knot_distance(a: dict, b: dict, last: int | None = None) -> dict:
+    """Largest per-knot distance of two plans' knots (plan.json form) over knots [0, last): theta [rad],
+    p_y [mm], f_nP, f_tP [N]."""
+    import numpy as np
+
+    scale = {"theta": 1.0, "p_y": 1e3, "f_nP": 1.0, "f_tP": 1.0}
+    return {f: float(np.max(np.abs(np.asarray(a[f][:last]) - np.asarray(b[f][:last])))) * s for f, s in scale.items()}
+
+
+def fmt_distance(d: dict) -> str:
+    return f"{d['theta']:.2g} rad / {d['p_y']:.2g} mm / {d['f_nP']:.2g} N"
 
 
 def child(path: Path, repeats: int) -> dict:
@@ -110,6 +148,44 @@ def in_process(path: str, repeats: int) -> dict:
             "objective": plan["mpec"]["objective"], "worst": {k: v["value"] for k, v in plan["margins"]["worst"].items()},
         })  # fmt: skip
     return {"runs": out}
+
+
+def targets_child() -> dict:
+    """Child: the in-process figures of the targets (issue 25): a 1e-9 relative change of gear 1's
+    mass, kkt against aligned, and the worst margins of every shipped spec as solve_spec plans them."""
+    sys.path.insert(0, str(ROOT / "tests" / "compile"))
+    from canonical_support import moved, plan_arrays
+
+    from pivotspec.api import solve_spec
+    from pivotspec.solve.multistart import score
+    from pivotspec.spec import load_spec
+
+    def variant(spec, section, field, value):
+        data = spec.model_dump()
+        data[section][field] = value(data[section][field])
+        return type(spec).model_validate(data)
+
+    spec = load_spec(ROOT / "specs" / f"{TARGET}.yaml")
+    plans = {path.stem: solve_spec(load_spec(path)).plan for path in SPECS}
+    plan = plans[TARGET]
+    heavier = solve_spec(variant(spec, "object", "mass", lambda m: m * (1 + 1e-9))).plan
+    aligned = solve_spec(variant(spec, "robustness", "reformulation", lambda _: "aligned")).plan
+    knots = lambda p: p.knots.model_dump(mode="json")  # noqa: E731
+    return {
+        "mass": {"moved": moved(plan_arrays(plan), plan_arrays(heavier)), "distance": knot_distance(knots(plan), knots(heavier)),
+                 "status": [plan.selection.status, heavier.selection.status]},
+        "aligned": {"moved": moved(plan_arrays(plan), plan_arrays(aligned)), "distance": knot_distance(knots(plan), knots(aligned)),
+                    "values": [plan.selection.value, aligned.selection.value], "status": [plan.selection.status, aligned.selection.status],
+                    "primary": [plan.selection.primary, aligned.selection.primary]},
+        "worst": {stem: {"status": p.status, "uncertainty": p.spec["robustness"]["uncertainty"], "score": score(p),
+                         "worst": {k: v.value for k, v in p.margins.worst.items()}} for stem, p in plans.items()},
+    }  # fmt: skip
+
+
+def reference_worst(revision: str = "a21b64a") -> dict:
+    """The worst margins of the reference plans at `revision` (tests/data/reference-margins.json)."""
+    text = subprocess.run(["git", "show", f"{revision}:tests/data/reference-margins.json"], capture_output=True, text=True, check=True, cwd=ROOT).stdout
+    return {stem: {**{k: v["value"] for k, v in ref["margins"]["worst"].items()}, "score": ref["score"]} for stem, ref in json.loads(text).items()}
 
 
 def _median(rows: list[dict], key: str) -> float | None:
@@ -227,6 +303,116 @@ def warm(repeats: int) -> list[str]:
     return table(["gear1-bilevel-mass", "status", "compile+solve", "solve_spec wall", "inside IPOPT", "compile+solve / IPOPT", "wall / IPOPT"], rows)
 
 
+#: the targets' "before" column: main at a21b64a (issue 25)
+BEFORE = {"ratio": "2.1-3.3x", "check": "1.7-2.2x", "mass": "0.075 rad / 9.2 mm / 7.4 N", "aligned": "0.66 rad apart"}
+#: the margin names each uncertainty kind plans
+PLANNED = {"mass": ("eps_plus", "eps_minus"), "com": ("r_plus", "r_minus"), "friction": ("delta_plus", "delta_minus")}
+
+
+def _spread(values: list[float], digits: int = 3, spec: str = "g") -> str:
+    """median (min-max)"""
+    return f"{statistics.median(values):.{digits}{spec}} ({min(values):.{digits}{spec}}-{max(values):.{digits}{spec}})"
+
+
+def targets(runs: int) -> list[str]:
+    """The targets of issue 25 (canonical plans): whole processes of gear1-bilevel-mass against the
+    baseline and with the check, alternating in every round (pivotspec --no-check, baseline,
+    pivotspec with the check, pivotspec --profile paper --no-check); the baseline's selected plan
+    against pivotspec's; a 1e-9 change of the mass; kkt against aligned; the shipped specs' worst
+    margins against the reference plans of a21b64a."""
+    path = ROOT / "specs" / f"{TARGET}.yaml"
+    out = Path(tempfile.mkdtemp(prefix="pivotspec-targets-"))
+    numbers = out / "numbers.json"
+    numbers.write_text(json.dumps(_numbers(path)))
+    ours, base, checked, paper = [], [], [], []
+    for i in range(runs):
+        ours.append(whole_process(path, check=False))
+        base.append(baseline_process(numbers))
+        checked.append(whole_process(path, check=True))
+        paper.append(whole_process(path, check=False, profile="paper"))
+        print(f"round {i + 1}: --no-check {ours[-1]['wall']:.2f} s, baseline {base[-1]['wall']:.2f} s, with check "
+              f"{checked[-1]['wall']:.2f} s, paper {paper[-1]['wall']:.2f} s", flush=True)  # fmt: skip
+    ratio = [a["wall"] / b["wall"] for a, b in zip(ours, base)]
+    share = [c["wall"] / a["wall"] for a, c in zip(ours, checked)]
+    paper_ratio = [c["wall"] / b["wall"] for c, b in zip(paper, base)]
+    mine = checked[-1]
+    bplan = baseline_plan(path, numbers, out)
+    to_baseline = knot_distance(mine["knots"], bplan["plan"]["knots"])
+    # knot N's finger force is outside (13a) (k < N) and both its mass margins are capped: a flat direction
+    to_baseline_inner = knot_distance(mine["knots"], bplan["plan"]["knots"], last=-1)
+    values = (mine["selection"]["value"], bplan["plan"]["selection"]["value"])
+    proc = subprocess.run([sys.executable, __file__, "--child-targets"], capture_output=True, text=True, cwd=ROOT)
+    t = json.loads(proc.stdout.strip().splitlines()[-1])
+    mass_field = max(t["mass"]["moved"], key=t["mass"]["moved"].get)
+    al_field = max(t["aligned"]["moved"], key=t["aligned"]["moved"].get)
+    same_optimum = max(t["aligned"]["moved"].values()) <= 1.0
+    wall = lambda rows: _spread([r["wall"] for r in rows])  # noqa: E731
+    rows = [
+        ["gear1-bilevel-mass `compile-solve --no-check`, whole process / baseline whole process", BEFORE["ratio"],
+         f"{_spread(ratio, 2, 'f')}x ({wall(ours)} s / {wall(base)} s)", "<= 1.5x", "yes" if statistics.median(ratio) <= 1.5 else "no"],
+        ["the check's share: wall with check / wall without", BEFORE["check"], f"{_spread(share, 2, 'f')}x ({wall(checked)} s / {wall(ours)} s)",
+         "<= 1.3x", "yes" if statistics.median(share) <= 1.3 else "no"],
+        ["a 1e-9 relative change of the mass: largest per-knot change (gear1-bilevel-mass), in units of 1e-6 x (1 + max |q|)", BEFORE["mass"],
+         f"{t['mass']['moved'][mass_field]:.2g} ({mass_field}); {fmt_distance(t['mass']['distance'])}", "<= 1", "yes" if t["mass"]["moved"][mass_field] <= 1 else "no"],
+        ["kkt against aligned: per-knot distance of the selected plans; their selection values", BEFORE["aligned"],
+         f"{fmt_distance(t['aligned']['distance'])} ({t['aligned']['moved'][al_field]:.2g} of the 1e-6 scale, {al_field}); "
+         f"{t['aligned']['values'][0]:.10g} / {t['aligned']['values'][1]:.10g}", "same plan (<= 1 of the scale)", "yes" if same_optimum else "no"],
+        ["the baseline's selected plan against pivotspec's: per-knot distance; selection values (13a)", "-",
+         f"{fmt_distance(to_baseline)} (knots 0..N-1: {fmt_distance(to_baseline_inner)}); {values[0]:.10g} / {values[1]:.10g}; "
+         f"`pivotspec check`: {bplan['check']} (exit {bplan['check_exit']})",
+         "the same optimum", "yes (13a equal to 1e-6)" if abs(values[1] - values[0]) <= 1e-6 * abs(values[0]) else "no: other optimum, no ratio"],
+        ["`compile-solve --profile paper --no-check` (benchmark, bilevel, selection) / baseline", "-",
+         f"{_spread(paper_ratio, 2, 'f')}x ({wall(paper)} s)", "-", "-"],
+    ]  # fmt: skip
+    ref, worst = reference_worst(), t["worst"]
+    mrows = []
+    for stem in sorted(worst):
+        new, old, kind = worst[stem]["worst"], ref.get(stem, {}), worst[stem]["uncertainty"]
+        names = PLANNED.get(kind, ("eps_plus", "eps_minus", "r_plus", "r_minus", "delta_plus", "delta_minus"))
+        rel = {n: (new[n] - old[n]) / max(abs(old[n]), 1e-300) for n in names if new.get(n) is not None and old.get(n) is not None}
+        largest = max(rel.values(), key=abs)
+        if abs(largest) <= 1e-6:
+            verdict = "equal to 1e-6"
+        elif kind == "none":  # the benchmark plans (13a): its margins are measured, not optimised
+            verdict = f"moved ({max(rel, key=lambda n: abs(rel[n]))}; not planned)"
+        else:
+            verdict = "worse" if min(rel.values()) < -1e-6 else "better"
+        s_old, s_new = old.get("score"), worst[stem]["score"]
+        s_rel = "-" if s_old is None or s_new is None else f"{(s_new - s_old) / abs(s_old):.1e}"
+        mrows.append([stem, kind, ", ".join(f"{old[n]:.9g}" for n in names[:2]), ", ".join(f"{new[n]:.9g}" for n in names[:2]),
+                      f"{largest:.1e}", s_rel, verdict])  # fmt: skip
+    # where the time goes (medians over the rounds)
+    def med(rows, f):
+        return statistics.median(f(r) for r in rows)
+
+    stage = lambda r, name, key: next((s[key] for s in r.get("stages", []) if s["stage"] == name), 0.0)  # noqa: E731
+    bstage = lambda r, name, key: r["stages"][name][key]  # noqa: E731
+    split = [
+        ["process start, imports, spec, run directory (wall - solve)", fmt(med(ours, lambda r: r["wall"] - r["solve_spec"])),
+         fmt(med(base, lambda r: r["wall"] - r["time"])) + " (Python, casadi, numpy, the JSON)"],
+        ["primary: compile (Pyomo, NL, CasADi) / Opti build", fmt(med(ours, lambda r: stage(r, "bilevel", "compile"))), fmt(med(base, lambda r: bstage(r, "primary", "build_time")))],
+        ["primary: inside IPOPT (iterations)", f"{fmt(med(ours, lambda r: stage(r, 'bilevel', 'ipopt')))} ({med(ours, lambda r: stage(r, 'bilevel', 'iterations')):.0f})",
+         f"{fmt(med(base, lambda r: bstage(r, 'primary', 'ipopt_time')))} ({med(base, lambda r: bstage(r, 'primary', 'iterations')):.0f})"],
+        ["selection: compile / Opti build", fmt(med(ours, lambda r: stage(r, "selection", "compile"))), fmt(med(base, lambda r: bstage(r, "selection", "build_time")))],
+        ["selection: inside IPOPT (iterations)", f"{fmt(med(ours, lambda r: stage(r, 'selection', 'ipopt')))} ({med(ours, lambda r: stage(r, 'selection', 'iterations')):.0f})",
+         f"{fmt(med(base, lambda r: bstage(r, 'selection', 'ipopt_time')))} ({med(base, lambda r: bstage(r, 'selection', 'iterations')):.0f})"],
+        ["the rest of the solve (sweep, start values, certify, plan / nlpsol set-up, Opti's value copies)",
+         fmt(med(ours, lambda r: r["solve_spec"] - sum(s["compile"] + s["ipopt"] for s in r["stages"]))),
+         fmt(med(base, lambda r: r["time"] - sum(s["build_time"] + s["ipopt_time"] for s in r["stages"].values())))],
+        ["whole process", fmt(med(ours, lambda r: r["wall"])), fmt(med(base, lambda r: r["wall"]))],
+    ]  # fmt: skip
+    lines = table(["figure", "before (main a21b64a)", "now: median (min-max)", "target", "met"], rows)
+    lines += ["", f"Worst-case margins of the 12 shipped specs: the reference plans of a21b64a (tests/data/reference-margins.json "
+              "there) against `solve_spec` now (the planned pair; a benchmark spec plans none: all six compared, eps shown); "
+              "largest relative change (new - old) / old of those margins, and of the objective the starts are ranked by "
+              "(t+ + alpha t-; for a benchmark -(13a)):", ""]  # fmt: skip
+    lines += table(["spec", "planned", "a21b64a worst (+, -)", "now worst (+, -)", "largest rel. change", "objective rel. change", "verdict"], mrows)
+    lines += ["", f"Where the time goes, gear1-bilevel-mass --no-check against the baseline (s, medians of the {runs} rounds):", ""]
+    lines += table(["part", "pivotspec", "baseline"], split)
+    print("\n".join(lines), flush=True)
+    return lines
+
+
 def python_speed() -> float:
     """Seconds this machine takes for 10^7 pure-Python additions: a yardstick between runs made on
     machines of different speed (absolute times scale with it, ratios should not)."""
@@ -237,28 +423,40 @@ def python_speed() -> float:
     return time.perf_counter() - start
 
 
-def main(write: bool, quick: bool, runs: int) -> None:
-    specs = [ROOT / "specs" / f"{TARGET}.yaml"] if quick else SPECS
+def _header(runs: int, what: str) -> str:
     load = os.getloadavg()
     speed = python_speed()
-    lines = [
-        "# Solve benchmark",
-        "",
-        f"Made by `{' '.join(['.venv/bin/python', 'benchmarks/solve_bench.py', *sys.argv[1:]])}` on "
-        f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
-        f"load average at the start {load[0]:.1f}; 10^7 pure-Python additions took {speed:.2f} s "
-        "(other processes share the cores: compare ratios from the same run, not absolute times). "
-        "Times in s; the target spec's are medians of "
-        f"{runs} alternating rounds, the other specs' one round.",
-        "",
+    return (f"Made by `{' '.join(['.venv/bin/python', 'benchmarks/solve_bench.py', *sys.argv[1:]])}` on "
+            f"{time.strftime('%Y-%m-%d', time.gmtime())}, {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
+            f"load average at the start {load[0]:.1f}; 10^7 pure-Python additions took {speed:.2f} s "
+            "(other processes share the cores: compare ratios from the same run, not absolute times). "
+            f"Times in s; {what}.")  # fmt: skip
+
+
+def targets_section(runs: int) -> list[str]:
+    """The section "Canonical plans: the targets (issue 25)", between its markers."""
+    head = _header(runs, f"whole processes as a user runs them, {runs} rounds, each round pivotspec `--no-check`, the baseline, "
+                         "pivotspec with the check and `--profile paper` in turn; ratios pair by pair")  # fmt: skip
+    return [TARGETS_BEGIN, TARGETS_TITLE, "", head, "", *targets(runs), TARGETS_END]
+
+
+def main(write: bool, quick: bool, runs: int, only_targets: bool = False) -> None:
+    if only_targets:
+        section = "\n".join(targets_section(runs)) + "\n"
+        print(section)
+        if write:
+            _write_targets(ROOT / "docs" / "solve-benchmark.md", section)
+        return
+    specs = [ROOT / "specs" / f"{TARGET}.yaml"] if quick else SPECS
+    lines = ["# Solve benchmark", "", *targets_section(runs), "", _header(runs, f"the target spec's are medians of {runs} alternating rounds, the other specs' one round"), "",
         "## Shipped specs: whole process, split, and the ratio to the hand-written baseline",
         "",
         "`wall` is `pivotspec compile-solve SPEC --no-figures [--no-check]` as a process; "
         "import+load+write = wall - the solve (Python start, imports, spec, run directory); compile = "
-        "Pyomo model, NL, CasADi of both stages; IPOPT = inside the solver calls; check = wall with "
+        "Pyomo model, NL, CasADi of every stage (bilevel, selection); IPOPT = inside the solver calls; check = wall with "
         "check - wall without. Baseline: benchmarks/opti_baseline.py as a process (bilevel-mass specs).",
         "",
-    ]
+    ]  # fmt: skip
     body, detail = shipped(specs, runs)
     lines += body
     lines += ["", "### Worst-case margins [N]: pivotspec's plan vs the baseline's t", ""] + margins_vs_baseline(detail)
@@ -272,6 +470,32 @@ def main(write: bool, quick: bool, runs: int) -> None:
         _write(ROOT / "docs" / "solve-benchmark.md", text)
 
 
+TARGETS_TITLE = "## Canonical plans: the targets (issue 25)"
+TARGETS_BEGIN, TARGETS_END = "<!-- targets: written by benchmarks/solve_bench.py -->", "<!-- /targets -->"
+#: the hand-written notes under the targets' tables: both writers keep them
+TARGET_NOTES_BEGIN, TARGET_NOTES_END = "<!-- targets notes: hand-written, kept by --write -->", "<!-- /targets notes -->"
+
+
+def _target_notes(old: str) -> str:
+    if TARGET_NOTES_BEGIN not in old:
+        return ""
+    return old[old.index(TARGET_NOTES_BEGIN):old.index(TARGET_NOTES_END) + len(TARGET_NOTES_END)] + "\n"
+
+
+def _write_targets(target: Path, section: str) -> None:
+    """Replace the targets section of `target` (or put it under the title), keep the rest, atomically."""
+    old = target.read_text()
+    if TARGETS_BEGIN in old:
+        a, b = old.index(TARGETS_BEGIN), old.index(TARGETS_END) + len(TARGETS_END) + 1
+        new = old[:a] + section + old[b:]
+    else:
+        title, _, rest = old.partition("\n\n")
+        new = title + "\n\n" + section + "\n" + rest
+    tmp = target.with_suffix(".tmp")
+    tmp.write_text(new)
+    tmp.replace(target)
+
+
 #: the hand-written part of docs/solve-benchmark.md starts here; --write keeps it
 NOTES = "## What the numbers say"
 
@@ -280,6 +504,9 @@ def _write(target: Path, tables: str) -> None:
     """Replace the tables of `target`, keep its hand-written notes, atomically."""
     old = target.read_text() if target.exists() else ""
     notes = old[old.index(NOTES):] if NOTES in old else ""
+    if TARGETS_END in tables and (kept := _target_notes(old)):
+        cut = tables.index(TARGETS_END) + len(TARGETS_END) + 1
+        tables = tables[:cut] + "\n" + kept + tables[cut:]
     tmp = target.with_suffix(".tmp")
     tmp.write_text(tables + ("\n" + notes if notes else ""))
     tmp.replace(target)
@@ -290,12 +517,15 @@ def _args() -> "argparse.Namespace":
     ap.add_argument("--write", action="store_true", help="also write docs/solve-benchmark.md")
     ap.add_argument("--quick", action="store_true", help="gear1-bilevel-mass only, N = 15, 60, 240")
     ap.add_argument("--runs", type=int, default=3, help="alternating rounds of the target spec (median)")
+    ap.add_argument("--targets", action="store_true", help="only the targets section (issue 25); --write replaces it in docs/solve-benchmark.md")
     return ap.parse_args()
 
 
 if __name__ == "__main__":
-    if len(sys.argv) > 2 and sys.argv[1] == "--child":  # one warm in-process solve, as a child process
+    if sys.argv[1:2] == ["--child-targets"]:  # the targets' in-process solves, as a child process
+        print(json.dumps(targets_child()))
+    elif len(sys.argv) > 2 and sys.argv[1] == "--child":  # one warm in-process solve, as a child process
         print(json.dumps(in_process(sys.argv[2], int(sys.argv[3]))))
     else:
         args = _args()
-        main(args.write, args.quick, args.runs)
+        main(args.write, args.quick, args.runs, args.targets)
