@@ -25,6 +25,7 @@ import argparse
 import json
 import os
 import platform
+import shutil
 import statistics
 import subprocess
 import sys
@@ -337,6 +338,7 @@ def targets(runs: int) -> list[str]:
     paper_ratio = [c["wall"] / b["wall"] for c, b in zip(paper, base)]
     mine = checked[-1]
     bplan = baseline_plan(path, numbers, out)
+    shutil.rmtree(out, ignore_errors=True)
     to_baseline = knot_distance(mine["knots"], bplan["plan"]["knots"])
     # knot N's finger force is outside (13a) (k < N) and both its mass margins are capped: a flat direction
     to_baseline_inner = knot_distance(mine["knots"], bplan["plan"]["knots"], last=-1)
