@@ -1,4 +1,4 @@
-"""The selection rules compared (docs/selection.md, issue 25 item 1): `none`, `effort` and `smooth`.
+"""The selection rules compared (docs/selection.md, issue 25 item 1): `none`, `effort`, `smooth` and `margins`.
 
 On the calibration objects (gear 2 and peg 2, bilevel-mass and bilevel-com: the mass-mismatch study
 uses gear 1 and peg 1, so the rule is not chosen on the plans the study then judges), for each rule:
@@ -35,7 +35,7 @@ from pivotspec.model import Plan  # noqa: E402
 from pivotspec.spec import load_spec  # noqa: E402
 
 SPECS = ("gear2-bilevel-mass", "gear2-bilevel-com", "peg2-bilevel-mass", "peg2-bilevel-com")
-RULES = ("none", "effort", "smooth")
+RULES = ("none", "effort", "smooth", "margins")
 DOC = ROOT / "docs" / "selection.md"
 PIVOTSPEC = [sys.executable, "-m", "pivotspec"]
 

@@ -103,6 +103,11 @@ def _selection_model(plan: Plan, prob: Problem):
         for var, value in zip(m.component(name).values(), array, strict=True):
             if not var.fixed:
                 var.set_value(float(value), skip_validation=True)
+    if prob.selection == "margins":  # each knot's margin variable at its optimum: the LP's, up to the target
+        fields = dict(zip(("plus", "minus"), (info.field for info in uncertainty_set(prob.uncertainty).margins)))
+        for (side, k), var in m.margin.items():
+            closed = plan.margins.of(fields[side])[plan.margins.knots.index(k)]
+            var.set_value(min(float(closed), m.margin_target[side]), skip_validation=True)
     return m
 
 

@@ -91,9 +91,61 @@ def smoothness_cost(m: pyo.ConcreteModel, prob: Problem):
     return tracking_cost(m, prob) + force + turn
 
 
+#: weight of (13a) in the `margins` criterion: small beside the margins' term (|K| knots, each up
+#: to 1), enough to make the plan isolated where the margins leave it free
+MARGINS_EFFORT = 1e-2
+#: the `margins` criterion raises every knot's margin up to TARGET times the held worst case
+TARGET = 2.0
+
+
+def margin_targets(prob: Problem, held: dict[str, float]) -> dict[str, float]:
+    """By side, the margin the `margins` criterion raises every knot toward (the kind's SI unit):
+    TARGET x the held worst case, at most the kind's cap (where the LPs have one)."""
+    u = uncertainty_set(prob.uncertainty)
+    cap = u.cap(prob) if u.lower_level == "lp" else None
+    out = {}
+    for side, t in held.items():
+        target = TARGET * t if t > 0 else u.scale(prob)
+        out[side] = min(target, cap) if cap is not None else target
+    return out
+
+
+def margins_cost(m: pyo.ConcreteModel, prob: Problem):
+    """sum over K and the sides of ((c - y_k) / c)^2, y_k knot k's margin variable (`m.margin`: at most
+    its LP optimum, at least t_held; a joint box: its size), c its side's target (`margin_targets`):
+    every knot's margin raised toward c, the lowest most; plus MARGINS_EFFORT x (13a)."""
+    shortfall = sum(((m.margin_target[side] - y) / m.margin_target[side]) ** 2 for (side, _), y in m.margin.items())
+    return shortfall + MARGINS_EFFORT * tracking_cost(m, prob)
+
+
 #: the selection criteria by the spec's `robustness.selection` (docs/selection.md), each strictly
 #: convex in the angle and the finger force
-CRITERIA = {"effort": tracking_cost, "smooth": smoothness_cost}
+CRITERIA = {"effort": tracking_cost, "smooth": smoothness_cost, "margins": margins_cost}
+
+
+def _margin_rows(m: pyo.ConcreteModel, prob: Problem, held: dict[str, float]) -> pyo.Constraint:
+    """`m.margin[side, k]` >= t_held, feasible for knot k's LP rows (a_j y <= b_j) or, for a joint box
+    (one size per knot, its "minus" side), its vertex conditions at s = y; `m.margin_target` by side."""
+    u = uncertainty_set(prob.uncertainty)
+    K = list(prob.margin_knots)
+    sides = ["minus"] if u.lower_level == "vertex" else list(SIGNS)
+    m.margin_target = margin_targets(prob, {side: held[side] for side in sides})
+    m.margin = pyo.Var(sides, K, initialize=lambda m, side, k: held[side], doc="margin of knot k by side, the kind's SI unit")
+    for (side, _), y in m.margin.items():
+        y.setlb(held[side])
+    if u.lower_level == "vertex":
+        rows = {k: u.vertex_conditions(prob, positions(m, prob, k), *finger_force(m, k), m.margin["minus", k]) for k in K}
+        return pyo.Constraint(K, range(len(rows[K[0]])), rule=lambda m, k, j: _nontrivial(-rows[k][j][1]))
+    lps = {k: margin_lp(m, prob, prob.uncertainty, k) for k in K}
+
+    def rule(m, side, k, j):
+        rows = lps[k].rows(SIGNS[side])
+        if j >= len(rows) or rows[j].name == "nonneg":
+            return pyo.Constraint.Skip
+        return _nontrivial(rows[j].a * m.margin[side, k] - rows[j].b)
+
+    n_rows = max(len(lp.rows(sign)) for lp in lps.values() for sign in SIGNS.values())
+    return pyo.Constraint(sides, K, range(n_rows), rule=rule)
 
 
 def build_selection(prob: Problem, start: dict[str, np.ndarray], held: dict[str, float]) -> pyo.ConcreteModel:
@@ -101,10 +153,13 @@ def build_selection(prob: Problem, start: dict[str, np.ndarray], held: dict[str,
     m = build_trajectory(prob)
     if prob.uncertainty != "none":
         u = uncertainty_set(prob.uncertainty)
-        m.held_margins = (_held_vertex_rows if u.lower_level == "vertex" else _held_lp_rows)(m, prob, held)
+        if prob.selection == "margins":
+            m.held_margins = _margin_rows(m, prob, held)
+        else:
+            m.held_margins = (_held_vertex_rows if u.lower_level == "vertex" else _held_lp_rows)(m, prob, held)
         # the rows are in the margins' units (CoM: O(1e-3) m): scaled as the robust objective's
         m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
-        for data in m.held_margins.values():
+        for data in [*m.held_margins.values(), *(m.margin.values() if prob.selection == "margins" else ())]:
             m.scaling_factor[data] = 1.0 / u.scale(prob)
     m.objective = pyo.Objective(expr=CRITERIA[prob.selection](m, prob), sense=pyo.minimize)
     set_trajectory(trajectory_vars(m), start)

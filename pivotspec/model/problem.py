@@ -54,7 +54,7 @@ class Problem:
     primary_fraction: float = 1.0  # F: the lexicographic second solve holds t+ >= F x its first optimum [-]
     eps_per_m: float | None = None  # mass+com box: eps half-width per m of its r half-width [N/m]
     eps_per_delta: float | None = None  # mass+friction box: eps half-width per unit of its delta_A half-width [N]
-    selection: str = "effort"  # effort: the least (13a) cost among the max-min plans | none (docs/selection.md)
+    selection: str = "margins"  # margins | effort | smooth: which max-min plan is the plan | none (docs/selection.md)
 
     @property
     def mu_P_plan(self) -> float:

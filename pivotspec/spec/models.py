@@ -191,11 +191,12 @@ class Robustness(_Model):
         1.0, gt=0, le=1, description="F: the lexicographic second solve holds the '+' margin at >= F x the first solve's [-]"
     )
     joint: Joint = Joint()
-    selection: Literal["effort", "smooth", "none"] = Field(
-        "effort",
-        description="which of the plans with the optimal worst-case margins is the plan (docs/selection.md): effort: the one "
-        "with the least tracking and effort cost (13a), the margins held at their optimum to 1e-7; smooth: (13a) plus the "
-        "changes of the finger force and rotation rate; none: whichever the solver reaches",
+    selection: Literal["margins", "effort", "smooth", "none"] = Field(
+        "margins",
+        description="which of the plans with the optimal worst-case margins (held to 1e-7) is the plan (docs/selection.md): "
+        "margins: every knot's margin raised toward twice the worst case, the lowest most, with 0.01 x (13a); effort: the "
+        "least tracking and effort cost (13a); smooth: (13a) plus the changes of the finger force and rotation rate; "
+        "none: whichever the solver reaches",
     )
 
     @field_validator("uncertainty", mode="before")
