@@ -91,9 +91,11 @@ def smoothness_cost(m: pyo.ConcreteModel, prob: Problem):
     return tracking_cost(m, prob) + force + turn
 
 
-#: weight of (13a) in the `margins` criterion: small beside the margins' term (|K| knots, each up
-#: to 1), enough to make the plan isolated where the margins leave it free
-MARGINS_EFFORT = 1e-2
+#: weight of (13a) in the `margins` criterion: small beside the margins' term (|K| knots and two
+#: sides, each up to 1), large enough to make the plan isolated where the margins leave it free: at
+#: 0.01 the selection of specs/exec/peg1-bilevel-mass.yaml reached two local minima (criterion 0.399
+#: and 0.260) under a 1e-9 change of the mass, at 0.1 the same one (0.3508) in half the iterations
+MARGINS_EFFORT = 1e-1
 #: the `margins` criterion raises every knot's margin up to TARGET times the held worst case
 TARGET = 2.0
 

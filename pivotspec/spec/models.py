@@ -194,7 +194,7 @@ class Robustness(_Model):
     selection: Literal["margins", "effort", "smooth", "none"] = Field(
         "margins",
         description="which of the plans with the optimal worst-case margins (held to 1e-7) is the plan (docs/selection.md): "
-        "margins: every knot's margin raised toward twice the worst case, the lowest most, with 0.01 x (13a); effort: the "
+        "margins: every knot's margin raised toward twice the worst case, the lowest most, with 0.1 x (13a); effort: the "
         "least tracking and effort cost (13a); smooth: (13a) plus the changes of the finger force and rotation rate; "
         "none: whichever the solver reaches",
     )
