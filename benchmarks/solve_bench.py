@@ -9,9 +9,10 @@ kkt vs aligned, and a warm in-process re-solve.
 
 Compared against: benchmarks/opti_baseline.py, the same problem pivotspec's default pipeline solves,
 written by hand with CasADi's Opti: the bilevel problem (17) with aligned lower levels from the
-quasi-static sweep (eps 1e-1 .. 1e-10), then the selection problem of docs/selection.md (held rows,
-(13a), eps 1e-4 .. 1e-10, tol 1e-11), the implicit finger pairing and the pivoting profile's IPOPT
-options; run as its own process alternating with pivotspec's in the same session. Every pivotspec figure is a whole process as a
+quasi-static sweep (eps 1e-1 .. 1e-10), then the selection problem of docs/selection.md by the
+spec's rule (default `margins`: a margin variable per knot and side, at least the held worst case;
+or `effort`: the held rows and (13a); eps 1e-4 .. 1e-10, tol 1e-11), the implicit finger pairing and
+the pivoting profile's IPOPT options; run as its own process alternating with pivotspec's in the same session. Every pivotspec figure is a whole process as a
 user runs it: `pivotspec compile-solve SPEC --no-check --no-figures` and the same with the check;
 the split comes from the run's plan.json (compile = Pyomo model, NL, CasADi, both stages; IPOPT =
 time inside the solver calls) and run.json (wall of the solve). The target spec (gear1-bilevel-mass)
@@ -306,6 +307,9 @@ def warm(repeats: int) -> list[str]:
 
 #: the targets' "before" column: main at a21b64a (issue 25)
 BEFORE = {"ratio": "2.1-3.3x", "check": "1.7-2.2x", "mass": "0.075 rad / 9.2 mm / 7.4 N", "aligned": "0.66 rad apart"}
+#: the same targets measured with the `effort` selection rule, the default before `margins` (7 rounds)
+EFFORT_RUN = {"date": "2026-12-22", "ratio": "1.23 (1.18-1.37)x", "check": "1.33 (1.02-1.63)x",
+              "paper": "1.55 (1.33-1.71)x", "baseline": "2.53 (2.36-2.67) s"}  # fmt: skip
 #: the margin names each uncertainty kind plans
 PLANNED = {"mass": ("eps_plus", "eps_minus"), "com": ("r_plus", "r_minus"), "friction": ("delta_plus", "delta_minus")}
 
@@ -324,7 +328,8 @@ def targets(runs: int) -> list[str]:
     path = ROOT / "specs" / f"{TARGET}.yaml"
     out = Path(tempfile.mkdtemp(prefix="pivotspec-targets-"))
     numbers = out / "numbers.json"
-    numbers.write_text(json.dumps(_numbers(path)))
+    numbers.write_text(json.dumps(nums := _numbers(path)))
+    rule = nums["selection"]  # the spec's rule: pivotspec's and the baseline's selection
     ours, base, checked, paper = [], [], [], []
     for i in range(runs):
         ours.append(whole_process(path, check=False))
@@ -343,6 +348,8 @@ def targets(runs: int) -> list[str]:
     # knot N's finger force is outside (13a) (k < N) and both its mass margins are capped: a flat direction
     to_baseline_inner = knot_distance(mine["knots"], bplan["plan"]["knots"], last=-1)
     values = (mine["selection"]["value"], bplan["plan"]["selection"]["value"])
+    rules = (mine["selection"]["rule"], bplan["plan"]["selection"]["rule"])
+    assert rules == (rule, rule), f"pivotspec selected by {rules[0]}, the baseline by {rules[1]}, the spec asks for {rule}"
     proc = subprocess.run([sys.executable, __file__, "--child-targets"], capture_output=True, text=True, cwd=ROOT)
     t = json.loads(proc.stdout.strip().splitlines()[-1])
     mass_field = max(t["mass"]["moved"], key=t["mass"]["moved"].get)
@@ -359,10 +366,10 @@ def targets(runs: int) -> list[str]:
         ["kkt against aligned: per-knot distance of the selected plans; their selection values", BEFORE["aligned"],
          f"{fmt_distance(t['aligned']['distance'])} ({t['aligned']['moved'][al_field]:.2g} of the 1e-6 scale, {al_field}); "
          f"{t['aligned']['values'][0]:.10g} / {t['aligned']['values'][1]:.10g}", "same plan (<= 1 of the scale)", "yes" if same_optimum else "no"],
-        ["the baseline's selected plan against pivotspec's: per-knot distance; selection values (13a)", "-",
+        [f"the baseline's selected plan against pivotspec's: per-knot distance; selection values ({rule} criterion)", "-",
          f"{fmt_distance(to_baseline)} (knots 0..N-1: {fmt_distance(to_baseline_inner)}); {values[0]:.10g} / {values[1]:.10g}; "
          f"`pivotspec check`: {bplan['check']} (exit {bplan['check_exit']})",
-         "the same optimum", "yes (13a equal to 1e-6)" if abs(values[1] - values[0]) <= 1e-6 * abs(values[0]) else "no: other optimum, no ratio"],
+         "the same optimum", "yes (criterion equal to 1e-6)" if abs(values[1] - values[0]) <= 1e-6 * abs(values[0]) else "no: other optimum, no ratio"],
         ["`compile-solve --profile paper --no-check` (benchmark, bilevel, selection) / baseline", "-",
          f"{_spread(paper_ratio, 2, 'f')}x ({wall(paper)} s)", "-", "-"],
     ]  # fmt: skip
@@ -403,7 +410,12 @@ def targets(runs: int) -> list[str]:
          fmt(med(base, lambda r: r["time"] - sum(s["build_time"] + s["ipopt_time"] for s in r["stages"].values())))],
         ["whole process", fmt(med(ours, lambda r: r["wall"])), fmt(med(base, lambda r: r["wall"]))],
     ]  # fmt: skip
-    lines = table(["figure", "before (main a21b64a)", "now: median (min-max)", "target", "met"], rows)
+    lines = [f"Selection rule `{rule}` (the spec's, `robustness.selection`; the baseline selects by the same rule)."]
+    lines += ["", *table(["figure", "before (main a21b64a)", "now: median (min-max)", "target", "met"], rows)]
+    if rule != "effort":
+        e = EFFORT_RUN
+        lines += ["", f"With the effort rule, {e['date']} earlier run (7 rounds): `--no-check` / baseline {e['ratio']}, "
+                      f"the check's share {e['check']}, `--profile paper` / baseline {e['paper']} (baseline {e['baseline']})."]  # fmt: skip
     lines += ["", f"Worst-case margins of the 12 shipped specs: the reference plans of a21b64a (tests/data/reference-margins.json "
               "there) against `solve_spec` now (the planned pair; a benchmark spec plans none: all six compared, eps shown); "
               "largest relative change (new - old) / old of those margins, and of the objective the starts are ranked by "
