@@ -12,7 +12,7 @@ What a competent CasADi user writes for the plan pivotspec's default pipeline co
    `margins`, or `effort`):
    - `margins`: a margin variable y[side, k] per knot k of K and direction, t_held <= y, with the
      LP rows a_j(x_k) y <= b_j(x_k) (contact A, contact B, the cap y <= eps_max), minimising
-     sum_{side, k} ((c_side - y[side, k]) / c_side)^2 + 0.01 (13a), c_side = min(2 t_held, eps_max);
+     sum_{side, k} ((c_side - y[side, k]) / c_side)^2 + 0.1 (13a), c_side = min(2 t_held, eps_max);
      y in N, unscaled like the primary's, started at c (pivotspec scales the rows and y by 1/|mg| and
      starts y at t_held: written so here, the first stage took 351 iterations instead of 172);
    - `effort`: the rows a_j(x_k) t_held <= b_j(x_k) (no margin variables), minimising (13a);
@@ -71,7 +71,7 @@ IPOPT = {"constr_viol_tol": 1e-8, "compl_inf_tol": 1e-9, "mu_strategy": "adaptiv
 PRIMARY_TOL, SELECTION_TOL = 1e-8, 1e-11
 #: the `margins` rule (pivotspec.compile.selection): targets TARGET x t_held (at most the cap), and
 #: MARGINS_EFFORT x (13a)
-TARGET, MARGINS_EFFORT = 2.0, 1e-2
+TARGET, MARGINS_EFFORT = 2.0, 1e-1
 RULES = ("margins", "effort")
 KNOT_VARS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB")
 INTERVAL_VARS = ("omega", "p_dot_plus", "p_dot_minus")

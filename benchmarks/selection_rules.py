@@ -85,6 +85,7 @@ def row(stem: str, rule: str, trials: int, out: Path) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=4)
+    parser.add_argument("--rules", default=",".join(RULES), help="comma-separated rules to compare")
     parser.add_argument("--write", action="store_true", help=f"write the table into {DOC.relative_to(ROOT)}")
     args = parser.parse_args()
     print("compared against: the `none` row of each spec (no selection: the plan IPOPT lands on)")
@@ -93,7 +94,7 @@ def main() -> None:
     print("\n".join(lines))
     with tempfile.TemporaryDirectory() as tmp:
         for stem in SPECS:
-            for rule in RULES:
+            for rule in args.rules.split(","):
                 lines.append(row(stem, rule, args.trials, Path(tmp)))
                 print(lines[-1], flush=True)
     if args.write:

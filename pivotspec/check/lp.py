@@ -187,6 +187,14 @@ def _solve_stacked(a: np.ndarray, b: np.ndarray, solver: str) -> list[LPSolution
     if n == 0:
         return []
     problem, a_par, b_par, y = _stacked(m, n, solver)
+    if solver == "OSQP":
+        # OSQP is first-order: one rho for every block converges at the pace of the worst-scaled
+        # one (gear1-bilevel-mass's "+" mass stack: 137,550 iterations, 0.27 s). Each row divided by
+        # max(|a|, |b|) (an exact rewrite of the same LP) takes 8,250 (19 ms); the values move by at
+        # most 2.6e-10 N against the rows as given (docs/solve-benchmark.md, "The check, stacked")
+        norm = np.maximum(np.abs(a), np.abs(b))
+        norm[norm == 0.0] = 1.0
+        a, b = a / norm, b / norm
     for par, value in zip(a_par + b_par, [*a, *b]):
         par.value = value
     if not _run(problem, solver) or problem.status != cp.OPTIMAL or y.value is None:

@@ -106,8 +106,8 @@ def _selection_model(plan: Plan, prob: Problem):
     if prob.selection == "margins":  # each knot's margin variable at its optimum: the LP's, up to the target
         fields = dict(zip(("plus", "minus"), (info.field for info in uncertainty_set(prob.uncertainty).margins)))
         for (side, k), var in m.margin.items():
-            closed = plan.margins.of(fields[side])[plan.margins.knots.index(k)]
-            var.set_value(min(float(closed), m.margin_target[side]), skip_validation=True)
+            closed = plan.margins.of(fields[side])[plan.margins.knots.index(k)]  # None: the LP is infeasible
+            var.set_value(var.lb if closed is None else min(float(closed), m.margin_target[side]), skip_validation=True)
     return m
 
 

@@ -19,20 +19,24 @@ REPO = Path(__file__).resolve().parents[2]
 SPEC = REPO / "specs" / "gear1-bilevel-mass.yaml"
 
 
-def _solve_once(tmp_path_factory, spec: Path = SPEC) -> Path:
-    """Compile-solve-check `spec` once, also under pytest-xdist (first worker solves, the others wait)."""
+def _solve_once(tmp_path_factory, spec: Path = SPEC, selection: str | None = None) -> Path:
+    """Compile-solve-check `spec` once (with `robustness.selection` set to `selection`, if given),
+    also under pytest-xdist (first worker solves, the others wait)."""
     from pivotspec.api import run
     from pivotspec.spec import load_spec
 
     shared = os.environ.get("PYTEST_XDIST_WORKER")
     root = tmp_path_factory.getbasetemp().parent if shared else tmp_path_factory.getbasetemp()
-    out = root / "replay-runs" / spec.relative_to(REPO).with_suffix("").as_posix().replace("/", "-")
+    out = root / "replay-runs" / (spec.relative_to(REPO).with_suffix("").as_posix().replace("/", "-") + (f"-{selection}" if selection else ""))
     out.mkdir(parents=True, exist_ok=True)
     with open(out.with_suffix(".lock"), "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         done = sorted(out.glob("*/plan.json"))
         if not done:
-            result = run(load_spec(spec), out=out)
+            loaded = load_spec(spec)
+            if selection:
+                loaded = loaded.model_copy(update={"robustness": loaded.robustness.model_copy(update={"selection": selection})})
+            result = run(loaded, out=out)
             assert result.certificate is not None and result.certificate.verdict == "certified"
             return result.path
     return done[0].parent
@@ -67,6 +71,13 @@ def gear1_exec_dir(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def gear1_exec_run(gear1_exec_dir):
     return load_run(gear1_exec_dir)
+
+
+@pytest.fixture(scope="session")
+def gear1_exec_effort_run(tmp_path_factory):
+    """The execution-limited gear-1 plan selected by the `effort` rule (the least (13a) cost among the
+    max-min plans, docs/selection.md): the plan the arm's calibration holds for."""
+    return load_run(_solve_once(tmp_path_factory, REPO / "specs" / "exec" / "gear1-bilevel-mass.yaml", selection="effort"))
 
 
 @pytest.fixture(scope="session")

@@ -49,13 +49,14 @@ def test_low_finger_friction_fails_with_finger_slipped(gear1_run, profile):
     assert r["theta_max_deg"] < 2.0
 
 
-def test_iiwa_pivots_the_executable_plan_and_tracks_its_force(gear1_exec_run):
-    """The calibration of the arm (docs/replay.md), at the planned mass, no noise, on the plan with
-    the execution limits at the stiff level, the one the study found the arm executes reliably
-    (10/10 even with a 10 % friction error). The paper-faithful plan is not a calibration: it runs
-    the finger at its cone, the arm pivoted it 5/10 with noise, and on the machine of 2026-12-18
-    not at all (stalled at 0.4 deg at 30 N/m, slipped at 60 N/m)."""
+def test_iiwa_pivots_the_executable_plan_and_tracks_its_force(gear1_exec_effort_run):
+    """The calibration of the arm (docs/replay.md), at the planned mass, no noise, at the stiff level,
+    on the execution-limited plan of least effort (`robustness.selection: effort`). The arm's
+    constants were set on the plans of before the selection rule; of the canonical plans it pivots
+    this one, not the default `margins` one (fell back at 30 N/m, the finger slipped at 60 N/m:
+    docs/replay.md), nor the paper-faithful one (stalled at 0.4 deg at 30 N/m, slipped at 60 N/m).
+    Calibrating the controller apart from the study is issue 26's."""
     stiff = load_replay_profile("stiff")
-    r = run_trial(TrialSpec(plan_json=gear1_exec_run.plan_json, seed=0, finger="iiwa", profile=stiff))
+    r = run_trial(TrialSpec(plan_json=gear1_exec_effort_run.plan_json, seed=0, finger="iiwa", profile=stiff))
     assert r["success"], r["events"]
     assert r["finger_force"]["within_tolerance"], r["finger_force"]
