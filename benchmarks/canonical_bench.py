@@ -22,12 +22,14 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT / "tests" / "compile"))
 sys.path.insert(0, str(ROOT))
 
 from canonical_support import moved, plan_arrays  # noqa: E402
 from pivotspec.api import solve_spec  # noqa: E402
 from pivotspec.spec import load_spec  # noqa: E402
+from doc_tables import write_between  # noqa: E402
 
 DOC = ROOT / "docs" / "selection.md"
 CHILD = """
@@ -83,9 +85,7 @@ def main() -> None:
         lines.append(row(path, args.threads))
         print(lines[-1], flush=True)
     if args.write:
-        text = DOC.read_text()
-        start, end = text.index("<!-- perturbation -->") + len("<!-- perturbation -->"), text.index("<!-- /perturbation -->")
-        DOC.write_text(text[:start] + "\n" + "\n".join(lines) + "\n" + text[end:])
+        write_between(DOC, "perturbation", lines)
 
 
 if __name__ == "__main__":

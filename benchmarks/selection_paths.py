@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT))
 
 from pivotspec.api import solve_spec  # noqa: E402
@@ -37,6 +38,7 @@ from pivotspec.solve import load_profile  # noqa: E402
 from pivotspec.solve.multistart import score  # noqa: E402
 from pivotspec.solve.profiles import Start  # noqa: E402
 from pivotspec.spec import load_spec  # noqa: E402
+from doc_tables import write_between  # noqa: E402
 
 DOC = ROOT / "docs" / "selection-paths.md"
 
@@ -89,9 +91,7 @@ def main() -> None:
     print("\n".join(header))
     rows = [row for path in specs for row in rows_of(path)]
     if args.write:
-        text = DOC.read_text()
-        start, end = text.index("<!-- table -->") + len("<!-- table -->"), text.index("<!-- /table -->")
-        DOC.write_text(text[:start] + "\n" + "\n".join(header + rows) + "\n" + text[end:])
+        write_between(DOC, "table", header + rows)
 
 
 if __name__ == "__main__":

@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT / "tests" / "compile"))
 sys.path.insert(0, str(ROOT))
 
@@ -33,6 +34,7 @@ from canonical_support import moved, plan_arrays  # noqa: E402
 from pivotspec.api import solve_spec  # noqa: E402
 from pivotspec.model import Plan  # noqa: E402
 from pivotspec.spec import load_spec  # noqa: E402
+from doc_tables import write_between  # noqa: E402
 
 SPECS = ("gear2-bilevel-mass", "gear2-bilevel-com", "peg2-bilevel-mass", "peg2-bilevel-com")
 RULES = ("none", "effort", "smooth", "margins")
@@ -98,9 +100,7 @@ def main() -> None:
                 lines.append(row(stem, rule, args.trials, Path(tmp)))
                 print(lines[-1], flush=True)
     if args.write:
-        text = DOC.read_text()
-        start, end = text.index("<!-- rules -->") + len("<!-- rules -->"), text.index("<!-- /rules -->")
-        DOC.write_text(text[:start] + "\n" + "\n".join(lines) + "\n" + text[end:])
+        write_between(DOC, "rules", lines)
 
 
 if __name__ == "__main__":
