@@ -3,11 +3,13 @@
 The robust objective (eq. 17, or the benchmark's 13a for none of them) sees only the worst knot, so
 the optimal plans form a set, and the point IPOPT lands on in it moves with rounding (a 1e-9 change
 of the mass moved gear 1's plan by 0.075 rad and 7.4 N). The selection problem keeps the primary
-optimum and picks one member of that set by a strictly convex criterion:
+optimum and picks one member of that set by the spec's criterion (`CRITERIA`):
 
-    minimise   (13a): sum_k (x_k - x_g)' Q (x_k - x_g) + u_k' R u_k      (tracking and finger effort)
-    subject to (13b), (13c)                                               (the trajectory of model.md 2)
-               a_j(x_k) t_held <= b_j(x_k)   for every k in K, row j, side (every knot's LP admits t_held)
+    minimise   C                              margins (default): sum ((c - y_k) / c)^2 + 0.1 (13a);
+                                              effort: (13a); smooth: (13a) + force and turn changes
+    subject to (13b), (13c)                   (the trajectory of model.md 2)
+               a_j(x_k) t_held <= b_j(x_k)    every k in K, row j, side (every knot's LP admits t_held;
+                                              for `margins` on y_k >= t_held: a_j(x_k) y_k <= b_j(x_k))
 
 with t_held = (1 - SLACK) t* from the primary solve. "Every LP admits t_held" is the primary's own
 feasible set at t = t_held written without lower-level variables: each knot's LP (15c, d) is
