@@ -133,10 +133,11 @@ def solve_spec(spec: Spec, profile: "str | SolverProfile | None" = None, time_li
 def _select(compiled: CompiledMPEC, start: "dict | None", stages: list, profile: "str | SolverProfile", time_limit: float | None,
             begin: float) -> tuple[CompiledMPEC, Selection]:  # fmt: skip
     """The selection stage (docs/selection.md) after the primary solve of `compiled`: the plan the
-    spec's `robustness.selection` criterion picks with the primary worst case held, solved from `start`, the primary solve's own start
-    (the benchmark plan or a sweep: where the primary plan lands in its optimal set is an accident of
-    rounding, its start is not), else from the primary plan. Appends its MPEC result to `stages`;
-    returns the compiled selection problem (the primary one when the selection fails) and its record."""
+    spec's `robustness.selection` criterion picks with the primary worst case held, solved from
+    `start`, the primary solve's own start (the benchmark plan or a sweep: where the primary plan
+    lands in its optimal set is an accident of rounding, its start is not), else from the primary
+    plan. Appends its MPEC result to `stages`; returns the compiled selection problem (the primary
+    one when the selection fails) and its record."""
     prob, t = compiled.problem, compiled.robust.t
     primary = {side: float(t[side].value) for side in ("plus", "minus")}
     held = held_margins(primary["plus"], primary["minus"])
