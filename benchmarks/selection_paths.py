@@ -1,8 +1,8 @@
 """Which path reaches the best canonical plan (docs/selection.md, issue 25 item 3).
 
 For every shipped bilevel spec (specs/ and specs/exec/) and every path to its plan, the plan's
-primary score (t+ + alpha t-, from the closed-form margins), its selection value (the (13a) cost
-that the selection stage minimises, lower is better), the IPOPT iterations, the wall time of the
+primary score (t+ + alpha t-, from the closed-form margins), its selection value (the criterion
+of the spec's rule, the default `margins`, that the selection stage minimises; lower is better), the IPOPT iterations, the wall time of the
 solve in this process and the largest per-knot distance to the default path's plan (theta in rad,
 p_y in mm, f_nP in N). Paths:
 
@@ -40,12 +40,15 @@ from pivotspec.solve.profiles import Start  # noqa: E402
 from pivotspec.spec import load_spec  # noqa: E402
 from doc_tables import write_between  # noqa: E402
 
-DOC = ROOT / "docs" / "selection-paths.md"
+DOC = ROOT / "docs" / "selection.md"
 
 
-def edited(spec, reformulation: str, selection: str = "effort"):
+def edited(spec, reformulation: str, selection: str | None = None):
+    """The spec with another reformulation and, if given, another selection rule (None: the spec's)."""
     data = spec.model_dump()
-    data["robustness"].update(reformulation=reformulation, selection=selection)
+    data["robustness"]["reformulation"] = reformulation
+    if selection is not None:
+        data["robustness"]["selection"] = selection
     return type(spec).model_validate(data)
 
 
@@ -86,7 +89,7 @@ def main() -> None:
     args = parser.parse_args()
     specs = [Path(p) for p in args.specs] if args.specs else sorted(ROOT.glob("specs/*-bilevel-*.yaml")) + sorted(ROOT.glob("specs/exec/*-bilevel-*.yaml"))
     print("compared against: the first row of each spec (kkt/sweep with selection, the default pipeline)")
-    header = ["| spec | path | status | score t+ + alpha t- | selection value (13a) | iterations | solve [s] | max dtheta [rad] | max dp_y [mm] | max df_nP [N] |",
+    header = ["| spec | path | status | score t+ + alpha t- | selection value | iterations | solve [s] | max dtheta [rad] | max dp_y [mm] | max df_nP [N] |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]  # fmt: skip
     print("\n".join(header))
     rows = [row for path in specs for row in rows_of(path)]
