@@ -38,7 +38,7 @@ MAX_SLACK = 1e-6
 #: a row, bound or complementarity side this close to its bound (SI, relative to 1 + |bound|) counts
 #: as active: the final relaxation eps = 1e-10 leaves degenerate pairs about sqrt(eps) = 1e-5 open
 ACTIVE = 1e-5
-KKT = Tolerance(1e-6, "docs/selection.md: stationarity of the selection problem, relative to |grad (13a)|")
+KKT = Tolerance(1e-6, "docs/selection.md: stationarity of the selection problem, relative to the criterion's largest gradient entry")
 VALUE = Tolerance(1e-9, "docs/selection.md: the recorded selection value, relative")
 
 
@@ -183,7 +183,7 @@ def _stationarity(m) -> Check:
     stationary they leave it."""
     import pyomo.core as pyo
 
-    from pivotspec.solve.reformulation import _complementarity_data, record_pairs
+    from pivotspec.solve.reformulation import complementarity_pairs
 
     free = [v for v in m.component_data_objects(pyo.Var, descend_into=True, sort=True) if not v.fixed]
     rows = _Rows({id(v): i for i, v in enumerate(free)})
@@ -197,7 +197,7 @@ def _stationarity(m) -> Check:
             rows.add(body, 1.0, free=False)  # body >= lower
         if c.upper is not None and _near(pyo.value(c.upper) - value, c.upper):
             rows.add(body, -1.0, free=False)  # upper >= body
-    for pair in record_pairs(_complementarity_data(m)):
+    for pair in complementarity_pairs(m):
         gaps = [(side, _gap(side)) for side in (pair.first, pair.second)]
         active = [side for side, gap in gaps if gap is not None and _near(gap, side.lower if side.lower is not None else side.upper)]
         for side in active:  # one side at zero: an equality there; both: weak stationarity (free multipliers)

@@ -43,27 +43,26 @@ def held_margins(t_plus: float, t_minus: float) -> dict[str, float]:
     return {"plus": (1.0 - SLACK) * max(t_plus, 0.0), "minus": (1.0 - SLACK) * max(t_minus, 0.0)}
 
 
-def _held_lp_rows(m: pyo.ConcreteModel, prob: Problem, held: dict[str, float]) -> pyo.Constraint:
-    """a_j(x_k) t_held - b_j(x_k) <= 0 for every k in K and both sides (rows that hold for any x,
-    the cap and y >= 0 with a constant right side, are left out: Pyomo refuses a trivial row)."""
-    lps = {k: margin_lp(m, prob, prob.uncertainty, k) for k in prob.margin_knots}
+def _lower_level_rows(m: pyo.ConcreteModel, prob: Problem, y) -> pyo.Constraint:
+    """Every knot's lower level admits the margin y(side, k) (a held float, or a variable of
+    `m.margin`): a_j(x_k) y <= b_j(x_k) for its LP rows (15c, d) or, for a joint box (one size per
+    knot, its "minus" side), its vertex conditions g >= 0 at s = y. y >= 0 and rows that hold for
+    every plan (the cap against a held margin) are left out: Pyomo refuses a constant row."""
+    u = uncertainty_set(prob.uncertainty)
+    K = list(prob.margin_knots)
+    if u.lower_level == "vertex":
+        rows = {k: u.vertex_conditions(prob, positions(m, prob, k), *finger_force(m, k), y("minus", k)) for k in K}
+        return pyo.Constraint(K, range(len(rows[K[0]])), rule=lambda m, k, j: _nontrivial(-rows[k][j][1]))
+    lps = {k: margin_lp(m, prob, prob.uncertainty, k) for k in K}
 
     def rule(m, side, k, j):
         rows = lps[k].rows(SIGNS[side])
-        if j >= len(rows):
+        if j >= len(rows) or rows[j].name == "nonneg":
             return pyo.Constraint.Skip
-        return _nontrivial(rows[j].a * held[side] - rows[j].b)
+        return _nontrivial(rows[j].a * y(side, k) - rows[j].b)
 
     n_rows = max(len(lp.rows(sign)) for lp in lps.values() for sign in SIGNS.values())
-    return pyo.Constraint(list(SIGNS), list(lps), range(n_rows), rule=rule)
-
-
-def _held_vertex_rows(m: pyo.ConcreteModel, prob: Problem, held: dict[str, float]) -> pyo.Constraint:
-    """A joint box of size s = t-_held tolerated at every knot of K (its vertex conditions g >= 0)."""
-    u = uncertainty_set(prob.uncertainty)
-    rows = {k: u.vertex_conditions(prob, positions(m, prob, k), *finger_force(m, k), held["minus"]) for k in prob.margin_knots}
-    n_rows = len(next(iter(rows.values())))
-    return pyo.Constraint(list(rows), range(n_rows), rule=lambda m, k, j: _nontrivial(-rows[k][j][1]))
+    return pyo.Constraint(list(SIGNS), K, range(n_rows), rule=rule)
 
 
 def _nontrivial(expr):
@@ -127,44 +126,26 @@ def margins_cost(m: pyo.ConcreteModel, prob: Problem):
 CRITERIA = {"effort": tracking_cost, "smooth": smoothness_cost, "margins": margins_cost}
 
 
-def _margin_rows(m: pyo.ConcreteModel, prob: Problem, held: dict[str, float]) -> pyo.Constraint:
-    """`m.margin[side, k]` >= t_held, feasible for knot k's LP rows (a_j y <= b_j) or, for a joint box
-    (one size per knot, its "minus" side), its vertex conditions at s = y; `m.margin_target` by side."""
-    u = uncertainty_set(prob.uncertainty)
-    K = list(prob.margin_knots)
-    sides = ["minus"] if u.lower_level == "vertex" else list(SIGNS)
+def _margin_variables(m: pyo.ConcreteModel, prob: Problem, held: dict[str, float]) -> pyo.Var:
+    """`m.margin[side, k]`, the `margins` criterion's margin of knot k (the kind's SI unit, at least
+    t_held; a joint box has one size per knot, its "minus" side), and `m.margin_target` by side."""
+    sides = ["minus"] if uncertainty_set(prob.uncertainty).lower_level == "vertex" else list(SIGNS)
     m.margin_target = margin_targets(prob, {side: held[side] for side in sides})
-    m.margin = pyo.Var(sides, K, initialize=lambda m, side, k: held[side], doc="margin of knot k by side, the kind's SI unit")
-    for (side, _), y in m.margin.items():
-        y.setlb(held[side])
-    if u.lower_level == "vertex":
-        rows = {k: u.vertex_conditions(prob, positions(m, prob, k), *finger_force(m, k), m.margin["minus", k]) for k in K}
-        return pyo.Constraint(K, range(len(rows[K[0]])), rule=lambda m, k, j: _nontrivial(-rows[k][j][1]))
-    lps = {k: margin_lp(m, prob, prob.uncertainty, k) for k in K}
-
-    def rule(m, side, k, j):
-        rows = lps[k].rows(SIGNS[side])
-        if j >= len(rows) or rows[j].name == "nonneg":
-            return pyo.Constraint.Skip
-        return _nontrivial(rows[j].a * m.margin[side, k] - rows[j].b)
-
-    n_rows = max(len(lp.rows(sign)) for lp in lps.values() for sign in SIGNS.values())
-    return pyo.Constraint(sides, K, range(n_rows), rule=rule)
+    m.margin = pyo.Var(sides, list(prob.margin_knots), initialize=lambda m, side, k: held[side],
+                       bounds=lambda m, side, k: (held[side], None), doc="margin of knot k by side, the kind's SI unit")  # fmt: skip
+    return m.margin
 
 
 def build_selection(prob: Problem, start: dict[str, np.ndarray], held: dict[str, float]) -> pyo.ConcreteModel:
     """The selection problem of `prob` at the held margins, started from `start` (trajectory arrays)."""
     m = build_trajectory(prob)
     if prob.uncertainty != "none":
-        u = uncertainty_set(prob.uncertainty)
-        if prob.selection == "margins":
-            m.held_margins = _margin_rows(m, prob, held)
-        else:
-            m.held_margins = (_held_vertex_rows if u.lower_level == "vertex" else _held_lp_rows)(m, prob, held)
+        margin = _margin_variables(m, prob, held) if prob.selection == "margins" else None
+        m.held_margins = _lower_level_rows(m, prob, (lambda side, k: margin[side, k]) if margin is not None else (lambda side, k: held[side]))
         # the rows are in the margins' units (CoM: O(1e-3) m): scaled as the robust objective's
         m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
-        for data in [*m.held_margins.values(), *(m.margin.values() if prob.selection == "margins" else ())]:
-            m.scaling_factor[data] = 1.0 / u.scale(prob)
+        for data in [*m.held_margins.values(), *(margin.values() if margin is not None else ())]:
+            m.scaling_factor[data] = 1.0 / uncertainty_set(prob.uncertainty).scale(prob)
     m.objective = pyo.Objective(expr=CRITERIA[prob.selection](m, prob), sense=pyo.minimize)
     set_trajectory(trajectory_vars(m), start)
     return m

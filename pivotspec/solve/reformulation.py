@@ -87,6 +87,11 @@ def record_pairs(datas: list) -> list[Pair]:
     return [Pair(data.name, split_side(data._args[0]), split_side(data._args[1])) for data in datas]
 
 
+def complementarity_pairs(model: pe.Block) -> list[Pair]:
+    """The active complementarity pairs of `model`, as its own expressions (nothing transformed)."""
+    return record_pairs(_complementarity_data(model))
+
+
 def _complementarity_data(model: pe.Block) -> list:
     return list(
         model.component_data_objects(Complementarity, active=True, descend_into=True, sort=True)
