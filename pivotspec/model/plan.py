@@ -147,8 +147,8 @@ class Selection(_Strict):
 
     `rule` the spec's `robustness.selection`; `primary` the worst-case margins t+*, t-* the primary
     solve reached and `held` what the selection problem held them at ((1 - slack) t*), by side
-    ("plus", "minus") in the planned kind's SI unit; `value` the selection criterion of this plan
-    (the (13a) cost, SI as Q and R are given); `status`, `message` the selection solve's outcome
+    ("plus", "minus") in the planned kind's SI unit; `value` the rule's criterion at this plan (SI,
+    dimensionless as Q and R make (13a)); `status`, `message` the selection solve's outcome
     (a failed one leaves the primary plan in place, and the certificate says it is no canonical plan).
     """
 

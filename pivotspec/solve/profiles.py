@@ -140,7 +140,7 @@ class SelectionSolve(BaseModel):
     """The selection stage's schedule and stopping test (docs/selection.md).
 
     ``eps_start``: its first eps; the finger's complementarity is re-relaxed that far from the start,
-    so the least-cost member of the optimal set is reached across the finger's stick/slide changes;
+    so the criterion's best member of the optimal set is reached across the finger's stick/slide changes;
     the schedule then goes on by ``schedule.eps_factor`` down to ``schedule.eps_end``, without polish.
     ``tol``: IPOPT's ``tol`` for the stage. Its criterion is flat along some directions of the held
     set: at 1e-8 peg1-bilevel-com's plan moved 0.67 of the 1e-6 a 1e-9 change of the mass may move
@@ -173,7 +173,7 @@ class SolverProfile(BaseModel):
     #: default, the projection of 0 onto the bounds).
     warm_start: bool = True
     #: How the selection stage is solved (docs/selection.md).
-    selection: SelectionSolve = Field(default_factory=lambda: SelectionSolve())
+    selection: SelectionSolve = Field(default_factory=SelectionSolve)
     #: The start of a single-start solve (pivotspec specs only): ``sweep`` solves the problem from
     #: the quasi-static sweep, ``benchmark`` first solves the benchmark (13) and starts from its plan
     #: (the paper's two stages, profile ``paper``). Both reach the same canonical plan on every
