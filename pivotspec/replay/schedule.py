@@ -49,7 +49,8 @@ class PlanSchedule:
         self._index = np.arange(n, dtype=float)
         # one row per knot, interpolated as a whole (this runs every simulation step)
         self._table = np.column_stack([self.theta] + [np.asarray(getattr(k, name), dtype=float) for name in COLUMNS])
-        self.duration = float(k.t[-1])
+        self.times = np.asarray(k.t, dtype=float)
+        self.duration = float(self.times[-1])
 
     @property
     def theta_goal(self) -> float:
@@ -84,3 +85,14 @@ class PlanSchedule:
     def at(self, theta: float) -> PlanPoint:
         """The plan at a measured angle theta [rad]."""
         return self.at_knot(self.knot_at(theta))
+
+    def knot_at_time(self, t: float) -> float:
+        """Fractional knot index of the plan's own timeline at clock time t [s] (clipped to 0..N)."""
+        return float(np.interp(t, self.times, self._index))
+
+    def time_window(self, theta: float) -> tuple[float, float]:
+        """(earliest, latest) time [s] at which the plan is at angle theta [rad]: equal on a turning
+        interval, a plateau's first and last knot times where the plan holds theta while it slides."""
+        early = float(np.interp(theta, self._x, self.times))  # _x puts a plateau's first knot leftmost
+        late = float(np.interp(self.knot_at(theta), self._index, self.times))
+        return min(early, late), late
