@@ -104,6 +104,7 @@ class FingerController:
         self.lead = math.radians(profile.schedule.lead_deg)
         self.loop = ForcePI(profile.force_loop, profile.engine.time_step)
         self.radius = profile.fingertip_radius
+        self.drive = np.zeros(2)  # the last command's own contribution beyond the feed-forward, plan world (x, y) [N]
 
     def _feed_forward(self, now: PlanPoint, theta: float) -> np.ndarray:
         """The planned finger force (world x, y) at the measured angle, with its tangential part
@@ -130,4 +131,7 @@ class FingerController:
         loop = self.loop(reference, measured_xy + noise_xy, in_contact)
         extra = loop if self.profile.force_loop.enabled else noise_xy
         force = force + to_world3(extra)
+        # what the controller adds to the plan (impedance, damping, force loop; noise excluded): the
+        # drive the study weighs against the plan's margins
+        self.drive = force[[0, 2]] - f_plan - noise_xy
         return force, now, target
