@@ -133,5 +133,5 @@ class FingerController:
         force = force + to_world3(extra)
         # what the controller adds to the plan (impedance, damping, force loop; noise excluded): the
         # drive the study weighs against the plan's margins
-        self.drive = force[[0, 2]] - f_plan - noise_xy
+        self.drive = force[[0, 2]] - f_plan - (0.0 if self.profile.force_loop.enabled else noise_xy)
         return force, now, target
