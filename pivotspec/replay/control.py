@@ -1,11 +1,15 @@
 """The reference finger controller: planned force feed-forward + Cartesian impedance + force loop.
 
-Every step, at the measured angle theta:
+Every step t, at the measured angle theta:
   f = f_plan(theta) + K (x_target - x_tip) - D v_tip + f_loop (+ force noise)
-where f_plan is the plan's finger force at theta (feed-forward), x_target the fingertip centre at
-the plan's contact point a `lead_deg` ahead (contact point + radius along the far face's outward
-normal), K stiff along the planned force and soft across it for the arm, isotropic for the
-floating finger (replay-notes), and f_loop an optional PI on the measured contact force.
+where f_plan is the plan's finger force at theta (feed-forward) and x_target the fingertip centre at
+the plan's contact point on the plan's own timeline: the knot the plan is at at time t, kept within
+`lead_knots` of the knot at the measured angle (contact point + radius along the far face's
+outward normal). So the drive is a function of the plan: a part on the plan's timeline feels no
+spring, one that lags is pulled on by at most the plan's motion over `lead_knots` knots, one that
+runs ahead is held back. K is stiff along the planned force and soft across it for the arm,
+isotropic for the floating finger (replay-notes), and f_loop an optional PI on the measured
+contact force. `FingerController.drive` is what all but the feed-forward add (docs/replay.md).
 """
 
 from __future__ import annotations
@@ -101,7 +105,7 @@ class FingerController:
         self.schedule, self.profile = schedule, profile
         self.geom, self.mu_P = schedule.prob.geom, schedule.prob.mu_P
         self.gains = stiffness_of(profile, finger)
-        self.lead = math.radians(profile.schedule.lead_deg)
+        self.lead = profile.schedule.lead_knots
         self.loop = ForcePI(profile.force_loop, profile.engine.time_step)
         self.radius = profile.fingertip_radius
         self.drive = np.zeros(2)  # the last command's own contribution beyond the feed-forward, plan world (x, y) [N]
@@ -113,13 +117,17 @@ class FingerController:
         f_t = min(max(now.f_tP, -limit), limit)
         return np.asarray(mechanics.finger_force(theta, now.f_nP, f_t), dtype=float)
 
-    def command(self, theta: float, tip_pos: np.ndarray, tip_vel: np.ndarray, measured_xy: np.ndarray,
+    def target_knot(self, t: float, now: PlanPoint) -> float:
+        """The knot the impedance target is at: the plan's own at time t [s], within `lead_knots` of
+        the knot `now.s` at the measured angle."""
+        return min(max(self.schedule.knot_at_time(t), now.s - self.lead), now.s + self.lead)
+
+    def command(self, t: float, theta: float, tip_pos: np.ndarray, tip_vel: np.ndarray, measured_xy: np.ndarray,
                 in_contact: bool, noise_xy: np.ndarray) -> tuple[np.ndarray, PlanPoint, np.ndarray]:
-        """(force on the fingertip, the plan point used for feed-forward, the impedance target)."""
+        """(force on the fingertip, the plan point used for feed-forward, the impedance target) at time t [s]."""
         now = self.schedule.at(theta)
-        # the drive: where the planned contact point (at the present p_y) will be `lead` further on
-        ahead = min(theta + self.lead, self.schedule.theta_goal)
-        target = tip_target(self.geom, ahead, now.p_y, self.radius, self.profile.schedule.edge_margin)
+        goal = self.schedule.at_knot(self.target_knot(t, now))
+        target = tip_target(self.geom, goal.theta, goal.p_y, self.radius, self.profile.schedule.edge_margin)
         f_plan = self._feed_forward(now, theta)
         K = self.gains.matrix(to_world3(f_plan))
         D = np.diag([self.gains.damping, self.gains.out_of_plane_damping, self.gains.damping])

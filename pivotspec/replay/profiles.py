@@ -33,9 +33,9 @@ class Engine(_Strict):
 
 
 class Schedule(_Strict):
-    """How the plan is followed: by the measured angle, with the impedance target a little ahead."""
+    """How the plan is followed: feed-forward at the measured angle, impedance target on the plan's timeline."""
 
-    lead_deg: float = Field(5.0, ge=0, description="the impedance target is the plan at theta + lead [deg]")
+    lead_knots: float = Field(1.0, ge=0, description="the impedance target is the plan at the present time, kept within this many knots of the knot at the measured angle [-]")
     cone_fraction: float = Field(0.7, gt=0, le=1, description="the feed-forward's tangential part is kept within this fraction of the plan's friction cone mu_P f_nP")
     edge_margin: float = Field(0.003, ge=0, description="the target contact point stays this far inside the far face's edges [m]; a sphere aimed at an edge rolls over it")
 

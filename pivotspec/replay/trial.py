@@ -187,7 +187,7 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, judge
         tip = finger.tip()
         noise = sigma * rng.standard_normal(2) if sigma > 0 else np.zeros(2)
         measured = np.asarray(contacts["finger"].force)
-        force, planned, target = ctrl.command(part.theta, tip.pos, tip.vel, measured, contacts["finger"].count > 0, noise)
+        force, planned, target = ctrl.command(t, part.theta, tip.pos, tip.vel, measured, contacts["finger"].count > 0, noise)
         if withdraw is not None and (released is not None or part.theta >= withdraw):
             released = tip.pos + np.array([0.03, 0.0, 0.0]) if released is None else released
             target = released
