@@ -81,21 +81,23 @@ class ForceLoop(_Strict):
 
 
 class Judge(_Strict):
-    """Success and failure thresholds (docs/replay.md)."""
+    """The verdicts' thresholds: pivoted, as planned, and the reasons of failure (docs/replay.md)."""
 
-    goal_tolerance_deg: float = Field(3.0, gt=0, description="success when theta >= goal - this")
+    goal_tolerance_deg: float = Field(3.0, gt=0, description="the goal band: theta >= goal - this [deg]")
+    hold_time: float = Field(0.5, gt=0, description="pivoted: in the goal band, wall and floor contacts kept, this long [s] (settled)")
     contact_distance: float = Field(0.0005, gt=0, description="a contact point counts when closer than this [m]")
     min_loss: float = Field(0.02, gt=0, description="a contact is lost after this long absent [s]")
     filter_tau: float = Field(0.01, gt=0, description="time constant of the contact-force low-pass [s]")
     fall_deg: float = Field(5.0, gt=0, description="fell back: theta this far below its maximum [deg]")
     tumble_deg: float = Field(10.0, gt=0, description="tumbled: the pivot axis tilted this far, or theta past goal + this [deg]")
-    slip_tolerance: float = Field(0.004, gt=0, description="finger slipped: p_y this far above the plan's at the measured angle [m]")
-    stall_time: float = Field(1.5, gt=0, description="stalled: theta gained less than stall_deg in this long [s]")
+    slip_tolerance: float = Field(0.004, gt=0, description="finger slipped: p_y this far above or below the controller's reference (the plan's p_y at the measured angle, edge_margin inside the face) [m]")
+    stall_time: float = Field(1.5, gt=0, description="stalled: theta gained less than stall_deg in this long more than the plan's own timeline takes to gain it [s]")
     stall_deg: float = Field(0.5, gt=0, description="[deg]")
     dropped_window: float = Field(0.3, gt=0, description="a fall this soon after the finger is lost counts as dropped [s]")
     time_factor: float = Field(4.0, gt=0, description="time limit = this x the plan's duration + 2 s")
     force_rms_tolerance: float = Field(0.15, gt=0, description="finger-force tracking: RMS error / RMS planned force [-]")
     force_peak_tolerance: float = Field(1.5, gt=0, description="finger-force tracking: peak error [N]")
+    timeline_tolerance: float = Field(0.5, gt=0, description="as planned: the measured angle at most this far behind or ahead of the plan's own timeline [s]")
 
 
 class ReplayProfile(_Strict):

@@ -118,7 +118,7 @@ def run_trial(ts: TrialSpec) -> dict:
         finger = make_finger(ts.finger, scene, ts.profile, start)
         ctrl = FingerController(sched, ts.profile, ts.finger)
         t_max = ts.profile.judge.time_factor * sched.duration + 2.0
-        judge = ReplayJudge(ts.profile.judge, prob.geom, sched.theta_goal, t_max, dt)
+        judge = ReplayJudge(ts.profile.judge, prob.geom, sched, t_max, dt, ts.profile.schedule.edge_margin)
         observers = {}
         try:
             with interrupt.deferred():  # a signal while the recorder opens its file: raised once `observers` holds it
@@ -167,7 +167,7 @@ def _observers(ts: TrialSpec, scene: Scene, finger, prob, judge: ReplayJudge, dt
     if ts.frames > 0:
         from .frames import FrameCapture
 
-        observers["frames"] = FrameCapture(scene, prob.geom, prob.theta_start, judge.goal, ts.frames, dt)  # judge.goal: where it calls success
+        observers["frames"] = FrameCapture(scene, prob.geom, prob.theta_start, judge.goal, ts.frames, dt)  # judge.goal: the goal band's edge
     return observers
 
 
@@ -193,7 +193,7 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, judge
             target = released
             force = 30.0 * (released - tip.pos) - 2.0 * tip.vel  # back off and hold
         finger.apply(force)
-        judge.update(t, part, contacts, planned)
+        judge.update(t, part, contacts, planned, ctrl.drive)
         for obs in observers:
             obs.log(t, part, contacts, planned, target, judge)
         scene.step()
