@@ -68,14 +68,17 @@ def parse_com(text: str | None) -> tuple[float, float]:
 def _table(payload: dict) -> Table:
     s = payload["summary"]
     table = Table(title=f"replay of {payload['plan']} ({payload['config']['finger']} finger, profile "
-                        f"{payload['config']['profile']['name']}): {s['successes']}/{s['trials']} succeeded", title_justify="left")
-    for col in ("seed", "result", "reason", "at [s]", "theta max [deg]", "finger force rms / peak err", "mu wall/floor/finger"):
+                        f"{payload['config']['profile']['name']}): {s['pivoted']}/{s['trials']} pivoted, {s['as_planned']} as planned",
+                  title_justify="left")
+    for col in ("seed", "pivoted", "as planned", "reason / misses", "at [s]", "theta max [deg]", "finger force rms / peak err",
+                "mu wall/floor/finger"):
         table.add_column(col, overflow="fold")
     for r in payload["trials"]:
         tp, ff = r["true_params"], r["finger_force"]
-        result = "[green]success[/]" if r["success"] else "[bold red]failed[/]"
+        pivoted = "[green]yes[/]" if r["pivoted"] else "[bold red]no[/]"
+        planned = "[green]yes[/]" if r["as_planned"] else "no"
         at = "" if r["time_of_failure"] is None else f"{r['time_of_failure']:.2f}"
-        table.add_row(str(r["seed"]), result, r["reason"] or "", at, f"{r['theta_max_deg']:.1f}",
+        table.add_row(str(r["seed"]), pivoted, planned, r["reason"] or ", ".join(r["misses"]), at, f"{r['theta_max_deg']:.1f}",
                       f"{100 * ff['rms_relative']:.1f} % / {ff['peak_error']:.2f} N",
                       f"{tp['mu_wall']:.3f}/{tp['mu_floor']:.3f}/{tp['mu_finger']:.3f}")
     return table
@@ -132,6 +135,8 @@ def replay_command(
     out.print(_table(payload))
     s = payload["summary"]
     reasons = ", ".join(f"{k} {v}" for k, v in s["reasons"].items()) or "none"
-    out.print(f"{s['successes']}/{s['trials']} succeeded; failures: {reasons}; "
+    misses = ", ".join(f"{k} {v}" for k, v in s["misses"].items()) or "none"
+    out.print(f"{s['pivoted']}/{s['trials']} pivoted, {s['as_planned']}/{s['trials']} as planned; failures: {reasons}; "
+              f"misses: {misses}; "
               f"{s['sim_seconds_per_wall_second_per_core']:.2f} simulated s per wall s per core")
     err.print(f"wrote {escape(str(run_dir / 'trials.json'))}")

@@ -5,7 +5,8 @@ One `foxglove.Context` per recording, so parallel trials never share channels. T
   /scene          foxglove.SceneUpdate: floor, wall, part, fingertip, force arrows
   /forces         JSON `pivotspec.ContactForces`: planned against measured contact forces [N]
   /knot           JSON `pivotspec.Knot`: the plan's knot at the measured angle
-  /judge          JSON `pivotspec.JudgeEvent`: every judged event, and the verdict at the end
+  /judge          JSON `pivotspec.JudgeEvent`: every judged event, and the verdict at the end (kind
+                  `as_planned`, `pivoted:<misses>` or `failure:<reason>`)
 Log times are simulated time (ns from the start of the replay), never the wall clock.
 """
 
@@ -165,7 +166,10 @@ class Recorder:
     def close(self, judge: ReplayJudge) -> None:
         """Log the verdict as a last judge event and finish the file."""
         v = judge.verdict()
-        kind = "success" if v["success"] else f"failure:{v['reason']}"
+        if v["pivoted"]:
+            kind = "as_planned" if v["as_planned"] else "pivoted:" + ",".join(v["misses"])
+        else:
+            kind = f"failure:{v['reason']}"
         self.judge_ch.log({"kind": kind, "t": self.last_t, "theta_deg": v["theta_max_deg"], "detail": "verdict"},
                           log_time=int(round(self.last_t * 1e9)))
         self.writer.close()

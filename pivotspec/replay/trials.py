@@ -8,6 +8,7 @@ worker ran a trial or in which order.
 from __future__ import annotations
 
 import json
+import math
 import statistics
 import time
 from collections import Counter
@@ -24,7 +25,7 @@ from .store import write_trial_files
 from .trial import Perturbation, TrialSpec, run_trial
 
 TRIALS_FILE = "trials.json"
-TRIALS_FORMAT = "pivotspec-trials/1"
+TRIALS_FORMAT = "pivotspec-trials/2"  # /2: the verdicts pivoted and as_planned replace success
 FRAMES = 6  # rendered frames per trial by default (`pivotspec replay --frames`); about 4 % of a trial's time
 MAX_FRAMES = 60  # at most: each costs about 0.7 % of a trial, and the report lays them out as one filmstrip
 
@@ -96,20 +97,31 @@ def run_specs(specs: list[TrialSpec], workers: int) -> tuple[list[dict], float]:
     return results, time.perf_counter() - t0
 
 
+def _finite(values) -> list[float]:
+    """The values that are numbers (NaN: a trial without finger contact)."""
+    return [v for v in values if v is not None and math.isfinite(v)]
+
+
 def summarize(results: list[dict], wall: float, workers: int) -> dict:
-    """Success count, reasons of failure, finger-force tracking and replay speed."""
+    """Pivoted and as-planned counts, reasons of failure, misses of the pivoted trials, finger-force
+    tracking, the controller's drive [N] and replay speed."""
     n = len(results)
-    ok = sum(r["success"] for r in results)
+    pivoted = sum(r["pivoted"] for r in results)
     sim = sum(r["sim_time"] for r in results)
     cpu = sum(r["wall_time"] for r in results)
-    rel = [r["finger_force"]["rms_relative"] for r in results if r["finger_force"]["rms_relative"] == r["finger_force"]["rms_relative"]]
+    rel = _finite(r["finger_force"]["rms_relative"] for r in results)
+    drive_rms, drive_peak = _finite(r["drive"]["rms"] for r in results), _finite(r["drive"]["peak"] for r in results)
     return {
         "trials": n,
-        "successes": ok,
-        "success_rate": ok / n if n else 0.0,
-        "reasons": dict(Counter(r["reason"] for r in results if not r["success"])),
+        "pivoted": pivoted,
+        "as_planned": sum(r["as_planned"] for r in results),
+        "pivoted_rate": pivoted / n if n else 0.0,
+        "reasons": dict(Counter(r["reason"] for r in results if not r["pivoted"])),
+        "misses": dict(Counter(m for r in results if r["pivoted"] for m in r["misses"])),
         "finger_force_rms_relative_median": statistics.median(rel) if rel else None,
         "finger_force_within_tolerance": sum(r["finger_force"]["within_tolerance"] for r in results),
+        "drive_rms_median": statistics.median(drive_rms) if drive_rms else None,
+        "drive_peak_max": max(drive_peak) if drive_peak else None,
         "sim_seconds_per_wall_second_per_core": sim / cpu if cpu else None,
         "wall_time": round(wall, 3),
         "workers": workers,
