@@ -1,7 +1,7 @@
 """pivotspec.report: the figures of a paper and a shareable report, from run directories alone.
 
 `write_report(folder, fmt)` draws a run directory (margins with their contact bounds, contact
-forces, the motion, a filmstrip of the pivot; when `trials.json` exists, replay successes and one
+forces, the motion, a filmstrip of the pivot; when `trials.json` exists, replay verdicts and one
 trial measured against planned with its rendered frames as a filmstrip and a GIF) or a
 batch folder (worst-case margins against each swept parameter, a status table) into that folder,
 with `report.md` and a self-contained `report.html`. `draw_margins(run_dir)` draws the margin

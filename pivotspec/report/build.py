@@ -141,7 +141,7 @@ def _run_document(run: RunData, fmt: str, seed: int | None = None) -> tuple[Docu
             doc.p(note)
         else:
             doc.p(f"{len(run.trials['trials'])} trials in {TRIALS_FILE}.")
-            doc.figure(_draw(replayfigures.replay_figure(run), run.path, "report-replay", fmt, "Replay trials: successes and reasons of failure."))
+            doc.figure(_draw(replayfigures.replay_figure(run), run.path, "report-replay", fmt, "Replay trials: as planned, pivoted, and reasons of failure."))
             notes += _trial_section(doc, run, run.path, fmt, seed)
     doc.h(1, "Spec (resolved, SI units)")
     doc.code(yaml.safe_dump(run.plan.spec, sort_keys=False))
@@ -181,7 +181,7 @@ def _batch_document(batch: BatchData, fmt: str, seed: int | None = None) -> tupl
             notes.append(note)
             doc.p(note)
         else:
-            doc.figure(_draw(replay, batch.path, "report-replay", fmt, "Replay successes per planning mass and formulation."))
+            doc.figure(_draw(replay, batch.path, "report-replay", fmt, "Replay trials pivoted and as planned per planning mass and formulation."))
             first = next(load_run(r.run) for r in batch.rows if r.run is not None and (r.run / TRIALS_FILE).exists())
             doc.p(f"The trial drawn below is of the first replayed variant, {first.path.name}.")
             notes += _trial_section(doc, first, batch.path, fmt, seed)
@@ -193,8 +193,8 @@ def _batch_document(batch: BatchData, fmt: str, seed: int | None = None) -> tupl
 def write_report(folder: Path, fmt: str = "png", trial: int | None = None) -> Report:
     """Draw the report of a run directory (it holds plan.json) or a batch folder (summary.json or
     run directories inside) into that folder: the figures, report.md and report.html. `trial`: the
-    seed of the replay trial to draw (default: the first successful one; of a batch, of its first
-    replayed variant)."""
+    seed of the replay trial to draw (default: the first as planned, else the first pivoted; of a
+    batch, of its first replayed variant)."""
     _check_format(fmt)
     folder = Path(folder)
     if is_run_dir(folder):

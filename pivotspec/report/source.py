@@ -22,6 +22,7 @@ from pivotspec.model import (
 from pivotspec.spec import Spec, with_defaults
 
 TRIALS_FILE = "trials.json"  # written by `pivotspec replay` into the run directory
+TRIALS_FORMAT = "pivotspec-trials/2"  # what the report reads (= pivotspec.replay.trials.TRIALS_FORMAT, not imported: no PyBullet)
 SUMMARY_FILE = "summary.json"  # written by `pivotspec batch` into the batch folder
 FORMULATION_FIELDS = ("robustness.uncertainty", "robustness.reformulation")  # what tells formulations apart
 
@@ -87,13 +88,20 @@ def _read_json(path: Path):
 
 
 def _read_trials(path: Path) -> dict | None:
-    """trials.json of `pivotspec replay` (`{"trials": [{"seed", "success", "reason", ...}], "summary"}`), or None."""
+    """trials.json of `pivotspec replay` (`{"format": TRIALS_FORMAT, "trials": [{"seed", "pivoted",
+    "as_planned", "misses", "reason", ...}], "summary"}`), or None."""
     if not path.exists():
         return None
     data = _read_json(path)
+    form = data.get("format") if isinstance(data, dict) else None
+    if isinstance(data, dict) and form != TRIALS_FORMAT:
+        raise ReportInputError(str(path), [f"format {form!r}: expected {TRIALS_FORMAT!r} (verdicts pivoted and as_planned; "
+                                           "`pivotspec replay` of this version writes it, run it again)"])
     trials = data.get("trials") if isinstance(data, dict) else None
-    if not isinstance(trials, list) or not all(isinstance(t, dict) and isinstance(t.get("success"), bool) for t in trials):
-        raise ReportInputError(str(path), ['expected {"trials": [{"seed": ..., "success": true|false, "reason": ...}, ...]}'])
+    if not isinstance(trials, list) or not all(isinstance(t, dict) and isinstance(t.get("pivoted"), bool)
+                                               and isinstance(t.get("as_planned"), bool) for t in trials):
+        raise ReportInputError(str(path), [f'expected {{"format": "{TRIALS_FORMAT}", "trials": [{{"seed": ..., "pivoted": true|false, '
+                                           '"as_planned": true|false, "misses": [...], "reason": ...}, ...]}'])
     return data
 
 

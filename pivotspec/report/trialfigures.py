@@ -50,12 +50,16 @@ class TrialData:
     @property
     def label(self) -> str:
         r = self.record
-        verdict = "success" if r["success"] else f"failed: {r.get('reason')} at t = {r.get('time_of_failure')} s"
+        if r["pivoted"]:
+            verdict = "as planned" if r["as_planned"] else f"pivoted, not as planned: {', '.join(r.get('misses') or [])}"
+        else:
+            verdict = f"failed: {r.get('reason')} at t = {r.get('time_of_failure')} s"
         return f"trial seed {r.get('seed')} ({self.why}; {verdict})"
 
 
 def choose_trial(trials: dict, seed: int | None, where: str) -> tuple[dict, str]:
-    """The trial with `seed`, or by default the first successful one (the first one if none succeeded)."""
+    """The trial with `seed`, or by default the first one as planned, else the first pivoted one,
+    else the first one."""
     records = trials["trials"]
     if not records:
         raise ReportInputError(where, ["holds no trials"])
@@ -64,8 +68,11 @@ def choose_trial(trials: dict, seed: int | None, where: str) -> tuple[dict, str]
         if chosen is None:
             raise ReportInputError(where, [f"--trial {seed}: no trial with that seed (seeds: {', '.join(str(r.get('seed')) for r in records)})"])
         return chosen, f"--trial {seed}"
-    ok = next((r for r in records if r["success"]), None)
-    return (ok, "the first successful trial") if ok is not None else (records[0], "the first trial; none succeeded")
+    for why, good in (("the first trial as planned", lambda r: r["as_planned"]), ("the first pivoted trial; none as planned", lambda r: r["pivoted"])):
+        chosen = next((r for r in records if good(r)), None)
+        if chosen is not None:
+            return chosen, why
+    return records[0], "the first trial; none pivoted"
 
 
 def _series(run: RunData, record: dict, notes: list[str]) -> dict[str, np.ndarray] | None:
@@ -127,7 +134,7 @@ def _finger_components(theta: np.ndarray, f_x: np.ndarray, f_y: np.ndarray) -> t
 
 
 def _failure_line(ax, record: dict) -> None:
-    if not record["success"] and record.get("time_of_failure") is not None:
+    if not record["pivoted"] and record.get("time_of_failure") is not None:
         ax.axvline(record["time_of_failure"], color="#d55e00", linestyle=(0, (1, 1)), linewidth=0.9, marker="none",
                    label=f"failure: {record.get('reason')}")
 
