@@ -12,7 +12,7 @@ from .style import DOUBLE, SINGLE, figure
 HATCHES = ("", "////", "....", "xxxx", "\\\\\\\\", "++++")  # bars differ by hatch too (grayscale)
 
 
-AS_PLANNED, PIVOTED = "as planned", "pivoted, not as planned"
+AS_PLANNED, PIVOTED = "as planned", "pivoted, misses"  # pivoted, not as planned
 
 
 def outcome(trial: dict) -> str:
@@ -40,7 +40,7 @@ def replay_figure(run: RunData):
     ax.invert_yaxis()
     ax.set_xlabel("trials [count]")
     pivoted = counts.get(AS_PLANNED, 0) + counts.get(PIVOTED, 0)
-    ax.set_title(f"{run.name}: replay, {pivoted} of {sum(counts.values())} trials pivoted, {counts.get(AS_PLANNED, 0)} as planned", loc="left")
+    ax.set_title(f"{run.name}: {pivoted}/{sum(counts.values())} pivoted, {counts.get(AS_PLANNED, 0)} as planned", loc="left")
     ax.legend([bars[0]], ["trial outcome"], loc="lower right")
     return fig
 

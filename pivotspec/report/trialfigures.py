@@ -68,7 +68,7 @@ def choose_trial(trials: dict, seed: int | None, where: str) -> tuple[dict, str]
         if chosen is None:
             raise ReportInputError(where, [f"--trial {seed}: no trial with that seed (seeds: {', '.join(str(r.get('seed')) for r in records)})"])
         return chosen, f"--trial {seed}"
-    for why, good in (("the first trial as planned", lambda r: r["as_planned"]), ("the first pivoted trial; none as planned", lambda r: r["pivoted"])):
+    for why, good in (("the first trial as planned", lambda r: r["as_planned"]), ("the first pivoted trial", lambda r: r["pivoted"])):
         chosen = next((r for r in records if good(r)), None)
         if chosen is not None:
             return chosen, why
