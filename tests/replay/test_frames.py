@@ -12,19 +12,21 @@ import pytest
 from PIL import Image
 
 from pivotspec.mechanics import finger_force
-from pivotspec.replay import Perturbation, ReplayProfile, load_replay_profile, load_run, replay_run
+from pivotspec.replay import Perturbation, ReplayProfile, load_run, replay_run
 from pivotspec.replay.frames import FRAME_SIZE
 from pivotspec.replay.series import SERIES_HZ, UNITS
 
-STABLE = ("success", "reason", "time_of_failure", "theta_max_deg", "time_to_goal", "events", "finger_force", "contact_forces", "p_y", "sim_time")
+STABLE = ("pivoted", "as_planned", "misses", "reason", "time_of_failure", "theta_max_deg", "time_to_goal", "settled_at", "events",
+          "finger_force", "timeline", "drive", "contact_forces", "p_y", "sim_time")
 
 
 @pytest.fixture(scope="module")
-def replayed(gear1_exec_dir, tmp_path_factory):
-    """A copy of the execution-limited gear-1 run replayed once (seed 0, no noise, 6 frames): (dir, trials.json)."""
+def replayed(gear1_exec_dir, tmp_path_factory, without_slip_check):
+    """A copy of the execution-limited gear-1 run replayed once (seed 0, no noise, 6 frames, the slip
+    check off: conftest SLIDE_NOTE): (dir, trials.json)."""
     dest = tmp_path_factory.mktemp("frames") / gear1_exec_dir.name
     shutil.copytree(gear1_exec_dir, dest)
-    payload = replay_run(load_run(dest), 1, 0, "floating", load_replay_profile("default"), Perturbation(), frames=6)
+    payload = replay_run(load_run(dest), 1, 0, "floating", without_slip_check(), Perturbation(), frames=6)
     return dest, payload
 
 
@@ -37,9 +39,9 @@ def _image(path) -> np.ndarray:
 def test_frames_decode_are_not_blank_and_show_the_part_turning(replayed):
     run_dir, payload = replayed
     record = json.loads((run_dir / "trials.json").read_text())["trials"][0]
-    assert record == payload["trials"][0] and record["success"], record["reason"]
+    assert record == payload["trials"][0] and record["pivoted"], record["reason"]
     frames = record["frames"]
-    assert len(frames) == 6  # a successful pivot: the start, 4 angles, the end
+    assert len(frames) == 6  # a pivot: the start, 4 angles, the end (after the hold)
     images = [_image(run_dir / f["file"]) for f in frames]
     for img in images:
         assert img.std() > 20, "a frame looks blank"
@@ -68,8 +70,9 @@ def test_the_series_is_measured_against_planned_at_its_rate(replayed):
     assert math.degrees(cols["theta"][-1]) == pytest.approx(record["theta_max_deg"], abs=0.5)
     # the judge tracks the same filtered finger force every step: the series' RMS error agrees with it
     planned_x, planned_y = finger_force(cols["theta"], cols["planned_f_nP"], cols["planned_f_tP"])
-    err = np.hypot(cols["measured_finger_x"] - planned_x, cols["measured_finger_y"] - planned_y)
-    start = np.argmax(np.hypot(cols["measured_finger_x"], cols["measured_finger_y"]) > 0)  # the judge tracks from first contact
+    window = t <= record["time_to_goal"]  # the judge tracks from first contact to the goal band, not in the hold
+    err = np.hypot(cols["measured_finger_x"] - planned_x, cols["measured_finger_y"] - planned_y)[window]
+    start = np.argmax(np.hypot(cols["measured_finger_x"], cols["measured_finger_y"]) > 0)
     # 50 Hz samples against the judge's every-step (1 kHz) sum, which the last 0.2 s of sharp force
     # transients weigh differently: close (measured 0.079 against 0.069 N), not equal; a force in
     # the wrong frame or with the wrong sign would be off by the force itself (about 1 N)

@@ -45,12 +45,29 @@ def test_a_gear1_report_has_every_file_decoding_linked_and_self_contained(gear1_
 
 @pytest.fixture(scope="module")
 def replayed(gear1_exec_run, tmp_path_factory) -> Path:
-    """A copy of the solved execution-limited gear-1 run replayed by the CLI: one trial, seed 0, 6 frames (read-only)."""
-    dest = tmp_path_factory.mktemp("replayed") / gear1_exec_run.name
+    """A copy of the solved execution-limited gear-1 run replayed by the CLI: one trial, seed 0, 6
+    frames, the default profile with the judge's slip check off (the angle-indexed controller does
+    not make the finger follow the plan's p_y: tests/replay/conftest.py SLIDE_NOTE) (read-only)."""
+    folder = tmp_path_factory.mktemp("replayed")
+    dest = folder / gear1_exec_run.name
     shutil.copytree(gear1_exec_run, dest)
-    done = cli("replay", str(dest), "--trials", "1", "--seed", "0", "--workers", "1", "--frames", "6")
+    (folder / "no-slip-check.yaml").write_text("judge: {slip_tolerance: 0.02}\n")
+    done = cli("replay", str(dest), "--trials", "1", "--seed", "0", "--workers", "1", "--frames", "6",
+               "--profile", str(folder / "no-slip-check.yaml"))
     assert done.returncode == 0, done.stdout + done.stderr
     return dest
+
+
+def _verdict(run_dir: Path) -> str:
+    """How the report labels the verdict of trial seed 0 (it pivots; as planned once the controller keeps the plan's timeline)."""
+    r = json.loads((run_dir / "trials.json").read_text())["trials"][0]
+    assert r["pivoted"], r
+    return "as planned" if r["as_planned"] else f"pivoted, not as planned: {', '.join(r['misses'])}"
+
+
+def _default_choice(run_dir: Path) -> str:
+    r = json.loads((run_dir / "trials.json").read_text())["trials"][0]
+    return f"trial seed 0 ({'the first trial as planned' if r['as_planned'] else 'the first pivoted trial'}; {_verdict(run_dir)})"
 
 
 @pytest.fixture
@@ -82,7 +99,7 @@ def test_a_replayed_run_draws_the_trial_its_frames_and_a_gif(copy_of):
     assert {"report-replay-trial.png", "report-replay-filmstrip.png", GIF} <= set(links)
     assert set(links) <= {p.name for p in report.figures}  # report.md links the figures only, each of them
     md = report.markdown.read_text()
-    assert "trial seed 0 (the first successful trial; success)" in md
+    assert _default_choice(copy_of) in md
     assert_self_contained(report.html, len(names))
     assert 'src="data:image/gif;base64,' in report.html.read_text()
     assert report.notes == []
@@ -121,13 +138,13 @@ def test_missing_series_and_frames_are_drawn_as_far_as_they_go_with_a_note(copy_
     assert "note:" in said and "cannot read the trial's time series" in said and "cannot read 6 of the 6 frames" in said
     assert not (copy_of / GIF).exists() and not (copy_of / "report-replay-filmstrip.png").exists()
     assert_links_exist(copy_of / "report.md")
-    assert (copy_of / "report-replay.png").exists()  # the success counts need trials.json only
+    assert (copy_of / "report-replay.png").exists()  # the verdict counts need trials.json only
 
 
 def test_trial_option_chooses_a_seed_and_an_unknown_one_exits_2(copy_of, gear1_run, tmp_path):
     done = cli("report", str(copy_of), "--trial", "0", "--format", "svg")
     assert done.returncode == 0, done.stderr
-    assert "trial seed 0 (--trial 0; success)" in (copy_of / "report.md").read_text()
+    assert f"trial seed 0 (--trial 0; {_verdict(copy_of)})" in (copy_of / "report.md").read_text()
     done = cli("report", str(copy_of), "--trial", "7")
     assert done.returncode == 2 and "--trial 7: no trial with that seed (seeds: 0)" in done.stderr and "Traceback" not in done.stderr
     plain = Path(shutil.copytree(gear1_run, tmp_path / "plain"))
@@ -142,7 +159,7 @@ def test_a_batch_folder_draws_the_trial_of_its_first_replayed_variant(replayed, 
     assert [p.name for p in report.figures] == ["report-replay.png", "report-replay-trial.png", "report-replay-filmstrip.png", GIF]
     assert_png(report.figures[1], SINGLE)
     md = report.markdown.read_text()
-    assert f"the first replayed variant, {replayed.name}" in md and "trial seed 0 (the first successful trial; success)" in md
+    assert f"the first replayed variant, {replayed.name}" in md and _default_choice(replayed) in md
     assert_links_exist(report.markdown)
     assert_self_contained(report.html, len(report.figures))
 

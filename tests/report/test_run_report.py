@@ -108,6 +108,11 @@ def test_the_report_and_the_cli_help_import_what_they_should():
     (lambda d: (d / "plan.json").write_text((d / "plan.json").read_text()[:5000]), "not valid JSON"),
     (lambda d: (d / "certificate.json").write_text("{\"verdict\": 3}"), "certificate.json"),
     (lambda d: (d / "trials.json").write_text("[1, 2]"), "trials.json"),
+    # a replay of before the two verdicts: refused by its format, not read as if it had them
+    (lambda d: (d / "trials.json").write_text(json.dumps(trials(1, {}) | {"format": "pivotspec-trials/1"})),
+     "trials.json: format 'pivotspec-trials/1': expected 'pivotspec-trials/2'"),
+    (lambda d: (d / "trials.json").write_text(json.dumps({"format": "pivotspec-trials/2", "trials": [{"seed": 0, "success": True}]})),
+     '"pivoted": true|false'),
     (lambda d: (d / "plan.json").write_text((d / "plan.json").read_text().replace('"theta": [', '"theta": [0.1, ', 1)), "knots.theta has"),
 ])  # fmt: skip
 def test_a_run_directory_with_missing_or_broken_pieces_exits_2_with_a_clear_message(copy_of, damage, message):
@@ -126,16 +131,20 @@ def test_bad_format_and_missing_folder_exit_2(copy_of, tmp_path):
         assert done.returncode == 2 and message in done.stderr and "Traceback" not in done.stderr
 
 
-def trials(successes: int, failures: dict[str, int]) -> dict:
-    """trials.json as `pivotspec replay` writes it (the fields the report reads)."""
-    rows = [{"seed": i, "success": True, "reason": "", "time_of_failure": None, "true_params": {"mass": 0.085}} for i in range(successes)]
+def trials(pivoted: int, failures: dict[str, int], as_planned: int = 0) -> dict:
+    """trials.json as `pivotspec replay` writes it (the fields the report reads): `pivoted` trials,
+    the first `as_planned` of them as planned, the others missing the timeline."""
+    rows = [{"seed": i, "pivoted": True, "as_planned": i < as_planned, "misses": [] if i < as_planned else ["timeline"], "reason": None,
+             "time_of_failure": None, "true_params": {"mass": 0.085}} for i in range(pivoted)]
     for reason, n in failures.items():
-        rows += [{"seed": 100 + len(rows), "success": False, "reason": reason, "time_of_failure": 1.0, "true_params": {"mass": 0.085}}] * n
-    return {"trials": rows, "summary": {"trials": len(rows), "successes": successes}}
+        rows += [{"seed": 100 + len(rows), "pivoted": False, "as_planned": False, "misses": [], "reason": reason, "time_of_failure": 1.0,
+                  "true_params": {"mass": 0.085}}] * n
+    return {"format": "pivotspec-trials/2", "trials": rows,
+            "summary": {"trials": len(rows), "pivoted": pivoted, "as_planned": min(as_planned, pivoted)}}
 
 
-def test_a_replayed_run_draws_its_success_counts(copy_of):
-    (copy_of / "trials.json").write_text(json.dumps(trials(7, {"dropped": 2, "timeout": 1})))
+def test_a_replayed_run_draws_its_verdict_counts(copy_of):
+    (copy_of / "trials.json").write_text(json.dumps(trials(7, {"dropped": 2, "timeout": 1}, as_planned=4)))
     report = write_report(copy_of, "png")
     assert (copy_of / "report-replay.png") in report.figures
     assert_png(copy_of / "report-replay.png", 3.5)
@@ -197,7 +206,7 @@ def test_a_batch_summary_json_gives_the_swept_columns_and_rows(batch_dir, tmp_pa
     rows.append({"name": "lost", "source": "s.yaml", "object.mass": 0.2, "robustness.uncertainty": "none", "status": "timeout",
                  "verdict": None, "reason": "worker timed out", "run": "lost-0000000000"})
     (folder / "summary.json").write_text(json.dumps({"format": "pivotspec-batch-summary/1", "columns": cols, "rows": rows}))
-    (folder / runs[0] / "trials.json").write_text(json.dumps(trials(3, {"dropped": 1})))
+    (folder / runs[0] / "trials.json").write_text(json.dumps(trials(3, {"dropped": 1}, as_planned=2)))
     report = write_report(folder, "png")
     assert [p.name for p in report.figures] == ["report-sweep-object.mass.png", "report-replay.png"]
     assert_png(report.figures[0], DOUBLE)
