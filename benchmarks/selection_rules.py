@@ -8,7 +8,7 @@ uses gear 1 and peg 1, so the rule is not chosen on the plans the study then jud
   |omega_k+1 - omega_k| / dt [rad/s^2], and the (13a) cost;
 - the finger's worst margin 1 - |f_tP| / (mu_P f_nP) (docs/execution.md E6);
 - the replay at the planned mass, floating finger and iiwa, default replay profile, seeded trials
-  with the study's noise (friction 0.1 relative, finger force 0.05 N): successes out of --trials (`pivotspec compile-solve` then `pivotspec replay`, as a user runs them).
+  with the study's noise (friction 0.1 relative, finger force 0.05 N): trials pivoted out of --trials (`pivotspec compile-solve` then `pivotspec replay`, as a user runs them).
 What it compares against: the `none` row of each spec (the plan before the selection rule).
 
     .venv/bin/python benchmarks/selection_rules.py [--trials 4] [--write]
@@ -60,7 +60,7 @@ def smoothness(plan: Plan, dt: float) -> tuple[float, float, float]:
 
 
 def replayed(stem: str, rule: str, trials: int, finger: str, out: Path) -> str:
-    """`pivotspec compile-solve` of the rule's spec file, then `pivotspec replay`: successes / trials."""
+    """`pivotspec compile-solve` of the rule's spec file, then `pivotspec replay`: pivoted / trials."""
     spec = variant(stem, rule)
     path = out / f"{stem}-{rule}.yaml"
     data = spec.model_dump(mode="json")
@@ -71,7 +71,7 @@ def replayed(stem: str, rule: str, trials: int, finger: str, out: Path) -> str:
     subprocess.run([*PIVOTSPEC, "replay", str(run), "--trials", str(trials), "--finger", finger, "--frames", "0", "--force",
                     "--mu-noise", "0.1", "--force-noise", "0.05N"], check=True, capture_output=True)  # fmt: skip
     summary = json.loads((run / "trials.json").read_text())["summary"]
-    return f"{summary['successes']}/{trials}"
+    return f"{summary['pivoted']}/{trials}"
 
 
 def row(stem: str, rule: str, trials: int, out: Path) -> str:
