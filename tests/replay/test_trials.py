@@ -177,3 +177,10 @@ def test_the_summary_counts_both_verdicts_the_reasons_and_the_misses():
     assert s["finger_force_rms_relative_median"] == pytest.approx(0.1) and s["finger_force_within_tolerance"] == 3
     assert s["sim_seconds_per_wall_second_per_core"] == 2.0 and (s["wall_time"], s["workers"]) == (5.0, 2)
     assert not {"successes", "success_rate"} & set(s)
+
+
+def test_the_report_reads_the_format_the_replay_writes():
+    from pivotspec.replay.trials import TRIALS_FORMAT
+    from pivotspec.report.source import TRIALS_FORMAT as READ
+
+    assert READ == TRIALS_FORMAT == "pivotspec-trials/2"
