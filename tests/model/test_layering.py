@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import subprocess
@@ -74,10 +75,28 @@ def test_pyomo_still_gets_scipy_stats_when_it_asks_after_the_check():
     assert done.returncode == 0, done.stderr[-2000:]
 
 
+#: prints where the default study's sweeps are and, as JSON, every target with the run keys of its specs
+DEFAULT_STUDY = (
+    "import json\n"
+    "from pivotspec.rundir import run_key\n"
+    "from pivotspec.study import FULL, SWEEP_DIR, default_targets\n"
+    "print(SWEEP_DIR)\n"
+    "print(json.dumps([[t.name, t.true_mass, [run_key(s, s.solver) for s in t.specs]] for t in default_targets(FULL)]))\n"
+)
+
+
+def _run(args: list[str]) -> str:
+    """stdout of this venv's python running ARGS in the repository."""
+    done = subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return done.stdout
+
+
 def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path):
     """Build the wheel, install it (no deps: they come from this venv) into a scratch venv whose
     path sees this venv's packages but not its editable pivotspec, and solve a shipped spec from
-    a folder that is not the repository: the solver profiles must ship inside the package."""
+    a folder that is not the repository: the solver profiles must ship inside the package, and so
+    must the study's default sweeps, expanding to the same specs as the repository's."""
     wheels = tmp_path / "wheels"
     build = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(wheels), str(ROOT)],
                            capture_output=True, text=True, timeout=600)  # fmt: skip
@@ -101,6 +120,12 @@ def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path)
     assert where.returncode == 0, where.stderr[-2000:]
     package_file, profile_dir = where.stdout.split()
     assert str(site) in package_file and Path(profile_dir, "pivoting.yaml").is_file()
+    # the study's default sweeps and the bases they extend ship too, and expand to the repository's specs
+    study = subprocess.run([str(python), "-c", DEFAULT_STUDY], capture_output=True, text=True, cwd=elsewhere, env=env, timeout=120)
+    assert study.returncode == 0, study.stderr[-2000:]
+    sweep_dir, installed = study.stdout.split("\n", 1)
+    assert str(site) in sweep_dir
+    assert json.loads(installed) == json.loads(_run(["-c", DEFAULT_STUDY]).split("\n", 1)[1])
     run = subprocess.run([str(python), "-m", "pivotspec", "compile-solve", str(ROOT / "specs/peg2-bilevel-mass.yaml"), "--out", "runs"],
                          capture_output=True, text=True, cwd=elsewhere, env=env, timeout=600)  # fmt: skip
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
