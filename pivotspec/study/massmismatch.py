@@ -75,10 +75,10 @@ class StudyConfig:
 
 
 def rounded(x: float | None, digits: int = DIGITS) -> float | None:
-    """`x` to `digits` significant digits (None and non-finite values stay None)."""
+    """`x` to `digits` significant digits (None and non-finite values stay None; -0 is 0)."""
     if x is None or not math.isfinite(x):
         return None
-    return float(f"{x:.{digits}g}")
+    return float(f"{x:.{digits}g}") + 0.0
 
 
 def _solve(spec: Spec, out: Path) -> str:
