@@ -62,16 +62,16 @@ def _print(record: dict, speed: dict | None) -> None:
 def mass_mismatch_command(
     specs: Annotated[list[Path] | None, typer.Argument(help="spec files (sweeps expanded), one target each; default: gear 1 and peg 1, paper and exec sweeps (package data)", show_default=False)] = None,
     out_dir: Annotated[Path, typer.Option("--out", help="folder of the run directories and mass-mismatch.json")] = Path("runs"),
-    true_mass: Annotated[str | None, typer.Option("--true-mass", help="the simulated part's mass, for given spec files [default: 140g]", show_default=False)] = None,
+    true_mass: Annotated[str | None, typer.Option("--true-mass", help="the simulated part's mass, for given spec files (default: 140g)", show_default=False)] = None,
     quick: Annotated[bool, typer.Option("--quick", help="a smoke run: every plan, floating finger, default profile, 2 trials, no friction sweep")] = False,
-    trials: Annotated[int | None, typer.Option("--trials", "-n", min=1, help="trials per mass cell: gear 1's (Table IV), or every given file's [default: 20]", show_default=False)] = None,
-    peg_trials: Annotated[int | None, typer.Option("--peg-trials", min=1, help="trials per mass cell of peg 1 [default: 10]", show_default=False)] = None,
-    friction_trials: Annotated[int | None, typer.Option("--friction-trials", min=1, help="trials per friction-sweep cell [default: 10]", show_default=False)] = None,
+    trials: Annotated[int | None, typer.Option("--trials", "-n", min=1, help="trials per mass cell: gear 1's (Table IV), or every given file's (default: 20)", show_default=False)] = None,
+    peg_trials: Annotated[int | None, typer.Option("--peg-trials", min=1, help="trials per mass cell of peg 1 (default: 10)", show_default=False)] = None,
+    friction_trials: Annotated[int | None, typer.Option("--friction-trials", min=1, help="trials per friction-sweep cell (default: 10)", show_default=False)] = None,
     seed: Annotated[int, typer.Option("--seed", min=0, help="trial i uses seed S + i")] = 0,
-    fingers: Annotated[str | None, typer.Option("--fingers", help="comma-separated: floating, iiwa [default: floating,iiwa]", show_default=False)] = None,
-    profiles: Annotated[str | None, typer.Option("--profiles", help="comma-separated replay profiles (stiffness levels) [default: default,stiff]", show_default=False)] = None,
+    fingers: Annotated[str | None, typer.Option("--fingers", help="comma-separated: floating, iiwa (default: floating,iiwa)", show_default=False)] = None,
+    profiles: Annotated[str | None, typer.Option("--profiles", help="comma-separated replay profiles (stiffness levels) (default: default,stiff)", show_default=False)] = None,
     mu_noise: Annotated[float, typer.Option("--mu-noise", min=0, help="relative friction error (std) of the mass cells")] = 0.1,
-    friction_levels: Annotated[str | None, typer.Option("--friction-levels", help="friction errors of the sweep on the plans for the true mass ('' for none) [default: 0,0.1,0.2,0.3]", show_default=False)] = None,
+    friction_levels: Annotated[str | None, typer.Option("--friction-levels", help="friction errors of the sweep on the plans for the true mass ('' for none) (default: 0,0.1,0.2,0.3)", show_default=False)] = None,
     force_noise: Annotated[str, typer.Option("--force-noise", help="finger-force noise per axis (std)")] = "0.05N",
     workers: Annotated[int | None, typer.Option("--workers", "-j", min=1, help="processes (default: CPU count)")] = None,
 ) -> None:
@@ -81,8 +81,7 @@ def mass_mismatch_command(
 
     from pivotspec.replay import FINGERS, load_replay_profile
     from pivotspec.spec import SpecError
-    from pivotspec.study import FULL, QUICK, StudyConfig, default_targets, run_study
-    from pivotspec.study.defaults import Scope
+    from pivotspec.study import FULL, QUICK, Scope, StudyConfig, default_targets, run_study
 
     from .replay import parse_quantity
 

@@ -30,3 +30,17 @@ def test_the_friction_sweep_replays_only_the_plans_for_the_true_mass():
     cells = cell_plan(plans, [gear] * 3, cfg)
     assert cells == [(0, "floating", "default", 0.1, 2), (1, "floating", "default", 0.1, 2), (1, "floating", "default", 0.0, 3),
                      (1, "floating", "default", 0.2, 3), (1, "floating", "default", 0.3, 3)]
+
+
+def test_the_help_states_the_full_study_s_defaults():
+    import typer
+
+    from pivotspec.cli import app
+
+    command = typer.main.get_command(app).commands["study"].commands["mass-mismatch"]
+    helps = {p.name: p.help for p in command.params}
+    expected = {"trials": FULL.trials, "peg_trials": FULL.peg_trials, "friction_trials": FULL.friction_trials,
+                "fingers": ",".join(FULL.fingers), "profiles": ",".join(FULL.profiles),
+                "friction_levels": ",".join(f"{mu:g}" for mu in FULL.friction_levels)}
+    for name, value in expected.items():
+        assert helps[name].endswith(f"(default: {value})"), (name, helps[name])
