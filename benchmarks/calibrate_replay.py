@@ -7,13 +7,15 @@ Calibration plans: gear 2 and peg 2 (the study replays gear 1 and peg 1), benchm
 paper-faithful (specs/) and execution-limited (specs/exec/), each replayed at its own planned mass
 with no friction error and no force noise, with both fingers. Candidates: every combination of
 the impedance stiffness (floating finger, and the arm along and across the planned force alike),
-the drive's lead in knots (`schedule.lead_knots`) and the feed-forward's cone fraction.
+the drive's lead in knots (`schedule.lead_knots`), the feed-forward's cone fraction and the
+fingertip's radius (the plans model a point finger; a sphere that cannot roll moves its contact
+point r dtheta along the face while it sticks: 6.3 mm over a pivot for 4 mm).
 
 Criterion, per finger for its stiffness and over both fingers for the shared schedule constants,
 lexicographic: (1) most calibration trials `as_planned` (pivoted, settled, the finger force within
 the judge's tolerance, the plan's timeline kept), (2) most `pivoted`, (3) the smallest drive (the
 median over the trials of the controller's own RMS contribution beyond the plan's feed-forward),
-(4) the smaller stiffness, lead and cone fraction. The default profile gets the choice; `stiff`
+(4) the smaller stiffness, lead, cone fraction and radius. The default profile gets the choice; `stiff`
 twice its stiffness and `soft` half, everything else equal. The study's table must not feed back
 into these constants: change the candidates or the criterion here, and rerun.
 """
@@ -22,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import json
 import statistics
 import sys
 from pathlib import Path
@@ -32,26 +35,27 @@ sys.path.insert(0, str(ROOT))
 from pivotspec.replay import Perturbation, ReplayProfile, load_replay_profile, load_run, run_specs, trial_specs  # noqa: E402
 from pivotspec.replay.profiles import PROFILES  # noqa: E402
 from pivotspec.spec import load_spec  # noqa: E402
-from pivotspec.study import plan_all  # noqa: E402
+from pivotspec.study.massmismatch import plan_all  # noqa: E402
 
 PLANS = [f"{family}{obj}-{form}.yaml" for family in ("", "exec/") for obj in ("gear2", "peg2")
          for form in ("benchmark", "bilevel-mass")]
 FINGERS = ("floating", "iiwa")
 STIFFNESS = (15.0, 30.0, 60.0)  # N/m
-LEAD_KNOTS = (0.5, 1.0, 2.0)
+LEAD_KNOTS = (0.5, 1.0, 2.0, 4.0)
 CONE_FRACTION = (0.7, 1.0)
+RADIUS = (0.001, 0.004)  # m
+SHARED = (LEAD_KNOTS, CONE_FRACTION, RADIUS)  # one value for both fingers
 LEVELS = {"soft": 0.5, "default": 1.0, "stiff": 2.0}  # stiffness factor of each shipped profile
 STIFF_ARM_DAMPING = 15.0  # N s/m: the arm's damping at the stiff level (replay-notes: 10 rang at 60 N/m)
 
 
-def profile_for(stiffness: float, lead: float, cone: float, arm_damping: float | None = None) -> ReplayProfile:
+def profile_for(stiffness: float, lead: float, cone: float, radius: float) -> ReplayProfile:
     """The reference profile with the candidate's constants."""
     data = load_replay_profile("default").model_dump()
     data["schedule"].update(lead_knots=lead, cone_fraction=cone)
+    data["fingertip_radius"] = radius
     data["floating"]["stiffness"] = stiffness
     data["iiwa"].update(stiffness_along=stiffness, stiffness_across=stiffness)
-    if arm_damping is not None:
-        data["iiwa"]["damping"] = arm_damping
     return ReplayProfile.model_validate(data | {"name": "candidate"})
 
 
@@ -62,13 +66,13 @@ def score(results: list[dict]) -> tuple:
 
 
 def run_candidates(runs, workers: int) -> dict[tuple, list[dict]]:
-    """Every (finger, stiffness, lead, cone) candidate's trials on every calibration plan."""
+    """Every (finger, stiffness, lead, cone, radius) candidate's trials on every calibration plan."""
     batch, owners = [], []
-    for finger, k, lead, cone in itertools.product(FINGERS, STIFFNESS, LEAD_KNOTS, CONE_FRACTION):
-        prof = profile_for(k, lead, cone)
+    for finger, k, *shared in itertools.product(FINGERS, STIFFNESS, *SHARED):
+        prof = profile_for(k, *shared)
         for run in runs:
             batch += trial_specs(run, 1, 0, finger, prof, Perturbation())
-            owners.append((finger, k, lead, cone))
+            owners.append((finger, k, *shared))
     results, wall = run_specs(batch, workers)
     print(f"{len(results)} calibration trials in {wall:.0f} s on {workers} processes")
     grouped: dict[tuple, list[dict]] = {}
@@ -77,37 +81,39 @@ def run_candidates(runs, workers: int) -> dict[tuple, list[dict]]:
     return grouped
 
 
-def choose(grouped: dict[tuple, list[dict]]) -> tuple[float, float, dict[str, float], dict]:
-    """(lead, cone, stiffness per finger, the per-finger scores) by the module's criterion."""
+def choose(grouped: dict[tuple, list[dict]]) -> tuple[tuple, dict[str, float], dict]:
+    """((lead, cone, radius), stiffness per finger, the per-finger scores) by the module's criterion."""
     best = None
-    for lead, cone in itertools.product(LEAD_KNOTS, CONE_FRACTION):
-        per_finger = {f: max(STIFFNESS, key=lambda k: (score(grouped[(f, k, lead, cone)]), -k)) for f in FINGERS}
-        scores = {f: score(grouped[(f, per_finger[f], lead, cone)]) for f in FINGERS}
+    for shared in itertools.product(*SHARED):
+        per_finger = {f: max(STIFFNESS, key=lambda k: (score(grouped[(f, k, *shared)]), -k)) for f in FINGERS}
+        scores = {f: score(grouped[(f, per_finger[f], *shared)]) for f in FINGERS}
         total = tuple(sum(s[i] for s in scores.values()) for i in range(3))
-        key = (total, -lead, -cone)
+        key = (total, *(-x for x in shared))
         if best is None or key > best[0]:
-            best = (key, lead, cone, per_finger, scores)
-    _, lead, cone, per_finger, scores = best
-    return lead, cone, per_finger, scores
+            best = (key, shared, per_finger, scores)
+    return best[1:]
 
 
 def print_table(grouped: dict[tuple, list[dict]], n_plans: int) -> None:
-    print(f"{'finger':9} {'K N/m':>6} {'lead':>5} {'cone':>5} {'as planned':>11} {'pivoted':>8} {'drive N':>8}  failures / misses")
-    for (finger, k, lead, cone), res in sorted(grouped.items()):
+    print(f"{'finger':9} {'K N/m':>6} {'lead':>5} {'cone':>5} {'r mm':>5} {'as planned':>11} {'pivoted':>8} {'drive N':>8}  failures / misses")
+    for (finger, k, lead, cone, radius), res in sorted(grouped.items()):
         planned, pivoted, drive = score(res)
         why = ", ".join(sorted(f"{r['plan_name']}: {r['reason'] or '+'.join(r['misses'])}" for r in res
                                if not r["as_planned"]))
-        print(f"{finger:9} {k:6g} {lead:5g} {cone:5g} {planned:>5}/{n_plans:<5} {pivoted:>4}/{n_plans:<3} {-drive:8.3f}  {why}")
+        print(f"{finger:9} {k:6g} {lead:5g} {cone:5g} {1e3 * radius:5g} {planned:>5}/{n_plans:<5} {pivoted:>4}/{n_plans:<3} {-drive:8.3f}  {why}")
 
 
-def write_profiles(lead: float, cone: float, stiffness: dict[str, float], why: str) -> None:
+def write_profiles(shared: tuple, stiffness: dict[str, float], why: str) -> None:
     """The shipped profiles: the choice at three stiffness levels (the arm's damping raised when stiff)."""
+    lead, cone, radius = shared
     for name, factor in LEVELS.items():
         arm_damping = STIFF_ARM_DAMPING if factor > 1 else None
         lines = [f"# Written by benchmarks/calibrate_replay.py (docs/replay.md, \"Calibration\"): {why}",
                  f"# This level: {factor:g} x the calibrated stiffness. Edit the calibration, not this file.",
-                 f"description: {name} impedance ({factor:g} x calibrated: floating {factor * stiffness['floating']:g} N/m, "
-                 f"iiwa {factor * stiffness['iiwa']:g} N/m), drive lead {lead:g} knots",
+                 "description: " + json.dumps(f"{name} impedance ({factor:g} x calibrated: floating "
+                                              f"{factor * stiffness['floating']:g} N/m, iiwa {factor * stiffness['iiwa']:g} N/m), "
+                                              f"drive lead {lead:g} knots"),
+                 f"fingertip_radius: {radius:g}",
                  f"schedule: {{lead_knots: {lead:g}, cone_fraction: {cone:g}}}",
                  f"floating: {{stiffness: {factor * stiffness['floating']:g}}}",
                  f"iiwa: {{stiffness_along: {factor * stiffness['iiwa']:g}, stiffness_across: {factor * stiffness['iiwa']:g}"
@@ -133,14 +139,16 @@ def main() -> None:
             r["plan_name"] = run.plan.spec["name"]
     print("calibration plans (planned mass, no noise, seed 0): " + ", ".join(r.plan.spec["name"] for r in runs))
     print_table(grouped, len(runs))
-    lead, cone, stiffness, scores = choose(grouped)
-    why = (f"lead {lead:g} knots, cone fraction {cone:g}, stiffness floating {stiffness['floating']:g} N/m, "
+    shared, stiffness, scores = choose(grouped)
+    lead, cone, radius = shared
+    why = (f"lead {lead:g} knots, cone fraction {cone:g}, fingertip radius {1e3 * radius:g} mm, "
+           f"stiffness floating {stiffness['floating']:g} N/m, "
            f"iiwa {stiffness['iiwa']:g} N/m; as planned / pivoted of {len(runs)}: "
            + ", ".join(f"{f} {s[0]}/{s[1]} (drive {-s[2]:.3f} N)" for f, s in scores.items()))
     print("criterion: most as planned, then most pivoted, then the smallest median drive, then the smaller constants")
     print(f"chosen: {why}")
     if not args.dry_run:
-        write_profiles(lead, cone, stiffness, why)
+        write_profiles(shared, stiffness, why)
 
 
 if __name__ == "__main__":

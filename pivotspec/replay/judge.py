@@ -172,9 +172,16 @@ class ReplayJudge:
             self._event("stalled", t, th, f"less than {cfg.stall_deg} deg gained from {math.degrees(self.progress):.1f} deg "
                                           f"by t={self.stall_deadline:.3f} s")
 
-    def p_y_reference(self, planned: PlanPoint) -> float:
-        """The controller's p_y [m]: the plan's, kept `edge_margin` inside the far face's edges."""
-        return min(max(planned.p_y, self.margin), self.geom.w_F - self.margin)
+    def p_y_reference(self, planned: PlanPoint) -> tuple[float, float]:
+        """The controller's p_y [m] at the measured angle: the plan's (a span where the plan slides
+        the finger at that angle), kept `edge_margin` inside the far face's edges."""
+        lo, hi = (min(max(y, self.margin), self.geom.w_F - self.margin) for y in planned.p_y_span)
+        return lo, hi
+
+    def p_y_error(self, p_y: float, planned: PlanPoint) -> float:
+        """Signed distance [m] of the measured p_y from the reference span (0 inside it)."""
+        lo, hi = self.p_y_reference(planned)
+        return p_y - hi if p_y > hi else p_y - lo if p_y < lo else 0.0
 
     def _finger_on_face(self, t: float, part: PartState, finger: ContactSum, planned: PlanPoint) -> float | None:
         """Checks the finger contact on the far face and its slip; its p_y [m] (None: no contact)."""
@@ -189,10 +196,13 @@ class ReplayJudge:
         off = abs(x_b - g.L) > 0.001 or not (g.y_F - edge <= y_b <= g.y_F + g.w_F + edge)
         if self._sustained("off_face", off, t):
             self._event("finger_off_face", t, part.theta, f"contact at body ({x_b * 1e3:.1f}, {y_b * 1e3:.1f}) mm")
-        p_y, ref = y_b - g.y_F, self.p_y_reference(planned)
-        for way, bad in (("up", p_y - ref > cfg.slip_tolerance), ("down", ref - p_y > cfg.slip_tolerance)):
+        p_y = y_b - g.y_F
+        err = self.p_y_error(p_y, planned)
+        for way, bad in (("up", err > cfg.slip_tolerance), ("down", -err > cfg.slip_tolerance)):
             if self._sustained(f"slip_{way}", bad, t):
-                self._event("finger_slipped", t, part.theta, f"{way}: p_y {p_y * 1e3:.1f} mm, reference {ref * 1e3:.1f} mm "
+                lo, hi = self.p_y_reference(planned)
+                span = f"{lo * 1e3:.1f} mm" if hi - lo < 5e-5 else f"{lo * 1e3:.1f}-{hi * 1e3:.1f} mm"
+                self._event("finger_slipped", t, part.theta, f"{way}: p_y {p_y * 1e3:.1f} mm, reference {span} "
                                                              f"(plan {planned.p_y * 1e3:.1f} mm)")
         return p_y
 
@@ -216,7 +226,7 @@ class ReplayJudge:
         tr.add("floor", float(self.filtered["floor"][1] - planned.f_nB))
         tr.add("drive", float(np.linalg.norm(drive)))
         if p_y is not None:
-            tr.add("p_y", p_y - self.p_y_reference(planned))
+            tr.add("p_y", self.p_y_error(p_y, planned))
         t_lo, t_hi = self.schedule.time_window(th)
         self.lag, self.lead = max(self.lag, t - t_hi), max(self.lead, t_lo - t)
 

@@ -7,7 +7,8 @@ slides the finger before turning asks for the slid position as soon as the part 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -32,6 +33,7 @@ class PlanPoint:
     f_nB: float
     f_P: tuple[float, float]  # finger force on the part, world (x, y) [N]
     P: tuple[float, float]  # contact point, world [m]
+    p_y_span: tuple[float, float]  # (lowest, highest) p_y [m] the plan has at this angle: a slide's span on a plateau
 
 
 class PlanSchedule:
@@ -80,15 +82,25 @@ class PlanSchedule:
         f_x, f_y = mechanics.finger_force(theta, v["f_nP"], v["f_tP"])
         g = self.prob.geom
         P = mechanics.body_to_world(g, theta, g.L, g.y_F + v["p_y"])
-        return PlanPoint(s=s, theta=theta, f_P=(float(f_x), float(f_y)), P=(float(P[0]), float(P[1])), **v)
+        return PlanPoint(s=s, theta=theta, f_P=(float(f_x), float(f_y)), P=(float(P[0]), float(P[1])),
+                         p_y_span=(v["p_y"], v["p_y"]), **v)
 
     def at(self, theta: float) -> PlanPoint:
-        """The plan at a measured angle theta [rad]."""
-        return self.at_knot(self.knot_at(theta))
+        """The plan at a measured angle theta [rad], with the span of p_y it has at that angle."""
+        return replace(self.at_knot(self.knot_at(theta)), p_y_span=self.p_y_range(theta))
 
     def knot_at_time(self, t: float) -> float:
         """Fractional knot index of the plan's own timeline at clock time t [s] (clipped to 0..N)."""
         return float(np.interp(t, self.times, self._index))
+
+    def p_y_range(self, theta: float) -> tuple[float, float]:
+        """(lowest, highest) p_y [m] the plan has at angle theta [rad]: one value on a turning
+        interval, the span of a slide where the plan holds theta (a plateau of knots)."""
+        first = float(np.interp(theta, self._x, self._index))  # a plateau's first knot
+        last = self.knot_at(theta)
+        inner = np.arange(math.ceil(first), math.floor(last) + 1)
+        values = [self.at_knot(first).p_y, self.at_knot(last).p_y] + [float(self._table[i][1 + COLUMNS.index("p_y")]) for i in inner]
+        return min(values), max(values)
 
     def time_window(self, theta: float) -> tuple[float, float]:
         """(earliest, latest) time [s] at which the plan is at angle theta [rad]: equal on a turning

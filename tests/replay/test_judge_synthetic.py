@@ -246,10 +246,10 @@ EDGES = [
     ("slip down inside", during(0.5, 1.0, p_y=lambda s: s.p_y - TOL + 1e-4), None),
     ("slip down outside", during(0.5, 1.0, p_y=lambda s: s.p_y - TOL - 1e-4), "finger_slipped"),
     # the edge margin: a plan at the face's edge is followed EDGE inside it, and slip is measured from there
-    ("edge low inside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.0), p_y=EDGE + TOL - 1e-4), None),
-    ("edge low outside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.0), p_y=EDGE + TOL + 1e-4), "finger_slipped"),
-    ("edge high inside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.02), p_y=0.02 - EDGE - TOL + 1e-4), None),
-    ("edge high outside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.02), p_y=0.02 - EDGE - TOL - 1e-4), "finger_slipped"),
+    ("edge low inside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.0, p_y_span=(0.0, 0.0)), p_y=EDGE + TOL - 1e-4), None),
+    ("edge low outside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.0, p_y_span=(0.0, 0.0)), p_y=EDGE + TOL + 1e-4), "finger_slipped"),
+    ("edge high inside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.02, p_y_span=(0.02, 0.02)), p_y=0.02 - EDGE - TOL + 1e-4), None),
+    ("edge high outside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.02, p_y_span=(0.02, 0.02)), p_y=0.02 - EDGE - TOL - 1e-4), "finger_slipped"),
     # the finger off the face: 1 mm off its plane, 0.5 mm past its edges
     ("off face x inside", during(*WINDOW, x_off=0.0009), None),
     ("off face x outside", during(*WINDOW, x_off=-0.0011), "finger_off_face"),
@@ -373,6 +373,6 @@ def test_the_drive_is_measured_from_first_contact_to_the_goal_band(sched, clean)
 
 def test_the_edge_margin_is_at_most_half_the_face(sched):
     """edge_margin beyond w_F / 2: the reference is the face's middle (10 mm), whatever the plan's p_y."""
-    at_edge = dict(planned=lambda s: replace(s.planned, p_y=0.0))
+    at_edge = dict(planned=lambda s: replace(s.planned, p_y=0.0, p_y_span=(0.0, 0.0)))
     _expect(run(sched, during(0.5, 1.0, **at_edge, p_y=0.01 + TOL - 1e-4), edge=0.05), None)
     _expect(run(sched, during(0.5, 1.0, **at_edge, p_y=0.01 + TOL + 1e-4), edge=0.05), "finger_slipped")
