@@ -1,10 +1,10 @@
 """Regenerate the figures of the README (`make figures`): solve the shipped gear-1 mass-robust spec
-(specs/gear1-bilevel-mass.yaml) and its execution-limited twin (specs/exec/gear1-bilevel-mass.yaml)
-into a scratch folder, draw the first's report (margin figure, filmstrip), replay the second once in
-PyBullet (`pivotspec replay RUN --trials 1 --seed 0`: floating finger, default profile, the planned
-part, 6 frames: the canonical paper-faithful plan stalls at 0.4 deg with this controller,
-docs/replay.md) and draw its replay, and copy the figures into docs/figures/. Prints what it wrote
-and how long it took.
+(specs/gear1-bilevel-mass.yaml) and the execution-limited gear-2 calibration plan
+(specs/exec/gear2-bilevel-mass.yaml) into a scratch folder, draw the first's report (margin figure,
+filmstrip), replay the second once in PyBullet (`pivotspec replay RUN --trials 1 --seed 0`: floating
+finger, default profile, the planned part, 6 frames: the calibrated controller does not pivot the
+gear-1 plans at their planned mass, docs/replay.md) and draw its replay, and copy the figures into
+docs/figures/. Prints what it wrote and how long it took.
 
     python docs/make_figures.py
 """
@@ -25,10 +25,10 @@ from pivotspec.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "specs/gear1-bilevel-mass.yaml"
-REPLAYED = ROOT / "specs/exec/gear1-bilevel-mass.yaml"
+REPLAYED = ROOT / "specs/exec/gear2-bilevel-mass.yaml"
 OUT = ROOT / "docs/figures"
 SHOWN = {"report-margins.png": "gear1-bilevel-mass-margins.png", "report-filmstrip.png": "gear1-bilevel-mass-filmstrip.png"}
-SHOWN_REPLAY = {"report-replay-filmstrip.png": "exec-gear1-bilevel-mass-replay-filmstrip.png", "report-replay.gif": "exec-gear1-bilevel-mass-replay.gif"}
+SHOWN_REPLAY = {"report-replay-filmstrip.png": "exec-gear2-bilevel-mass-replay-filmstrip.png", "report-replay.gif": "exec-gear2-bilevel-mass-replay.gif"}
 
 
 def main() -> None:

@@ -47,7 +47,7 @@ class Scope:
     friction_levels: tuple[float, ...]
 
 
-FULL = Scope(trials=20, peg_trials=10, friction_trials=10, fingers=("floating", "iiwa"),
+FULL = Scope(trials=50, peg_trials=20, friction_trials=20, fingers=("floating", "iiwa"),
              profiles=("default", "stiff"), friction_levels=(0.0, 0.1, 0.2, 0.3))
 #: every plan, one finger and profile, two trials a cell and no friction sweep: a smoke run that
 #: fits in 5 minutes on 2 cores from nothing (docs/replay.md)

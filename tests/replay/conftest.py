@@ -1,8 +1,8 @@
-"""Fixtures of the replay tests: the gear-1 bilevel-mass plans, solved once per session (real IPOPT).
+"""Fixtures of the replay tests: plans solved once per session (real IPOPT).
 
-The tests that need the part to pivot replay the execution-limited plan (specs/exec/): the canonical
-paper-faithful plan (docs/selection.md) stalls at 0.4 deg with the floating finger at 30 N/m and
-slips at 60 N/m, as the arm did on it before (docs/replay.md)."""
+The tests that need the part to pivot replay a calibration plan (specs/exec/gear2-bilevel-mass.yaml,
+benchmarks/calibrate_replay.py), which both fingers pivot as planned with the shipped profile; the
+gear-1 plans are the study's, which the calibrated controller does not pivot at 140 g (docs/replay.md)."""
 
 from __future__ import annotations
 
@@ -74,30 +74,18 @@ def gear1_exec_run(gear1_exec_dir):
 
 
 @pytest.fixture(scope="session")
-def gear1_exec_effort_run(tmp_path_factory):
-    """The execution-limited gear-1 plan selected by the `effort` rule (the least (13a) cost among the
-    max-min plans, docs/selection.md): the plan the arm's calibration holds for."""
-    return load_run(_solve_once(tmp_path_factory, REPO / "specs" / "exec" / "gear1-bilevel-mass.yaml", selection="effort"))
+def calibration_dir(tmp_path_factory) -> Path:
+    """The certified run directory of specs/exec/gear2-bilevel-mass.yaml, a calibration plan of the
+    controller (benchmarks/calibrate_replay.py): both fingers pivot it as planned with the shipped
+    default profile (read-only: copy before writing)."""
+    return _solve_once(tmp_path_factory, REPO / "specs" / "exec" / "gear2-bilevel-mass.yaml")
+
+
+@pytest.fixture(scope="session")
+def calibration_run(calibration_dir):
+    return load_run(calibration_dir)
 
 
 @pytest.fixture(scope="session")
 def profile():
     return load_replay_profile("default")
-
-
-SLIDE_NOTE = """The angle-indexed controller does not make the finger follow the plan's p_y: on the
-execution-limited gear-1 plan the floating finger slides from 10 mm down to 5 mm while the plan asks
-for 14 mm, and the judge (slip both ways, issue 26) stops the replay at 0.17 s (finger_slipped,
-down). Tests of the pivot itself, of what it leaves (frames, series, recordings) and of the other
-reasons replay with the slip check off until the controller follows p_y."""
-
-
-@pytest.fixture(scope="session")
-def without_slip_check():
-    """`without_slip_check(name)`: the shipped profile `name` with the judge's slip tolerance at the
-    face's width (20 mm; p_y and its reference stay on the face, so it never fires). SLIDE_NOTE says why."""
-    def make(name: str = "default"):
-        prof = load_replay_profile(name)
-        return prof.model_copy(update={"name": f"{prof.name}-no-slip-check",
-                                       "judge": prof.judge.model_copy(update={"slip_tolerance": 0.02})})
-    return make

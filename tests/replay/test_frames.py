@@ -21,12 +21,11 @@ STABLE = ("pivoted", "as_planned", "misses", "reason", "time_of_failure", "theta
 
 
 @pytest.fixture(scope="module")
-def replayed(gear1_exec_dir, tmp_path_factory, without_slip_check):
-    """A copy of the execution-limited gear-1 run replayed once (seed 0, no noise, 6 frames, the slip
-    check off: conftest SLIDE_NOTE): (dir, trials.json)."""
-    dest = tmp_path_factory.mktemp("frames") / gear1_exec_dir.name
-    shutil.copytree(gear1_exec_dir, dest)
-    payload = replay_run(load_run(dest), 1, 0, "floating", without_slip_check(), Perturbation(), frames=6)
+def replayed(calibration_dir, tmp_path_factory, profile):
+    """A copy of the calibration run (conftest) replayed once (seed 0, no noise, 6 frames): (dir, trials.json)."""
+    dest = tmp_path_factory.mktemp("frames") / calibration_dir.name
+    shutil.copytree(calibration_dir, dest)
+    payload = replay_run(load_run(dest), 1, 0, "floating", profile, Perturbation(), frames=6)
     return dest, payload
 
 

@@ -17,10 +17,10 @@ from pivotspec.replay.record import TOPICS
 HZ = 50.0
 
 
-def test_recording_reads_back(gear1_exec_run, without_slip_check, tmp_path):
+def test_recording_reads_back(calibration_run, profile, tmp_path):
     path = tmp_path / "trial.mcap"
-    # a dropped part: a short replay with judge events (the slip check off: conftest SLIDE_NOTE)
-    r = run_trial(TrialSpec(plan_json=gear1_exec_run.plan_json, seed=0, finger="floating", profile=without_slip_check(),
+    # a dropped part: a short replay with judge events
+    r = run_trial(TrialSpec(plan_json=calibration_run.plan_json, seed=0, finger="floating", profile=profile,
                             perturbation=Perturbation(withdraw_at_deg=20.0), record=str(path), record_hz=HZ))
     with open(path, "rb") as fh:
         reader = make_reader(fh)

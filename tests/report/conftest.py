@@ -17,10 +17,10 @@ def gear1_run(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def gear1_exec_run(tmp_path_factory) -> Path:
-    """A solved, certified run directory of specs/exec/gear1-bilevel-mass.yaml, the plan the replay
-    pivots (the canonical paper-faithful plan stalls at 0.4 deg, docs/replay.md)."""
-    return solve(ROOT / "specs/exec/gear1-bilevel-mass.yaml", tmp_path_factory.mktemp("gear1-exec"))
+def calibration_run(tmp_path_factory) -> Path:
+    """A solved, certified run directory of specs/exec/gear2-bilevel-mass.yaml, a calibration plan of
+    the replay controller, which it pivots as planned (benchmarks/calibrate_replay.py, docs/replay.md)."""
+    return solve(ROOT / "specs/exec/gear2-bilevel-mass.yaml", tmp_path_factory.mktemp("gear2-exec"))
 
 
 @pytest.fixture(scope="module")

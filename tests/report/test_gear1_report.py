@@ -44,22 +44,19 @@ def test_a_gear1_report_has_every_file_decoding_linked_and_self_contained(gear1_
 
 
 @pytest.fixture(scope="module")
-def replayed(gear1_exec_run, tmp_path_factory) -> Path:
-    """A copy of the solved execution-limited gear-1 run replayed by the CLI: one trial, seed 0, 6
-    frames, the default profile with the judge's slip check off (the angle-indexed controller does
-    not make the finger follow the plan's p_y: tests/replay/conftest.py SLIDE_NOTE) (read-only)."""
+def replayed(calibration_run, tmp_path_factory) -> Path:
+    """A copy of the solved calibration run (gear 2, execution-limited) replayed by the CLI: one
+    trial, seed 0, 6 frames, the default profile (read-only)."""
     folder = tmp_path_factory.mktemp("replayed")
-    dest = folder / gear1_exec_run.name
-    shutil.copytree(gear1_exec_run, dest)
-    (folder / "no-slip-check.yaml").write_text("judge: {slip_tolerance: 0.02}\n")
-    done = cli("replay", str(dest), "--trials", "1", "--seed", "0", "--workers", "1", "--frames", "6",
-               "--profile", str(folder / "no-slip-check.yaml"))
+    dest = folder / calibration_run.name
+    shutil.copytree(calibration_run, dest)
+    done = cli("replay", str(dest), "--trials", "1", "--seed", "0", "--workers", "1", "--frames", "6")
     assert done.returncode == 0, done.stdout + done.stderr
     return dest
 
 
 def _verdict(run_dir: Path) -> str:
-    """How the report labels the verdict of trial seed 0 (it pivots; as planned once the controller keeps the plan's timeline)."""
+    """How the report labels the verdict of trial seed 0 (it pivots, as planned)."""
     r = json.loads((run_dir / "trials.json").read_text())["trials"][0]
     assert r["pivoted"], r
     return "as planned" if r["as_planned"] else f"pivoted, not as planned: {', '.join(r['misses'])}"
