@@ -32,7 +32,9 @@ def solved():
 def test_the_shipped_execution_limits_are_the_documented_ones():
     spec = load_spec(ROOT / "specs/exec/gear1-bilevel-mass.yaml")
     assert spec.task.execution.model_dump() == pytest.approx(LIMITS)
-    assert EXEC == [f"{o}-{k}" for o in ("gear1", "peg1") for k in ("benchmark", "bilevel-com", "bilevel-mass")]
+    study = [f"{o}-{k}" for o in ("gear1", "peg1") for k in ("benchmark", "bilevel-com", "bilevel-mass")]
+    calibration = [f"{o}-{k}" for o in ("gear2", "peg2") for k in ("benchmark", "bilevel-mass")]  # benchmarks/calibrate_replay.py
+    assert EXEC == sorted(study + calibration)
 
 
 @pytest.mark.parametrize("stem", EXEC)

@@ -17,7 +17,7 @@ def test_the_package_s_sweeps_are_the_repository_s():
 
 def test_gear1_and_peg1_at_four_planned_masses_both_families_and_formulations():
     gear, peg = default_targets(FULL)
-    assert (gear.name, gear.true_mass, gear.trials, peg.name, peg.true_mass, peg.trials) == ("gear1", 0.14, 20, "peg1", 0.045, 10)
+    assert (gear.name, gear.true_mass, gear.trials, peg.name, peg.true_mass, peg.trials) == ("gear1", 0.14, 50, "peg1", 0.045, 20)
     for target, masses in ((gear, (0.100, 0.110, 0.140, 0.170)), (peg, (0.032, 0.035, 0.045, 0.055))):
         got = sorted((family(s.model_dump(mode="json")), s.object.mass, s.robustness.uncertainty) for s in target.specs)
         assert got == sorted((f, m, u) for f in ("paper", "exec") for m in masses for u in ("none", "mass")), target.name
