@@ -24,15 +24,16 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import statistics
 import sys
 from pathlib import Path
 
+import yaml
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from pivotspec.replay import Perturbation, ReplayProfile, load_replay_profile, load_run, run_specs, trial_specs  # noqa: E402
+from pivotspec.replay import Perturbation, ReplayProfile, load_run, run_specs, trial_specs  # noqa: E402
 from pivotspec.replay.profiles import PROFILES  # noqa: E402
 from pivotspec.spec import load_spec  # noqa: E402
 from pivotspec.study.massmismatch import plan_all  # noqa: E402
@@ -49,13 +50,20 @@ LEVELS = {"soft": 0.5, "default": 1.0, "stiff": 2.0}  # stiffness factor of each
 STIFF_ARM_DAMPING = 15.0  # N s/m: the arm's damping at the stiff level (replay-notes: 10 rang at 60 N/m)
 
 
-def profile_for(stiffness: float, lead: float, cone: float, radius: float) -> ReplayProfile:
-    """The reference profile with the candidate's constants."""
-    data = load_replay_profile("default").model_dump()
-    data["schedule"].update(lead_knots=lead, cone_fraction=cone)
-    data["fingertip_radius"] = radius
-    data["floating"]["stiffness"] = stiffness
-    data["iiwa"].update(stiffness_along=stiffness, stiffness_across=stiffness)
+def overrides(floating: float, iiwa: float, shared: tuple, arm_damping: float | None = None) -> dict:
+    """The profile fields a candidate sets: the stiffness of each finger [N/m] and the shared
+    (lead [knots], cone fraction, fingertip radius [m]); the arm's damping [N s/m] when given."""
+    lead, cone, radius = shared
+    arm = {"stiffness_along": iiwa, "stiffness_across": iiwa} | ({"damping": arm_damping} if arm_damping else {})
+    return {"fingertip_radius": radius, "schedule": {"lead_knots": lead, "cone_fraction": cone},
+            "floating": {"stiffness": floating}, "iiwa": arm}
+
+
+def profile_for(stiffness: float, *shared) -> ReplayProfile:
+    """The reference profile (the code's defaults) with a candidate's constants, both fingers at `stiffness`."""
+    data = ReplayProfile().model_dump()
+    for field, value in overrides(stiffness, stiffness, shared).items():
+        data[field] = data[field] | value if isinstance(value, dict) else value
     return ReplayProfile.model_validate(data | {"name": "candidate"})
 
 
@@ -105,20 +113,15 @@ def print_table(grouped: dict[tuple, list[dict]], n_plans: int) -> None:
 
 def write_profiles(shared: tuple, stiffness: dict[str, float], why: str) -> None:
     """The shipped profiles: the choice at three stiffness levels (the arm's damping raised when stiff)."""
-    lead, cone, radius = shared
     for name, factor in LEVELS.items():
-        arm_damping = STIFF_ARM_DAMPING if factor > 1 else None
-        lines = [f"# Written by benchmarks/calibrate_replay.py (docs/replay.md, \"Calibration\"): {why}",
-                 f"# This level: {factor:g} x the calibrated stiffness. Edit the calibration, not this file.",
-                 "description: " + json.dumps(f"{name} impedance ({factor:g} x calibrated: floating "
-                                              f"{factor * stiffness['floating']:g} N/m, iiwa {factor * stiffness['iiwa']:g} N/m), "
-                                              f"drive lead {lead:g} knots"),
-                 f"fingertip_radius: {radius:g}",
-                 f"schedule: {{lead_knots: {lead:g}, cone_fraction: {cone:g}}}",
-                 f"floating: {{stiffness: {factor * stiffness['floating']:g}}}",
-                 f"iiwa: {{stiffness_along: {factor * stiffness['iiwa']:g}, stiffness_across: {factor * stiffness['iiwa']:g}"
-                 + (f", damping: {arm_damping:g}}}" if arm_damping else "}")]
-        (PROFILES / f"{name}.yaml").write_text("\n".join(lines) + "\n")
+        k = {f: factor * stiffness[f] for f in FINGERS}
+        fields = overrides(k["floating"], k["iiwa"], shared, STIFF_ARM_DAMPING if factor > 1 else None)
+        description = (f"{name} impedance ({factor:g} x calibrated: floating {k['floating']:g} N/m, iiwa {k['iiwa']:g} N/m), "
+                       f"drive lead {shared[0]:g} knots")
+        text = yaml.safe_dump({"description": description, **fields}, sort_keys=False, default_flow_style=None, width=120)
+        header = (f"# Written by benchmarks/calibrate_replay.py (docs/replay.md, \"Calibration\"): {why}\n"
+                  f"# This level: {factor:g} x the calibrated stiffness. Edit the calibration, not this file.\n")
+        (PROFILES / f"{name}.yaml").write_text(header + text)
         print(f"wrote {PROFILES / f'{name}.yaml'}")
 
 

@@ -93,18 +93,21 @@ class PlanSchedule:
         """Fractional knot index of the plan's own timeline at clock time t [s] (clipped to 0..N)."""
         return float(np.interp(t, self.times, self._index))
 
+    def first_knot_at(self, theta: float) -> float:
+        """Fractional knot index where the plan first reaches angle theta [rad]: a plateau's first knot
+        (`_x` puts it leftmost), where `knot_at` gives its last."""
+        return float(np.interp(theta, self._x, self._index))
+
     def p_y_range(self, theta: float) -> tuple[float, float]:
         """(lowest, highest) p_y [m] the plan has at angle theta [rad]: one value on a turning
         interval, the span of a slide where the plan holds theta (a plateau of knots)."""
-        first = float(np.interp(theta, self._x, self._index))  # a plateau's first knot
-        last = self.knot_at(theta)
-        inner = np.arange(math.ceil(first), math.floor(last) + 1)
-        values = [self.at_knot(first).p_y, self.at_knot(last).p_y] + [float(self._table[i][1 + COLUMNS.index("p_y")]) for i in inner]
-        return min(values), max(values)
+        first, last = self.first_knot_at(theta), self.knot_at(theta)
+        p_y = self._table[:, 1 + COLUMNS.index("p_y")]
+        values = np.concatenate([np.interp([first, last], self._index, p_y), p_y[math.ceil(first):math.floor(last) + 1]])
+        return float(values.min()), float(values.max())
 
     def time_window(self, theta: float) -> tuple[float, float]:
         """(earliest, latest) time [s] at which the plan is at angle theta [rad]: equal on a turning
         interval, a plateau's first and last knot times where the plan holds theta while it slides."""
-        early = float(np.interp(theta, self._x, self.times))  # _x puts a plateau's first knot leftmost
-        late = float(np.interp(self.knot_at(theta), self._index, self.times))
-        return min(early, late), late
+        early, late = np.interp([self.first_knot_at(theta), self.knot_at(theta)], self._index, self.times)
+        return float(min(early, late)), float(late)

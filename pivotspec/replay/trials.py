@@ -97,30 +97,39 @@ def run_specs(specs: list[TrialSpec], workers: int) -> tuple[list[dict], float]:
     return results, time.perf_counter() - t0
 
 
-def _finite(values) -> list[float]:
-    """The values that are numbers (NaN: a trial without finger contact)."""
+def finite(values) -> list[float]:
+    """The values that are numbers (None or NaN: a trial without finger contact)."""
     return [v for v in values if v is not None and math.isfinite(v)]
 
 
-def summarize(results: list[dict], wall: float, workers: int) -> dict:
-    """Pivoted and as-planned counts, reasons of failure, misses of the pivoted trials, finger-force
-    tracking, the controller's drive [N] and replay speed."""
-    n = len(results)
-    pivoted = sum(r["pivoted"] for r in results)
-    sim = sum(r["sim_time"] for r in results)
-    cpu = sum(r["wall_time"] for r in results)
-    rel = _finite(r["finger_force"]["rms_relative"] for r in results)
-    drive_rms, drive_peak = _finite(r["drive"]["rms"] for r in results), _finite(r["drive"]["peak"] for r in results)
+def verdict_counts(results: list[dict]) -> dict:
+    """What a list of trial records adds up to: trials, pivoted and as-planned counts, the reasons of
+    those not pivoted, the misses of those pivoted, and the median of the drive's RMS [N]."""
+    drive_rms = finite(r["drive"]["rms"] for r in results)
     return {
-        "trials": n,
-        "pivoted": pivoted,
+        "trials": len(results),
+        "pivoted": sum(r["pivoted"] for r in results),
         "as_planned": sum(r["as_planned"] for r in results),
-        "pivoted_rate": pivoted / n if n else 0.0,
         "reasons": dict(Counter(r["reason"] for r in results if not r["pivoted"])),
         "misses": dict(Counter(m for r in results if r["pivoted"] for m in r["misses"])),
+        "drive_rms_median": statistics.median(drive_rms) if drive_rms else None,
+    }
+
+
+def summarize(results: list[dict], wall: float, workers: int) -> dict:
+    """verdict_counts, the pivoted rate, finger-force tracking, the drive's largest peak [N] and
+    replay speed."""
+    counts = verdict_counts(results)
+    n = counts["trials"]
+    sim = sum(r["sim_time"] for r in results)
+    cpu = sum(r["wall_time"] for r in results)
+    rel = finite(r["finger_force"]["rms_relative"] for r in results)
+    drive_peak = finite(r["drive"]["peak"] for r in results)
+    return {
+        **counts,
+        "pivoted_rate": counts["pivoted"] / n if n else 0.0,
         "finger_force_rms_relative_median": statistics.median(rel) if rel else None,
         "finger_force_within_tolerance": sum(r["finger_force"]["within_tolerance"] for r in results),
-        "drive_rms_median": statistics.median(drive_rms) if drive_rms else None,
         "drive_peak_max": max(drive_peak) if drive_peak else None,
         "sim_seconds_per_wall_second_per_core": sim / cpu if cpu else None,
         "wall_time": round(wall, 3),

@@ -17,15 +17,14 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import statistics
-from collections import Counter, defaultdict
+from collections import defaultdict
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from pivotspec.mechanics import G
 from pivotspec.outputfiles import write_text_atomic
-from pivotspec.replay import Perturbation, load_replay_profile, load_run, run_specs, summarize, trial_specs
+from pivotspec.replay import Perturbation, load_replay_profile, load_run, run_specs, summarize, trial_specs, verdict_counts
 from pivotspec.rundir import is_complete, run_path
 from pivotspec.spec import Spec
 
@@ -165,28 +164,17 @@ def outcome(trial: dict) -> dict:
             "misses": list(trial["misses"]), "reason": trial["reason"], "drive_rms": rounded(trial["drive"]["rms"])}
 
 
-def _finite(values) -> list[float]:
-    return [v for v in values if v is not None and math.isfinite(v)]
-
-
 def summarize_cell(trials: list[dict], margin: float | None) -> dict:
     """A cell's counts with their Wilson intervals, the controller's successes (pivoted but not as
     planned), reasons and misses, and the drive: median of the trials' drive.rms [N] and that over
     the plan's mass margin `margin` [N] (None without a margin)."""
-    n = len(trials)
-    pivoted = sum(t["pivoted"] for t in trials)
-    as_planned = sum(t["as_planned"] for t in trials)
-    drives = _finite(t["drive"]["rms"] for t in trials)
-    drive = statistics.median(drives) if drives else None
+    counts = verdict_counts(trials)
+    n, pivoted, as_planned, drive = counts["trials"], counts["pivoted"], counts["as_planned"], counts["drive_rms_median"]
     return {
-        "trials": n,
-        "pivoted": pivoted,
+        **counts,
         "pivoted_ci": [rounded(x) for x in wilson(pivoted, n)],
-        "as_planned": as_planned,
         "as_planned_ci": [rounded(x) for x in wilson(as_planned, n)],
         "controller_successes": pivoted - as_planned,
-        "reasons": dict(sorted(Counter(t["reason"] for t in trials if not t["pivoted"]).items())),
-        "misses": dict(sorted(Counter(m for t in trials if t["pivoted"] for m in t["misses"]).items())),
         "drive_rms_median": rounded(drive),
         "drive_per_margin": None if drive is None or margin is None else rounded(drive / margin),
         "outcomes": [outcome(t) for t in trials],

@@ -1,7 +1,7 @@
 # Written by benchmarks/calibrate_replay.py (docs/replay.md, "Calibration"): lead 4 knots, cone fraction 0.7, fingertip radius 1 mm, stiffness floating 15 N/m, iiwa 60 N/m; as planned / pivoted of 8: floating 3/7 (drive 0.099 N), iiwa 1/1 (drive 2.510 N)
 # This level: 1 x the calibrated stiffness. Edit the calibration, not this file.
-description: "default impedance (1 x calibrated: floating 15 N/m, iiwa 60 N/m), drive lead 4 knots"
+description: 'default impedance (1 x calibrated: floating 15 N/m, iiwa 60 N/m), drive lead 4 knots'
 fingertip_radius: 0.001
-schedule: {lead_knots: 4, cone_fraction: 0.7}
-floating: {stiffness: 15}
-iiwa: {stiffness_along: 60, stiffness_across: 60}
+schedule: {lead_knots: 4.0, cone_fraction: 0.7}
+floating: {stiffness: 15.0}
+iiwa: {stiffness_along: 60.0, stiffness_across: 60.0}
