@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import platform
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,15 +21,7 @@ from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_ru
 from pivotspec.solve import MPECResult, SolverProfile, load_profile, solve_mpec
 from pivotspec.solve.profiles import Start
 from pivotspec.spec import Spec, with_defaults
-from pivotspec.versions import package_versions
-
-VERSIONED = ("pivotspec", "pyomo", "casadi", "numpy", "scipy", "cvxpy", "osqp", "clarabel", "highspy", "pydantic", "pybullet")
-
-
-def versions() -> dict[str, str]:
-    """Python and the versions of the packages results depend on."""
-    return {"python": platform.python_version(), **package_versions(VERSIONED)}
-
+from pivotspec.pipeline.records import plan_solver_record, versions
 
 @dataclass
 class Solved:
@@ -41,25 +32,6 @@ class Solved:
     problem: Problem
     stages: list[tuple[str, Problem, MPECResult]]
     wall_time: float
-
-
-def _record(name: str, r: MPECResult) -> dict:
-    """What plan.json keeps of one MPEC solve."""
-    return {
-        "stage": name,
-        "status": r.status,
-        "message": r.message,
-        "objective": r.objective,
-        "backend": r.backend,
-        "profile": r.profile.name,
-        "iterations": r.iterations,
-        "final_relaxation": r.final_relaxation,
-        "compile_time": r.compile_time,
-        "solve_time": r.solve_time,
-        "history": [dataclasses.asdict(h) for h in r.history],
-        "residuals": dataclasses.asdict(r.residuals),
-        "tolerances": r.profile.tolerances.model_dump(),
-    }
 
 
 def _ipopt_limit(profile: str, time_limit: float | None, start: float) -> dict:
@@ -111,15 +83,7 @@ def solve_spec(spec: Spec, profile: "str | SolverProfile | None" = None, time_li
         compiled, selection = _select(compiled, warm, stages, profile, time_limit, begin)
     # a failed selection leaves the primary plan in place: its stage's status is the plan's
     final = stages[-2 if selection is not None and selection.status != "optimal" else -1][2]
-    solver = {
-        "status": final.status,
-        "backend": final.backend,
-        "profile": final.profile.name,
-        "iterations": sum(r.iterations for _, _, r in stages),
-        "compile_time": sum(r.compile_time for _, _, r in stages),
-        "solve_time": sum(r.solve_time for _, _, r in stages),
-        "stages": [_record(name, r) for name, _, r in stages],
-    }
+    solver = plan_solver_record([(name, r) for name, _, r in stages], final)
     if held is not None:  # what the lexicographic stage held: t+ >= fraction x first_optimum (docs/beyond.md)
         solver["stages"][[name for name, _, _ in stages].index("lexicographic")]["primary_hold"] = held
     plan = plan_from_model(

@@ -9,6 +9,7 @@ import pyomo.core as pyo
 
 from pivotspec import mechanics
 
+from .data import DataView, numbers
 from .initial import quasi_static_sweep, set_trajectory, trajectory_values, trajectory_vars
 from pivotspec.model import Intervals, Plan, Problem, closed_form_margins, knots_from_arrays
 from pivotspec.model.uncertainty import uncertainty_set
@@ -48,11 +49,12 @@ class CompiledMPEC:
         return {}
 
 
-def compile_problem(prob: Problem, start: dict[str, np.ndarray] | None = None) -> CompiledMPEC:
+def compile_problem(prob: Problem | DataView, start: dict[str, np.ndarray] | None = None) -> CompiledMPEC:
     """The MPEC of `prob`: benchmark (13) for uncertainty `none`, else the bilevel problem (17).
 
     `start` (trajectory arrays, e.g. a solved benchmark plan) initialises the trajectory; by default
     the quasi-static sweep does. Lower-level values start at their exact LP optima at that point.
+    A `DataView` compiles the problem with its data as variables (compile.data, for a Planner).
     """
     m = build_trajectory(prob)
     robust = None
@@ -62,16 +64,16 @@ def compile_problem(prob: Problem, start: dict[str, np.ndarray] | None = None) -
         robust = add_joint_objective(m, prob)
     else:
         robust = add_robust_objective(m, prob)
-    compiled = CompiledMPEC(m, prob, trajectory_vars(m), robust)
-    set_trajectory(compiled.trajectory, quasi_static_sweep(prob) if start is None else start)
+    compiled = CompiledMPEC(m, numbers(prob), trajectory_vars(m), robust)
+    set_trajectory(compiled.trajectory, quasi_static_sweep(numbers(prob)) if start is None else start)
     if robust is not None and "vertices" in robust.rows:
         start_joint(m, prob, robust)
     elif robust is not None:
-        _start_lower_levels(compiled)
+        start_lower_levels(compiled)
     return compiled
 
 
-def _start_lower_levels(c: CompiledMPEC) -> None:
+def start_lower_levels(c: CompiledMPEC) -> None:
     """t at the worst case of the current trajectory, y_k at each LP optimum and, for `kkt`, w on
     its binding row."""
     prob, robust = c.problem, c.robust

@@ -22,6 +22,7 @@ from pivotspec.model import Problem
 from pivotspec.model.constraints import finger_force, positions
 from pivotspec.model.uncertainty import uncertainty_set
 
+from .data import numbers
 from .lowerlevel import LowerLevelLP
 
 SIGNS = {"plus": "+", "minus": "-"}
@@ -104,7 +105,7 @@ def add_robust_objective(m: pyo.ConcreteModel, prob: Problem) -> RobustComponent
 def _scale_margins(m: pyo.ConcreteModel, prob: Problem, parts: RobustComponents) -> None:
     # CoM margins are O(1e-3) m: without scaling IPOPT's stopping test sees a flat objective and
     # the last homotopy stages stall; the NL writer applies these factors and the engine undoes them
-    unit = uncertainty_set(prob.uncertainty).scale(prob)
+    unit = uncertainty_set(prob.uncertainty).scale(numbers(prob))
     m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
     m.scaling_factor[m.objective] = 1.0 / unit
     for comp in [parts.t, *(role.get(side) for side in SIGNS for role in (parts.y, parts.rows))]:

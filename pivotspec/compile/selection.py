@@ -28,6 +28,7 @@ from pivotspec.model import Problem
 from pivotspec.model.constraints import finger_force, positions
 from pivotspec.model.uncertainty import uncertainty_set
 
+from .data import DataView, numbers
 from .initial import set_trajectory, trajectory_vars
 from .robust import SIGNS, margin_lp
 from .trajectory import build_trajectory, tracking_cost
@@ -71,6 +72,12 @@ def _nontrivial(expr):
     if not hasattr(expr, "is_constant") or expr.is_constant():
         return pyo.Constraint.Skip
     return expr <= 0
+
+
+def selection_data(prob: Problem, held: dict[str, float]) -> dict[str, float]:
+    """The selection problem's own data by name: t_held (`held_<side>`) and the `margins` targets
+    (`target_<side>`), the kind's SI unit."""
+    return {**{f"held_{side}": t for side, t in held.items()}, **{f"target_{side}": c for side, c in margin_targets(prob, held).items()}}
 
 
 def selection_claims(prob: Problem, held: dict[str, float]) -> dict:
@@ -128,24 +135,30 @@ CRITERIA = {"effort": tracking_cost, "smooth": smoothness_cost, "margins": margi
 
 def _margin_variables(m: pyo.ConcreteModel, prob: Problem, held: dict[str, float]) -> pyo.Var:
     """`m.margin[side, k]`, the `margins` criterion's margin of knot k (the kind's SI unit, at least
-    t_held; a joint box has one size per knot, its "minus" side), and `m.margin_target` by side."""
+    t_held; a joint box has one size per knot, its "minus" side), and `m.margin_target` by side
+    (of a `DataView`: its data `target_<side>`, and t_held a bound the engine sets)."""
     sides = ["minus"] if uncertainty_set(prob.uncertainty).lower_level == "vertex" else list(SIGNS)
-    m.margin_target = margin_targets(prob, {side: held[side] for side in sides})
+    targets = margin_targets(numbers(prob), {side: held[side] for side in sides})
+    m.margin_target = {side: prob.data[f"target_{side}"] for side in sides} if isinstance(prob, DataView) else targets
     m.margin = pyo.Var(sides, list(prob.margin_knots), initialize=lambda m, side, k: held[side],
                        bounds=lambda m, side, k: (held[side], None), doc="margin of knot k by side, the kind's SI unit")  # fmt: skip
     return m.margin
 
 
-def build_selection(prob: Problem, start: dict[str, np.ndarray], held: dict[str, float]) -> pyo.ConcreteModel:
-    """The selection problem of `prob` at the held margins, started from `start` (trajectory arrays)."""
+def build_selection(prob: Problem | DataView, start: dict[str, np.ndarray], held: dict[str, float]) -> pyo.ConcreteModel:
+    """The selection problem of `prob` at the held margins, started from `start` (trajectory arrays);
+    of a `DataView` (compile.data), with t_held and the targets as its data `held_<side>`, `target_<side>`."""
+    if isinstance(prob, DataView):
+        prob.add_data(selection_data(numbers(prob), held))
     m = build_trajectory(prob)
     if prob.uncertainty != "none":
         margin = _margin_variables(m, prob, held) if prob.selection == "margins" else None
-        m.held_margins = _lower_level_rows(m, prob, (lambda side, k: margin[side, k]) if margin is not None else (lambda side, k: held[side]))
+        t_held = (lambda side: prob.data[f"held_{side}"]) if isinstance(prob, DataView) else held.__getitem__
+        m.held_margins = _lower_level_rows(m, prob, (lambda side, k: margin[side, k]) if margin is not None else (lambda side, k: t_held(side)))
         # the rows are in the margins' units (CoM: O(1e-3) m): scaled as the robust objective's
         m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
         for data in [*m.held_margins.values(), *(margin.values() if margin is not None else ())]:
-            m.scaling_factor[data] = 1.0 / uncertainty_set(prob.uncertainty).scale(prob)
+            m.scaling_factor[data] = 1.0 / uncertainty_set(prob.uncertainty).scale(numbers(prob))
     m.objective = pyo.Objective(expr=CRITERIA[prob.selection](m, prob), sense=pyo.minimize)
     set_trajectory(trajectory_vars(m), start)
     return m

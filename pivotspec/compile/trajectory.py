@@ -16,6 +16,8 @@ from pyomo.mpec import Complementarity, complements
 from pivotspec.model import Problem
 from pivotspec.model import constraints as eq13
 
+from .data import DataView
+
 
 @dataclass(frozen=True)
 class _Eliminated:
@@ -77,7 +79,11 @@ def _constraints(m: pyo.ConcreteModel, prob: Problem) -> None:
 
 def _boundary(m: pyo.ConcreteModel, prob: Problem) -> None:
     for fixed in eq13.boundary(prob):
-        getattr(m, fixed.var)[fixed.knot].fix(fixed.value)
+        var = getattr(m, fixed.var)[fixed.knot]
+        if isinstance(prob, DataView) and fixed.knot == 0:  # the start state is data: the engine pins it
+            var.set_value(fixed.value)
+        else:
+            var.fix(fixed.value)
 
 
 def tracking_cost(m: pyo.ConcreteModel, prob: Problem):
@@ -90,9 +96,12 @@ def tracking_cost(m: pyo.ConcreteModel, prob: Problem):
     return cost
 
 
-def build_trajectory(prob: Problem) -> pyo.ConcreteModel:
-    """A Pyomo model with every constraint of (13b), (13c): FK, equilibrium, finger, bounds, boundary."""
+def build_trajectory(prob: Problem | DataView) -> pyo.ConcreteModel:
+    """A Pyomo model with every constraint of (13b), (13c): FK, equilibrium, finger, bounds, boundary;
+    of a `DataView`, with its data as the variables `m.data` and the start state free (compile.data)."""
     m = pyo.ConcreteModel(name=prob.name)
+    if isinstance(prob, DataView):
+        m.data = prob.data
     _variables(m, prob)
     _constraints(m, prob)
     _boundary(m, prob)

@@ -86,46 +86,70 @@ def solve_mpec(
     variables (presolve-eliminated ones included) whatever the status, and by default the
     variables' current values are the start point (``warm_start=False`` starts from 0).
     """
-    prof = load_profile(profile, **overrides)
-    start = time.perf_counter()
-    reform = MPECReformulation(model, in_place=in_place)
-    # Without pairs the eps does nothing: one stage is the whole solve.
-    stages = prof.stages() if reform.product_rows else prof.stages()[-1:]
-    reform.set_eps(stages[0])
-    built = build_engine(reform, prof, stages[0])
-    compile_time = time.perf_counter() - start
+    return PreparedMPEC(model, profile, in_place=in_place, **overrides).solve()
 
-    start = time.perf_counter()
-    polish = prof.strategy == "homotopy" and prof.schedule.polish and len(stages) > 1
-    history, outcome, kept = run_stages(built.engine, stages, prof.time_limit, polish=polish,
-                                     stage_iter_limit=prof.schedule.stage_iter_limit, polish_iter_limit=prof.schedule.polish_iter_limit)
-    solve_time = time.perf_counter() - start
 
-    cert = _load_and_certify(built.engine, reform, model, prof)
-    status, message = _decide(outcome, history, cert)
-    final_relaxation = kept[-1][0].eps if status == "optimal" else None
-    if outcome in ("success", "failed", "infeasible") and status != "optimal":
-        fallback = _last_certified(built.engine, reform, model, prof, kept[:-1] if outcome == "success" else kept)
-        if fallback is not None:
-            record, cert = fallback
-            status, final_relaxation = "optimal", record.eps
-            message = f"{message}; kept the certified point of the stage at eps={record.eps:g}"
-    if built.note:
-        message = f"{message} [{built.note}]"
-    return MPECResult(
-        status=status,
-        message=message,
-        objective=_objective_value(model),
-        backend=built.backend,
-        history=history,
-        iterations=sum(h.iterations for h in history),
-        compile_time=compile_time,
-        solve_time=solve_time,
-        residuals=cert,
-        profile=prof,
-        duals=_original_duals(reform, built.engine.shadow_prices()),
-        final_relaxation=final_relaxation,
-    )
+class PreparedMPEC:
+    """An MPEC compiled once for its engine: `solve` runs the profile's homotopy on it, as often as
+    wanted (a `pivotspec.pipeline.Planner` changes the engine's bounds between solves: its data).
+
+    `reform` is the relaxed clone (the model itself when ``in_place``), `engine` the compiled IPOPT
+    engine, `compile_time` [s] what compiling took.
+    """
+
+    def __init__(self, model: pe.Block, profile: str | Path | SolverProfile = "default", *, in_place: bool = False, **overrides: Any):
+        self.model, self.profile = model, load_profile(profile, **overrides)
+        start = time.perf_counter()
+        self.reform = MPECReformulation(model, in_place=in_place)
+        # Without pairs the eps does nothing: one stage is the whole solve.
+        self.stages = self.profile.stages() if self.reform.product_rows else self.profile.stages()[-1:]
+        self.reform.set_eps(self.stages[0])
+        self.built = build_engine(self.reform, self.profile, self.stages[0])
+        self.compile_time = time.perf_counter() - start
+        self._solves = 0
+
+    @property
+    def engine(self):
+        return self.built.engine
+
+    def solve(self, stages: list[float] | None = None, time_limit: float | None = None) -> MPECResult:
+        """Run `stages` (eps values; default the profile's homotopy) from the engine's current point,
+        load the result into the model and certify it. `time_limit` [s] bounds the stages together
+        (IPOPT's own limit is the profile's, fixed when the engine was built)."""
+        prof, built, reform, model = self.profile, self.built, self.reform, self.model
+        stages = self.stages if stages is None else stages
+        self._solves += 1
+        start = time.perf_counter()
+        polish = prof.strategy == "homotopy" and prof.schedule.polish and len(stages) > 1
+        history, outcome, kept = run_stages(built.engine, stages, prof.time_limit if time_limit is None else time_limit, polish=polish,
+                                            stage_iter_limit=prof.schedule.stage_iter_limit, polish_iter_limit=prof.schedule.polish_iter_limit)  # fmt: skip
+        solve_time = time.perf_counter() - start
+
+        cert = _load_and_certify(built.engine, reform, model, prof)
+        status, message = _decide(outcome, history, cert)
+        final_relaxation = kept[-1][0].eps if status == "optimal" else None
+        if outcome in ("success", "failed", "infeasible") and status != "optimal":
+            fallback = _last_certified(built.engine, reform, model, prof, kept[:-1] if outcome == "success" else kept)
+            if fallback is not None:
+                record, cert = fallback
+                status, final_relaxation = "optimal", record.eps
+                message = f"{message}; kept the certified point of the stage at eps={record.eps:g}"
+        if built.note:
+            message = f"{message} [{built.note}]"
+        return MPECResult(
+            status=status,
+            message=message,
+            objective=_objective_value(model),
+            backend=built.backend,
+            history=history,
+            iterations=sum(h.iterations for h in history),
+            compile_time=self.compile_time if self._solves == 1 else 0.0,  # a re-solve compiled nothing
+            solve_time=solve_time,
+            residuals=cert,
+            profile=prof,
+            duals=_original_duals(reform, built.engine.shadow_prices()),
+            final_relaxation=final_relaxation,
+        )
 
 
 def _load_and_certify(engine, reform: MPECReformulation, model: pe.Block, prof: SolverProfile) -> Certificate:

@@ -1,0 +1,8 @@
+"""The pipeline layer: the stages of a solve composed, and a `Planner` that compiles them once.
+
+    spec -> model -> compile -> solve -> [pipeline] -> check -> replay / report / batch
+"""
+
+from .planner import PlanState, Planner, Replan
+
+__all__ = ["PlanState", "Planner", "Replan"]

@@ -1,0 +1,102 @@
+"""The Planner (pivotspec.pipeline): compiled once, a re-solve with new data or a new start state is
+the fresh compile-solve of the edited spec, per knot (issue 27).
+
+Both compile the same NL (the Planner's data are variables the engine pins by their bounds, the NL
+presolve included), so the plans agree per knot as the reference tests hold shipped plans: every
+knot's angle, finger position and forces to 1e-6 of their scale.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pivotspec.api import solve_spec
+from pivotspec.pipeline import Planner, PlanState
+from pivotspec.spec import load_spec
+
+
+SPEC = "specs/gear2-bilevel-mass.yaml"
+KNOT_FIELDS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB")
+
+
+def _edited(spec, mass=None, theta=None, p_y=None):
+    obj = spec.object if mass is None else spec.object.model_copy(update={"mass": mass})
+    start = spec.task.start.model_copy(update={k: v for k, v in (("theta", theta), ("p_y", p_y)) if v is not None})
+    task = spec.task.model_copy(update={"start": start})
+    return spec.model_copy(update={"object": obj, "task": task})
+
+
+def _assert_same_plan(plan, fresh):
+    assert plan.status == fresh.status == "optimal"
+    for name in KNOT_FIELDS:
+        a, b = np.asarray(getattr(plan.knots, name)), np.asarray(getattr(fresh.knots, name))
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-6 * (1 + np.abs(b).max()), err_msg=name)
+    for side in ("eps_plus", "eps_minus"):
+        assert plan.margins.worst[side].value == pytest.approx(fresh.margins.worst[side].value, abs=1e-6)
+
+
+@pytest.fixture(scope="module")
+def planner():
+    return Planner(load_spec(SPEC))
+
+
+def test_first_solve_is_the_fresh_plan(planner):
+    replan = planner.solve()
+    _assert_same_plan(replan.plan, solve_spec(planner.spec).plan)
+    assert planner.builds == 2  # the bilevel stage and the selection stage
+
+
+def test_resolve_with_a_changed_mass_is_the_fresh_plan_of_the_edited_spec(planner):
+    spec = _edited(load_spec(SPEC), mass=load_spec(SPEC).object.mass * 1.1)
+    replan = planner.solve(spec=spec)
+    _assert_same_plan(replan.plan, solve_spec(spec).plan)
+    assert replan.plan.spec["object"]["mass"] == pytest.approx(spec.object.mass)
+    assert planner.builds == 2  # nothing compiled again
+
+
+def test_resolve_from_a_shifted_start_is_the_fresh_plan_of_the_edited_spec(planner):
+    # the start state is data; so are the bounds a spec derives from it (omega_max from the mean rate)
+    spec = _edited(load_spec(SPEC), theta=math.radians(2.0), p_y=planner.problem.p_y_start + 1e-3)
+    replan = planner.solve(PlanState(math.radians(2.0), planner.problem.p_y_start + 1e-3), spec=spec)
+    _assert_same_plan(replan.plan, solve_spec(spec).plan)
+    assert planner.builds == 2
+
+
+def test_a_later_start_knot_holds_the_state_and_drops_the_knots_before(planner):
+    mpc = Planner.for_mpc(planner.solve(spec=load_spec(SPEC)).plan)
+    first = mpc.solve()
+    j = 20
+    p_y = first.plan.knots.p_y[j]
+    theta, p_y = first.plan.knots.theta[j] - math.radians(1.0), p_y + (-1e-3 if p_y > mpc.problem.geom.w_F / 2 else 1e-3)
+    replan = mpc.solve(PlanState(theta, p_y, j), warm=first)
+    assert replan.ok, replan.message
+    assert replan.state == PlanState(theta, p_y, j)
+    assert mpc.builds == 1 and replan.plan.solver["stages"][0]["iterations"] < 200
+    assert replan.plan.knots.theta[j] == pytest.approx(theta, abs=1e-9)
+    assert replan.plan.knots.p_y[j] == pytest.approx(p_y, abs=1e-9)
+    assert replan.plan.knots.theta[-1] == pytest.approx(first.plan.knots.theta[-1], abs=1e-9)
+    # the worst case over the knots left can only be at least the whole plan's
+    assert replan.t_plus >= first.t_plus - 1e-6
+
+
+def test_a_state_outside_the_bounds_is_clipped_to_them(planner):
+    replan = planner.solve(PlanState(-0.1, -1e-3, 3), warm=planner.solve(spec=load_spec(SPEC)))
+    assert replan.state == PlanState(0.0, planner.problem.edge_distance or 0.0, 3)
+    with pytest.raises(ValueError, match="start knot"):
+        planner.solve(PlanState(0.0, 0.0, planner.problem.N))
+
+
+def test_a_structure_change_is_refused(planner):
+    spec = load_spec(SPEC)
+    longer = spec.model_copy(update={"task": spec.task.model_copy(update={"horizon": spec.task.horizon + 2})})
+    with pytest.raises(ValueError, match="beyond its data"):
+        planner.solve(spec=longer)
+
+
+def test_a_time_limit_too_short_is_reported_not_planned(planner):
+    replan = planner.solve(spec=load_spec(SPEC), time_limit=1e-3)
+    assert not replan.ok and replan.plan is None
+    assert replan.status in ("time_limit", "failed")
