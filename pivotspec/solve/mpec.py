@@ -15,11 +15,11 @@ import pyomo.core as pe
 from pyomo.common.collections import ComponentMap
 
 from .backends import build_engine
-from .certify import Certificate, certify
+from .certify import Certificate, CompiledValues, PyomoValues, certify
 from .engines import Outcome, StageRecord
 from .homotopy import run_stages
 from .profiles import SolverProfile, load_profile
-from .reformulation import MPECReformulation
+from .reformulation import MPECError, MPECReformulation
 
 
 @dataclass
@@ -107,6 +107,7 @@ class PreparedMPEC:
         self.built = build_engine(self.reform, self.profile, self.stages[0])
         self.compile_time = time.perf_counter() - start
         self._solves = 0
+        self.values = PyomoValues
 
     @property
     def engine(self):
@@ -119,17 +120,19 @@ class PreparedMPEC:
         prof, built, reform, model = self.profile, self.built, self.reform, self.model
         stages = self.stages if stages is None else stages
         self._solves += 1
+        if self._solves == 2:  # a re-solve: worth compiling the certificate's rows once (CompiledValues)
+            self.values = _compiled_values(self.reform)
         start = time.perf_counter()
         polish = prof.strategy == "homotopy" and prof.schedule.polish and len(stages) > 1
         history, outcome, kept = run_stages(built.engine, stages, prof.time_limit if time_limit is None else time_limit, polish=polish,
                                             stage_iter_limit=prof.schedule.stage_iter_limit, polish_iter_limit=prof.schedule.polish_iter_limit)  # fmt: skip
         solve_time = time.perf_counter() - start
 
-        cert = _load_and_certify(built.engine, reform, model, prof)
+        cert = _load_and_certify(built.engine, reform, model, prof, self.values)
         status, message = _decide(outcome, history, cert)
         final_relaxation = kept[-1][0].eps if status == "optimal" else None
         if outcome in ("success", "failed", "infeasible") and status != "optimal":
-            fallback = _last_certified(built.engine, reform, model, prof, kept[:-1] if outcome == "success" else kept)
+            fallback = _last_certified(built.engine, reform, model, prof, kept[:-1] if outcome == "success" else kept, self.values)
             if fallback is not None:
                 record, cert = fallback
                 status, final_relaxation = "optimal", record.eps
@@ -152,25 +155,34 @@ class PreparedMPEC:
         )
 
 
-def _load_and_certify(engine, reform: MPECReformulation, model: pe.Block, prof: SolverProfile) -> Certificate:
+def _load_and_certify(engine, reform: MPECReformulation, model: pe.Block, prof: SolverProfile, values=PyomoValues) -> Certificate:
     """The engine's current point -> the model's variables, and its certificate on the original model."""
     engine.load()
     reform.load_back()
-    return certify(model, reform.pairs, prof.tolerances, reform.user_rows, reform.user_vars)
+    return certify(model, reform.pairs, prof.tolerances, reform.user_rows, reform.user_vars, values)
 
 
-def _last_certified(engine, reform, model, prof, kept) -> tuple[StageRecord, Certificate] | None:
+def _last_certified(engine, reform, model, prof, kept, values=PyomoValues) -> tuple[StageRecord, Certificate] | None:
     """The newest successful stage whose point certifies, loaded into the model; else None, with
     the engine's final point loaded back as it was."""
     final = engine.snapshot()
     for record, state in reversed(kept):
         engine.restore(state)
-        cert = _load_and_certify(engine, reform, model, prof)
+        cert = _load_and_certify(engine, reform, model, prof, values)
         if cert.ok:
             return record, cert
     engine.restore(final)
-    _load_and_certify(engine, reform, model, prof)
+    _load_and_certify(engine, reform, model, prof, values)
     return None
+
+
+def _compiled_values(reform: MPECReformulation):
+    """The certificate's rows and pairs as one CasADi function, or Pyomo's evaluation where the SX
+    translator has no rule for an expression."""
+    try:
+        return CompiledValues(reform.user_rows, reform.pairs)
+    except MPECError:
+        return PyomoValues
 
 
 def _objective_value(model: pe.Block) -> float | None:

@@ -100,3 +100,22 @@ def test_a_time_limit_too_short_is_reported_not_planned(planner):
     replan = planner.solve(spec=load_spec(SPEC), time_limit=1e-3)
     assert not replan.ok and replan.plan is None
     assert replan.status in ("time_limit", "failed")
+
+
+def test_the_compiled_certificate_is_pyomos(planner):
+    """A re-solve certifies through one CasADi function of the rows (solve.certify.CompiledValues);
+    at the same point it gives Pyomo's residuals, and it fails a point Pyomo fails."""
+    from pivotspec.solve.certify import CompiledValues, PyomoValues, certify
+
+    for _ in range(2):
+        planner.solve(spec=load_spec(SPEC))
+    prepared = planner._stages["primary"].prepared
+    reform, tol = prepared.reform, prepared.profile.tolerances
+    assert isinstance(prepared.values, CompiledValues)  # built at the second solve of the stage
+    for shift in (0.0, 1e-3):
+        planner._stages["primary"].compiled.trajectory["f_nA"][5].value += shift
+        by = [certify(reform.clone, reform.pairs, tol, reform.user_rows, reform.user_vars, v) for v in (PyomoValues, prepared.values)]
+        assert by[0].max_constraint_violation == pytest.approx(by[1].max_constraint_violation, rel=1e-9, abs=1e-15)
+        assert by[0].max_complementarity == pytest.approx(by[1].max_complementarity, rel=1e-9, abs=1e-15)
+        assert (by[0].worst_constraint, by[0].ok) == (by[1].worst_constraint, by[1].ok)
+    assert not by[1].ok
