@@ -13,7 +13,7 @@ KNOTS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB")
 def one(path):
     from pivotspec.api import solve_spec
     from pivotspec.spec import load_spec
-    from pivotspec.solve.multistart import score
+    from pivotspec.pipeline.multistart import score
     plan = solve_spec(load_spec(path)).plan
     knots = {name: getattr(plan.knots, name) for name in KNOTS}
     return Path(path).stem, {"status": plan.status, "margins": plan.margins.model_dump(mode="json"), "score": score(plan), "knots": knots}

@@ -35,7 +35,7 @@ sys.path.insert(0, str(ROOT))
 
 from pivotspec.api import solve_spec  # noqa: E402
 from pivotspec.solve import load_profile  # noqa: E402
-from pivotspec.solve.multistart import score  # noqa: E402
+from pivotspec.pipeline.multistart import score  # noqa: E402
 from pivotspec.solve.profiles import Start  # noqa: E402
 from pivotspec.spec import load_spec  # noqa: E402
 from doc_tables import write_between  # noqa: E402

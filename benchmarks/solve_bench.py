@@ -159,7 +159,7 @@ def targets_child() -> dict:
     from canonical_support import moved, plan_arrays
 
     from pivotspec.api import solve_spec
-    from pivotspec.solve.multistart import score
+    from pivotspec.pipeline.multistart import score
     from pivotspec.spec import load_spec
 
     def variant(spec, section, field, value):

@@ -4,7 +4,7 @@ The sweep turns theta from start to goal along an angle schedule (linear by defa
 knot, picks a static equilibrium from the exact one-parameter family of force splits
 (`mechanics.static_force_interval`), keeping the finger where it is, or from knot 1 on at a
 preferred position, and moving it only where that position admits no equilibrium. The schedules
-and preferred positions are the multi-start's diverse starts (`pivotspec.solve.multistart`).
+and preferred positions are the multi-start's diverse starts (`pivotspec.pipeline.multistart`).
 """
 
 from __future__ import annotations

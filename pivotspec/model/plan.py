@@ -125,7 +125,7 @@ class Margins(BaseModel):
 
 
 class StartOutcome(_Strict):
-    """What one start of a multi-start solve gave (`pivotspec.solve.multistart`): its solve's
+    """What one start of a multi-start solve gave (`pivotspec.pipeline.multistart`): its solve's
     status and message, its MPEC objective, the score the starts are ranked by (t+ + alpha t- of
     the planned kind from the closed-form margins, or minus the benchmark's cost; null when not
     certified), the worst closed-form margins (SI), IPOPT iterations, wall time [s] and whether

@@ -27,17 +27,16 @@ from dataclasses import dataclass, field
 import numpy as np
 import pyomo.core as pyo
 
-from pivotspec.compile import CompiledMPEC, compile_problem, plan_from_model
+from pivotspec.compile import CompiledMPEC
 from pivotspec.compile.data import DataView, data_values, structure
-from pivotspec.compile.initial import quasi_static_sweep, set_trajectory, trajectory_from_plan, trajectory_values, trajectory_vars
+from pivotspec.compile.initial import quasi_static_sweep, set_trajectory, trajectory_from_plan, trajectory_values
 from pivotspec.compile.model import start_lower_levels
-from pivotspec.compile.selection import SLACK, build_selection, held_margins, selection_claims, selection_data
-from pivotspec.model import Plan, Problem, Selection, constraints as eq13, problem_from_spec, uncertainty_set
+from pivotspec.model import Plan, Problem, constraints as eq13, problem_from_spec, uncertainty_set
 from pivotspec.solve import SolverProfile, load_profile
 from pivotspec.solve.mpec import MPECResult, PreparedMPEC
 from pivotspec.spec import Spec, with_defaults
 
-from .records import plan_solver_record, versions
+from .stages import Benchmark, Bilevel, Chain, Select, Stage, StageResult, chain_plan
 
 
 @dataclass(frozen=True)
@@ -128,11 +127,15 @@ class Planner:
         self.structure = (structure(self.problem), self.profile.model_dump_json(), self.selection)
         if self.problem.uncertainty != "none" and uncertainty_set(self.problem.uncertainty).lower_level != "lp":
             raise ValueError(f"the Planner re-solves LP uncertainty kinds and the benchmark; {self.problem.uncertainty!r} is a joint box")
+        if self.problem.objective == "lexicographic":
+            raise ValueError("the Planner re-solves the weighted objective (17); a lexicographic spec changes its model between stages")
         if self.profile.start.kind != "sweep" or len(self.profile.starts) > 1:
             raise ValueError(f"the Planner solves from one sweep start; profile {self.profile.name!r} starts from "
                              f"{'several starts' if len(self.profile.starts) > 1 else 'the benchmark plan'}")  # fmt: skip
         self.builds = 0
         self._stages: dict[str, _Compiled] = {}
+        primary = Bilevel() if self.problem.uncertainty != "none" else Benchmark()
+        self._chain: list[Stage] = [primary, Select()] if self.selection else [primary]
 
     @classmethod
     def from_plan(cls, plan: Plan, profile: "str | SolverProfile | None" = None, *, selection: bool = True) -> "Planner":
@@ -162,19 +165,15 @@ class Planner:
             self._set_spec(spec)
         prob = self.problem
         state = _clipped(state or PlanState(prob.theta_start, prob.p_y_start, 0), prob)
-        start = self._start(state, warm)
-        primary = self._stage("primary", lambda: compile_problem(DataView(prob), start=start))
-        results = [("bilevel" if prob.uncertainty != "none" else "benchmark", primary, self._run(primary, state, start, warm, "primary", time_limit, begin))]
-        held = record = None
-        if self.selection and results[0][2].ok:
-            t = primary.compiled.robust.t
-            held = held_margins(float(t["plus"].value), float(t["minus"].value))
-            selected = self._stage("selection", lambda: self._compile_selection(prob, start, held))
-            result = self._run(selected, state, start, warm, "selection", time_limit, begin, selection_data(prob, held))
-            results.append(("selection", selected, result))
-            record = Selection(rule=prob.selection, slack=SLACK, primary={s: float(t[s].value) for s in ("plus", "minus")}, held=held,
-                               status=result.status, message=result.message, value=result.objective if result.ok else None)  # fmt: skip
-        return self._replan(state, results, held, record, begin)
+        chain = Chain(prob, self.profile, self._start(state, warm), None if time_limit is None else begin + time_limit)
+        for stage in self._chain:
+            if stage.applies(chain):
+                compiled = self._compiled(stage, chain)
+                held = stage.held(chain)
+                extra = stage.data(chain) if isinstance(stage, Select) else None
+                result = self._run(compiled, state, chain, warm, stage.name, extra)
+                chain.results.append(StageResult(stage.name, compiled.compiled, result, held))
+        return self._replan(state, chain, begin)
 
     def _set_spec(self, spec: Spec) -> None:
         prob = problem_from_spec(spec)
@@ -182,24 +181,13 @@ class Planner:
             raise ValueError(f"spec {spec.name!r} differs from the compiled one beyond its data (mass, frictions, caps, start state)")
         self.spec, self.problem = spec, prob
 
-    def _stage(self, name: str, build) -> _Compiled:
-        """The compiled stage `name`, built (once) by `build()`."""
-        if name not in self._stages:
-            compiled = build()
-            overrides = compiled.solver_overrides if name == "primary" else self._selection_overrides()
-            self._stages[name] = _Compiled(compiled, PreparedMPEC(compiled.model, self.profile, in_place=True, **overrides))
+    def _compiled(self, stage: Stage, chain: Chain) -> _Compiled:
+        """The stage's compiled model and engine, built once (of a DataView: its data are variables)."""
+        if stage.name not in self._stages:
+            compiled = stage.build(DataView(chain.problem), chain)
+            self._stages[stage.name] = _Compiled(compiled, PreparedMPEC(compiled.model, self.profile, in_place=True, **stage.options(chain, compiled)))
             self.builds += 1
-        return self._stages[name]
-
-    def _selection_overrides(self) -> dict:
-        """The selection stage's homotopy and stopping test, as api's selection stage (docs/selection.md)."""
-        prof = self.profile
-        eps_start = min(max(prof.selection.eps_start, prof.schedule.eps_end), prof.schedule.eps_start)
-        return {"schedule": {"eps_start": eps_start, "polish": False}, "ipopt": {"tol": prof.selection.tol}}
-
-    def _compile_selection(self, prob: Problem, start: dict, held: dict) -> CompiledMPEC:
-        model = build_selection(DataView(prob), start, held)
-        return CompiledMPEC(model, prob, trajectory_vars(model), None)
+        return self._stages[stage.name]
 
     def _start(self, state: PlanState, warm) -> dict[str, np.ndarray]:
         """Trajectory arrays to start from: a Plan's, else the quasi-static sweep of the remaining
@@ -244,9 +232,9 @@ class Planner:
                 stage.free_rows(comp.values(), False)
                 stage.free_rows([c for idx, c in comp.items() if (_index_knot(idx) < j if name == "omega_rate" else _index_knot(idx) in out)], True)
 
-    def _run(self, stage: _Compiled, state: PlanState, start: dict, warm, name: str, time_limit, begin,
-             extra: dict[str, float] | None = None) -> MPECResult:  # fmt: skip
-        """Solve one stage with the current data (and the stage's own `extra`) from `state`."""
+    def _run(self, stage: _Compiled, state: PlanState, chain: Chain, warm, name: str, extra: dict[str, float] | None) -> MPECResult:
+        """Solve one stage with the current data (and the stage's own `extra`) from `state`: from
+        `warm`'s point at the final relaxation, else from the chain's start through the homotopy."""
         self._set_data(stage, extra)
         self._set_state(stage, state)
         engine, nlp = stage.prepared.engine, stage.nlp
@@ -255,7 +243,8 @@ class Planner:
         else:
             for var, value in stage.initial:
                 var.set_value(value, skip_validation=True)
-            set_trajectory(stage.compiled.trajectory, start)
+            set_trajectory(stage.compiled.trajectory, chain.start if chain.start is not None or not chain.results
+                           else trajectory_values(chain.results[-1].compiled.trajectory))  # fmt: skip
             if stage.compiled.robust is not None:
                 start_lower_levels(stage.compiled)
             if extra and hasattr(stage.model, "margin"):  # as build_selection starts them: at t_held
@@ -263,29 +252,20 @@ class Planner:
                     var.set_value(extra[f"held_{side}"])
             engine.restore((nlp.start_point(True), np.zeros(len(nlp.lbx)), np.zeros(len(nlp.lbg))))
         stages = stage.prepared.stages[-1:] if warm is not None else None
-        left = None if time_limit is None else max(time_limit - (time.perf_counter() - begin), 1e-3)
-        return stage.prepared.solve(stages, left)
+        return stage.prepared.solve(stages, chain.ipopt_limit().get("time_limit"))
 
-    def _replan(self, state: PlanState, results: list, held, record, begin: float) -> Replan:
-        """The Replan of the stages' results: the last certified stage's plan (a failed selection leaves the primary)."""
-        ok = [r for r in results if r[2].ok]
-        final = results[0][2] if not ok else (results[-1] if results[-1][2].ok else ok[-1])[2]
-        status = results[-1][2].status if not ok or (record is not None and not record.status == "optimal") else final.status
-        points = {("primary" if i == 0 else "selection"): stage.prepared.engine.snapshot() for i, (_, stage, r) in enumerate(results) if r.ok}
-        iterations = sum(r.iterations for _, _, r in results)
-        if not ok:
-            return Replan(status, final.message, state, None, time.perf_counter() - begin, iterations, points=points)
-        name, stage, result = next(r for r in reversed(results) if r[2].ok)
-        solver = plan_solver_record([(n, r) for n, _, r in results], result)
-        # the compiled model's numbers are those of its first solve: the plan's margins are the current data's
-        plan = plan_from_model(dataclasses.replace(stage.compiled, problem=self.problem), status=result.status, message=result.message, spec=with_defaults(self.spec).model_dump(mode="json"),
-                               solver=solver, versions=versions())  # fmt: skip
-        if record is not None and record.status == "optimal":
-            plan = plan.model_copy(update={"mpec": {**plan.mpec, **selection_claims(self.problem, held)}, "selection": record})
-        elif record is not None:
-            plan = plan.model_copy(update={"selection": record})
-        t = results[0][1].compiled.robust.t if results[0][1].compiled.robust is not None else None
-        t_plus, t_minus = (float(t["plus"].value), float(t["minus"].value)) if t is not None else (None, None)
+    def _replan(self, state: PlanState, chain: Chain, begin: float) -> Replan:
+        """The Replan of a solved chain: its plan with the current data (a failed selection leaves the
+        primary plan, as a fresh solve does), the primary's worst margins and the engines' points."""
+        results = chain.results
+        points = {r.name: self._stages[r.name].prepared.engine.snapshot() for r in results if r.result.ok}
+        iterations = sum(r.result.iterations for r in results)
+        if not results[0].result.ok:
+            first = results[0].result
+            return Replan(first.status, first.message, state, None, time.perf_counter() - begin, iterations, points=points)
+        plan = chain_plan(chain, with_defaults(self.spec).model_dump(mode="json"), self.problem)
+        robust = results[0].compiled.robust
+        t_plus, t_minus = (float(robust.t["plus"].value), float(robust.t["minus"].value)) if robust is not None else (None, None)
         return Replan(plan.status, plan.message, state, plan, time.perf_counter() - begin, iterations, t_plus, t_minus, points)
 
 

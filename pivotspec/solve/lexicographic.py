@@ -9,11 +9,7 @@ plan's worst primary margin instead of resting anywhere above F t+_1.
 
 from __future__ import annotations
 
-from typing import Any
-
 import pyomo.core as pyo
-
-from .mpec import MPECResult, solve_mpec
 
 
 def hold_primary(model: pyo.ConcreteModel, fraction: float, alpha: float) -> dict[str, float]:
@@ -26,9 +22,3 @@ def hold_primary(model: pyo.ConcreteModel, fraction: float, alpha: float) -> dic
     # the row is in the margins' unit like t itself (compile.robust scales both)
     model.scaling_factor[model.hold_primary] = model.scaling_factor[model.t["plus"]]
     return {"fraction": fraction, "first_optimum": first, "held_at": held}
-
-
-def solve_lexicographic(model: pyo.ConcreteModel, fraction: float, alpha: float, profile: Any, **overrides: Any) -> tuple[MPECResult, dict[str, float]]:
-    """The second stage on `model`, warm-started from its current (first-stage) values."""
-    held = hold_primary(model, fraction, alpha)
-    return solve_mpec(model, profile, **overrides), held

@@ -101,7 +101,7 @@ ScheduleName = Literal["linear", "smooth", "early", "late"]
 
 
 class Start(BaseModel):
-    """One start of a multi-start solve (`pivotspec.solve.multistart`; docs/mpec-engine.md).
+    """One start of a multi-start solve (`pivotspec.pipeline.multistart`; docs/mpec-engine.md).
 
     ``benchmark``: the pipeline of one start, the bilevel problem warm-started from the benchmark
     plan (13). ``sweep``: the problem solved directly from a quasi-static sweep whose finger goes

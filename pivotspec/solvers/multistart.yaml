@@ -1,4 +1,4 @@
-# The pivoting profile with multi-start (pivotspec.solve.multistart, docs/multistart.md): the
+# The pivoting profile with multi-start (pivotspec.pipeline.multistart, docs/multistart.md): the
 # benchmark start of the `paper` profile, then quasi-static sweeps with the finger at the middle
 # or the upper quarter of its face and the four angle schedules; the best certified plan is kept
 # and every start's outcome is recorded in plan.json (`starts`).

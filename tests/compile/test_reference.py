@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pivotspec.solve.multistart import score
+from pivotspec.pipeline.multistart import score
 
 from canonical_support import FIELDS, MARGINS
 

@@ -1,4 +1,4 @@
-"""Multi-start (pivotspec.solve.multistart): deterministic, never worse than its first start, every
+"""Multi-start (pivotspec.pipeline.multistart): deterministic, never worse than its first start, every
 start recorded with its status. Real solves of peg 2 robust to mass with the implicit pairing,
 where starts have reached different local optima (about 1 s per start)."""
 
@@ -12,7 +12,7 @@ import pytest
 from pivotspec.api import solve_spec
 from pivotspec.model import Plan
 from pivotspec.solve import load_profile
-from pivotspec.solve.multistart import IMPROVEMENT, score
+from pivotspec.pipeline.multistart import IMPROVEMENT, score
 from pivotspec.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -109,11 +109,11 @@ def test_the_compiled_certificate_is_pyomos(planner):
 
     for _ in range(2):
         planner.solve(spec=load_spec(SPEC))
-    prepared = planner._stages["primary"].prepared
+    prepared = planner._stages["bilevel"].prepared
     reform, tol = prepared.reform, prepared.profile.tolerances
     assert isinstance(prepared.values, CompiledValues)  # built at the second solve of the stage
     for shift in (0.0, 1e-3):
-        planner._stages["primary"].compiled.trajectory["f_nA"][5].value += shift
+        planner._stages["bilevel"].compiled.trajectory["f_nA"][5].value += shift
         by = [certify(reform.clone, reform.pairs, tol, reform.user_rows, reform.user_vars, v) for v in (PyomoValues, prepared.values)]
         assert by[0].max_constraint_violation == pytest.approx(by[1].max_constraint_violation, rel=1e-9, abs=1e-15)
         assert by[0].max_complementarity == pytest.approx(by[1].max_complementarity, rel=1e-9, abs=1e-15)

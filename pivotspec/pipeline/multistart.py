@@ -13,8 +13,8 @@ the benchmark (13), the smallest tracking cost; a later start replaces an earlie
 outcome is recorded in the kept plan's ``starts`` (docs/plan-format.md). The first start's plan
 is among the candidates, so the kept plan is never worse than it.
 
-The solve of one start is passed in (`solve_one`, `pivotspec.api.solve_start`): this module
-only schedules, ranks and records.
+Each start is solved by the pipeline's own chain (`pivotspec.pipeline.solving.solve_start`): this
+module schedules, ranks and records.
 """
 
 from __future__ import annotations
@@ -23,18 +23,16 @@ import multiprocessing
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
-from typing import Callable
 
 from pivotspec import interrupt
 from pivotspec.model import Plan, StartOutcome, uncertainty_set
 from pivotspec.spec import Spec
 
-from .profiles import SolverProfile, Start
+from pivotspec.solve.profiles import SolverProfile, Start
 
 #: environment variable that fixes the number of start processes (a batch worker sets 1)
 WORKERS_ENV = "PIVOTSPEC_START_WORKERS"
 
-SolveOne = Callable[[Spec, "str | SolverProfile", Start, "float | None"], Plan]
 
 
 def start_workers(profile: SolverProfile) -> int:
@@ -84,9 +82,11 @@ def _lower(value: float | None, than: float | None) -> bool:
     return value is not None and than is not None and value < than - IMPROVEMENT * abs(than)
 
 
-def _timed(solve_one: SolveOne, spec: Spec, profile, start: Start, time_limit: float | None) -> tuple[Plan, float]:
+def _timed(spec: Spec, profile: SolverProfile, start: Start, time_limit: float | None) -> tuple[Plan, float]:
+    from .solving import solve_start  # solving imports this module on a multi-start profile
+
     begin = time.perf_counter()
-    plan = solve_one(spec, profile, start, time_limit)
+    plan = solve_start(spec, profile, start, time_limit)
     return plan, time.perf_counter() - begin
 
 
@@ -104,16 +104,16 @@ def _outcome(start: Start, plan: Plan, wall: float, kept: bool) -> StartOutcome:
     )
 
 
-def solve_starts(spec: Spec, profile: "str | SolverProfile", prof: SolverProfile, time_limit: float | None, solve_one: SolveOne) -> Plan:
+def solve_starts(spec: Spec, prof: SolverProfile, time_limit: float | None) -> Plan:
     """The best certified plan over `prof.starts` (else the first start's plan, with its status),
     with every start's outcome in its `starts` field."""
     workers = start_workers(prof)
-    args = [(solve_one, spec, profile, s, time_limit) for s in prof.starts]
+    args = [(spec, prof, s, time_limit) for s in prof.starts]
     if workers == 1:  # one after the other: each start gets what remains of the time limit
         begin, results = time.perf_counter(), []
-        for solve, *rest, limit in args:
+        for *rest, limit in args:
             left = None if limit is None else max(limit - (time.perf_counter() - begin), 1e-2)
-            results.append(_timed(solve, *rest, left))
+            results.append(_timed(*rest, left))
     else:
         results = _in_processes(args, workers)
     scores = [score(plan) for plan, _ in results]
