@@ -131,3 +131,36 @@ def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path)
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
     assert "check: certified" in run.stdout
     assert len(list((elsewhere / "runs").glob("peg2-bilevel-mass-*/plan.json"))) == 1
+
+
+def _pivotspec_imports(path: Path) -> set[str]:
+    """The pivotspec packages a module imports (at any depth of its code), by their top folder."""
+    import ast
+
+    tree = ast.parse(path.read_text())
+    package = path.relative_to(ROOT).parts[:-1]  # e.g. ("pivotspec", "solve")
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = package[: len(package) - node.level + 1] if node.level else ()
+            module = ".".join([*base, node.module] if node.module else base)
+            # `from pivotspec import api` imports the package's module `api`
+            names = [f"{module}.{a.name}" for a in node.names] if module == "pivotspec" else [module]
+        else:
+            continue
+        found |= {n.split(".")[1] if n.count(".") else "" for n in names if n.startswith("pivotspec")} - {""}
+    return found
+
+
+#: what each lower layer may never import: nothing below calls up into the pipeline or api (issue 27)
+NEVER = {"compile": {"solve", "pipeline", "api", "check", "replay", "batch", "study", "cli"},
+         "solve": {"pipeline", "api", "check", "replay", "batch", "study", "cli"},
+         "pipeline": {"api", "check", "replay", "batch", "study", "cli", "report"}}  # fmt: skip
+
+
+@pytest.mark.parametrize("layer", sorted(NEVER))
+def test_no_lower_layer_imports_up(layer):
+    bad = {str(p.relative_to(ROOT)): sorted(_pivotspec_imports(p) & NEVER[layer]) for p in sorted((ROOT / "pivotspec" / layer).glob("*.py"))}
+    assert not {k: v for k, v in bad.items() if v}
