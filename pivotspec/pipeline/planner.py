@@ -46,7 +46,7 @@ class PlanState:
 
     theta: float
     p_y: float
-    knot: int = 0
+    knot: int = 0  # 0..N-2
 
 
 @dataclass
@@ -271,9 +271,11 @@ class Planner:
 
 def _clipped(state: PlanState, prob: Problem) -> PlanState:
     """The state within the plan's own bounds (a measured finger may sit past the face's usable
-    part, a part may overshoot); ValueError for a start knot outside 0..N-1."""
-    if not 0 <= state.knot < prob.N:
-        raise ValueError(f"start knot {state.knot}: expected 0..{prob.N - 1}")
+    part, a part may overshoot); ValueError for a start knot outside 0..N-2: the angle of knot N-1
+    is set by the goal (theta_N fixed, the NL presolve eliminates theta_N-1), so the last interval
+    has nothing left to re-plan."""
+    if not 0 <= state.knot <= prob.N - 2:
+        raise ValueError(f"start knot {state.knot}: expected 0..{prob.N - 2} (the last interval is the goal's)")
     bounds = {b.var: (b.lo, b.hi) for b in eq13.bounds(prob)}
     theta = min(max(state.theta, bounds["theta"][0]), min(bounds["theta"][1], prob.theta_goal))
     return PlanState(theta, min(max(state.p_y, bounds["p_y"][0]), bounds["p_y"][1]), state.knot)

@@ -86,7 +86,7 @@ def test_a_state_outside_the_bounds_is_clipped_to_them(planner):
     replan = planner.solve(PlanState(-0.1, -1e-3, 3), warm=planner.solve(spec=load_spec(SPEC)))
     assert replan.state == PlanState(0.0, planner.problem.edge_distance or 0.0, 3)
     with pytest.raises(ValueError, match="start knot"):
-        planner.solve(PlanState(0.0, 0.0, planner.problem.N))
+        planner.solve(PlanState(0.0, 0.0, planner.problem.N - 1))
 
 
 def test_a_structure_change_is_refused(planner):
