@@ -29,7 +29,7 @@ import pyomo.core as pyo
 
 from pivotspec.compile import CompiledMPEC
 from pivotspec.compile.data import DataView, data_values, structure
-from pivotspec.compile.initial import quasi_static_sweep, set_trajectory, trajectory_from_plan, trajectory_values
+from pivotspec.compile.initial import quasi_static_sweep, set_trajectory, trajectory_from_plan
 from pivotspec.compile.model import start_lower_levels
 from pivotspec.model import Plan, Problem, constraints as eq13, problem_from_spec, uncertainty_set
 from pivotspec.solve import SolverProfile, load_profile
@@ -165,13 +165,14 @@ class Planner:
             self._set_spec(spec)
         prob = self.problem
         state = _clipped(state or PlanState(prob.theta_start, prob.p_y_start, 0), prob)
-        chain = Chain(prob, self.profile, self._start(state, warm), None if time_limit is None else begin + time_limit)
+        start = self._start(state, warm)  # every stage's cold start (a benchmark's build clears chain.start)
+        chain = Chain(prob, self.profile, start, None if time_limit is None else begin + time_limit)
         for stage in self._chain:
             if stage.applies(chain):
                 compiled = self._compiled(stage, chain)
                 held = stage.held(chain)
                 extra = stage.data(chain) if isinstance(stage, Select) else None
-                result = self._run(compiled, state, chain, warm, stage.name, extra)
+                result = self._run(compiled, state, start, chain, warm, stage.name, extra)
                 chain.results.append(StageResult(stage.name, compiled.compiled, result, held))
         return self._replan(state, chain, begin)
 
@@ -232,9 +233,10 @@ class Planner:
                 stage.free_rows(comp.values(), False)
                 stage.free_rows([c for idx, c in comp.items() if (_index_knot(idx) < j if name == "omega_rate" else _index_knot(idx) in out)], True)
 
-    def _run(self, stage: _Compiled, state: PlanState, chain: Chain, warm, name: str, extra: dict[str, float] | None) -> MPECResult:
+    def _run(self, stage: _Compiled, state: PlanState, start: dict[str, np.ndarray], chain: Chain, warm, name: str,
+             extra: dict[str, float] | None) -> MPECResult:  # fmt: skip
         """Solve one stage with the current data (and the stage's own `extra`) from `state`: from
-        `warm`'s point at the final relaxation, else from the chain's start through the homotopy."""
+        `warm`'s point at the final relaxation, else from `start` (trajectory arrays) through the homotopy."""
         self._set_data(stage, extra)
         self._set_state(stage, state)
         engine, nlp = stage.prepared.engine, stage.nlp
@@ -243,8 +245,7 @@ class Planner:
         else:
             for var, value in stage.initial:
                 var.set_value(value, skip_validation=True)
-            set_trajectory(stage.compiled.trajectory, chain.start if chain.start is not None or not chain.results
-                           else trajectory_values(chain.results[-1].compiled.trajectory))  # fmt: skip
+            set_trajectory(stage.compiled.trajectory, start)
             if stage.compiled.robust is not None:
                 start_lower_levels(stage.compiled)
             if extra and hasattr(stage.model, "margin"):  # as build_selection starts them: at t_held

@@ -65,6 +65,25 @@ def test_resolve_from_a_shifted_start_is_the_fresh_plan_of_the_edited_spec(plann
     assert planner.builds == 2
 
 
+def test_a_benchmark_planner_re_solves_to_the_fresh_plans():
+    # the benchmark's one stage (its build clears the chain's start for a bilevel stage after it).
+    # A benchmark plan has no selection stage: its optimal set is not one point, and the Planner's
+    # NLP (the start state pinned by bounds, not fixed and presolved away) takes another IPOPT path
+    # to it, so the goal knot's forces differ from the fresh plan's by up to 4e-6 N (exec gear 2):
+    # the objective, the worst margins and the motion are the fresh plan's
+    spec = load_spec("specs/exec/gear2-benchmark.yaml")
+    planner = Planner(spec)
+    for edited in (spec, _edited(spec, mass=spec.object.mass * 1.2)):
+        plan, fresh = planner.solve(spec=edited).plan, solve_spec(edited).plan
+        assert plan.status == fresh.status == "optimal"
+        assert plan.solver["stages"][0]["objective"] == pytest.approx(fresh.solver["stages"][0]["objective"], rel=1e-8)
+        for name in ("theta", "p_y"):
+            np.testing.assert_allclose(getattr(plan.knots, name), getattr(fresh.knots, name), rtol=0, atol=1e-6, err_msg=name)
+        for side in ("eps_plus", "eps_minus"):
+            assert plan.margins.worst[side].value == pytest.approx(fresh.margins.worst[side].value, abs=1e-6)
+    assert planner.builds == 1
+
+
 def test_a_later_start_knot_holds_the_state_and_drops_the_knots_before(planner):
     mpc = Planner.for_mpc(planner.solve(spec=load_spec(SPEC)).plan)
     first = mpc.solve()
