@@ -176,6 +176,12 @@ class Planner:
                 chain.results.append(StageResult(stage.name, compiled.compiled, result, held))
         return self._replan(state, chain, begin)
 
+    def compile_certificates(self) -> None:
+        """Compile every built stage's certificate function now (`PreparedMPEC.compile_certificate`):
+        call it after the first solve when the next solves are timed (an MPC's re-plans)."""
+        for stage in self._stages.values():
+            stage.prepared.compile_certificate()
+
     def _set_spec(self, spec: Spec) -> None:
         prob = problem_from_spec(spec)
         if (structure(prob), self.structure[1], self.structure[2]) != self.structure:

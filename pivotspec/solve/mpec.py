@@ -108,10 +108,17 @@ class PreparedMPEC:
         self.compile_time = time.perf_counter() - start
         self._solves = 0
         self.values = PyomoValues
+        self._certificate_compiled = False
 
     @property
     def engine(self):
         return self.built.engine
+
+    def compile_certificate(self) -> None:
+        """Compile the certificate's rows and pairs into one CasADi function now (once; the second
+        solve does it otherwise), so that no timed re-solve pays for it (about 0.4 s on gear 1)."""
+        if not self._certificate_compiled:
+            self.values, self._certificate_compiled = _compiled_values(self.reform), True
 
     def solve(self, stages: list[float] | None = None, time_limit: float | None = None) -> MPECResult:
         """Run `stages` (eps values; default the profile's homotopy) from the engine's current point,
@@ -121,7 +128,7 @@ class PreparedMPEC:
         stages = self.stages if stages is None else stages
         self._solves += 1
         if self._solves == 2:  # a re-solve: worth compiling the certificate's rows once (CompiledValues)
-            self.values = _compiled_values(self.reform)
+            self.compile_certificate()
         start = time.perf_counter()
         polish = prof.strategy == "homotopy" and prof.schedule.polish and len(stages) > 1
         history, outcome, kept = run_stages(built.engine, stages, prof.time_limit if time_limit is None else time_limit, polish=polish,

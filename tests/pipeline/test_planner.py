@@ -138,3 +138,17 @@ def test_the_compiled_certificate_is_pyomos(planner):
         assert by[0].max_complementarity == pytest.approx(by[1].max_complementarity, rel=1e-9, abs=1e-15)
         assert (by[0].worst_constraint, by[0].ok) == (by[1].worst_constraint, by[1].ok)
     assert not by[1].ok
+
+
+def test_the_certificates_compile_ahead_of_timed_re_solves():
+    from pivotspec.solve.certify import CompiledValues, PyomoValues
+
+    planner = Planner(load_spec("specs/exec/gear2-benchmark.yaml"))
+    planner.solve()
+    prepared = planner._stages["benchmark"].prepared
+    assert prepared.values is PyomoValues  # one solve: Pyomo evaluates its certificate
+    planner.compile_certificates()
+    compiled = prepared.values
+    assert isinstance(compiled, CompiledValues)
+    planner.solve()
+    assert prepared.values is compiled  # the second solve compiled nothing again
