@@ -1,7 +1,7 @@
-"""`run_batch`: every variant through `pivotspec.api.run` on Dask workers, resumable, then the summary.
+"""`run_batch`: every variant through the pipeline on Dask workers, resumable, then the summary.
 
 The driver only validates, submits and collects: specs are solved and run directories read in
-the workers' solver processes. Runs are written atomically by `api.run`, so whatever stops the
+the workers' solver processes. Runs are written atomically (`rundir.write_run`), so whatever stops the
 batch (SIGINT, SIGKILL of the driver or of a worker) leaves complete runs and at most temporary
 directories, which the next batch removes before it starts; a rerun reuses every complete, valid
 run (re-read, not trusted by name) and runs the rest.
@@ -113,7 +113,8 @@ def _run(client, variants: list[Variant], out: Path, time_limit: float | None, r
 
     futures = {}
     for v in variants:
-        request = {"spec": v.spec.model_dump(mode="json"), "profile": v.profile, "out": str(out), "key": v.key}
+        # only a sweep's variants can share a compiled Planner (pivotspec.batch.resolve)
+        request = {"spec": v.spec.model_dump(mode="json"), "profile": v.profile, "out": str(out), "key": v.key, "sweep": bool(v.swept)}
         futures[client.submit(run_variant, request, time_limit, key=f"pivotspec-{v.key}", priority=v.cost(), pure=False)] = v
     finished = as_completed(futures, loop=client.loop)
     try:

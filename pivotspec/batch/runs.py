@@ -15,7 +15,7 @@ from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan, Plan
 from pivotspec.rundir import RUN_FILE, SPEC_FILE, spec_yaml
 from pivotspec.spec import Spec
 
-from .summary import CAPPED, margin_columns
+from .summary import CAPPED, PLANNER, margin_columns
 
 # a run stopped by a time limit is no answer of the spec itself: a rerun (maybe with more time) retries it
 RETRIED = ("time_limit",)
@@ -94,4 +94,6 @@ def run_result(run: RunFiles) -> dict:
         "solve_time [s]": run.plan.solver.get("solve_time"),
         "iterations": run.plan.solver.get("iterations"),
         "backend": run.plan.solver.get("backend"),
+        # how the plan was solved (pivotspec.batch.resolve); None for a run written by `compile-solve`
+        PLANNER: run.record.get("planner"),
     }

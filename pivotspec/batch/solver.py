@@ -1,7 +1,8 @@
 """The solver process of a batch worker: `python -m pivotspec.batch.solver PARENT_PID`.
 
 A worker hands specs to this process one at a time (a JSON line on stdin, a JSON row back), so
-the imports (Pyomo, CasADi, CVXPY; ~2.5 s) are paid once per worker, and a spec whose IPOPT does
+the imports (Pyomo, CasADi, CVXPY; ~2.5 s) are paid once per worker, the NLP of a sweep's variants
+once per structure (`pivotspec.batch.resolve`: its Planners live here), and a spec whose IPOPT does
 not return can be stopped by killing this process without losing the worker. It dies with its
 worker (Linux: parent-death signal), so a killed worker or driver leaves no solver running on.
 """
@@ -30,10 +31,10 @@ def _die_with_parent(parent: int) -> None:
 
 def handle(request: dict) -> dict:
     """Run one variant and return its row's result columns, read back from its run directory."""
-    from pivotspec import api
     from pivotspec.rundir import run_path
     from pivotspec.spec import Spec
 
+    from .resolve import run_variant
     from .runs import read_run, run_result
 
     spec = Spec.model_validate(request["spec"])
@@ -42,7 +43,7 @@ def handle(request: dict) -> dict:
         return {"status": "error", "verdict": None, "reason": f"run key {path.name} differs from the driver's {request['key']}"}
     start = time.perf_counter()
     try:
-        api.run(spec, request["profile"], Path(request["out"]), check=True, time_limit=request["time_limit"])
+        run_variant(spec, request["profile"], Path(request["out"]), request["time_limit"], sweep=request["sweep"])
         result = run_result(read_run(path, spec))
     except Exception as exc:  # one spec's failure is its row, the batch goes on
         traceback.print_exc()

@@ -56,7 +56,8 @@ def margin_columns() -> list[MarginColumn]:
 RUN_COLUMNS = ("status", "verdict", "reason")
 PAIRING = "finger_pairing"  # task.finger_pairing: the margins depend on it at coarse dt (docs/pairing-convergence.md)
 CAPPED = "capped"  # the worst-case margins that their LP's cap sets, by label
-EFFORT_COLUMNS = ("solve_time [s]", "iterations", "backend", "worker_time [s]", "reused", "run")
+PLANNER = "planner"  # compiled | reused | fallback: how the variant's plan was solved (pivotspec.batch.resolve)
+EFFORT_COLUMNS = ("solve_time [s]", "iterations", "backend", PLANNER, "worker_time [s]", "reused", "run")
 
 
 def columns(variants: list[Variant]) -> list[str]:
@@ -105,10 +106,10 @@ def _cell(value) -> str:
 
 
 def summary_table(rows: list[dict], title: str) -> Table:
-    """The summary for a terminal: name, status, verdict, the worst-case margins, solve time, iterations."""
+    """The summary for a terminal: name, status, verdict, the worst-case margins, solve time, iterations, planner, reused."""
     margins = margin_columns()
-    shown = ["name", PAIRING, "status", "verdict", *(c.name for c in margins), CAPPED, "solve_time [s]", "iterations", "reused"]
-    headers = ["name", "pairing", "status", "verdict", *(c.header for c in margins), CAPPED, "solve [s]", "it", "reused"]
+    shown = ["name", PAIRING, "status", "verdict", *(c.name for c in margins), CAPPED, "solve_time [s]", "iterations", PLANNER, "reused"]
+    headers = ["name", "pairing", "status", "verdict", *(c.header for c in margins), CAPPED, "solve [s]", "it", "planner", "reused"]
     table = Table(title=title, title_justify="left")
     for col in headers:
         table.add_column(escape(col), overflow="fold", justify="left" if col in ("name", "pairing", "status", "verdict") else "right")  # "[mm]" is no markup

@@ -1,0 +1,169 @@
+"""Sweeps that re-solve: one compiled Planner per problem structure in a batch solver process.
+
+The variants of a mass sweep differ only in data that a `pivotspec.pipeline.Planner` holds as
+bounds of its compiled NLP (mass, the three frictions, the caps), so a solver process keeps one
+Planner per `Planner.structure` and re-solves it per variant instead of compiling the variant again
+(issue 27, part 4). A variant of another structure (horizon, uncertainty, reformulation, profile...)
+gets its own Planner. A variant goes through today's path (`api.solve_spec`) instead, its run.json
+saying why, where a Planner cannot express it (a multi-start or benchmark-start profile, a joint
+box, the lexicographic objective), where its margins' scale differs from the one the kept Planner
+compiled (`margin_scale`: a mass-robust problem at another mass), or where its re-solve raises or
+does not end optimal.
+
+Each re-solve is warm: from the last optimal solve of the same Planner in this process (the final
+relaxation only); the first of a structure is cold (the quasi-static sweep and the whole homotopy,
+as a fresh compile-solve). Cold re-solves save only the compile, and were no faster than a fresh
+process; warm ones were 15x faster on the gear-1 mass sweep, and on the sweeps measured moved the
+plan from its fresh compile-solve about as far as the cold ones (docs/mpc.md, "Sweeps that re-solve").
+
+Every run directory is written as `api.run` writes it (spec.yaml, plan.json, certificate.json,
+run.json; atomically), and every plan is checked by the certificate as before; run.json also says
+how the plan was solved: `planner` (COMPILED, REUSED or FALLBACK) and `planner_reason`.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+import traceback
+from collections import OrderedDict
+from dataclasses import dataclass
+from pathlib import Path
+
+from pivotspec import api
+from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Plan, Problem, uncertainty_set
+from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_run
+from pivotspec.spec import Spec
+
+COMPILED = "compiled"  # this variant compiled the Planner's NLP
+REUSED = "reused"  # re-solved on a Planner that an earlier variant of this solver process compiled
+FALLBACK = "fallback"  # solved by today's path (api.solve_spec); `planner_reason` says why
+
+# Planners kept per solver process, the least recently used dropped first: each holds its compiled
+# stages (Pyomo models, NLs, CasADi functions), and the driver submits a sweep's variants of one
+# structure one after another (longest first, input order within), so two serve a mass x
+# uncertainty sweep; a batch of many distinct specs does not pile them up.
+KEPT = 2
+
+
+@dataclass
+class Kept:
+    """A solver process's Planner of one structure: the margins' scale its NLP was compiled with
+    (`margin_scale` of its first variant), and its last optimal solve, the next variant's warm start."""
+
+    planner: object
+    scale: float | None
+    last: object = None  # a pivotspec.pipeline.Replan, or None: the next solve is cold
+
+
+_planners: OrderedDict[tuple, Kept] = OrderedDict()  # Planner.structure -> this process's Kept
+
+
+@dataclass
+class Solution:
+    """A variant's plan, the wall time that made it [s], and how (`planner`: COMPILED, REUSED or FALLBACK)."""
+
+    plan: Plan
+    wall_time: float
+    planner: str
+    reason: str = ""  # why FALLBACK; empty otherwise
+
+
+def kept_planner(spec: Spec, profile: str) -> Kept:
+    """This process's Planner for `spec`'s structure and `profile` (kept, or a new one kept from now on).
+    Raises ValueError where a Planner cannot express the spec, or where re-solving the kept one would
+    move the plan off the spec's fresh compile-solve (the message says why)."""
+    from pivotspec.pipeline import Planner
+
+    fresh = Planner(spec, profile)  # compiles at its first solve: building one only to read its key is cheap
+    if fresh.problem.objective == "lexicographic":  # the Planner's stages are the primary solve and the selection
+        raise ValueError("the Planner has no lexicographic stage (the secondary margin with t+ held, docs/beyond.md)")
+    scale = margin_scale(fresh.problem)
+    kept = _planners.get(fresh.structure)
+    if kept is None:
+        kept = _planners[fresh.structure] = Kept(fresh, scale)
+        while len(_planners) > KEPT:
+            _planners.popitem(last=False)
+        return kept
+    if scale != kept.scale:
+        raise ValueError(f"its margins' scale {scale:.6g} differs from the {kept.scale:.6g} this process's Planner "
+                         "compiled into its NLP, which moves a re-solve off the fresh compile-solve")  # fmt: skip
+    _planners.move_to_end(fresh.structure)
+    return kept
+
+
+def margin_scale(problem: Problem) -> float | None:
+    """The scale the compiler divides the margins, the objective and the margin rows by (the kind's
+    `scale`: |m g| [N] for mass, the wall width [m] for the CoM, 1 for friction; None for the
+    benchmark). A compiled NLP holds it as a number, and `Planner.structure` does not include it:
+    a Planner compiled at 40 g re-solved peg 1 at 45 g to a plan with t+ 13 % below its fresh
+    compile-solve's (0.180 N against 0.207 N), and at 45 g it re-solves to the fresh plan exactly."""
+    return None if problem.uncertainty == "none" else uncertainty_set(problem.uncertainty).scale(problem)
+
+
+def solve_variant(spec: Spec, profile: str, time_limit: float | None = None, sweep: bool = True) -> Solution:
+    """The plan of one variant: re-solved on this process's Planner of its structure (warm from the
+    last variant it solved), else by today's path; a spec that is no `sweep` variant always by
+    today's path (it has no other variant to share a Planner with, and a fresh compile-solve is
+    faster than a Planner's first solve: 1.4 s against 2.1 s for peg1-bilevel-mass in one process).
+
+    `time_limit` [s] bounds the wall time of the variant's solves (the batch's --timeout); a
+    fallback after a re-solve gets what remains of it.
+    """
+    begin = time.perf_counter()
+    if not sweep:
+        return _fallback(spec, profile, time_limit, begin, "no sweep variant: no other variant shares its Planner")
+    try:
+        kept = kept_planner(spec, profile)
+    except ValueError as exc:
+        return _fallback(spec, profile, time_limit, begin, f"the Planner cannot express it: {exc}")
+    builds = kept.planner.builds
+    try:
+        replan = kept.planner.solve(spec=spec, warm=kept.last, time_limit=time_limit)
+    except Exception as exc:  # noqa: BLE001 - a Planner's bug costs the variant a second solve, not its row
+        traceback.print_exc()
+        _planners.pop(kept.planner.structure, None)  # its compiled state is not to be trusted for the next variant
+        return _fallback(spec, profile, time_limit, begin, f"the Planner raised {type(exc).__name__}: {exc}")
+    kept.last = replan if replan.ok else None
+    if not replan.ok:  # today's path writes the failed solve's last iterate, which a Replan does not hold
+        return _fallback(spec, profile, time_limit, begin, f"the Planner's solve ended {replan.status}: {replan.message}")
+    return Solution(replan.plan, time.perf_counter() - begin, COMPILED if kept.planner.builds > builds else REUSED)
+
+
+def _fallback(spec: Spec, profile: str, time_limit: float | None, begin: float, reason: str) -> Solution:
+    """Today's path for one variant, with what remains of `time_limit` (s since `begin`)."""
+    left = None if time_limit is None else max(time_limit - (time.perf_counter() - begin), 1e-2)
+    solved = api.solve_spec(spec, profile, left)
+    return Solution(solved.plan, time.perf_counter() - begin, FALLBACK, reason)
+
+
+def run_variant(spec: Spec, profile: str, out: Path, time_limit: float | None = None, sweep: bool = True) -> Path:
+    """Solve, check and write one variant's run directory `out/<run key>` (`sweep`: see
+    `solve_variant`); return where it went."""
+    return write_variant(spec, profile, out, solve_variant(spec, profile, time_limit, sweep))
+
+
+def write_variant(spec: Spec, profile: str, out: Path, solution: Solution) -> Path:
+    """Check a variant's plan and write its run directory as `api.run` does, run.json also with
+    `planner` and `planner_reason`; return where it went (`rundir.write_run`: atomic)."""
+    from pivotspec.check import certify_plan  # CVXPY and the LP solvers load with the first check
+
+    certificate = certify_plan(solution.plan, profile)
+    status = run_status(solution.plan.status, certificate.verdict)
+    record = {
+        "complete": True,
+        "status": status,
+        "solve_status": solution.plan.status,
+        "verdict": certificate.verdict,
+        "profile": profile,
+        "wall_time": solution.wall_time,
+        "planner": solution.planner,
+        "planner_reason": solution.reason,
+    }
+    files = {
+        "spec.yaml": spec_yaml(spec),
+        PLAN_FILE: solution.plan.model_dump_json(indent=1),
+        CERTIFICATE_FILE: certificate.model_dump_json(indent=1),
+        RUN_FILE: json.dumps(record, indent=1),
+    }
+    return write_run(run_path(spec, profile, out), files, certified=status == "optimal")
