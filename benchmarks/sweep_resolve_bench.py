@@ -50,12 +50,15 @@ def in_one_process(variants, out: Path) -> dict:
     """Per variant as the batch solves it: solve and whole-variant wall times [s], how it was solved and why, its plan."""
     from pivotspec.batch import resolve
 
+    from pivotspec.solve import load_profile
+
     rows = []
     for v in variants:
         start = time.perf_counter()
-        solution = resolve.solve_variant(v.spec, v.profile)
+        prof = load_profile(v.profile)
+        solution = resolve.solve_variant(v.spec, prof)
         solved = time.perf_counter()
-        resolve.write_variant(v.spec, v.profile, out, solution)
+        resolve.write_variant(v.spec, v.profile, prof, out, solution)
         rows.append({"resolve": solved - start, "whole": time.perf_counter() - start, "planner": solution.planner, "reason": solution.reason,
                      "plan": solution.plan})  # fmt: skip
     return {"rows": rows, "builds": sum(k.planner.builds for k in resolve._planners.values())}

@@ -33,6 +33,7 @@ from pathlib import Path
 from pivotspec import api
 from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Plan, Problem, uncertainty_set
 from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_run
+from pivotspec.solve import SolverProfile, load_profile
 from pivotspec.spec import Spec
 
 COMPILED = "compiled"  # this variant compiled the Planner's NLP
@@ -69,15 +70,13 @@ class Solution:
     reason: str = ""  # why FALLBACK; empty otherwise
 
 
-def kept_planner(spec: Spec, profile: str) -> Kept:
+def kept_planner(spec: Spec, profile: SolverProfile) -> Kept:
     """This process's Planner for `spec`'s structure and `profile` (kept, or a new one kept from now on).
     Raises ValueError where a Planner cannot express the spec, or where re-solving the kept one would
     move the plan off the spec's fresh compile-solve (the message says why)."""
     from pivotspec.pipeline import Planner
 
     fresh = Planner(spec, profile)  # compiles at its first solve: building one only to read its key is cheap
-    if fresh.problem.objective == "lexicographic":  # the Planner's stages are the primary solve and the selection
-        raise ValueError("the Planner has no lexicographic stage (the secondary margin with t+ held, docs/beyond.md)")
     scale = margin_scale(fresh.problem)
     kept = _planners.get(fresh.structure)
     if kept is None:
@@ -101,7 +100,7 @@ def margin_scale(problem: Problem) -> float | None:
     return None if problem.uncertainty == "none" else uncertainty_set(problem.uncertainty).scale(problem)
 
 
-def solve_variant(spec: Spec, profile: str, time_limit: float | None = None, sweep: bool = True) -> Solution:
+def solve_variant(spec: Spec, profile: SolverProfile, time_limit: float | None = None, sweep: bool = True) -> Solution:
     """The plan of one variant: re-solved on this process's Planner of its structure (warm from the
     last variant it solved), else by today's path; a spec that is no `sweep` variant always by
     today's path (it has no other variant to share a Planner with, and a fresh compile-solve is
@@ -130,7 +129,7 @@ def solve_variant(spec: Spec, profile: str, time_limit: float | None = None, swe
     return Solution(replan.plan, time.perf_counter() - begin, COMPILED if kept.planner.builds > builds else REUSED)
 
 
-def _fallback(spec: Spec, profile: str, time_limit: float | None, begin: float, reason: str) -> Solution:
+def _fallback(spec: Spec, profile: SolverProfile, time_limit: float | None, begin: float, reason: str) -> Solution:
     """Today's path for one variant, with what remains of `time_limit` (s since `begin`)."""
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - begin), 1e-2)
     solved = api.solve_spec(spec, profile, left)
@@ -138,17 +137,19 @@ def _fallback(spec: Spec, profile: str, time_limit: float | None, begin: float, 
 
 
 def run_variant(spec: Spec, profile: str, out: Path, time_limit: float | None = None, sweep: bool = True) -> Path:
-    """Solve, check and write one variant's run directory `out/<run key>` (`sweep`: see
-    `solve_variant`); return where it went."""
-    return write_variant(spec, profile, out, solve_variant(spec, profile, time_limit, sweep))
+    """Solve, check and write one variant's run directory `out/<run key>` with the solver profile
+    named `profile`, read once here (`sweep`: see `solve_variant`); return where it went."""
+    prof = load_profile(profile)
+    return write_variant(spec, profile, prof, out, solve_variant(spec, prof, time_limit, sweep))
 
 
-def write_variant(spec: Spec, profile: str, out: Path, solution: Solution) -> Path:
-    """Check a variant's plan and write its run directory as `api.run` does, run.json also with
-    `planner` and `planner_reason`; return where it went (`rundir.write_run`: atomic)."""
+def write_variant(spec: Spec, profile: str, prof: SolverProfile, out: Path, solution: Solution) -> Path:
+    """Check a variant's plan with the profile `prof` (named `profile`: the run key's) and write its
+    run directory as `api.run` does, run.json also with `planner` and `planner_reason`; return
+    where it went (`rundir.write_run`: atomic)."""
     from pivotspec.check import certify_plan  # CVXPY and the LP solvers load with the first check
 
-    certificate = certify_plan(solution.plan, profile)
+    certificate = certify_plan(solution.plan, prof)
     status = run_status(solution.plan.status, certificate.verdict)
     record = {
         "complete": True,

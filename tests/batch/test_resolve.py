@@ -25,8 +25,9 @@ from canonical_support import moved, plan_arrays  # noqa: E402  (the canonical-p
 
 MASSES = "[40 g, 45 g, 50 g]"
 FINGER = "[0.8, 0.85, 0.9]"  # mu_P: the mass-robust margins' scale |m g| stays, so the batch re-solves
-# the benchmark's plan on a Planner is off its fresh compile-solve by 1-3.5 x the 1e-6 scale, even
-# at the data it was compiled with (peg 1 at 40 g: 0.96; gear 1 at 130 g: 1.9): pivotspec.pipeline's to fix
+# the benchmark's plan on a Planner (2bf2d0f) was off its fresh compile-solve by 1-3.5 x the 1e-6
+# scale, even at the data it was compiled with (peg 1 at 40 g: 0.96; gear 1 at 130 g: 1.9); since
+# 6b682f0 a benchmark Planner's first solve raises (the batch falls back): pivotspec.pipeline's to fix
 OFF_FRESH = "a Planner's benchmark plan is not yet its fresh compile-solve to 1e-6 (issue 27)"
 
 
@@ -100,31 +101,37 @@ def test_a_benchmark_mass_sweep_re_solves_to_its_fresh_plans(mass_sweep, tmp_pat
 
 
 def test_another_structure_gets_its_own_planner_and_what_a_planner_cannot_do_falls_back(tmp_path):
-    mixed = _sweep(tmp_path, "peg1-mixed", "peg1-benchmark.yaml", "  object.mass: [40 g, 50 g]\n  robustness.uncertainty: [none, mass]\n")
+    mixed = _sweep(tmp_path, "peg1-mixed", "peg1-bilevel-mass.yaml", "  contacts.finger.mu: [0.8, 0.9]\n  task.horizon: [15, 16]\n")
+    masses = _sweep(tmp_path, "peg1-masses", "peg1-bilevel-mass.yaml", "  object.mass: [40 g, 50 g]\n")
     paper = _sweep(tmp_path, "peg1-paper", "peg1-bilevel-mass.yaml", "  object.mass: [40 g]\n", extra="solver: paper\n")
-    variants, _ = load_variants([mixed, paper])
+    variants, _ = load_variants([mixed, masses, paper])
     out = tmp_path / "runs"
     for v in variants:
         resolve.run_variant(v.spec, v.profile, out)
     records = _records(out)
-    how = {(v.spec.robustness.uncertainty, v.spec.object.mass, v.profile): (records[v.name]["planner"], records[v.name]["planner_reason"]) for v in variants}
-    assert len(resolve._planners) == 2  # the benchmark and the mass-robust bilevel problem: two structures
-    assert how[("none", 0.04, "pivoting")] == how[("mass", 0.04, "pivoting")] == (resolve.COMPILED, "")
-    assert how[("none", 0.05, "pivoting")] == (resolve.REUSED, "")
-    # the mass-robust margins are scaled by |m g|, a number of the compiled NLP: today's path
-    assert how[("mass", 0.05, "pivoting")][0] == resolve.FALLBACK and "scale" in how[("mass", 0.05, "pivoting")][1]
-    assert how[("mass", 0.04, "paper")][0] == resolve.FALLBACK and "benchmark plan" in how[("mass", 0.04, "paper")][1]
+    how = {v.name: (records[v.name]["planner"], records[v.name]["planner_reason"]) for v in variants}
+    horizon = {v.name: v.spec.task.horizon for v in variants}
+    mixed_names = [v.name for v in variants if v.source == mixed]
+    for n in (15, 16):  # each horizon compiles its own Planner once, then re-solves it
+        assert sorted(how[name][0] for name in mixed_names if horizon[name] == n) == [resolve.COMPILED, resolve.REUSED], how
+    # the horizon-15 Planner was compiled at 45 g, and the mass-robust margins are scaled by |m g|,
+    # a number of the compiled NLP: other masses go through today's path
+    for name in (v.name for v in variants if v.source == masses):
+        assert how[name][0] == resolve.FALLBACK and "scale" in how[name][1], how
+    (fell,) = [v.name for v in variants if v.source == paper]
+    assert how[fell][0] == resolve.FALLBACK and "benchmark plan" in how[fell][1], how
     assert all(r["verdict"] == "certified" for r in records.values()), records
 
 
-def test_the_batch_records_the_planner_and_resumes(mass_sweep, tmp_path):
+def test_the_batch_records_the_planner_and_resumes(tmp_path):
+    sweep = _sweep(tmp_path, "peg1-finger", "peg1-bilevel-mass.yaml", f"  contacts.finger.mu: {FINGER}\n")
     out = tmp_path / "batch"
-    first = batch(mass_sweep, "--workers", 1, "--out", out)
+    first = batch(sweep, "--workers", 1, "--out", out)
     assert first.returncode == 0, first.stdout + first.stderr
     rows = summary(out)[1]["rows"]
     assert [r["planner"] for r in rows] == [resolve.COMPILED, resolve.REUSED, resolve.REUSED]
     shutil.rmtree(out / rows[1]["run"])  # as if the batch had stopped before this variant was written
-    again = batch(mass_sweep, "--workers", 1, "--out", out)
+    again = batch(sweep, "--workers", 1, "--out", out)
     assert again.returncode == 0, again.stdout + again.stderr
     rows = summary(out)[1]["rows"]
     assert [r["reused"] for r in rows] == [True, False, True]  # only the lost run is solved again
