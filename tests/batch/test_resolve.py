@@ -25,9 +25,9 @@ from canonical_support import moved, plan_arrays  # noqa: E402  (the canonical-p
 
 MASSES = "[40 g, 45 g, 50 g]"
 FINGER = "[0.8, 0.85, 0.9]"  # mu_P: the mass-robust margins' scale |m g| stays, so the batch re-solves
-# the benchmark's plan on a Planner (2bf2d0f) was off its fresh compile-solve by 1-3.5 x the 1e-6
-# scale, even at the data it was compiled with (peg 1 at 40 g: 0.96; gear 1 at 130 g: 1.9); since
-# 6b682f0 a benchmark Planner's first solve raises (the batch falls back): pivotspec.pipeline's to fix
+# a benchmark plan has no selection stage (its optimal set is not one point) and a Planner's NLP holds
+# the start state by bounds, so its benchmark plans are off their fresh compile-solves by about the
+# 1e-6 scale, even at the data it was compiled with (peg 1 at 40 g: 0.96; gear 1 at 130 g: 1.9)
 OFF_FRESH = "a Planner's benchmark plan is not yet its fresh compile-solve to 1e-6 (issue 27)"
 
 
