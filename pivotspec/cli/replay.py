@@ -84,6 +84,29 @@ def _table(payload: dict) -> Table:
     return table
 
 
+def _mpc_line(summary: dict, settings: dict) -> str:
+    """The re-solve times of an MPC replay (`settings`: a trial's, with its period [s]), for after the trials table."""
+    m = summary["mpc"]
+    times = ("no re-plan ran" if not m["count"] else
+             f"solve time median {m['solve_time_median']:.3f} s, p95 {m['solve_time_p95']:.3f} s, max {m['solve_time_max']:.3f} s")
+    return (f"MPC: {m['count']} re-plans ({m['applied']} applied, {m['failed']} failed, {m['overrun']} overrun: those kept the "
+            f"previous plan); {times} (period {settings['period']:g} s, latency {settings['latency']})")
+
+
+def _control(control: str, period: float | None, latency: str | None):
+    """The MPC settings of `--control mpc` (None for open loop); ValueError naming the option."""
+    from pivotspec.replay.mpc import CONTROLS, MpcSettings
+
+    if control not in CONTROLS:
+        raise ValueError(f"--control: expected one of {', '.join(CONTROLS)}, got {control!r}")
+    if control == "open":
+        given = [name for name, value in (("--mpc-period", period), ("--mpc-latency", latency)) if value is not None]
+        if given:
+            raise ValueError(f"{given[0]}: only with --control mpc")
+        return None
+    return MpcSettings(period=period, latency=latency or "measured")
+
+
 def replay_command(
     run_dir: Annotated[Path, typer.Argument(help="a run directory holding plan.json and certificate.json", show_default=False)],
     trials: Annotated[int, typer.Option("--trials", "-n", min=1, help="number of seeded trials")] = 1,
@@ -99,6 +122,9 @@ def replay_command(
     profile: Annotated[str, typer.Option("--profile", help="replay profile (pivotspec/replay/profiles) or a YAML file")] = "default",
     force: Annotated[bool, typer.Option("--force", help="replay a plan that is not certified")] = False,
     frames: Annotated[int, typer.Option("--frames", min=0, max=60, help="rendered frames per trial, in RUN_DIR/replay/ (0: none)")] = 6,  # = replay.trials.FRAMES, MAX_FRAMES (not imported for --help)
+    control: Annotated[str, typer.Option("--control", help="open (follow the plan) or mpc (re-plan from the measured state every period)")] = "open",
+    mpc_period: Annotated[float | None, typer.Option("--mpc-period", help="MPC control period [s] (default: the plan's dt)", show_default=False)] = None,
+    mpc_latency: Annotated[str | None, typer.Option("--mpc-latency", help="measured (a re-plan takes effect after its solve time) or 0 (the simulation waits) (default: measured)", show_default=False)] = None,
 ) -> None:
     """Replay a plan in PyBullet on a part whose true parameters may differ from the planned ones."""
     from pivotspec.model import problem_from_spec
@@ -114,7 +140,11 @@ def replay_command(
         mass = None if true_mass is None else parse_quantity(true_mass, "mass", "--true-mass")
         pert = Perturbation(mass=mass, com=parse_com(true_com), mu=parse_mu(true_mu), mu_noise=mu_noise,
                             force_noise=parse_quantity(force_noise, "force", "--force-noise"))
+        mpc = _control(control, mpc_period, mpc_latency)
         run = load_run(run_dir)
+        prob = problem_from_spec(Spec.model_validate(run.plan.spec))
+        if mpc is not None:
+            mpc.check(prob)
     except SpecError as exc:  # the replay profile, with the line and field of each problem
         print_spec_error(exc)
         raise typer.Exit(EXIT_BAD_INPUT) from None
@@ -126,12 +156,12 @@ def replay_command(
             if why := not_replaceable(path):
                 _fail(f"--record {path}: {why} (an MCAP file path, FILE.mcap)")
         writable_folder(record.parent, "--record's folder")
-    if why := pert.com_problem(problem_from_spec(Spec.model_validate(run.plan.spec)).geom):
+    if why := pert.com_problem(prob.geom):
         _fail(f"--true-com: {why}")
     if run.verdict != "certified" and not force:
         _fail(f"{run_dir}: the plan is not certified (certificate verdict: {run.verdict or 'no certificate.json'}); "
               "run `pivotspec check` on it, or pass --force to replay it anyway")
-    payload = replay_run(run, trials, seed, finger, prof, pert, record, workers or os.cpu_count() or 1, frames=frames)
+    payload = replay_run(run, trials, seed, finger, prof, pert, record, workers or os.cpu_count() or 1, frames=frames, control=mpc)
     out.print(_table(payload))
     s = payload["summary"]
     reasons = ", ".join(f"{k} {v}" for k, v in s["reasons"].items()) or "none"
@@ -139,4 +169,6 @@ def replay_command(
     out.print(f"{s['pivoted']}/{s['trials']} pivoted, {s['as_planned']}/{s['trials']} as planned; failures: {reasons}; "
               f"misses: {misses}; "
               f"{s['sim_seconds_per_wall_second_per_core']:.2f} simulated s per wall s per core")
+    if "mpc" in s:
+        out.print(_mpc_line(s, payload["trials"][0]["mpc"]["settings"]))
     err.print(f"wrote {escape(str(run_dir / 'trials.json'))}")

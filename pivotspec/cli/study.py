@@ -42,11 +42,11 @@ def _file_targets(paths: list[Path], true_mass: float, trials: int):
 
 
 def _print(record: dict, speed: dict | None) -> None:
-    from pivotspec.study.report import HEADER, NAME_COLUMNS, speed_line, tables, tests_line
+    from pivotspec.study.report import NAME_COLUMNS, speed_line, tables, tests_line
 
     for text in tables(record):
         table = Table(title=text.title, title_justify="left")
-        for col in HEADER:
+        for col in text.header:
             table.add_column(col, no_wrap=col in NAME_COLUMNS)
         for row in text.rows:
             table.add_row(*(escape(c) for c in row))
@@ -74,12 +74,16 @@ def mass_mismatch_command(
     friction_levels: Annotated[str | None, typer.Option("--friction-levels", help="friction errors of the sweep on the plans for the true mass ('' for none) (default: 0,0.1,0.2,0.3)", show_default=False)] = None,
     force_noise: Annotated[str, typer.Option("--force-noise", help="finger-force noise per axis (std)")] = "0.05N",
     workers: Annotated[int | None, typer.Option("--workers", "-j", min=1, help="processes (default: CPU count)")] = None,
+    control: Annotated[str, typer.Option("--control", help="comma-separated controllers that replay the same trials: open, mpc")] = "open",
+    mpc_period: Annotated[float | None, typer.Option("--mpc-period", help="MPC control period [s] (default: each plan's dt)", show_default=False)] = None,
+    mpc_latency: Annotated[str, typer.Option("--mpc-latency", help="0 (the simulation waits for each solve: a reproducible record) or measured")] = "0",
 ) -> None:
     """Plan every spec, replay each certified plan on the true part, print the counts with their
     intervals, the tests of bilevel > benchmark and one verdict per configuration."""
     from pydantic import ValidationError
 
     from pivotspec.replay import FINGERS, load_replay_profile
+    from pivotspec.replay.mpc import CONTROLS, MpcSettings
     from pivotspec.spec import SpecError
     from pivotspec.study import FULL, QUICK, Scope, StudyConfig, default_targets, run_study
 
@@ -99,9 +103,13 @@ def mass_mismatch_command(
             raise ValueError("--true-mass is for given spec files: the default study's parts have their own (140 g, 45 g)")
         else:
             targets = default_targets(scope)
+        controls = _split(control)
+        if not controls or any(c not in CONTROLS for c in controls) or len(set(controls)) < len(controls):
+            raise ValueError(f"--control: expected distinct ones of {', '.join(CONTROLS)}, got {control!r}")
         cfg = StudyConfig(seed=seed, fingers=scope.fingers, profiles=scope.profiles, mu_noise=mu_noise,
                           friction_levels=scope.friction_levels, friction_trials=scope.friction_trials,
-                          force_noise=parse_quantity(force_noise, "force", "--force-noise"))
+                          force_noise=parse_quantity(force_noise, "force", "--force-noise"), controls=controls,
+                          mpc=MpcSettings(period=mpc_period, latency=mpc_latency))
         for t in targets:  # built once here for its checks: a bad mass or noise is found before anything is planned
             for mu in (cfg.mu_noise, *cfg.friction_levels):
                 cfg.perturbation(t.true_mass, mu)

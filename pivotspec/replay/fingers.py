@@ -67,6 +67,12 @@ class FloatingFinger:
         self.bc.setJointMotorControlArray(self.body, [0, 1, 2], p.TORQUE_CONTROL,
                                           forces=[float(force[0]), float(force[2]) + self._lift, float(force[1])])
 
+    def displace(self, delta: np.ndarray) -> None:
+        """Move the fingertip by `delta` (PyBullet world [m]) at once, keeping its velocity (a scripted push)."""
+        for joint, axis in enumerate((0, 2, 1)):  # the axes x, z, y
+            q, v = self.bc.getJointState(self.body, joint)[:2]
+            self.bc.resetJointState(self.body, joint, q + float(delta[axis]), v)
+
     def frames(self) -> dict[str, tuple[list[float], list[float]]]:
         """Named link frames for a recording: fingertip only."""
         return {"fingertip": (self.tip().pos.tolist(), [0.0, 0.0, 0.0, 1.0])}

@@ -7,6 +7,8 @@ One `foxglove.Context` per recording, so parallel trials never share channels. T
   /knot           JSON `pivotspec.Knot`: the plan's knot at the measured angle
   /judge          JSON `pivotspec.JudgeEvent`: every judged event, and the verdict at the end (kind
                   `as_planned`, `pivoted:<misses>` or `failure:<reason>`)
+  /mpc            JSON `pivotspec.Replan`: one message per MPC re-plan (mpc.py), at its measurement time;
+                  a trial under MPC only (MPC_TOPIC)
 Log times are simulated time (ns from the start of the replay), never the wall clock.
 """
 
@@ -29,6 +31,7 @@ from .scene import SLAB, ContactSum, PartState, Scene
 from .schedule import PlanPoint
 
 TOPICS = {"tf": "/tf", "scene": "/scene", "forces": "/forces", "knot": "/knot", "judge": "/judge"}
+MPC_TOPIC = "/mpc"
 ARROW_SCALE = 0.02  # arrow length per newton [m/N]
 
 
@@ -63,6 +66,20 @@ JUDGE_SCHEMA = {
                    "detail": {"type": "string"}},
 }
 
+_NUMBER = {"type": ["number", "null"]}
+MPC_SCHEMA = {
+    "title": "pivotspec.Replan",
+    "type": "object",
+    "description": "One MPC re-plan: the measured and the re-planned-from state, the solve, and what became of it",
+    "properties": {
+        "t": {"type": "number"}, "theta_deg": {"type": "number"}, "p_y_mm": {"type": "number"},
+        "p_y_measured_mm": {"type": "number"}, "knot": {"type": "integer"}, "status": {"type": "string"},
+        "solve_time": {"type": "number"}, "iterations": {"type": "integer"}, "t_plus": _NUMBER, "t_minus": _NUMBER,
+        "outcome": {"type": "string", "description": "applied, failed or overrun (the last two keep the previous plan)"},
+        "effective_at": _NUMBER,
+    },
+}
+
 
 def _yaw_quat(dx: float, dz: float) -> Quaternion:
     """Rotation taking +x to the in-plane direction (dx, 0, dz) (a turn about y)."""
@@ -71,9 +88,9 @@ def _yaw_quat(dx: float, dz: float) -> Quaternion:
 
 
 class Recorder:
-    """Logs one trial into an MCAP file at `hz` (simulated time)."""
+    """Logs one trial into an MCAP file at `hz` (simulated time); `mpc`: with the /mpc topic."""
 
-    def __init__(self, path: Path, scene: Scene, finger, prob: Problem, hz: float):
+    def __init__(self, path: Path, scene: Scene, finger, prob: Problem, hz: float, mpc: bool = False):
         self.ctx = foxglove.Context()
         path.parent.mkdir(parents=True, exist_ok=True)
         # written beside it and renamed at the end: an interrupted trial leaves no half recording,
@@ -86,6 +103,7 @@ class Recorder:
             self.forces = foxglove.Channel(TOPICS["forces"], schema=FORCES_SCHEMA, context=self.ctx)
             self.knot = foxglove.Channel(TOPICS["knot"], schema=KNOT_SCHEMA, context=self.ctx)
             self.judge_ch = foxglove.Channel(TOPICS["judge"], schema=JUDGE_SCHEMA, context=self.ctx)
+            self.mpc = foxglove.Channel(MPC_TOPIC, schema=MPC_SCHEMA, context=self.ctx) if mpc else None
             self.scene, self.finger, self.prob = scene, finger, prob
             self.period = 1.0 / hz
             self.next_t = 0.0
@@ -142,6 +160,15 @@ class Recorder:
             "measured": {"finger": {"x": f[0], "y": f[1]}, "wall": {"x": w[0], "y": w[1]}, "floor": {"x": fl[0], "y": fl[1]}},
         }, log_time=ns)
         self.knot.log({"t": t, "knot": planned.s, "theta_deg": math.degrees(part.theta), "p_y_plan_mm": planned.p_y * 1e3}, log_time=ns)
+
+    def replan(self, entry: dict) -> None:
+        """One MPC re-plan's record (mpc.py), logged at its measurement time."""
+        state = entry["state"]
+        self.mpc.log({"t": entry["t"], "theta_deg": math.degrees(state["theta"]), "p_y_mm": 1e3 * state["p_y"],
+                      "p_y_measured_mm": 1e3 * entry["p_y_measured"], "knot": state["knot"], "status": entry["status"],
+                      "solve_time": entry["solve_time"], "iterations": entry["iterations"], "t_plus": entry["t_plus"],
+                      "t_minus": entry["t_minus"], "outcome": entry["outcome"], "effective_at": entry["effective_at"]},
+                     log_time=int(round(entry["t"] * 1e9)))
 
     def _arrows(self, t: float, contacts: dict[str, ContactSum], planned: PlanPoint, target) -> SceneEntity:
         """Force arrows at the contacts (measured, and the planned finger force) and the impedance target."""

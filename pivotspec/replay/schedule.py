@@ -3,6 +3,10 @@
 A plan's theta is non-decreasing (omega >= 0), so theta -> knot index is a monotone map; on a
 plateau (knots at one angle) the schedule moves on to the plateau's last knot, so a plan that
 slides the finger before turning asks for the slid position as soon as the part moves.
+
+A re-plan of the MPC controller (mpc.py) is followed from its start knot on: `PlanSchedule(plan,
+prob, first=k, start_time=t)` holds knots k..N only (in the plan's own numbering), its timeline
+shifted so that knot k is at clock time t.
 """
 
 from __future__ import annotations
@@ -37,21 +41,23 @@ class PlanPoint:
 
 
 class PlanSchedule:
-    """Interpolates a plan's knots at a measured angle."""
+    """Interpolates a plan's knots at a measured angle: knots `first`..N, the knot `first` at clock
+    time `start_time` [s] (0, 0: the whole plan on its own timeline)."""
 
-    def __init__(self, plan: Plan, prob: Problem | None = None):
+    def __init__(self, plan: Plan, prob: Problem | None = None, first: int = 0, start_time: float = 0.0):
         self.plan = plan
         self.prob = prob or problem_from_spec(Spec.model_validate(plan.spec))
         k = plan.knots
-        self.theta = np.maximum.accumulate(np.asarray(k.theta, dtype=float))
+        self.first = first
+        self.theta = np.maximum.accumulate(np.asarray(k.theta[first:], dtype=float))
         n = len(self.theta)
         # strictly increasing abscissa: plateaus are ordered by knot, and np.interp's "right" value at
         # a tie picks the plateau's last knot
         self._x = self.theta + np.arange(n) * 1e-9
-        self._index = np.arange(n, dtype=float)
+        self._index = np.arange(first, first + n, dtype=float)
         # one row per knot, interpolated as a whole (this runs every simulation step)
-        self._table = np.column_stack([self.theta] + [np.asarray(getattr(k, name), dtype=float) for name in COLUMNS])
-        self.times = np.asarray(k.t, dtype=float)
+        self._table = np.column_stack([self.theta] + [np.asarray(getattr(k, name)[first:], dtype=float) for name in COLUMNS])
+        self.times = np.asarray(k.t[first:], dtype=float) + (start_time - k.t[first])
         self.duration = float(self.times[-1])
 
     @property
@@ -59,7 +65,7 @@ class PlanSchedule:
         return float(self.theta[-1])
 
     def knot_at(self, theta: float) -> float:
-        """Fractional knot index reached at angle theta [rad] (clipped to 0..N)."""
+        """Fractional knot index reached at angle theta [rad] (clipped to first..N)."""
         x = self._x
         if theta >= x[-1]:
             return float(self._index[-1])
@@ -67,16 +73,16 @@ class PlanSchedule:
         i = int(np.searchsorted(x, theta + 1e-9 * len(x), side="right")) - 1
         i = max(i, 0)
         if i >= len(x) - 1:
-            return float(i)
+            return float(self.first + i)
         frac = (theta - self.theta[i]) / max(self.theta[i + 1] - self.theta[i], 1e-12)
-        return float(i + min(max(frac, 0.0), 1.0))
+        return float(self.first + i + min(max(frac, 0.0), 1.0))
 
     def at_knot(self, s: float) -> PlanPoint:
-        """The plan at fractional knot s: linear interpolation between its two knots."""
+        """The plan at fractional knot s (first..N): linear interpolation between its two knots."""
         last = len(self._table) - 1
-        s = min(max(s, 0.0), float(last))
-        i = min(int(s), last - 1)
-        row = self._table[i] + (s - i) * (self._table[i + 1] - self._table[i])
+        s = min(max(s, float(self.first)), float(self.first + last))
+        i = min(int(s) - self.first, last - 1)
+        row = self._table[i] + (s - self.first - i) * (self._table[i + 1] - self._table[i])
         theta, *values = (float(x) for x in row)
         v = dict(zip(COLUMNS, values))
         f_x, f_y = mechanics.finger_force(theta, v["f_nP"], v["f_tP"])
@@ -103,7 +109,8 @@ class PlanSchedule:
         interval, the span of a slide where the plan holds theta (a plateau of knots)."""
         first, last = self.first_knot_at(theta), self.knot_at(theta)
         p_y = self._table[:, 1 + COLUMNS.index("p_y")]
-        values = np.concatenate([np.interp([first, last], self._index, p_y), p_y[math.ceil(first):math.floor(last) + 1]])
+        rows = p_y[math.ceil(first) - self.first:math.floor(last) - self.first + 1]
+        values = np.concatenate([np.interp([first, last], self._index, p_y), rows])
         return float(values.min()), float(values.max())
 
     def time_window(self, theta: float) -> tuple[float, float]:

@@ -6,6 +6,7 @@ Sampled at `SERIES_HZ` of simulated time (and once more at the end), columns of 
   measured finger (x, y), wall (x, y), floor (x, y) [N]: the forces on the part in the plan's world
   frame, low-passed with the judge's filter (`judge.filter_tau`), the values its tracking errors use.
 A 26 s trial (the longest the judge allows a gear-1 plan) is 1300 rows, about 100 kB of JSON.
+A trial under MPC adds `mpc`: the record of every re-plan (mpc.py), in the order they ran.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ class SeriesLog:
         self.next_t = 0.0
         self.columns: dict[str, list[float]] = {name: [] for name in UNITS}
         self.last: tuple | None = None
+        self.replans: list[dict] = []
 
     def _add(self, t: float, part: PartState, planned: PlanPoint, judge: ReplayJudge) -> None:
         row = {"t": t, "theta": part.theta, "knot": planned.s, **{f"planned_{k}": getattr(planned, k) for k in PLANNED}}
@@ -46,10 +48,15 @@ class SeriesLog:
             self.next_t += self.period
             self._add(t, part, planned, judge)
 
+    def replan(self, entry: dict) -> None:
+        """An MPC re-plan's record, as it runs."""
+        self.replans.append(entry)
+
     def close(self, judge: ReplayJudge) -> None:
         """The last step, unless it was just sampled."""
         if self.last is not None and self.columns["t"][-1] != round(self.last[0], 5):
             self._add(*self.last)
 
     def as_dict(self) -> dict:
-        return {"format": SERIES_FORMAT, "hz": 1.0 / self.period, "units": UNITS, "columns": self.columns}
+        mpc = {"mpc": self.replans} if self.replans else {}
+        return {"format": SERIES_FORMAT, "hz": 1.0 / self.period, "units": UNITS, "columns": self.columns, **mpc}

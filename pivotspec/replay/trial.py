@@ -18,8 +18,9 @@ from pivotspec import interrupt
 from pivotspec.model import Plan, problem_from_spec
 from pivotspec.spec import Spec
 
-from .control import FingerController, tip_target
+from .control import FingerController, tip_target, to_world3
 from .judge import ReplayJudge
+from .mpc import MpcController, MpcSettings
 from .profiles import ReplayProfile
 from .scene import Scene, TrueParams, make_client
 from .schedule import PlanSchedule
@@ -37,12 +38,17 @@ class Perturbation:
     mu_noise: float = 0.0  # relative friction error: each mu times (1 + N(0, sigma)) per trial
     force_noise: float = 0.0  # finger-force noise, N per axis (std), white per step, 50 Hz filtered
     withdraw_at_deg: float | None = None  # test hook: the finger lets go (force 0) and backs off at this angle
+    # scripted push (tests, studies): at this angle [deg] the floating finger is moved push_mm [mm] along
+    # the far face (+: toward its top edge) in one step, as a knock that makes the contact slip would
+    push_at_deg: float | None = None
+    push_mm: float = 0.0
 
     def __post_init__(self):
         """ValueError for what no part or noise can be (trials.json would hold NaN, or the
         inertia overflow): every value finite, the mass > 0, frictions and noises >= 0."""
         values = {"true mass": self.mass, "true CoM shift dx": self.com[0], "true CoM shift dy": self.com[1],
-                  "friction noise": self.mu_noise, "force noise": self.force_noise, **{f"true mu {k}": v for k, v in self.mu.items()}}
+                  "friction noise": self.mu_noise, "force noise": self.force_noise, "push": self.push_mm,
+                  **{f"true mu {k}": v for k, v in self.mu.items()}}
         for name, value in values.items():
             if value is not None and not math.isfinite(value):
                 raise ValueError(f"{name}: expected a finite number, got {value}")
@@ -77,6 +83,7 @@ class TrialSpec:
     record_hz: float = 100.0
     series: bool = False  # return the measured-against-planned time series (series.py)
     frames: int = 0  # return this many rendered frames (frames.py); 0: none
+    control: MpcSettings | None = None  # None: open loop; else re-plan by MPC (mpc.py)
 
 
 def true_params(plan_spec: Spec, pert: Perturbation, rng: np.random.Generator) -> TrueParams:
@@ -117,13 +124,14 @@ def run_trial(ts: TrialSpec) -> dict:
         start = tip_target(prob.geom, prob.theta_start, prob.p_y_start, ts.profile.fingertip_radius, ts.profile.schedule.edge_margin)
         finger = make_finger(ts.finger, scene, ts.profile, start)
         ctrl = FingerController(sched, ts.profile, ts.finger)
+        mpc = None if ts.control is None else MpcController(ts.plan_json, plan, prob, ts.control, ctrl)
         t_max = ts.profile.judge.time_factor * sched.duration + 2.0
         judge = ReplayJudge(ts.profile.judge, prob.geom, sched, t_max, dt, ts.profile.schedule.edge_margin)
         observers = {}
         try:
             with interrupt.deferred():  # a signal while the recorder opens its file: raised once `observers` holds it
                 observers = _observers(ts, scene, finger, prob, judge, dt)
-            steps = _simulate(ts, scene, finger, ctrl, judge, rng, list(observers.values()), dt)
+            steps = _simulate(ts, scene, finger, ctrl, mpc, judge, rng, list(observers.values()), dt)
         except BaseException:  # an interrupt or an error: nothing half-written stays (the recording)
             for obs in observers.values():
                 if hasattr(obs, "abort"):
@@ -140,6 +148,8 @@ def run_trial(ts: TrialSpec) -> dict:
         extra["series"] = observers["series"].as_dict()
     if "frames" in observers:
         extra["frames"] = observers["frames"].frames
+    if mpc is not None:
+        extra["mpc"] = mpc.record()
     return {
         "seed": ts.seed,
         "finger": ts.finger,
@@ -154,12 +164,13 @@ def run_trial(ts: TrialSpec) -> dict:
 
 def _observers(ts: TrialSpec, scene: Scene, finger, prob, judge: ReplayJudge, dt: float) -> dict:
     """What watches the trial besides the judge, each with `log(t, part, contacts, planned, target,
-    judge)` every step and `close(judge)` at the end: the MCAP recorder, the series, the frames."""
+    judge)` every step and `close(judge)` at the end: the MCAP recorder, the series, the frames;
+    the recorder and the series also take every MPC re-plan's record (`replan(entry)`)."""
     observers = {}
     if ts.record:
         from .record import Recorder
 
-        observers["record"] = Recorder(Path(ts.record), scene, finger, prob, ts.record_hz)
+        observers["record"] = Recorder(Path(ts.record), scene, finger, prob, ts.record_hz, mpc=ts.control is not None)
     if ts.series:
         from .series import SeriesLog
 
@@ -171,12 +182,20 @@ def _observers(ts: TrialSpec, scene: Scene, finger, prob, judge: ReplayJudge, dt
     return observers
 
 
-def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, judge: ReplayJudge,
+def _push(finger, theta: float, push: float) -> None:
+    """Move the floating finger `push` [m] along the far face (+y_B at angle theta [rad]) in one step."""
+    if not hasattr(finger, "displace"):
+        raise ValueError(f"push: only the floating finger can be displaced, not {finger.kind!r}")
+    finger.displace(to_world3((-push * math.sin(theta), push * math.cos(theta))))
+
+
+def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, mpc: MpcController | None, judge: ReplayJudge,
               rng: np.random.Generator, observers, dt: float) -> int:
     """The control loop at the engine's step; returns the number of steps simulated."""
     dist = ts.profile.judge.contact_distance
     sigma = ts.perturbation.force_noise
     withdraw = None if ts.perturbation.withdraw_at_deg is None else math.radians(ts.perturbation.withdraw_at_deg)
+    push_at = None if ts.perturbation.push_at_deg is None else math.radians(ts.perturbation.push_at_deg)
     bodies = {"wall": scene.wall, "floor": scene.floor, "finger": finger.body}
     released: np.ndarray | None = None
     step = 0
@@ -187,6 +206,10 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, judge
         tip = finger.tip()
         noise = sigma * rng.standard_normal(2) if sigma > 0 else np.zeros(2)
         measured = np.asarray(contacts["finger"].force)
+        if mpc is not None and (entry := mpc.update(t, part, tip.pos, judge.time_to_goal is None)) is not None:
+            for obs in observers:
+                if hasattr(obs, "replan"):
+                    obs.replan(entry)
         force, planned, target = ctrl.command(t, part.theta, tip.pos, tip.vel, measured, contacts["finger"].count > 0, noise)
         if withdraw is not None and (released is not None or part.theta >= withdraw):
             released = tip.pos + np.array([0.03, 0.0, 0.0]) if released is None else released
@@ -196,6 +219,9 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, judge
         judge.update(t, part, contacts, planned, ctrl.drive)
         for obs in observers:
             obs.log(t, part, contacts, planned, target, judge)
+        if push_at is not None and part.theta >= push_at:
+            _push(finger, part.theta, 1e-3 * ts.perturbation.push_mm)
+            push_at = None
         scene.step()
         step += 1
     return step

@@ -20,6 +20,7 @@ from pivotspec.inputfiles import InputFileError, read_json_bounded
 from pivotspec.model import CERTIFICATE_FILE, MAX_PLAN_BYTES, PLAN_FILE, Plan, PlanInputError, read_plan
 from pivotspec.outputfiles import write_text_atomic
 
+from .mpc import MpcSettings, control_config, replan_summary
 from .profiles import ReplayProfile
 from .store import write_trial_files
 from .trial import Perturbation, TrialSpec, run_trial
@@ -80,9 +81,11 @@ def record_path(record: Path | None, seed: int, n: int) -> str | None:
 
 
 def trial_specs(run: RunPlan, trials: int, seed: int, finger: str, profile: ReplayProfile, pert: Perturbation,
-                record: Path | None = None, series: bool = False, frames: int = 0) -> list[TrialSpec]:
+                record: Path | None = None, series: bool = False, frames: int = 0,
+                control: MpcSettings | None = None) -> list[TrialSpec]:
+    """The trials of one plan: seeds seed..seed+trials-1; `control` None is open loop, else MPC."""
     base = TrialSpec(plan_json=run.plan_json, seed=seed, finger=finger, profile=profile, perturbation=pert,
-                     series=series, frames=frames)
+                     series=series, frames=frames, control=control)
     return [replace(base, seed=seed + i, record=record_path(record, seed + i, trials)) for i in range(trials)]
 
 
@@ -118,7 +121,7 @@ def verdict_counts(results: list[dict]) -> dict:
 
 def summarize(results: list[dict], wall: float, workers: int) -> dict:
     """verdict_counts, the pivoted rate, finger-force tracking, the drive's largest peak [N] and
-    replay speed."""
+    replay speed; under MPC, `mpc`: replan_summary over every trial's re-plans."""
     counts = verdict_counts(results)
     n = counts["trials"]
     sim = sum(r["sim_time"] for r in results)
@@ -134,7 +137,15 @@ def summarize(results: list[dict], wall: float, workers: int) -> dict:
         "sim_seconds_per_wall_second_per_core": sim / cpu if cpu else None,
         "wall_time": round(wall, 3),
         "workers": workers,
+        **mpc_summary(results),
     }
+
+
+def mpc_summary(results: list[dict]) -> dict:
+    """{"mpc": replan_summary of all the trials' re-plans} when the trials ran under MPC, else {}."""
+    if not any("mpc" in r for r in results):
+        return {}
+    return {"mpc": replan_summary([e for r in results for e in r["mpc"]["replans"]])}
 
 
 def write_trials(run_dir: Path, payload: dict) -> Path:
@@ -144,19 +155,23 @@ def write_trials(run_dir: Path, payload: dict) -> Path:
 
 
 def replay_run(run: RunPlan, trials: int, seed: int, finger: str, profile: ReplayProfile, pert: Perturbation,
-               record: Path | None = None, workers: int = 1, write: bool = True, frames: int = FRAMES) -> dict:
-    """Run the trials of one plan and (optionally) write trials.json with every trial's series and
-    `frames` rendered frames in replay/ beside it (store.py); returns the trials.json content."""
+               record: Path | None = None, workers: int = 1, write: bool = True, frames: int = FRAMES,
+               control: MpcSettings | None = None) -> dict:
+    """Run the trials of one plan (open loop, or MPC with `control`) and (optionally) write
+    trials.json with every trial's series and `frames` rendered frames in replay/ beside it
+    (store.py); returns the trials.json content."""
     if not 0 <= frames <= MAX_FRAMES:
         raise ValueError(f"frames: expected 0 to {MAX_FRAMES} rendered frames per trial, got {frames}")
-    specs = trial_specs(run, trials, seed, finger, profile, pert, record, series=write, frames=frames if write else 0)
+    specs = trial_specs(run, trials, seed, finger, profile, pert, record, series=write, frames=frames if write else 0,
+                        control=control)
     results, wall = run_specs(specs, workers)
     payload = {
         "format": TRIALS_FORMAT,
         "plan": run.plan.spec.get("name"),
         "certificate": run.verdict,
         "config": {"trials": trials, "seed": seed, "finger": finger, "frames": frames, "profile": profile.model_dump(),
-                   "perturbation": asdict(pert), "record": None if record is None else str(record)},
+                   "perturbation": asdict(pert), "record": None if record is None else str(record),
+                   "control": control_config(control)},
         "trials": results,
         "summary": summarize(results, wall, workers),
     }

@@ -61,6 +61,10 @@ def _trial_section(doc: Document, run: RunData, folder: Path, fmt: str, seed: in
         doc.figure(_draw(trialfigures.tracking_figure(run, data), folder, "report-replay-trial", fmt,
                          f"Replay {data.label}: theta, the finger force and the wall and floor normal forces, measured (solid) "
                          "against planned (dashed: the plan at the measured angle; theta: the plan's own theta(t))."))
+    if trialfigures.replans(data.record):
+        doc.figure(_draw(trialfigures.mpc_figure(run, data), folder, "report-replay-mpc", fmt,
+                         f"Replay {data.label}: every MPC re-plan's worst margins and solve time (the whole call) against "
+                         "the control period; dotted: failed or overran, the previous plan kept."))
     if data.frames:
         caption = f"Replay {data.label}: the simulated scene (PyBullet tiny renderer) at {len(data.frames)} instants"
         doc.figure(_draw(trialfigures.filmstrip_figure(run, data), folder, "report-replay-filmstrip", fmt, caption + "."))

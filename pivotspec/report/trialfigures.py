@@ -4,7 +4,9 @@
   the finger's normal and tangential force, the wall and floor normal forces, each against what
   the plan asks for at the measured angle (`replay/trial-<seed>.json`, pivotspec/replay/series.py);
 - the rendered frames of the simulated scene (`replay/trial-<seed>-frame-<i>.png`) as a filmstrip
-  and an animated GIF.
+  and an animated GIF;
+- under MPC, every re-plan of the trial (its `mpc` record in trials.json): the re-plan's worst
+  margins and its solve time against the control period.
 
 A trial without its series or frames is drawn as far as it goes; `notes` says what is missing.
 """
@@ -20,7 +22,7 @@ from PIL import Image
 
 from pivotspec import mechanics
 from pivotspec.inputfiles import read_json_bounded
-from pivotspec.model import MAX_PLAN_BYTES
+from pivotspec.model import MAX_PLAN_BYTES, uncertainty_set
 
 from .runfigures import CAP_STYLE, failed_note
 from .source import TRIALS_FILE, ReportInputError, RunData
@@ -176,6 +178,43 @@ def tracking_figure(run: RunData, data: TrialData):
     ax_c.set_ylabel("contact normal force [N]")
     ax_c.set_xlabel("time t [s]")
     ax_c.legend(loc="best", fontsize=5.5, ncol=2)
+    return fig
+
+
+def replans(record: dict) -> list[dict]:
+    """The MPC re-plans of a trial record ([] for an open-loop trial)."""
+    return (record.get("mpc") or {}).get("replans") or []
+
+
+def mpc_figure(run: RunData, data: TrialData):
+    """Every MPC re-plan of the trial at its measurement time: the worst "+" and "-" margins it
+    planned (over its remaining knots, in the plan's margin unit), and its solve time (the whole
+    call) against the control period; re-plans that failed or overran (the previous plan kept)
+    are dotted lines on both panels."""
+    entries, settings = replans(data.record), data.record["mpc"]["settings"]
+    t = np.array([e["t"] for e in entries])
+    kept = np.array([e["outcome"] != "applied" for e in entries])
+    fig, (ax_m, ax_s) = figure(SINGLE, 3.4, nrows=2, sharex=True)
+    if run.prob.uncertainty != "none":
+        info = uncertainty_set(run.prob.uncertainty).margins
+        for m, key, colour, marker in zip(info, ("t_plus", "t_minus"), ("black", "#d55e00"), ("o", "s")):
+            values = np.array([np.nan if e[key] is None else e[key] * m.factor for e in entries])
+            ax_m.plot(t, values, color=colour, marker=marker, label=f"{m.label} of the re-plan", **MEASURED)
+        ax_m.set_ylabel(f"worst margin [{info[0].unit}]")
+    else:
+        ax_m.text(0.5, 0.5, "benchmark plan: no margins", transform=ax_m.transAxes, ha="center", va="center")
+    ax_s.plot(t, [e["solve_time"] for e in entries], color="#0072b2", marker="^", label="solve time", **MEASURED)
+    ax_s.axhline(settings["period"], label=f"period {settings['period']:g} s", **CAP_STYLE)
+    for ax in (ax_m, ax_s):
+        for i, at in enumerate(t[kept]):
+            ax.axvline(at, color="#d55e00", linestyle=(0, (1, 1)), linewidth=0.7, marker="none",
+                       label="failed or overran: plan kept" if i == 0 else None)
+        ax.legend(loc="best", fontsize=5.5)
+    ax_s.set_ylabel("solve time [s]")
+    ax_s.set_xlabel("measurement time t [s]")
+    s = data.record["mpc"]["summary"]
+    ax_m.set_title(f"{failed_note(run)}: MPC re-plans ({s['count']}, {s['failed']} failed, {s['overrun']} overrun; "
+                   f"latency {settings['latency']})\n{data.label}", loc="left", fontsize=6.5)
     return fig
 
 

@@ -2,14 +2,18 @@
 
 Every spec is planned in its own process through `pivotspec.api.run` (complete run directories
 are reused); every certified plan is replayed on its target's true part for seeded trials per
-cell, a cell being (plan, finger, replay profile, friction error). The mass cells use the
-friction error `mu_noise`; plans for the true mass are also replayed at every level of
-`friction_levels` (the friction sweep). All trials run in one pool of processes.
+cell, a cell being (plan, finger, replay profile, friction error, controller). The mass cells use
+the friction error `mu_noise`; plans for the true mass are also replayed at every level of
+`friction_levels` (the friction sweep). Each controller of `controls` (open loop, MPC) replays the
+same trials: the same seeds. All trials run in one pool of processes.
 
 The record (mass-mismatch.json) holds the configuration, the plans, the cells' counts with their
 Wilson intervals, the one-sided Fisher tests of bilevel > benchmark and the verdicts: no wall
 time and no absolute path, floats rounded, keys sorted, so the same study writes the same bytes
-on any run (the replay speed is returned beside it, not in it).
+on any run (the replay speed and the MPC solve times are returned beside it, not in it). MPC
+cells are as reproducible as open-loop ones with the study's default latency 0 (the simulation
+waits for each solve); with `measured` latency a re-plan takes effect after its wall-clock solve
+time, and the MPC cells are not bit-reproducible.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from pathlib import Path
 from pivotspec.mechanics import G
 from pivotspec.outputfiles import write_text_atomic
 from pivotspec.replay import Perturbation, load_replay_profile, load_run, run_specs, summarize, trial_specs, verdict_counts
+from pivotspec.replay.mpc import MpcSettings
 from pivotspec.rundir import is_complete, run_path
 from pivotspec.spec import Spec
 
@@ -63,6 +68,12 @@ class StudyConfig:
     friction_levels: tuple[float, ...] = (0.0, 0.1, 0.2, 0.3)  # the friction sweep, plans for the true mass
     friction_trials: int = 10  # per friction-sweep cell
     force_noise: float = 0.05  # N per axis (std)
+    controls: tuple[str, ...] = ("open",)  # the controllers that replay every cell's trials (replay.mpc.CONTROLS)
+    mpc: MpcSettings = MpcSettings(latency="0")  # how the mpc control re-plans (latency 0: a reproducible record)
+
+    def control(self, name: str) -> MpcSettings | None:
+        """The replay's control settings for the controller `name` (None: open loop)."""
+        return self.mpc if name == "mpc" else None
 
     def perturbation(self, true_mass: float, mu_noise: float) -> Perturbation:
         """The true part a plan is replayed on (ValueError for a mass or noise no part has)."""
@@ -181,6 +192,13 @@ def summarize_cell(trials: list[dict], margin: float | None) -> dict:
     }
 
 
+def replan_counts(trials: list[dict]) -> dict:
+    """An MPC cell's re-plans: how many ran, failed and overran, over its trials (no solve time:
+    the record holds no wall time)."""
+    entries = [e for t in trials for e in t["mpc"]["replans"]]
+    return {"replans": len(entries), **{f"replans_{k}": sum(e["outcome"] == k for e in entries) for k in ("failed", "overrun")}}
+
+
 def cell_plan(plans: list[dict], owners: list[Target], cfg: StudyConfig) -> list[tuple[int, str, str, float, int]]:
     """Every cell to replay: (plan index, finger, profile, friction error, trials), `owners[i]` the
     target of plan i; uncertified plans are reported, not replayed; the friction sweep replays the
@@ -197,12 +215,13 @@ def cell_plan(plans: list[dict], owners: list[Target], cfg: StudyConfig) -> list
 
 
 def replay_cells(cells, runs, owners: list[Target], cfg: StudyConfig, workers: int) -> tuple[list[list[dict]], dict | None]:
-    """The trial records of every cell (one pool for all; `runs[i]`, `owners[i]` plan i's run and
-    target) and the replay speed (summarize's figures)."""
+    """The trial records of every cell (plan index, finger, profile, friction error, trials,
+    controller; one pool for all; `runs[i]`, `owners[i]` plan i's run and target) and the replay
+    speed (summarize's figures, with the MPC solve times)."""
     batch, cell_of = [], []
-    for c, (i, finger, profile, mu, n) in enumerate(cells):
+    for c, (i, finger, profile, mu, n, control) in enumerate(cells):
         pert = cfg.perturbation(owners[i].true_mass, mu)
-        specs = trial_specs(runs[i], n, cfg.seed, finger, load_replay_profile(profile), pert)
+        specs = trial_specs(runs[i], n, cfg.seed, finger, load_replay_profile(profile), pert, control=cfg.control(control))
         batch += specs
         cell_of += [c] * len(specs)
     results, wall = run_specs(batch, workers) if batch else ([], 0.0)
@@ -212,19 +231,27 @@ def replay_cells(cells, runs, owners: list[Target], cfg: StudyConfig, workers: i
     return grouped, summarize(results, wall, workers) if results else None
 
 
+def _control(cell: dict) -> dict:
+    """A cell's controller as tests and verdicts name it: {} for open loop (the record before MPC
+    had no controller), else {"control": name}."""
+    control = cell.get("control", "open")
+    return {} if control == "open" else {"control": control}
+
+
 def comparisons(plans: list[dict], cells: list[dict]) -> list[dict]:
     """The one-sided Fisher test of bilevel > benchmark per configuration (object, family, finger,
-    profile, friction error) and planned mass, where both plans were replayed; an untested
-    configuration's mass says why. Plans pair only when nothing but mass and formulation differ."""
+    profile, friction error, controller) and planned mass, where both plans were replayed; an
+    untested configuration's mass says why. Plans pair only when nothing but mass and formulation differ."""
     by_config: dict[tuple, dict[tuple, dict[str, dict]]] = defaultdict(lambda: defaultdict(dict))
     for cell in cells:
         row = plans[cell["plan"]]
-        config = (row["object"], row["family"], cell["finger"], cell["profile"], cell["mu_noise"])
+        config = (row["object"], row["family"], cell["finger"], cell["profile"], cell["mu_noise"], tuple(_control(cell).items()))
         by_config[config][(row["pairing"], row["planned_mass"])][row["uncertainty"]] = cell
     tests = []
-    for (obj, fam, finger, profile, mu), pairs in by_config.items():
+    for (obj, fam, finger, profile, mu, control), pairs in by_config.items():
         for (_, mass), arms in pairs.items():
-            test = {"object": obj, "family": fam, "finger": finger, "profile": profile, "mu_noise": mu, "planned_mass": mass}
+            test = {"object": obj, "family": fam, "finger": finger, "profile": profile, "mu_noise": mu, **dict(control),
+                    "planned_mass": mass}
             if BILEVEL in arms and BENCHMARK in arms:
                 counts = {name: (arms[u]["pivoted"], arms[u]["trials"]) for name, u in (("bilevel", BILEVEL), ("benchmark", BENCHMARK))}
                 c = compare(mass, counts["bilevel"], counts["benchmark"])
@@ -240,13 +267,13 @@ def verdicts(tests: list[dict]) -> list[dict]:
     """One verdict line per configuration, in the order of its first test, from its tests at ALPHA."""
     by_config: dict[tuple, list[dict]] = defaultdict(list)
     for t in tests:
-        by_config[(t["object"], t["family"], t["finger"], t["profile"], t["mu_noise"])].append(t)
+        by_config[(t["object"], t["family"], t["finger"], t["profile"], t["mu_noise"], tuple(_control(t).items()))].append(t)
     lines = []
-    for (obj, fam, finger, profile, mu), group in by_config.items():
+    for (obj, fam, finger, profile, mu, control), group in by_config.items():
         done = [compare(t["planned_mass"], tuple(t["bilevel"]), tuple(t["benchmark"])) for t in group if "p_value" in t]
         untested = [f"{1e3 * t['planned_mass']:g} g ({t['untested']})" for t in group if "untested" in t]
-        label = f"{obj} {fam} {finger} {profile} mu error {mu:g}"
-        lines.append({"object": obj, "family": fam, "finger": finger, "profile": profile, "mu_noise": mu,
+        label = " ".join([obj, fam, finger, profile, *dict(control).values(), f"mu error {mu:g}"])
+        lines.append({"object": obj, "family": fam, "finger": finger, "profile": profile, "mu_noise": mu, **dict(control),
                       "line": verdict(label, done, untested)})
     return lines
 
@@ -272,10 +299,10 @@ def run_study(targets: list[Target], out: Path, cfg: StudyConfig, workers: int) 
     paths = plan_all([s for t in targets for s in t.specs], out, workers)
     runs = [load_run(p) for p in paths]
     plans = [plan_row(run, target) for run, target in zip(runs, owners)]
-    todo = cell_plan(plans, owners, cfg)
+    todo = [(*cell, control) for cell in cell_plan(plans, owners, cfg) for control in cfg.controls]
     trials, speed = replay_cells(todo, runs, owners, cfg, workers)
-    cells = [{"plan": i, "finger": f, "profile": p, "mu_noise": mu} | summarize_cell(res, plans[i]["mass_margin"])
-             for (i, f, p, mu, _), res in zip(todo, trials)]
+    cells = [{"plan": i, "finger": f, "profile": p, "mu_noise": mu, "control": control} | summarize_cell(res, plans[i]["mass_margin"])
+             | (replan_counts(res) if control == "mpc" else {}) for (i, f, p, mu, _, control), res in zip(todo, trials)]
     record = build_record(plans, cells, cfg, targets)
     out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(out / STUDY_FILE, record_text(record))
@@ -284,4 +311,4 @@ def run_study(targets: list[Target], out: Path, cfg: StudyConfig, workers: int) 
 
 __all__ = ["BENCHMARK", "BILEVEL", "DIGITS", "FORMAT", "STUDY_FILE", "StudyConfig", "Target", "build_record",
            "cell_plan", "comparisons", "cone_usage", "family", "mass_margin", "outcome", "pairing_key", "plan_all",
-           "plan_row", "record_text", "rounded", "run_study", "summarize_cell", "verdicts"]
+           "plan_row", "record_text", "replan_counts", "rounded", "run_study", "summarize_cell", "verdicts"]
