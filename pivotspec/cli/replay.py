@@ -89,7 +89,7 @@ def _mpc_line(summary: dict, settings: dict) -> str:
     m = summary["mpc"]
     times = ("no re-plan ran" if not m["count"] else
              f"solve time median {m['solve_time_median']:.3f} s, p95 {m['solve_time_p95']:.3f} s, max {m['solve_time_max']:.3f} s")
-    return (f"MPC: {m['count']} re-plans ({m['applied']} applied, {m['failed']} failed, {m['overrun']} overrun: those kept the "
+    return (f"MPC: {m['count']} re-plans ({m['applied']} applied; {m['failed']} failed and {m['overrun']} overrun kept the "
             f"previous plan); {times} (period {settings['period']:g} s, latency {settings['latency']})")
 
 

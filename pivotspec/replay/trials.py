@@ -142,10 +142,9 @@ def summarize(results: list[dict], wall: float, workers: int) -> dict:
 
 
 def mpc_summary(results: list[dict]) -> dict:
-    """{"mpc": replan_summary of all the trials' re-plans} when the trials ran under MPC, else {}."""
-    if not any("mpc" in r for r in results):
-        return {}
-    return {"mpc": replan_summary([e for r in results for e in r["mpc"]["replans"]])}
+    """{"mpc": replan_summary of the re-plans of the trials that ran under MPC} when any did, else {}."""
+    mpc = [r["mpc"] for r in results if "mpc" in r]
+    return {"mpc": replan_summary([e for m in mpc for e in m["replans"]])} if mpc else {}
 
 
 def write_trials(run_dir: Path, payload: dict) -> Path:

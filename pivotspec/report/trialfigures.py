@@ -213,8 +213,8 @@ def mpc_figure(run: RunData, data: TrialData):
     ax_s.set_ylabel("solve time [s]")
     ax_s.set_xlabel("measurement time t [s]")
     s = data.record["mpc"]["summary"]
-    ax_m.set_title(f"{failed_note(run)}: MPC re-plans ({s['count']}, {s['failed']} failed, {s['overrun']} overrun; "
-                   f"latency {settings['latency']})\n{data.label}", loc="left", fontsize=6.5)
+    ax_m.set_title(f"{failed_note(run)}: MPC, latency {settings['latency']}\n{s['count']} re-plans, {s['failed']} failed, "
+                   f"{s['overrun']} overrun\n{data.label}", loc="left", fontsize=6.5)
     return fig
 
 

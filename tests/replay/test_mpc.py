@@ -138,10 +138,10 @@ def test_the_study_replays_the_same_trials_open_loop_and_by_mpc(tmp_path):
     """--control open,mpc: one cell per controller on the same seeds, printed side by side, each
     with its intervals and its bilevel > benchmark test."""
     root = Path(__file__).resolve().parents[2]
-    spec = tmp_path / "peg1-pair.yaml"
-    spec.write_text(f"pivotspec: 1\nextends: {root / 'specs/base/peg1.yaml'}\nname: peg1-pair\n"
+    spec = tmp_path / "gear2-pair.yaml"  # the calibration plan and its benchmark: the trials run long enough to re-plan
+    spec.write_text(f"pivotspec: 1\nextends: {root / 'specs/exec/gear2-bilevel-mass.yaml'}\nname: gear2-pair\n"
                     "sweep:\n  robustness.uncertainty: [none, mass]\n")
-    res = _cli("study", "mass-mismatch", str(spec), "--true-mass", "45g", "--trials", "1", "--fingers", "floating",
+    res = _cli("study", "mass-mismatch", str(spec), "--true-mass", "100g", "--trials", "1", "--fingers", "floating",
                "--profiles", "default", "--friction-levels", "", "--control", "open,mpc", "--mpc-period", "1",
                "--out", str(tmp_path / "runs"), "-j", "1")
     assert res.exit_code == 0, res.output
@@ -153,7 +153,7 @@ def test_the_study_replays_the_same_trials_open_loop_and_by_mpc(tmp_path):
         assert [o["seed"] for o in cells[(i, "open")]["outcomes"]] == [o["seed"] for o in cells[(i, "mpc")]["outcomes"]] == [0]
         assert cells[(i, "mpc")]["replans"] > 0 and "replans" not in cells[(i, "open")]
     assert [t.get("control") for t in record["tests"]] == [None, "mpc"]
-    assert [v["line"].split(":")[0] for v in record["verdicts"]] == ["peg1-pair paper floating default mu error 0.1",
-                                                                     "peg1-pair paper floating default mpc mu error 0.1"]
+    assert [v["line"].split(":")[0] for v in record["verdicts"]] == ["gear2-pair exec floating default mu error 0.1",
+                                                                     "gear2-pair exec floating default mpc mu error 0.1"]
     text = " ".join(res.output.split())
     assert "open: pivoted" in text and "mpc: pivoted" in text and "mpc: re-plans failed" in text and "MPC re-solves: " in text
