@@ -10,9 +10,12 @@ is followed from its start knot on, its timeline shifted so that the start knot 
 measurement time (`PlanSchedule(..., first=knot, start_time=t)`).
 
 Latency `measured`: the new plan takes effect once its measured solve time (the whole call, Python
-included) has passed in simulated time; the simulation runs the previous plan meanwhile. Latency
-`0`: the simulation waits for the solve (deterministic per seed). A re-solve that fails, or (with
-measured latency) takes longer than the period, keeps the previous plan; every re-plan is recorded.
+included) has passed in simulated time; the simulation runs the previous plan meanwhile, and, one
+solver running one solve at a time, a period that starts while a solve still runs starts no
+re-plan. Latency `0`: the simulation waits for the solve (deterministic per seed). A re-solve that
+fails, or (with measured latency) takes longer than the period, keeps the previous plan; every
+re-plan is recorded. Each re-solve is warm-started from the last one that succeeded (applied or
+overrun: its point exists once it has finished).
 
 The Planner (pivotspec.pipeline, which imports the solver stack) is imported only when a trial runs
 with MPC, and built once per process and plan (`planner_for`): trials of one plan in one worker
@@ -140,8 +143,12 @@ class MpcController:
             self.ctrl.schedule, self.pending = self.pending[1], None
         if not turning or t + 1e-12 < self.next_t:
             return None
-        self.next_t += self.period
-        return self._replan(t, part, tip_pos)
+        entry = self._replan(t, part, tip_pos)
+        # with measured latency the solver is busy for solve_time: the next re-plan starts at the
+        # first period after it finished
+        busy = entry["solve_time"] if self.settings.latency == "measured" else 0.0
+        self.next_t += self.period * max(1, math.ceil(busy / self.period - 1e-9))
+        return entry
 
     def _replan(self, t: float, part: PartState, tip_pos: np.ndarray) -> dict:
         from pivotspec.pipeline import PlanState
@@ -162,8 +169,9 @@ class MpcController:
         else:
             outcome = "applied"
         effective = None
-        if outcome == "applied":
+        if replan.ok:
             self.warm = replan
+        if outcome == "applied":
             schedule = PlanSchedule(replan.plan, prob, first=state.knot, start_time=t)
             effective = t + replan.solve_time if measured else t
             if measured:

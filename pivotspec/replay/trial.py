@@ -184,8 +184,6 @@ def _observers(ts: TrialSpec, scene: Scene, finger, prob, judge: ReplayJudge, dt
 
 def _push(finger, theta: float, push: float) -> None:
     """Move the floating finger `push` [m] along the far face (+y_B at angle theta [rad]) in one step."""
-    if not hasattr(finger, "displace"):
-        raise ValueError(f"push: only the floating finger can be displaced, not {finger.kind!r}")
     finger.displace(to_world3((-push * math.sin(theta), push * math.cos(theta))))
 
 
@@ -196,6 +194,8 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, mpc: 
     sigma = ts.perturbation.force_noise
     withdraw = None if ts.perturbation.withdraw_at_deg is None else math.radians(ts.perturbation.withdraw_at_deg)
     push_at = None if ts.perturbation.push_at_deg is None else math.radians(ts.perturbation.push_at_deg)
+    if push_at is not None and not hasattr(finger, "displace"):
+        raise ValueError(f"push: only the floating finger can be displaced, not {finger.kind!r}")
     bodies = {"wall": scene.wall, "floor": scene.floor, "finger": finger.body}
     released: np.ndarray | None = None
     step = 0
