@@ -6,8 +6,10 @@ band, the controller measures the part's angle theta and the finger's position p
 and re-solves the plan's problem (same formulation and uncertainty set, no selection stage) with
 `Planner.solve(PlanState(theta, p_y, knot), warm=last)`: a shrinking horizon that ends at the plan's
 end knot N. The start knot is chosen from progress, not from the clock (`start_knot`). The new plan
-is followed from its start knot on, its timeline shifted so that the start knot is at the
-measurement time (`PlanSchedule(..., first=knot, start_time=t)`).
+is followed from its start knot on, on its own timeline (knot k at k dt, the clock of the given
+plan): a part that lags keeps the impedance's pull toward the timeline (docs/mpc.md measures the
+alternative, the new plan's start knot moved to the measurement time, which discards that pull
+at every re-plan and stalls the part).
 
 Latency `measured`: the new plan takes effect once its measured solve time (the whole call, Python
 included) has passed in simulated time; the simulation runs the previous plan meanwhile, and, one
@@ -102,14 +104,19 @@ def face_p_y(prob: Problem, part: PartState, tip_pos: np.ndarray) -> float:
     return part.to_body(tip_pos)[1] - prob.geom.y_F
 
 
-def start_knot(schedule: PlanSchedule, prob: Problem, theta: float) -> int:
-    """The knot a re-plan starts from: the (first) knot at which the followed plan reaches the
-    measured angle theta [rad], at most the last knot from which the remaining intervals can still
-    turn to the goal at omega_max. A part that lags its timeline re-plans from its progress, not
-    from the clock, so a shrinking horizon with a fixed end time cannot run out of knots."""
-    knot = math.floor(schedule.first_knot_at(theta) + 1e-9)
+def knot_at_angle(schedule: PlanSchedule, theta: float) -> int:
+    """The whole knot at or before the point where the followed plan first reaches the measured
+    angle theta [rad]."""
+    return math.floor(schedule.first_knot_at(theta) + 1e-9)
+
+
+def start_knot(at_angle: int, prob: Problem, theta: float) -> int:
+    """The knot a re-plan starts from: `at_angle` (knot_at_angle), at most the last knot from which
+    the remaining intervals can still turn to the goal at omega_max. A part that lags its timeline
+    re-plans from its progress, not from the clock, so a shrinking horizon with a fixed end knot
+    cannot run out of knots."""
     needed = math.ceil(max(prob.theta_goal - theta, 0.0) / (prob.omega_max * prob.dt) - 1e-9)
-    return max(0, min(knot, prob.N - max(needed, 1)))
+    return max(0, min(at_angle, prob.N - max(needed, 1)))
 
 
 def _clip(x: float, lo: float, hi: float) -> float:
@@ -159,20 +166,16 @@ class MpcController:
         p_y_measured = face_p_y(prob, part, tip_pos)
         theta = _clip(part.theta, prob.theta_start, prob.theta_goal)
         p_y = _clip(p_y_measured, *self.p_y_range)
-        state = PlanState(theta=theta, p_y=p_y, knot=start_knot(self.ctrl.schedule, prob, theta))
+        at_angle = knot_at_angle(self.ctrl.schedule, theta)
+        state = PlanState(theta=theta, p_y=p_y, knot=start_knot(at_angle, prob, theta))
         replan = self.planner.solve(state, warm=self.warm, time_limit=self.settings.time_limit)
         measured = self.settings.latency == "measured"
-        if not replan.ok:
-            outcome = "failed"
-        elif measured and replan.solve_time > self.period:
-            outcome = "overrun"
-        else:
-            outcome = "applied"
+        outcome = "failed" if not replan.ok else "overrun" if measured and replan.solve_time > self.period else "applied"
         effective = None
         if replan.ok:
             self.warm = replan
         if outcome == "applied":
-            schedule = PlanSchedule(replan.plan, prob, first=state.knot, start_time=t)
+            schedule = PlanSchedule(replan.plan, prob, first=state.knot)
             effective = t + replan.solve_time if measured else t
             if measured:
                 self.pending = (effective, schedule)
@@ -180,7 +183,7 @@ class MpcController:
                 self.ctrl.schedule = schedule
         entry = {
             "t": round(t, 4), "theta_measured": _rounded(part.theta), "p_y_measured": _rounded(p_y_measured),
-            "state": {"theta": _rounded(state.theta), "p_y": _rounded(state.p_y), "knot": state.knot},
+            "knot_at_angle": at_angle, "state": {"theta": _rounded(state.theta), "p_y": _rounded(state.p_y), "knot": state.knot},
             "status": replan.status, "message": replan.message, "solve_time": _rounded(replan.solve_time),
             "iterations": replan.iterations, "t_plus": _rounded(replan.t_plus), "t_minus": _rounded(replan.t_minus),
             "outcome": outcome, "effective_at": _rounded(effective, 4),
@@ -195,10 +198,12 @@ class MpcController:
 
 
 def replan_summary(replans: list[dict]) -> dict:
-    """How many re-plans ran, were applied, failed or overran, and their solve times [s] (median,
-    95th percentile, max; None without re-plans)."""
+    """How many re-plans ran, were applied, failed or overran, how many started before the knot at
+    the measured angle (`clipped`: the remaining knots were too few for the remaining angle), and
+    their solve times [s] (median, 95th percentile, max; None without re-plans)."""
     times = [r["solve_time"] for r in replans]
     count = {k: sum(r["outcome"] == k for r in replans) for k in ("applied", "failed", "overrun")}
+    count["clipped"] = sum(r["state"]["knot"] < r["knot_at_angle"] for r in replans)
     stats = {"solve_time_median": None, "solve_time_p95": None, "solve_time_max": None}
     if times:
         stats = {"solve_time_median": statistics.median(times), "solve_time_p95": float(np.percentile(times, 95)),

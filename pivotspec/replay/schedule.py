@@ -5,8 +5,7 @@ plateau (knots at one angle) the schedule moves on to the plateau's last knot, s
 slides the finger before turning asks for the slid position as soon as the part moves.
 
 A re-plan of the MPC controller (mpc.py) is followed from its start knot on: `PlanSchedule(plan,
-prob, first=k, start_time=t)` holds knots k..N only (in the plan's own numbering), its timeline
-shifted so that knot k is at clock time t.
+prob, first=k)` holds knots k..N only, in the plan's own numbering and on its own timeline.
 """
 
 from __future__ import annotations
@@ -41,10 +40,9 @@ class PlanPoint:
 
 
 class PlanSchedule:
-    """Interpolates a plan's knots at a measured angle: knots `first`..N, the knot `first` at clock
-    time `start_time` [s] (0, 0: the whole plan on its own timeline)."""
+    """Interpolates a plan's knots `first`..N (default: all) at a measured angle."""
 
-    def __init__(self, plan: Plan, prob: Problem | None = None, first: int = 0, start_time: float = 0.0):
+    def __init__(self, plan: Plan, prob: Problem | None = None, first: int = 0):
         self.plan = plan
         self.prob = prob or problem_from_spec(Spec.model_validate(plan.spec))
         k = plan.knots
@@ -57,7 +55,7 @@ class PlanSchedule:
         self._index = np.arange(first, first + n, dtype=float)
         # one row per knot, interpolated as a whole (this runs every simulation step)
         self._table = np.column_stack([self.theta] + [np.asarray(getattr(k, name)[first:], dtype=float) for name in COLUMNS])
-        self.times = np.asarray(k.t[first:], dtype=float) + (start_time - k.t[first])
+        self.times = np.asarray(k.t[first:], dtype=float)
         self.duration = float(self.times[-1])
 
     @property
