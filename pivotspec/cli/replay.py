@@ -95,7 +95,7 @@ def _mpc_line(summary: dict, settings: dict) -> str:
 
 def _control(control: str, period: float | None, latency: str | None):
     """The MPC settings of `--control mpc` (None for open loop); ValueError naming the option."""
-    from pivotspec.replay.mpc import CONTROLS, MpcSettings
+    from pivotspec.replay import CONTROLS, MpcSettings
 
     if control not in CONTROLS:
         raise ValueError(f"--control: expected one of {', '.join(CONTROLS)}, got {control!r}")

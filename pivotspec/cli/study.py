@@ -82,8 +82,7 @@ def mass_mismatch_command(
     intervals, the tests of bilevel > benchmark and one verdict per configuration."""
     from pydantic import ValidationError
 
-    from pivotspec.replay import FINGERS, load_replay_profile
-    from pivotspec.replay.mpc import CONTROLS, MpcSettings
+    from pivotspec.replay import CONTROLS, FINGERS, MpcSettings, load_replay_profile
     from pivotspec.spec import SpecError
     from pivotspec.study import FULL, QUICK, Scope, StudyConfig, default_targets, run_study
 

@@ -28,8 +28,8 @@ from pathlib import Path
 
 from pivotspec.mechanics import G
 from pivotspec.outputfiles import write_text_atomic
-from pivotspec.replay import Perturbation, load_replay_profile, load_run, run_specs, summarize, trial_specs, verdict_counts
-from pivotspec.replay.mpc import MpcSettings
+from pivotspec.replay import (MpcSettings, Perturbation, load_replay_profile, load_run, run_specs, summarize, trial_specs,
+                              verdict_counts)
 from pivotspec.rundir import is_complete, run_path
 from pivotspec.spec import Spec
 

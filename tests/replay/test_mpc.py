@@ -13,8 +13,7 @@ from mcap.reader import make_reader
 from typer.testing import CliRunner
 
 from pivotspec.cli import app
-from pivotspec.replay import Perturbation, TrialSpec, run_trial
-from pivotspec.replay.mpc import MpcSettings
+from pivotspec.replay import MpcSettings, Perturbation, TrialSpec, run_trial
 from pivotspec.replay.record import MPC_TOPIC
 
 PERIOD = 0.5  # s
