@@ -3,7 +3,8 @@ measured state every control period, and let the open loop's FingerController tr
 
 Every `period` s of simulated time (default: the plan's dt), until the part reaches the judge's goal
 band, the controller measures the part's angle theta and the finger's position p_y on the far face,
-and re-solves the plan's problem (same formulation and uncertainty set, no selection stage) with
+and re-solves the plan's problem (same formulation and uncertainty set; `Planner.for_mpc`: the
+aligned form, the mpc solver profile, no selection stage) with
 `Planner.solve(PlanState(theta, p_y, knot), warm=last)`: a shrinking horizon that ends at the plan's
 end knot N. The start knot is chosen from progress, not from the clock (`start_knot`). The new plan
 is followed from its start knot on, on its own timeline (knot k at k dt, the clock of the given
@@ -81,15 +82,16 @@ def control_config(settings: MpcSettings | None) -> dict:
 
 
 def planner_for(plan_json: str, plan: Plan) -> tuple:
-    """(the Planner of the plan's own problem without the selection stage, its solve from the
-    plan's own start): built once per process and plan; the solve is every trial's first warm start,
-    so a trial's re-plans do not depend on which trials the process ran before."""
+    """(the MPC's Planner of the plan, `Planner.for_mpc`: its own problem in the aligned form, the
+    mpc profile, no selection stage; its solve from the plan's own start): built once per process
+    and plan; the solve is every trial's first warm start, so a trial's re-plans do not depend on
+    which trials the process ran before."""
     if plan_json in _PLANNERS:
         _PLANNERS.move_to_end(plan_json)
     else:
         from pivotspec.pipeline import Planner
 
-        planner = Planner.from_plan(plan, selection=False)
+        planner = Planner.for_mpc(plan)
         base = planner.solve()
         _PLANNERS[plan_json] = (planner, base if base.ok else None)
         while len(_PLANNERS) > CACHE_SIZE:
@@ -119,10 +121,6 @@ def start_knot(at_angle: int, prob: Problem, theta: float) -> int:
     return max(0, min(at_angle, prob.N - max(needed, 1)))
 
 
-def _clip(x: float, lo: float, hi: float) -> float:
-    return min(max(x, lo), hi)
-
-
 def _rounded(x: float | None, digits: int = 6) -> float | None:
     return None if x is None else round(float(x), digits)
 
@@ -138,9 +136,6 @@ class MpcController:
         self.next_t = self.period  # knot 0 is the plan's own start: the first re-plan is one period in
         self.pending: tuple[float, PlanSchedule] | None = None  # (simulated time it takes effect [s], its schedule)
         self.replans: list[dict] = []
-        # the admissible p_y (the execution limit's edge distance d: d <= p_y <= w_F - d) [m]
-        d = prob.edge_distance or 0.0
-        self.p_y_range = (d, prob.geom.w_F - d)
 
     def update(self, t: float, part: PartState, tip_pos: np.ndarray, turning: bool) -> dict | None:
         """One step at time t [s], before the controller's command: a pending plan whose latency has
@@ -160,15 +155,13 @@ class MpcController:
     def _replan(self, t: float, part: PartState, tip_pos: np.ndarray) -> dict:
         from pivotspec.pipeline import PlanState
 
-        prob = self.prob
-        # a measured state outside the plan's range would make the re-plan infeasible by construction:
-        # a part a hair below its start angle is at its start, a finger past the edge limit at the limit
-        p_y_measured = face_p_y(prob, part, tip_pos)
-        theta = _clip(part.theta, prob.theta_start, prob.theta_goal)
-        p_y = _clip(p_y_measured, *self.p_y_range)
+        prob, theta, p_y = self.prob, part.theta, face_p_y(self.prob, part, tip_pos)
         at_angle = knot_at_angle(self.ctrl.schedule, theta)
-        state = PlanState(theta=theta, p_y=p_y, knot=start_knot(at_angle, prob, theta))
-        replan = self.planner.solve(state, warm=self.warm, time_limit=self.settings.time_limit)
+        # the Planner clips a state outside the plan's bounds into them (a part overshooting its
+        # goal, a finger past the face's usable part): replan.state is the state solved from
+        replan = self.planner.solve(PlanState(theta, p_y, start_knot(at_angle, prob, theta)), warm=self.warm,
+                                    time_limit=self.settings.time_limit)
+        state = replan.state
         measured = self.settings.latency == "measured"
         outcome = "failed" if not replan.ok else "overrun" if measured and replan.solve_time > self.period else "applied"
         effective = None
@@ -182,7 +175,7 @@ class MpcController:
             else:
                 self.ctrl.schedule = schedule
         entry = {
-            "t": round(t, 4), "theta_measured": _rounded(part.theta), "p_y_measured": _rounded(p_y_measured),
+            "t": round(t, 4), "theta_measured": _rounded(theta), "p_y_measured": _rounded(p_y),
             "knot_at_angle": at_angle, "state": {"theta": _rounded(state.theta), "p_y": _rounded(state.p_y), "knot": state.knot},
             "status": replan.status, "message": replan.message, "solve_time": _rounded(replan.solve_time),
             "iterations": replan.iterations, "t_plus": _rounded(replan.t_plus), "t_minus": _rounded(replan.t_minus),
