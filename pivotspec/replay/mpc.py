@@ -29,8 +29,10 @@ from __future__ import annotations
 
 import math
 import statistics
+import time
 from collections import OrderedDict
 from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -39,6 +41,9 @@ from pivotspec.model import Plan, Problem
 from .control import FingerController
 from .scene import PartState
 from .schedule import PlanSchedule
+
+if TYPE_CHECKING:  # the solver stack is imported only when a trial re-plans
+    from pivotspec.pipeline import Replan
 
 CONTROLS = ("open", "mpc")
 LATENCIES = ("measured", "0")
@@ -152,6 +157,18 @@ class MpcController:
         self.next_t += self.period * max(1, math.ceil(busy / self.period - 1e-9))
         return entry
 
+    def _solve(self, state) -> Replan:
+        """The Planner's re-plan from `state`; a state it cannot pose (its RuntimeError or
+        ValueError) is a failed re-plan with status `error` and the exception as its message, so a
+        controller that keeps its plan, not a crashed trial."""
+        from pivotspec.pipeline import Replan
+
+        begin = time.perf_counter()
+        try:
+            return self.planner.solve(state, warm=self.warm, time_limit=self.settings.time_limit)
+        except (RuntimeError, ValueError) as exc:
+            return Replan("error", f"{type(exc).__name__}: {exc}", state, None, time.perf_counter() - begin, 0)
+
     def _replan(self, t: float, part: PartState, tip_pos: np.ndarray) -> dict:
         from pivotspec.pipeline import PlanState
 
@@ -159,8 +176,7 @@ class MpcController:
         at_angle = knot_at_angle(self.ctrl.schedule, theta)
         # the Planner clips a state outside the plan's bounds into them (a part overshooting its
         # goal, a finger past the face's usable part): replan.state is the state solved from
-        replan = self.planner.solve(PlanState(theta, p_y, start_knot(at_angle, prob, theta)), warm=self.warm,
-                                    time_limit=self.settings.time_limit)
+        replan = self._solve(PlanState(theta, p_y, start_knot(at_angle, prob, theta)))
         state = replan.state
         measured = self.settings.latency == "measured"
         outcome = "failed" if not replan.ok else "overrun" if measured and replan.solve_time > self.period else "applied"
