@@ -98,6 +98,7 @@ def planner_for(plan_json: str, plan: Plan) -> tuple:
 
         planner = Planner.for_mpc(plan)
         base = planner.solve()
+        planner.compile_certificates()  # before the trial: the first re-plan's time is a solve's, not a compile's
         _PLANNERS[plan_json] = (planner, base if base.ok else None)
         while len(_PLANNERS) > CACHE_SIZE:
             _PLANNERS.popitem(last=False)
