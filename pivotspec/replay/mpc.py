@@ -151,7 +151,11 @@ class MpcController:
             self.ctrl.schedule, self.pending = self.pending[1], None
         if not turning or t + 1e-12 < self.next_t:
             return None
-        entry = self._replan(t, part, tip_pos)
+        at_angle = knot_at_angle(self.ctrl.schedule, part.theta)
+        knot = start_knot(at_angle, self.prob, part.theta)
+        if knot > self.prob.N - 2:  # only the goal's interval is left (its angle is the goal): nothing to re-plan
+            return None
+        entry = self._replan(t, part, tip_pos, at_angle, knot)
         # with measured latency the solver is busy for solve_time: the next re-plan starts at the
         # first period after it finished
         busy = entry["solve_time"] if self.settings.latency == "measured" else 0.0
@@ -170,14 +174,14 @@ class MpcController:
         except (RuntimeError, ValueError) as exc:
             return Replan("error", f"{type(exc).__name__}: {exc}", state, None, time.perf_counter() - begin, 0)
 
-    def _replan(self, t: float, part: PartState, tip_pos: np.ndarray) -> dict:
+    def _replan(self, t: float, part: PartState, tip_pos: np.ndarray, at_angle: int, knot: int) -> dict:
+        """Re-plan from the measured state at start knot `knot` (`at_angle`: knot_at_angle, recorded)."""
         from pivotspec.pipeline import PlanState
 
         prob, theta, p_y = self.prob, part.theta, face_p_y(self.prob, part, tip_pos)
-        at_angle = knot_at_angle(self.ctrl.schedule, theta)
         # the Planner clips a state outside the plan's bounds into them (a part overshooting its
         # goal, a finger past the face's usable part): replan.state is the state solved from
-        replan = self._solve(PlanState(theta, p_y, start_knot(at_angle, prob, theta)))
+        replan = self._solve(PlanState(theta, p_y, knot))
         state = replan.state
         measured = self.settings.latency == "measured"
         outcome = "failed" if not replan.ok else "overrun" if measured and replan.solve_time > self.period else "applied"
