@@ -165,7 +165,10 @@ class Planner:
             self._set_spec(spec)
         prob = self.problem
         state = _clipped(state or PlanState(prob.theta_start, prob.p_y_start, 0), prob)
-        start = self._start(state, warm)  # every stage's cold start (a benchmark's build clears chain.start)
+        # every cold stage's start (a benchmark's build clears chain.start); a re-solve warm in every
+        # stage needs none, and the sweep cost a sixth of a gear-1 MPC re-plan
+        warm_all = isinstance(warm, Replan) and all(stage.name in warm.points for stage in self._chain)
+        start = {} if warm_all else self._start(state, warm)
         chain = Chain(prob, self.profile, start, None if time_limit is None else begin + time_limit)
         for stage in self._chain:
             if stage.applies(chain):
