@@ -6,12 +6,13 @@ Planner per `Planner.structure` and re-solves it per variant instead of compilin
 (issue 27, part 4). A variant of another structure (horizon, uncertainty, reformulation, profile...)
 gets its own Planner. A variant goes through today's path (`api.solve_spec`) instead, its run.json
 saying why, where a Planner cannot express it (a multi-start or benchmark-start profile, a joint
-box, the lexicographic objective), where its margins' scale differs from the one the kept Planner
-compiled (`margin_scale`: a mass-robust problem at another mass), or where its re-solve raises or
-does not end optimal.
+box, the lexicographic objective), or where its re-solve raises or does not end optimal. (The
+mass-robust margins are scaled by |m g|: the Planner rescales its NLP to each variant's mass,
+`pipeline.planner.margin_unit`, as a fresh compile scales it.)
 
-Each re-solve is warm: from the last optimal solve of the same Planner in this process (the final
-relaxation only); the first of a structure is cold (the quasi-static sweep and the whole homotopy,
+A re-solve is warm: from the last optimal solve of the same Planner in this process (the final
+relaxation only), where no datum moved by more than WARM_STEP since; the first of a structure (and
+one across a larger step) is cold (the quasi-static sweep and the whole homotopy,
 as a fresh compile-solve). Cold re-solves save only the compile, and were no faster than a fresh
 process; warm ones were 15x faster on the gear-1 mass sweep, and on the sweeps measured moved the
 plan from its fresh compile-solve about as far as the cold ones (docs/mpc.md, "Sweeps that re-solve").
@@ -27,11 +28,12 @@ import json
 import time
 import traceback
 from collections import OrderedDict
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from pivotspec import api
-from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Plan, Problem, uncertainty_set
+from pivotspec.compile.data import data_values
+from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Plan, problem_from_spec
 from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_run
 from pivotspec.solve import SolverProfile, load_profile
 from pivotspec.spec import Spec
@@ -47,14 +49,29 @@ FALLBACK = "fallback"  # solved by today's path (api.solve_spec); `planner_reaso
 KEPT = 2
 
 
+#: the largest relative change of a datum (mass, a friction, a cap) across which a re-solve starts
+#: warm: a warm re-solve is a local method from the last variant's optimum at the final relaxation.
+#: On gear 1 a Planner warm from 110 g landed at 170 g (+55 %) on another optimum (t+ 0.303 N against
+#: the fresh plan's 0.536 N) that failed its check (the selection's KKT); 2 g steps, 110 -> 140 g and
+#: 100 -> 170 g landed on the fresh plans. Farther variants re-solve cold on the same Planner.
+WARM_STEP = 0.1
+
+
 @dataclass
 class Kept:
-    """A solver process's Planner of one structure: the margins' scale its NLP was compiled with
-    (`margin_scale` of its first variant), and its last optimal solve, the next variant's warm start."""
+    """A solver process's Planner of one structure, its last optimal solve (the next variant's warm
+    start) and that solve's data (`compile.data.data_values`)."""
 
     planner: object
-    scale: float | None
     last: object = None  # a pivotspec.pipeline.Replan, or None: the next solve is cold
+    data: dict = field(default_factory=dict)
+
+    def warm_for(self, data: dict[str, float]):
+        """The warm start for a variant with these data: the last solve, if no datum moved by more than WARM_STEP."""
+        if self.last is None or data.keys() != self.data.keys():
+            return None
+        step = max((abs(v - self.data[k]) / max(abs(v), abs(self.data[k]), 1e-12) for k, v in data.items()), default=0.0)
+        return self.last if step <= WARM_STEP else None
 
 
 _planners: OrderedDict[tuple, Kept] = OrderedDict()  # Planner.structure -> this process's Kept
@@ -72,32 +89,18 @@ class Solution:
 
 def kept_planner(spec: Spec, profile: SolverProfile) -> Kept:
     """This process's Planner for `spec`'s structure and `profile` (kept, or a new one kept from now on).
-    Raises ValueError where a Planner cannot express the spec, or where re-solving the kept one would
-    move the plan off the spec's fresh compile-solve (the message says why)."""
+    Raises ValueError where a Planner cannot express the spec (the message says why)."""
     from pivotspec.pipeline import Planner
 
     fresh = Planner(spec, profile)  # compiles at its first solve: building one only to read its key is cheap
-    scale = margin_scale(fresh.problem)
     kept = _planners.get(fresh.structure)
     if kept is None:
-        kept = _planners[fresh.structure] = Kept(fresh, scale)
+        kept = _planners[fresh.structure] = Kept(fresh)
         while len(_planners) > KEPT:
             _planners.popitem(last=False)
         return kept
-    if scale != kept.scale:
-        raise ValueError(f"its margins' scale {scale:.6g} differs from the {kept.scale:.6g} this process's Planner "
-                         "compiled into its NLP, which moves a re-solve off the fresh compile-solve")  # fmt: skip
     _planners.move_to_end(fresh.structure)
     return kept
-
-
-def margin_scale(problem: Problem) -> float | None:
-    """The scale the compiler divides the margins, the objective and the margin rows by (the kind's
-    `scale`: |m g| [N] for mass, the wall width [m] for the CoM, 1 for friction; None for the
-    benchmark). A compiled NLP holds it as a number, and `Planner.structure` does not include it:
-    a Planner compiled at 40 g re-solved peg 1 at 45 g to a plan with t+ 13 % below its fresh
-    compile-solve's (0.180 N against 0.207 N), and at 45 g it re-solves to the fresh plan exactly."""
-    return None if problem.uncertainty == "none" else uncertainty_set(problem.uncertainty).scale(problem)
 
 
 def solve_variant(spec: Spec, profile: SolverProfile, time_limit: float | None = None, sweep: bool = True) -> Solution:
@@ -117,13 +120,14 @@ def solve_variant(spec: Spec, profile: SolverProfile, time_limit: float | None =
     except ValueError as exc:
         return _fallback(spec, profile, time_limit, begin, f"the Planner cannot express it: {exc}")
     builds = kept.planner.builds
+    data = data_values(problem_from_spec(spec))
     try:
-        replan = kept.planner.solve(spec=spec, warm=kept.last, time_limit=time_limit)
+        replan = kept.planner.solve(spec=spec, warm=kept.warm_for(data), time_limit=time_limit)
     except Exception as exc:  # noqa: BLE001 - a Planner's bug costs the variant a second solve, not its row
         traceback.print_exc()
         _planners.pop(kept.planner.structure, None)  # its compiled state is not to be trusted for the next variant
         return _fallback(spec, profile, time_limit, begin, f"the Planner raised {type(exc).__name__}: {exc}")
-    kept.last = replan if replan.ok else None
+    kept.last, kept.data = (replan, data) if replan.ok else (None, {})
     if not replan.ok:  # today's path writes the failed solve's last iterate, which a Replan does not hold
         return _fallback(spec, profile, time_limit, begin, f"the Planner's solve ended {replan.status}: {replan.message}")
     return Solution(replan.plan, time.perf_counter() - begin, COMPILED if kept.planner.builds > builds else REUSED)

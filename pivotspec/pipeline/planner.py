@@ -5,7 +5,10 @@ a CasADi function: 0.86 s per solve in a warm process. A Planner compiles its sp
 with the data as variables (`pivotspec.compile.data`) and then changes only bounds between solves:
 
 - the physical data (mass, the three frictions, the finite caps), and the eq. (13) bounds they set
-  (f_u, f_P_max, omega_max): a sweep's variant or an estimator's update;
+  (f_u, f_P_max, omega_max): a sweep's variant or an estimator's update. The margins' scale that
+  follows from them (|m g| for mass, `margin_unit`) is the NLP's scale factors: the compiled
+  function takes them as a parameter (`CasadiEngine.rescale`), so the NLP IPOPT sees is the fresh
+  compile's at these data;
 - the start state (theta, p_y) at a start knot j: the MPC's measured state. The knots before j hold
   the part where it is and leave the margin set K (`_set_state`), so the plan over knots j..N is the
   plan of the remaining motion with the end knot N still at the goal: a shrinking horizon
@@ -28,7 +31,7 @@ import numpy as np
 import pyomo.core as pyo
 
 from pivotspec.compile import CompiledMPEC
-from pivotspec.compile.data import DataView, data_values, structure
+from pivotspec.compile.data import DataView, data_values, numbers, structure
 from pivotspec.compile.initial import quasi_static_sweep, set_trajectory, trajectory_from_plan
 from pivotspec.compile.model import start_lower_levels
 from pivotspec.model import Plan, Problem, constraints as eq13, problem_from_spec, uncertainty_set
@@ -74,8 +77,9 @@ class Replan:
 class _Compiled:
     """One stage's compiled model and prepared engine, with where its data sit in the NLP."""
 
-    def __init__(self, compiled: CompiledMPEC, prepared: PreparedMPEC):
+    def __init__(self, compiled: CompiledMPEC, prepared: PreparedMPEC, unit: float | None):
         self.compiled, self.prepared = compiled, prepared
+        self.unit = unit  # the margins' scale the NLP is in (margin_unit; None: the benchmark's)
         nlp = prepared.engine.nlp
         self.nlp = nlp
         self.column = {id(v): i for i, v in enumerate(nlp.variables)}
@@ -103,6 +107,29 @@ class _Compiled:
         s = self.nlp.var_scale[i]
         self.nlp.lbx[i], self.nlp.ubx[i] = lo * s, hi * s
         var.setlb(None if lo == -math.inf else lo), var.setub(None if hi == math.inf else hi)  # the certificate checks the model's own
+
+    def rescale(self, unit: float | None) -> None:
+        """Put the NLP in the margins' scale `unit` (margin_unit) as a fresh compile at these data
+        scales it (compile.robust, compile.selection: every entry of the model's scaling suffix is
+        in the margins' unit): the mass-robust margins are scaled by |m g|, a datum."""
+        if unit == self.unit:
+            return
+        suffix = self.model.component("scaling_factor")
+        if suffix is None:  # nothing is scaled (the benchmark)
+            self.unit = unit
+            return
+        if any(not math.isclose(factor * self.unit, 1.0, rel_tol=1e-12) for factor in suffix.values()):
+            raise RuntimeError("the model's scaling suffix holds factors besides the margins' unit: cannot rescale it")
+        step = self.unit / unit
+        nlp = self.nlp
+        var_step = np.array([step if v in suffix else 1.0 for v in nlp.variables])
+        row_step = np.array([step if c in suffix else 1.0 for c in nlp.constraints])
+        objective = next(self.model.component_data_objects(pyo.Objective, active=True))
+        self.prepared.engine.rescale(var_step, row_step, step if objective in suffix else 1.0)
+        self.lbg, self.ubg = self.lbg * row_step, self.ubg * row_step
+        for item in list(suffix):  # the suffix says what the NLP is scaled by, as a fresh compile's does
+            suffix[item] = 1.0 / unit
+        self.unit = unit
 
     def free_rows(self, rows, free: bool) -> None:
         """Free rows of the NLP (and of the certificate) or put them back as compiled; a row the NL
@@ -195,7 +222,8 @@ class Planner:
         """The stage's compiled model and engine, built once (of a DataView: its data are variables)."""
         if stage.name not in self._stages:
             compiled = stage.build(DataView(chain.problem), chain)
-            self._stages[stage.name] = _Compiled(compiled, PreparedMPEC(compiled.model, self.profile, in_place=True, **stage.options(chain, compiled)))
+            prepared = PreparedMPEC(compiled.model, self.profile, in_place=True, rescalable=True, **stage.options(chain, compiled))
+            self._stages[stage.name] = _Compiled(compiled, prepared, margin_unit(chain.problem))
             self.builds += 1
         return self._stages[stage.name]
 
@@ -211,8 +239,10 @@ class Planner:
                 for name, v in rest.items()}  # fmt: skip
 
     def _set_data(self, stage: _Compiled, extra: dict[str, float] | None = None) -> None:
-        """The problem's data, eq. (13) bounds and a stage's own data into the stage's NLP bounds."""
+        """The problem's data, eq. (13) bounds and a stage's own data into the stage's NLP bounds,
+        in the data's margin scale."""
         m, prob = stage.model, self.problem
+        stage.rescale(margin_unit(prob))
         for name, value in {**data_values(prob), **(extra or {})}.items():
             if name in m.data:
                 stage.pin(m.data[name], value, used=False)
@@ -296,3 +326,9 @@ def _index_knot(index) -> int:
     if isinstance(index, int):
         return index
     return index[1] if isinstance(index[0], str) else index[0]
+
+
+def margin_unit(prob: Problem) -> float | None:
+    """The scale the compiler puts the margins in (`UncertaintySet.scale`: |m g| N for mass, w_wall m
+    for CoM; compile.robust); None for the benchmark."""
+    return None if prob.uncertainty == "none" else uncertainty_set(prob.uncertainty).scale(numbers(prob))

@@ -51,12 +51,13 @@ class BuiltEngine:
     note: str = ""
 
 
-def _casadi(nlp, profile: SolverProfile) -> CasadiEngine:
-    return CasadiEngine(nlp, profile.ipopt, profile.time_limit, nlp.start_point(profile.warm_start))
+def _casadi(nlp, profile: SolverProfile, rescalable: bool = False) -> CasadiEngine:
+    return CasadiEngine(nlp, profile.ipopt, profile.time_limit, nlp.start_point(profile.warm_start), rescalable)
 
 
-def build_engine(reform: MPECReformulation, profile: SolverProfile, eps0: float) -> BuiltEngine:
-    """Compile the relaxed clone (product rows at ``eps0``) for the profile's backend."""
+def build_engine(reform: MPECReformulation, profile: SolverProfile, eps0: float, rescalable: bool = False) -> BuiltEngine:
+    """Compile the relaxed clone (product rows at ``eps0``) for the profile's backend; `rescalable`:
+    a CasADi engine whose scale factors can change between solves (`CasadiEngine.rescale`)."""
     choice = profile.backend
     if choice in ("ampl", "auto"):
         exe = find_ampl_ipopt()
@@ -68,9 +69,9 @@ def build_engine(reform: MPECReformulation, profile: SolverProfile, eps0: float)
         if exe is not None and (choice == "ampl" or profile.prefer_ampl):
             return BuiltEngine(AmplEngine(reform, exe, profile.ipopt, profile.time_limit), "ampl")
     if choice == "translator":
-        return BuiltEngine(_casadi(compile_translator(reform, eps0), profile), "translator")
+        return BuiltEngine(_casadi(compile_translator(reform, eps0), profile, rescalable), "translator")
     try:
-        return BuiltEngine(_casadi(compile_nl(reform, eps0), profile), "nl")
+        return BuiltEngine(_casadi(compile_nl(reform, eps0), profile, rescalable), "nl")
     except MPECError:
         raise
     except Exception as exc:  # noqa: BLE001 - any NL write/import failure falls back
@@ -78,7 +79,7 @@ def build_engine(reform: MPECReformulation, profile: SolverProfile, eps0: float)
         if choice == "nl":
             raise
         note = f"nl route failed ({type(exc).__name__}: {exc}); used the SX translator"
-        return BuiltEngine(_casadi(compile_translator(reform, eps0), profile), "translator", note)
+        return BuiltEngine(_casadi(compile_translator(reform, eps0), profile, rescalable), "translator", note)
 
 
 __all__ = ["BuiltEngine", "build_engine", "find_ampl_ipopt"]

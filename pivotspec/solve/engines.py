@@ -109,7 +109,7 @@ class CasadiEngine:
     it actually uses them.
     """
 
-    def __init__(self, nlp: CasadiNLP, ipopt_options: dict[str, Any], time_limit: float, x0: np.ndarray):
+    def __init__(self, nlp: CasadiNLP, ipopt_options: dict[str, Any], time_limit: float, x0: np.ndarray, rescalable: bool = False):
         self.nlp = nlp
         opts = {f"ipopt.{k}": v for k, v in ipopt_options.items()}
         opts.setdefault("ipopt.warm_start_init_point", "yes")
@@ -119,9 +119,7 @@ class CasadiEngine:
         opts.update(print_time=False, error_on_fail=False, expand=True)
         self._stop = _StopCallback()  # kept: CasADi holds only a reference
         opts["iteration_callback"] = self._stop
-        self.solver = ca.nlpsol(
-            "pivotspec_mpec", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts
-        )
+        self.solver = ca.nlpsol("pivotspec_mpec", "ipopt", self._problem(rescalable), opts)
         self.x = x0
         self.lam_x = np.zeros(len(x0))
         self.lam_g = np.zeros(nlp.g.shape[0])
@@ -132,6 +130,33 @@ class CasadiEngine:
             float(ipopt_options.get("bound_relax_factor", 1e-8)),
             float(ipopt_options.get("constr_viol_tol", 1e-4)),
         )
+
+    def _problem(self, rescalable: bool) -> dict:
+        """The NLP as nlpsol takes it. Rescalable: in the space of scale factors `p` times the
+        compiled ones (variables, rows, objective; `rescale`), x_compiled = x / p_x and
+        f, g = p_f f(x / p_x), p_g g(x / p_x): at p = 1 the same numbers as the compiled NLP."""
+        nlp = self.nlp
+        if not rescalable:
+            self.p = None
+            return {"x": nlp.x, "f": nlp.f, "g": nlp.g}
+        n, m = nlp.x.shape[0], nlp.g.shape[0]
+        p = type(nlp.x).sym("p", n + m + 1)
+        x = type(nlp.x).sym("x", n)
+        f, g = ca.substitute([nlp.f, nlp.g], [nlp.x], [x / p[:n]])
+        self.p = np.ones(n + m + 1)
+        return {"x": x, "p": p, "f": p[n + m] * f, "g": p[n:n + m] * g}
+
+    def rescale(self, var_step: np.ndarray, row_step: np.ndarray, obj_step: float) -> None:
+        """Multiply the scale factors of the variables, rows and objective by these steps (a
+        rescalable engine): the NLP's bounds and scales and the current point and multipliers follow."""
+        if self.p is None:
+            raise RuntimeError("this engine was built without rescaling (CasadiEngine(rescalable=True))")
+        n, m = len(var_step), len(row_step)
+        self.p[:n] *= var_step
+        self.p[n:n + m] *= row_step
+        self.p[n + m] *= obj_step
+        self.nlp.rescale(var_step, row_step, obj_step)
+        self.x, self.lam_x, self.lam_g = _rescaled(self.x, self.lam_x, self.lam_g, var_step, row_step, obj_step)
 
     @property
     def backend(self) -> str:
@@ -147,7 +172,7 @@ class CasadiEngine:
             with interrupt.deferred():  # a signal ends IPOPT through _StopCallback, then raises here
                 sol = self.solver(
                     x0=self.x, lam_x0=self.lam_x, lam_g0=self.lam_g,
-                    lbx=self.nlp.lbx, ubx=self.nlp.ubx, lbg=lbg, ubg=ubg,
+                    lbx=self.nlp.lbx, ubx=self.nlp.ubx, lbg=lbg, ubg=ubg, **({} if self.p is None else {"p": self.p}),
                 )
         except (interrupt.Interrupted, KeyboardInterrupt):
             stats = self.solver.stats()
@@ -174,10 +199,19 @@ class CasadiEngine:
         return lbg, ubg
 
     def snapshot(self) -> tuple:
-        return self.x.copy(), self.lam_x.copy(), self.lam_g.copy()
+        """(x, lam_x, lam_g, the scale factors p they are in: None unless rescalable)."""
+        return self.x.copy(), self.lam_x.copy(), self.lam_g.copy(), None if self.p is None else self.p.copy()
 
     def restore(self, state: tuple) -> None:
-        self.x, self.lam_x, self.lam_g = (a.copy() for a in state)
+        """Back to a snapshot, carried into the current scale factors; a bare (x, lam_x, lam_g) is
+        in the current ones."""
+        x, lam_x, lam_g, *scale = state
+        p = scale[0] if scale else None
+        if p is not None and self.p is not None and not np.array_equal(p, self.p):
+            n = len(x)
+            step = self.p / p
+            x, lam_x, lam_g = _rescaled(x, lam_x, lam_g, step[:n], step[n:-1], step[-1])
+        self.x, self.lam_x, self.lam_g = (np.array(a, float) for a in (x, lam_x, lam_g))
 
     def load(self) -> None:
         """Last iterate -> the clone's variables (unscaled, eliminated ones back-substituted)."""
@@ -187,6 +221,13 @@ class CasadiEngine:
         """{id(clone row): (clone row, shadow price)} of the last iterate."""
         prices = self.nlp.shadow_prices(self.lam_g)
         return {id(c): (c, float(p)) for c, p in zip(self.nlp.constraints, prices)}
+
+
+def _rescaled(x, lam_x, lam_g, var_step, row_step, obj_step):
+    """A primal-dual point after its NLP's variables, rows and objective were scaled by these steps:
+    x by the variables'; the multipliers keep grad f + J' lam_g + lam_x = 0 (lam_g by obj / row step,
+    lam_x by obj / variable step)."""
+    return x * var_step, lam_x * obj_step / var_step, lam_g * obj_step / row_step
 
 
 class AmplEngine:

@@ -97,14 +97,15 @@ class PreparedMPEC:
     engine, `compile_time` [s] what compiling took.
     """
 
-    def __init__(self, model: pe.Block, profile: str | Path | SolverProfile = "default", *, in_place: bool = False, **overrides: Any):
+    def __init__(self, model: pe.Block, profile: str | Path | SolverProfile = "default", *, in_place: bool = False,
+                 rescalable: bool = False, **overrides: Any):  # fmt: skip
         self.model, self.profile = model, load_profile(profile, **overrides)
         start = time.perf_counter()
         self.reform = MPECReformulation(model, in_place=in_place)
         # Without pairs the eps does nothing: one stage is the whole solve.
         self.stages = self.profile.stages() if self.reform.product_rows else self.profile.stages()[-1:]
         self.reform.set_eps(self.stages[0])
-        self.built = build_engine(self.reform, self.profile, self.stages[0])
+        self.built = build_engine(self.reform, self.profile, self.stages[0], rescalable)
         self.compile_time = time.perf_counter() - start
         self._solves = 0
         self.values = PyomoValues

@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT / "tests" / "compile"))
 from canonical_support import moved, plan_arrays  # noqa: E402  (the canonical-plan tests' per-knot 1e-6 comparison)
 
 MASSES = "[40 g, 45 g, 50 g]"
-FINGER = "[0.8, 0.85, 0.9]"  # mu_P: the mass-robust margins' scale |m g| stays, so the batch re-solves
+FINGER = "[0.8, 0.85, 0.9]"  # mu_P
 # a benchmark plan has no selection stage (its optimal set is not one point) and a Planner's NLP holds
 # the start state by bounds, so its benchmark plans are off their fresh compile-solves by about the
 # 1e-6 scale, even at the data it was compiled with (peg 1 at 40 g: 0.96; gear 1 at 130 g: 1.9)
@@ -80,7 +80,8 @@ def _same_as_fresh(variants, out) -> None:
 @pytest.mark.parametrize(("base", "field", "values", "stages"), [
     ("peg1-benchmark.yaml", "object.mass", MASSES, 1),
     ("peg1-bilevel-mass.yaml", "contacts.finger.mu", FINGER, 2),  # the bilevel stage and the selection
-], ids=["benchmark mass", "mass-robust finger friction"])  # fmt: skip
+    ("peg1-bilevel-mass.yaml", "object.mass", MASSES, 2),  # the margins' scale |m g| changes: the Planner rescales
+], ids=["benchmark mass", "mass-robust finger friction", "mass-robust mass"])  # fmt: skip
 def test_a_sweep_compiles_once_and_every_plan_is_certified(tmp_path, base, field, values, stages):
     out = tmp_path / "runs"
     variants, builds, kept = _one_process(_sweep(tmp_path, "peg1-resolve", base, f"  {field}: {values}\n"), out)
@@ -114,10 +115,9 @@ def test_another_structure_gets_its_own_planner_and_what_a_planner_cannot_do_fal
     mixed_names = [v.name for v in variants if v.source == mixed]
     for n in (15, 16):  # each horizon compiles its own Planner once, then re-solves it
         assert sorted(how[name][0] for name in mixed_names if horizon[name] == n) == [resolve.COMPILED, resolve.REUSED], how
-    # the horizon-15 Planner was compiled at 45 g, and the mass-robust margins are scaled by |m g|,
-    # a number of the compiled NLP: other masses go through today's path
+    # the horizon-15 Planner was compiled at 45 g: other masses re-solve on it, rescaled to |m g|
     for name in (v.name for v in variants if v.source == masses):
-        assert how[name][0] == resolve.FALLBACK and "scale" in how[name][1], how
+        assert how[name] == (resolve.REUSED, ""), how
     (fell,) = [v.name for v in variants if v.source == paper]
     assert how[fell][0] == resolve.FALLBACK and "benchmark plan" in how[fell][1], how
     assert all(r["verdict"] == "certified" for r in records.values()), records
@@ -137,3 +137,12 @@ def test_the_batch_records_the_planner_and_resumes(tmp_path):
     assert [r["reused"] for r in rows] == [True, False, True]  # only the lost run is solved again
     assert [r["planner"] for r in rows] == [resolve.COMPILED, resolve.COMPILED, resolve.REUSED]  # its new worker compiles anew
     assert all(r["verdict"] == "certified" for r in rows) and leftovers(out) == []
+
+
+def test_a_re_solve_is_warm_only_across_a_small_step_of_the_data():
+    # warm from 110 g, gear 1 at 170 g landed on another optimum that failed its check (resolve.WARM_STEP)
+    kept = resolve.Kept(planner=None, last="the last solve", data={"mg": 1.0, "mu_A": 0.3})
+    assert kept.warm_for({"mg": 1.0 + resolve.WARM_STEP / 2, "mu_A": 0.3}) == "the last solve"
+    assert kept.warm_for({"mg": 1.0, "mu_A": 0.3 * (1 + 2 * resolve.WARM_STEP)}) is None
+    assert kept.warm_for({"mg": 1.0}) is None  # other data: another structure's
+    assert resolve.Kept(planner=None).warm_for({"mg": 1.0}) is None  # nothing solved yet

@@ -9,6 +9,8 @@ knot's angle, finger position and forces to 1e-6 of their scale.
 from __future__ import annotations
 
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -62,6 +64,26 @@ def test_resolve_from_a_shifted_start_is_the_fresh_plan_of_the_edited_spec(plann
     spec = _edited(load_spec(SPEC), theta=math.radians(2.0), p_y=planner.problem.p_y_start + 1e-3)
     replan = planner.solve(PlanState(math.radians(2.0), planner.problem.p_y_start + 1e-3), spec=spec)
     _assert_same_plan(replan.plan, solve_spec(spec).plan)
+    assert planner.builds == 2
+
+
+def test_a_mass_robust_planner_rescales_its_margins_to_the_new_mass():
+    # the mass-robust margins are scaled by |m g| (compile.robust). Rescaled, the Planner's NLP is the
+    # fresh compile's at the new mass, and its plans are within 0.02 x the 1e-6 scale of the fresh
+    # ones; compiled at 40 g and not rescaled, they were 0.3 to 0.94 x off (peg 1 at 45, 50, 32, 55 g)
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "compile"))
+    from canonical_support import moved, plan_arrays
+
+    spec = load_spec("specs/peg1-bilevel-mass.yaml")
+    planner = Planner(_edited(spec, mass=0.040))
+    last = planner.solve()
+    for mass in (0.045, 0.032):
+        edited = _edited(spec, mass=mass)
+        fresh = plan_arrays(solve_spec(edited).plan)
+        cold = planner.solve(spec=edited)
+        last = planner.solve(spec=edited, warm=last)  # warm from the last mass, as a batch re-solves a sweep
+        for replan in (cold, last):
+            assert replan.ok and max(moved(plan_arrays(replan.plan), fresh).values()) <= 0.1
     assert planner.builds == 2
 
 
