@@ -34,6 +34,9 @@ def test_killed_solver_hung_solver_and_killed_worker(tmp_path):
     spec = tmp_path / "peg1-masses.yaml"
     spec.write_text(
         f"pivotspec: 1\nextends: {SPECS / 'peg1-bilevel-mass.yaml'}\nname: peg1-masses\n"
+        # the paper's profile solves every variant afresh (no Planner re-solve, docs/batch.md): each
+        # takes seconds, so a signal lands while the solver runs a spec, not after it wrote its run
+        "solver: paper\n"
         "sweep: {object.mass: [40 g, 42 g, 44 g, 46 g, 48 g, 50 g]}\n"
     )
     out = tmp_path / "batch"
