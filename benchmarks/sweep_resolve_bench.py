@@ -11,7 +11,7 @@ In one process, as a batch solver process runs them (`pivotspec.batch.resolve`),
   of variants 2..20;
 - every variant re-solved on one Planner, cold (sweep start, whole homotopy) and warm (from the
   previous variant's solve, the final relaxation only), whatever the batch's guards say, and how
-  far those plans move from the batch's (per knot, in units of 1e-6 x (1 + max |value|)).
+  far those plans and the batch's move from each variant's fresh compile-solve, in this process (per knot, in units of 1e-6 x (1 + max |value|)).
 Against: `pivotspec compile-solve VARIANT --no-check --no-figures` as its own process (Python start
 and imports included: what a user runs today for one variant), median of `--fresh` runs after one
 not counted, and the same with the check for the whole-variant figure.
@@ -67,7 +67,7 @@ def in_one_process(variants, out: Path) -> dict:
 def planner_sweep(variants, plans: list, warm: bool) -> dict:
     """The sweep on one new Planner, every variant re-solved on it (cold, or warm from the previous
     variant's solve), whatever the batch's guards say: its times [s] of variants 2..20 and how far
-    each plan is from `plans` (per knot, x the 1e-6 scale)."""
+    each plan is from `plans` (the fresh ones; per knot, x the 1e-6 scale)."""
     from pivotspec.pipeline import Planner
 
     planner, previous, solved = Planner(variants[0].spec, variants[0].profile), None, []
@@ -101,7 +101,9 @@ def main(runs: int) -> None:
         one.write_text(spec_yaml(variants[len(variants) // 2].spec))  # 140 g: the shipped spec's mass
         measured = in_one_process(variants, folder / "runs")
         rows = measured["rows"]
-        plans = [r["plan"] for r in rows]  # the batch's plans: today's path's where it fell back
+        from pivotspec.api import solve_spec
+
+        plans = [solve_spec(v.spec, v.profile).plan for v in variants]  # each variant's fresh compile-solve
         cold, warm = planner_sweep(variants, plans, warm=False), planner_sweep(variants, plans, warm=True)
         bare, checked = fresh(one, runs, check=False), fresh(one, runs, check=True)
     fresh_bare, fresh_checked = statistics.median(bare), statistics.median(checked)
@@ -113,10 +115,12 @@ def main(runs: int) -> None:
     print(f"  fallbacks: {len(reasons)}" + (f", e.g. {reasons[0]}" if reasons else ""))
     print(f"  solve per variant (variants 2..20): {_spread([r['resolve'] for r in rows[1:]])}")
     print(f"  whole variant in the worker (solve, check, write): median {whole:.3f} s")
+    batch_gaps = [max(moved(plan_arrays(r["plan"]), plan_arrays(p)).values()) for r, p in zip(rows, plans)]
+    print(f"  move from each variant's fresh compile-solve: median {statistics.median(batch_gaps):.3g}, max {max(batch_gaps):.3g} x 1e-6 scale")
     for name, sweep in (("cold", cold), ("warm", warm)):
         finite = [g for g in sweep["gaps"] if g == g]
         print(f"Planner re-solve, {name}, every variant on one Planner (variants 2..20): {_spread(sweep['times'])}; "
-              f"{sweep['failed']} not optimal; NLPs built {sweep['builds']}; move from the batch's plan: median {statistics.median(finite):.3g}, "
+              f"{sweep['failed']} not optimal; NLPs built {sweep['builds']}; move from the fresh plan: median {statistics.median(finite):.3g}, "
               f"max {max(finite):.3g} x 1e-6 scale")  # fmt: skip
     apart = [max(moved(plan_arrays(w), plan_arrays(c)).values()) for w, c in zip(warm["plans"][1:], cold["plans"][1:]) if w and c]
     print(f"warm against cold plans: largest move {max(apart):.3g} x 1e-6 scale")
