@@ -416,7 +416,7 @@ def targets(runs: int) -> list[str]:
         e = EFFORT_RUN
         lines += ["", f"With the effort rule, {e['date']} earlier run (7 rounds): `--no-check` / baseline {e['ratio']}, "
                       f"the check's share {e['check']}, `--profile paper` / baseline {e['paper']} (baseline {e['baseline']})."]  # fmt: skip
-    lines += ["", f"Worst-case margins of the 12 shipped specs: the reference plans of a21b64a (tests/data/reference-margins.json "
+    lines += ["", "Worst-case margins of the 12 shipped specs: the reference plans of a21b64a (tests/data/reference-margins.json "
               "there) against `solve_spec` now (the planned pair; a benchmark spec plans none: all six compared, eps shown); "
               "largest relative change (new - old) / old of those margins, and of the objective the starts are ranked by "
               "(t+ + alpha t-; for a benchmark -(13a)):", ""]  # fmt: skip

@@ -64,7 +64,7 @@ class _ReaderMayLeave:
             if null != fd:
                 os.dup2(null, fd)
                 os.close(null)
-            stream = open(fd, "w", closefd=False)
+            stream = open(fd, "w", closefd=False)  # noqa: SIM115 - the stream outlives this call: the caller owns it
         return cls(stream)
 
     def write(self, text: str) -> int:

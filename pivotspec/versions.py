@@ -11,7 +11,7 @@ def package_versions(names: tuple[str, ...]) -> dict[str, str]:
     return dict(_versions(names))
 
 
-@functools.lru_cache(maxsize=None)  # installed packages do not change in a process; a Planner asks every re-solve
+@functools.cache  # installed packages do not change in a process; a Planner asks every re-solve
 def _versions(names: tuple[str, ...]) -> dict[str, str]:
     found = {}
     for name in names:

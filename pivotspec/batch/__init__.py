@@ -11,6 +11,14 @@ from .summary import CSV_FILE, JSON_FILE, margin_columns, summary_table
 from .variants import BatchInputError, Variant, load_variants
 
 __all__ = [
-    "BatchInputError", "BatchInterrupted", "BatchResult", "CSV_FILE", "JSON_FILE", "Variant", "load_variants",
-    "margin_columns", "run_batch", "summary_table",
+    "CSV_FILE",
+    "JSON_FILE",
+    "BatchInputError",
+    "BatchInterrupted",
+    "BatchResult",
+    "Variant",
+    "load_variants",
+    "margin_columns",
+    "run_batch",
+    "summary_table",
 ]

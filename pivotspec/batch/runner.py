@@ -94,7 +94,7 @@ def _future_result(future) -> dict:
         return future.result()
     except KilledWorker as exc:
         return failure(KILLED, f"its worker died every time it ran it ({exc})")
-    except Exception as exc:
+    except Exception as exc:  # noqa: BLE001 - any other failure of one variant is its row, the batch goes on
         return failure(ERROR, f"{type(exc).__name__}: {exc}")
 
 

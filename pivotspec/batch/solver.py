@@ -45,7 +45,7 @@ def handle(request: dict) -> dict:
     try:
         run_variant(spec, request["profile"], Path(request["out"]), request["time_limit"], sweep=request["sweep"])
         result = run_result(read_run(path, spec))
-    except Exception as exc:  # one spec's failure is its row, the batch goes on
+    except Exception as exc:  # noqa: BLE001 - one spec's failure is its row, the batch goes on
         traceback.print_exc()
         where = traceback.extract_tb(exc.__traceback__)[-1]
         reason = f"{type(exc).__name__}: {exc} (at {Path(where.filename).name}:{where.lineno})"

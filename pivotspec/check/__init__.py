@@ -6,14 +6,40 @@ Clarabel, HiGHS); the plan's constraints of eq. (13) are re-evaluated as residua
 MPEC computed is used as evidence: its own values are only compared against the re-solves.
 """
 
-from pivotspec.model import CERTIFICATE_FORMAT, PLAN_FILE, Certificate, Check, LPRecord, LPSolve, PlanInputError, load_plan, plan_problem
+from pivotspec.model import (
+    CERTIFICATE_FILE,
+    CERTIFICATE_FORMAT,
+    PLAN_FILE,
+    Certificate,
+    Check,
+    LPRecord,
+    LPSolve,
+    PlanInputError,
+    load_plan,
+    plan_problem,
+)
 
-from .certificate import CERTIFICATE_FILE, certify_plan, write_certificate
+from .certificate import certify_plan, write_certificate
 from .lp import SOLVER_OPTIONS, SOLVERS, LPSolution, solve_lp
 from .tolerances import MARGIN_TOLERANCE, residual_tolerances
 
 __all__ = [
-    "CERTIFICATE_FILE", "CERTIFICATE_FORMAT", "Certificate", "Check", "LPRecord", "LPSolution", "LPSolve",
-    "MARGIN_TOLERANCE", "PLAN_FILE", "PlanInputError", "SOLVERS", "SOLVER_OPTIONS", "certify_plan", "load_plan",
-    "plan_problem", "residual_tolerances", "solve_lp", "write_certificate",
+    "CERTIFICATE_FILE",
+    "CERTIFICATE_FORMAT",
+    "MARGIN_TOLERANCE",
+    "PLAN_FILE",
+    "SOLVERS",
+    "SOLVER_OPTIONS",
+    "Certificate",
+    "Check",
+    "LPRecord",
+    "LPSolution",
+    "LPSolve",
+    "PlanInputError",
+    "certify_plan",
+    "load_plan",
+    "plan_problem",
+    "residual_tolerances",
+    "solve_lp",
+    "write_certificate",
 ]

@@ -3,18 +3,18 @@
 from __future__ import annotations
 
 import logging
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
-from pivotspec.model import CERTIFICATE_FILE, Certificate, Plan, PlanInputError, plan_problem
+from pivotspec.model import Certificate, Plan, PlanInputError, plan_problem
 from pivotspec.outputfiles import write_text_atomic
 
 from . import lp
-from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
 from .executability import executability_checks
 from .joint import joint_checks
-from .selection import selection_checks
+from .margins import lp_checks, lp_table, mpec_checks, plan_margin_checks
 from .residuals import plan_arrays, residual_checks
+from .selection import selection_checks
 from .tolerances import residual_tolerances
 
 log = logging.getLogger(__name__)

@@ -76,7 +76,7 @@ def executability_checks(plan: Plan, prob: Problem, x: dict[str, np.ndarray], to
 
 def _stored_finger_margin(plan: Plan, prob: Problem, x: dict[str, np.ndarray], tol: Tolerance) -> Check:
     """plan.margins.finger_margin against its recomputation (E6); plans written before it existed have none."""
-    base = dict(name="margins.finger_margin.plan", unit="-", tolerance=tol.value, source=tol.source, at="knot")
+    base = {"name": "margins.finger_margin.plan", "unit": "-", "tolerance": tol.value, "source": tol.source, "at": "knot"}
     K = list(prob.margin_knots)
     stored = plan.margins.finger_margin
     if not stored:

@@ -59,14 +59,14 @@ def contact_forces(prob: Problem, kind: str, pos: mechanics.Positions, f_x, f_y,
         return mechanics.newton_euler_residuals(shifted, f_nA, mu_A * f_nA, f_nB, -prob.mu_B * f_nB, f_x, f_y, mg)
 
     # the moment about B does not see B's forces: f_nA from it alone (eqs. 7, 11c)
-    moment = lambda x: (balance(x[0], 0.0)[2],)  # noqa: E731
+    moment = lambda x: (balance(x[0], 0.0)[2],)
     f_nA = _solve_linear(moment, 1)[..., 0]
     forces = {"f_nB (10)": _solve_linear(lambda x: balance(x[0], x[1])[:2], 2)[..., 1]}  # (6a), (6b) alone
     if kind == "mass+com":
         if prob.com_variant == "sum":  # (11a) + (11b) with f_nA from (11c)
-            rest = lambda x: (sum(balance(f_nA, x[0])[:2]),)  # noqa: E731
+            rest = lambda x: (sum(balance(f_nA, x[0])[:2]),)
         else:  # (11b) alone
-            rest = lambda x: (balance(f_nA, x[0])[1],)  # noqa: E731
+            rest = lambda x: (balance(f_nA, x[0])[1],)
         forces["f_nB (12b)"] = _solve_linear(rest, 1)[..., 0]
     else:  # the lever of f_nA must keep its sign for the moment equation to give f_nA >= 0 (model.md 4)
         forces["lever -D'"] = -(mu_A * shifted.A_x - shifted.A_y) * np.ones_like(f_nA)
@@ -91,7 +91,7 @@ def _on_box(prob, kind, pos, f_x, f_y, s, points: np.ndarray) -> np.ndarray:
     """Per knot, the worst violation over the box of size s (array over knots) at `points` in [-1, 1]^2."""
     k = uncertainty_set(kind).ratio(prob)
     e, zz = np.meshgrid(points, points, indexing="ij")
-    col = lambda x: np.asarray(x, dtype=float)[:, None, None]  # noqa: E731  knots first, then the grid
+    col = lambda x: np.asarray(x, dtype=float)[:, None, None]  # knots first, then the grid
     pos3 = mechanics.Positions(*(col(v) for v in pos))
     s3 = col(s)
     forces = contact_forces(prob, kind, pos3, col(f_x), col(f_y), k * s3 * e, s3 * zz)
@@ -121,7 +121,7 @@ def joint_checks(plan: Plan, prob: Problem, table: list[LPRecord], tol: dict[str
     if kind not in AXES:
         return []
     u = uncertainty_set(kind)
-    eps_field, z_field = (m.field for m in u.margins)
+    z_field = u.margins[1].field
     K, pos, f_x, f_y = _knot_data(plan, prob)
     margin_tol = Tolerance(u.tolerance, u.tolerance_source)
     force_tol = tol["equilibrium"]

@@ -17,9 +17,9 @@ import copy
 import sys
 import threading
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 from importlib import metadata
-from typing import Sequence
 
 import numpy as np
 

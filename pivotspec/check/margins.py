@@ -11,7 +11,7 @@ own values t+, t-, y+_k, y-_k (model.md 3.3, 3.6 item 7).
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -80,18 +80,18 @@ def _solved(lps: Sequence[mechanics.MarginLP], sign: str, closed: np.ndarray, so
     for i, rows_k in enumerate(rows):
         exact = _solve(lp.closed_form(closed[i]))
         binding = mechanics.binding_row(rows_k)
-        out.append(dict(
-            closed_form=exact,
-            binding=rows_k[binding].name if exact.status == lp.OPTIMAL and binding >= 0 else None,
-            solvers={s: _solve(sols[i]) for s, sols in by_solver.items()},
-        ))  # fmt: skip
+        out.append({
+            "closed_form": exact,
+            "binding": rows_k[binding].name if exact.status == lp.OPTIMAL and binding >= 0 else None,
+            "solvers": {s: _solve(sols[i]) for s, sols in by_solver.items()},
+        })  # fmt: skip
     return out
 
 
 def _undefined(solvers: Sequence[str]) -> dict:
     """An LP that does not exist for this task: every source says so."""
     none = LPSolve(status=UNDEFINED, value=None)
-    return dict(closed_form=none, binding=None, solvers={s.lower(): none for s in solvers})
+    return {"closed_form": none, "binding": None, "solvers": {s.lower(): none for s in solvers}}
 
 
 def _stored(value: float | None) -> LPSolve:
@@ -115,7 +115,7 @@ def agreement_check(name: str, pairs: Sequence[Pair], tol: Tolerance, unit: str,
 
     A status disagreement (say ``infeasible`` against a number) makes the value null and fails.
     """
-    base = dict(name=name, tolerance=tol.value, unit=unit, source=tol.source, at="knot")
+    base = {"name": name, "tolerance": tol.value, "unit": unit, "source": tol.source, "at": "knot"}
     for k, sign, a, b in pairs:
         if not _same_status(a, b):
             return Check(**base, value=None, verdict="fail", knot=k,
@@ -184,7 +184,7 @@ def claim_check(name: str, claims: Sequence[tuple[int | None, float | None, LPSo
     believes in a margin the plan does not have. Claiming less by more than tol is a gap (model.md
     3.6 item 7: report both, flag a gap): a warning when ``warn_below``, else allowed.
     """
-    base = dict(name=name, tolerance=tol.value, unit=unit, source=tol.source, at="knot")
+    base = {"name": name, "tolerance": tol.value, "unit": unit, "source": tol.source, "at": "knot"}
     for k, claimed, sol in claims:
         if claimed is None or sol.status != lp.OPTIMAL:
             return Check(**base, value=None, verdict="fail", knot=k,

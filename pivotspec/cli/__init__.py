@@ -10,8 +10,8 @@ import typer
 from .batch import batch_command
 from .check import check_command
 from .plan import compile_command, compile_solve_command
-from .report import report_command
 from .replay import replay_command
+from .report import report_command
 from .specs import schema_command, show_command, validate_command
 from .study import study_app
 

@@ -13,7 +13,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import typer
-
 from rich.console import Console
 from rich.markup import escape
 

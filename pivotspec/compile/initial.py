@@ -13,7 +13,6 @@ import numpy as np
 import pyomo.core as pyo
 
 from pivotspec import mechanics
-
 from pivotspec.model import Problem
 
 KNOT_VARS = ("theta", "cos_theta", "sin_theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB")

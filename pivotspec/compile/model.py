@@ -8,11 +8,11 @@ import numpy as np
 import pyomo.core as pyo
 
 from pivotspec import mechanics
+from pivotspec.model import Intervals, Plan, Problem, closed_form_margins, knots_from_arrays
+from pivotspec.model.uncertainty import uncertainty_set
 
 from .data import DataView, numbers
 from .initial import quasi_static_sweep, set_trajectory, trajectory_values, trajectory_vars
-from pivotspec.model import Intervals, Plan, Problem, closed_form_margins, knots_from_arrays
-from pivotspec.model.uncertainty import uncertainty_set
 from .joint import add_joint_objective, start_joint
 from .robust import SIGNS, RobustComponents, add_robust_objective
 from .trajectory import build_trajectory, tracking_cost

@@ -73,8 +73,12 @@ def _constraints(m: pyo.ConcreteModel, prob: Problem) -> None:
         if len(rows) == 1:
             m.add_component(group.component, kind(index, rule=_rule(rows[0], v, prob)))
         else:
-            rules = [_rule(r, v, prob) for r in rows]
-            m.add_component(group.component, kind(index, range(len(rows)), rule=lambda m, k, i: rules[i](m, k)))
+            m.add_component(group.component, kind(index, range(len(rows)), rule=_by_row([_rule(r, v, prob) for r in rows])))
+
+
+def _by_row(rules):
+    """The rule of an index (knot k, row i) of a group's rows, from each row's rule."""
+    return lambda m, k, i: rules[i](m, k)
 
 
 def _boundary(m: pyo.ConcreteModel, prob: Problem) -> None:

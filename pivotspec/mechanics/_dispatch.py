@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["is_pyomo", "sin", "cos", "as_array", "out"]
+__all__ = ["as_array", "cos", "is_pyomo", "out", "sin"]
 
 
 def is_pyomo(x: Any) -> bool:

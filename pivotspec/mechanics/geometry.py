@@ -8,18 +8,19 @@ spans y_B in [y_F, y_F + w_F]; the finger touches it at P = (L, y_F + p_y).
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any, Iterable, Sequence
+from typing import Any
 
 __all__ = [
-    "Geometry",
-    "box_geometry",
-    "peg_offsets",
-    "peg_is_valid",
-    "peg_geometry",
-    "finger_height",
     "ALIGNMENTS",
     "COM_WEIGHTINGS",
+    "Geometry",
+    "box_geometry",
+    "finger_height",
+    "peg_geometry",
+    "peg_is_valid",
+    "peg_offsets",
 ]
 
 ALIGNMENTS = ("coaxial", "bottom", "top")

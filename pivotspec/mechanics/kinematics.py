@@ -13,18 +13,18 @@ from ._dispatch import cos, sin
 from .geometry import Geometry
 
 __all__ = [
+    "D",
     "Positions",
     "WorldPositions",
-    "rotate",
-    "fk",
-    "fk_cs",
-    "finger_force_cs",
-    "fk_world",
-    "world_positions",
     "body_to_world",
     "finger_force",
-    "D",
+    "finger_force_cs",
     "finger_moment",
+    "fk",
+    "fk_cs",
+    "fk_world",
+    "rotate",
+    "world_positions",
 ]
 
 

@@ -21,8 +21,9 @@ from ``finger_force``, ``mu_A, mu_B`` wall and floor friction coefficients, ``mg
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple, Sequence
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -30,25 +31,25 @@ from ._dispatch import as_array, is_pyomo, out
 from .kinematics import D, Positions, finger_moment
 
 __all__ = [
-    "Row",
-    "MarginLP",
     "UNCERTAINTY_KINDS",
-    "mass_b",
-    "mass_rows",
-    "mass_margins",
-    "com_R",
-    "com_rows",
-    "com_margins",
-    "friction_b",
-    "friction_rows",
-    "friction_margins",
-    "margin_rows",
-    "lp1d_max",
+    "MarginLP",
+    "Row",
     "binding_row",
     "cap_active",
-    "stationarity",
-    "slacks",
+    "com_R",
+    "com_margins",
+    "com_rows",
     "finger_margin",
+    "friction_b",
+    "friction_margins",
+    "friction_rows",
+    "lp1d_max",
+    "margin_rows",
+    "mass_b",
+    "mass_margins",
+    "mass_rows",
+    "slacks",
+    "stationarity",
 ]
 
 UNCERTAINTY_KINDS = ("mass", "com", "friction")

@@ -17,20 +17,20 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .geometry import Geometry
-from .kinematics import D, Positions, finger_force, fk, finger_moment
+from .kinematics import D, Positions, finger_force, finger_moment, fk
 
 __all__ = [
     "EquilibriumResiduals",
     "ExplicitEquilibriumResiduals",
-    "newton_euler_residuals",
-    "slip_residuals",
-    "equilibrium_residuals_pos",
     "equilibrium_residuals",
     "equilibrium_residuals_explicit",
-    "static_forces_at",
+    "equilibrium_residuals_pos",
+    "h_min",
+    "newton_euler_residuals",
+    "slip_residuals",
     "static_force_family",
     "static_force_interval",
-    "h_min",
+    "static_forces_at",
 ]
 
 

@@ -8,12 +8,57 @@ and `Certificate` file formats, reading a plan.json with clear input errors (`lo
 
 from .certificate import CERTIFICATE_FILE, CERTIFICATE_FORMAT, Certificate, Check, LPRecord, LPSolve, Verdict
 from .inputs import MAX_PLAN_BYTES, PlanInputError, load_plan, plan_problem, read_model, read_plan
-from .plan import KNOT_FIELDS, MARGIN_FIELDS, PLAN_FILE, PLAN_FORMAT, Intervals, Knots, Margins, Plan, Selection, StartOutcome, Worst, closed_form_margins, knots_from_arrays
+from .plan import (
+    KNOT_FIELDS,
+    MARGIN_FIELDS,
+    PLAN_FILE,
+    PLAN_FORMAT,
+    Intervals,
+    Knots,
+    Margins,
+    Plan,
+    Selection,
+    StartOutcome,
+    Worst,
+    closed_form_margins,
+    knots_from_arrays,
+)
 from .problem import Problem, problem_from_spec
 from .uncertainty import MarginInfo, UncertaintySet, register, uncertainty_set, uncertainty_sets, unregister
 
 __all__ = [
-    "CERTIFICATE_FILE", "CERTIFICATE_FORMAT", "PLAN_FILE", "Certificate", "Check", "Intervals", "KNOT_FIELDS", "Knots", "LPRecord", "LPSolve", "MARGIN_FIELDS",
-    "MAX_PLAN_BYTES", "Margins", "PLAN_FORMAT", "Plan", "PlanInputError", "Problem", "load_plan", "plan_problem", "read_model", "read_plan", "Selection", "StartOutcome", "Verdict", "Worst", "closed_form_margins", "knots_from_arrays",
-    "problem_from_spec", "MarginInfo", "UncertaintySet", "register", "uncertainty_set", "uncertainty_sets", "unregister",
+    "CERTIFICATE_FILE",
+    "CERTIFICATE_FORMAT",
+    "KNOT_FIELDS",
+    "MARGIN_FIELDS",
+    "MAX_PLAN_BYTES",
+    "PLAN_FILE",
+    "PLAN_FORMAT",
+    "Certificate",
+    "Check",
+    "Intervals",
+    "Knots",
+    "LPRecord",
+    "LPSolve",
+    "MarginInfo",
+    "Margins",
+    "Plan",
+    "PlanInputError",
+    "Problem",
+    "Selection",
+    "StartOutcome",
+    "UncertaintySet",
+    "Verdict",
+    "Worst",
+    "closed_form_margins",
+    "knots_from_arrays",
+    "load_plan",
+    "plan_problem",
+    "problem_from_spec",
+    "read_model",
+    "read_plan",
+    "register",
+    "uncertainty_set",
+    "uncertainty_sets",
+    "unregister",
 ]

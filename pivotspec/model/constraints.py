@@ -16,8 +16,9 @@ are substituted by the slipping law (4), and the checker holds the plan's stored
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Literal, Sequence
+from typing import Any, Literal
 
 from pivotspec import mechanics
 from pivotspec.mechanics._dispatch import cos, sin

@@ -3,6 +3,6 @@
     spec -> model -> compile -> solve -> [pipeline] -> check -> replay / report / batch
 """
 
-from .planner import PlanState, Planner, Replan
+from .planner import Planner, PlanState, Replan
 
 __all__ = ["PlanState", "Planner", "Replan"]

@@ -26,9 +26,8 @@ from concurrent.futures import ProcessPoolExecutor
 
 from pivotspec import interrupt
 from pivotspec.model import Plan, StartOutcome, uncertainty_set
-from pivotspec.spec import Spec
-
 from pivotspec.solve.profiles import SolverProfile, Start
+from pivotspec.spec import Spec
 
 #: environment variable that fixes the number of start processes (a batch worker sets 1)
 WORKERS_ENV = "PIVOTSPEC_START_WORKERS"
@@ -71,9 +70,7 @@ def _best(scores: list[float | None], values: list[float | None]) -> int:
     for i, s in enumerate(scores):
         if s is None:
             continue
-        if best is None or s > scores[best] + IMPROVEMENT * abs(scores[best]):
-            best = i
-        elif s >= scores[best] - IMPROVEMENT * abs(scores[best]) and _lower(values[i], values[best]):
+        if best is None or s > scores[best] + IMPROVEMENT * abs(scores[best]) or s >= scores[best] - IMPROVEMENT * abs(scores[best]) and _lower(values[i], values[best]):
             best = i
     return 0 if best is None else best
 

@@ -14,6 +14,7 @@ from pivotspec.spec import Spec, with_defaults
 
 from .stages import chain_plan, solve_chain
 
+
 @dataclass
 class Solved:
     """A plan with the MPEC results behind it: `stages` is (name, problem, result) per solve (empty
@@ -25,7 +26,7 @@ class Solved:
     wall_time: float
 
 
-def solve_spec(spec: Spec, profile: "str | SolverProfile | None" = None, time_limit: float | None = None, start: Start | None = None) -> Solved:
+def solve_spec(spec: Spec, profile: str | SolverProfile | None = None, time_limit: float | None = None, start: Start | None = None) -> Solved:
     """Compile and solve a resolved spec into a Plan; a failed solve is a Plan with its status.
 
     The stages (pivotspec.pipeline.stages) run in a chain: [benchmark] -> bilevel -> [lexicographic]

@@ -74,7 +74,7 @@ class Stage:
     def applies(self, chain: Chain) -> bool:
         raise NotImplementedError
 
-    def build(self, prob: "Problem | DataView", chain: Chain) -> CompiledMPEC:
+    def build(self, prob: Problem | DataView, chain: Chain) -> CompiledMPEC:
         raise NotImplementedError
 
     def options(self, chain: Chain, compiled: CompiledMPEC) -> dict[str, Any]:

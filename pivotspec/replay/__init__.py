@@ -7,11 +7,35 @@ Reads plans through `pivotspec.model` only (no Pyomo, CasADi or CVXPY): docs/rep
 from .mpc import CONTROLS, MpcSettings
 from .profiles import ReplayProfile, load_replay_profile, profile_names
 from .trial import FINGERS, Perturbation, TrialSpec, run_trial
-from .trials import (TRIALS_FILE, ReplayInputError, RunPlan, load_run, replay_run, run_specs, summarize, trial_specs,
-                     verdict_counts)
+from .trials import (
+                     TRIALS_FILE,
+                     ReplayInputError,
+                     RunPlan,
+                     load_run,
+                     replay_run,
+                     run_specs,
+                     summarize,
+                     trial_specs,
+                     verdict_counts,
+)
 
 __all__ = [
-    "CONTROLS", "FINGERS", "MpcSettings", "Perturbation", "ReplayInputError", "ReplayProfile", "RunPlan", "TRIALS_FILE", "TrialSpec",
-    "load_replay_profile", "load_run", "profile_names", "replay_run", "run_specs", "run_trial", "summarize", "trial_specs",
-    "verdict_counts",
+                     "CONTROLS",
+                     "FINGERS",
+                     "TRIALS_FILE",
+                     "MpcSettings",
+                     "Perturbation",
+                     "ReplayInputError",
+                     "ReplayProfile",
+                     "RunPlan",
+                     "TrialSpec",
+                     "load_replay_profile",
+                     "load_run",
+                     "profile_names",
+                     "replay_run",
+                     "run_specs",
+                     "run_trial",
+                     "summarize",
+                     "trial_specs",
+                     "verdict_counts",
 ]

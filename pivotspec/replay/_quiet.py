@@ -26,7 +26,7 @@ def quiet_fds():
 
 
 with quiet_fds():
-    import pybullet  # noqa: E402  (imported here once, silently)
-    from pybullet_utils.bullet_client import BulletClient  # noqa: E402
+    import pybullet  # imported here once, silently
+    from pybullet_utils.bullet_client import BulletClient
 
 __all__ = ["BulletClient", "pybullet", "quiet_fds"]

@@ -33,8 +33,8 @@ TOOL_AXIS = np.array([-math.sqrt(0.5), 0.0, -math.sqrt(0.5)])  # flange z: towar
 def fingertip_urdf(radius: float) -> str:
     """The iiwa URDF without meshes' relative paths, link visuals and link collisions, plus a fingertip."""
     text = URDF.read_text()
-    text = re.sub(r"<visual>.*?</visual>", "", text, flags=re.S)
-    text = re.sub(r"<collision>.*?</collision>", "", text, flags=re.S)
+    text = re.sub(r"<visual>.*?</visual>", "", text, flags=re.DOTALL)
+    text = re.sub(r"<collision>.*?</collision>", "", text, flags=re.DOTALL)
     tip = f"""
   <joint name="fingertip_joint" type="fixed">
     <parent link="lbr_iiwa_link_7"/><child link="fingertip"/><origin rpy="0 0 0" xyz="0 0 {STICK}"/>

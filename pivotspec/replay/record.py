@@ -20,8 +20,20 @@ from pathlib import Path
 
 import foxglove
 from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
-from foxglove.messages import (ArrowPrimitive, Color, CubePrimitive, FrameTransform, FrameTransforms, Pose, Quaternion,
-                               SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, Vector3)
+from foxglove.messages import (
+    ArrowPrimitive,
+    Color,
+    CubePrimitive,
+    FrameTransform,
+    FrameTransforms,
+    Pose,
+    Quaternion,
+    SceneEntity,
+    SceneUpdate,
+    SpherePrimitive,
+    Timestamp,
+    Vector3,
+)
 
 from pivotspec.model import Problem
 from pivotspec.outputfiles import replace_into, umask_mode
@@ -119,7 +131,7 @@ class Recorder:
 
     @staticmethod
     def _stamp(t: float) -> Timestamp:
-        ns = int(round(t * 1e9))
+        ns = _ns(t)
         return Timestamp(ns // 1_000_000_000, ns % 1_000_000_000)
 
     def _log_static(self) -> None:
@@ -138,7 +150,7 @@ class Recorder:
 
     def log(self, t: float, part: PartState, contacts: dict[str, ContactSum], planned: PlanPoint, target, judge: ReplayJudge) -> None:
         """Called every step; writes at the recording rate, and judge events as they occur."""
-        ns = int(round(t * 1e9))
+        ns = _ns(t)
         self.last_t = t
         for ev in judge.events[self.logged_events:]:
             self.judge_ch.log(ev.as_dict(), log_time=ns)
@@ -168,7 +180,7 @@ class Recorder:
                       "p_y_measured_mm": 1e3 * entry["p_y_measured"], "knot": state["knot"], "status": entry["status"],
                       "solve_time": entry["solve_time"], "iterations": entry["iterations"], "t_plus": entry["t_plus"],
                       "t_minus": entry["t_minus"], "outcome": entry["outcome"], "effective_at": entry["effective_at"]},
-                     log_time=int(round(entry["t"] * 1e9)))
+                     log_time=_ns(entry["t"]))
 
     def _arrows(self, t: float, contacts: dict[str, ContactSum], planned: PlanPoint, target) -> SceneEntity:
         """Force arrows at the contacts (measured, and the planned finger force) and the impedance target."""
@@ -198,7 +210,7 @@ class Recorder:
         else:
             kind = f"failure:{v['reason']}"
         self.judge_ch.log({"kind": kind, "t": self.last_t, "theta_deg": v["theta_max_deg"], "detail": "verdict"},
-                          log_time=int(round(self.last_t * 1e9)))
+                          log_time=_ns(self.last_t))
         self.writer.close()
         try:
             os.chmod(self.tmp, umask_mode(directory=False))
@@ -213,3 +225,8 @@ class Recorder:
             self.writer.close()
         finally:
             self.tmp.unlink(missing_ok=True)
+
+
+def _ns(t: float) -> int:
+    """A time [s] as MCAP's integer nanoseconds (a Python float: numpy 1's round keeps a numpy float)."""
+    return round(float(t) * 1e9)

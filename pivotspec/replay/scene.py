@@ -14,11 +14,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from ._quiet import BulletClient, quiet_fds
-from ._quiet import pybullet as p
 
 from pivotspec.mechanics import G, Geometry
 
+from ._quiet import BulletClient, quiet_fds
+from ._quiet import pybullet as p
 from .profiles import Engine
 
 SLAB = 0.05  # half thickness of the floor and wall slabs [m]

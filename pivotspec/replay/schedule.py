@@ -19,7 +19,6 @@ from pivotspec import mechanics
 from pivotspec.model import Plan, Problem, problem_from_spec
 from pivotspec.spec import Spec
 
-
 COLUMNS = ("p_y", "f_nP", "f_tP", "f_nA", "f_nB")
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import re
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -14,7 +14,7 @@ from .source import BatchData
 from .style import DOUBLE, figure
 
 
-@lru_cache(maxsize=None)
+@cache
 def _schema() -> dict:
     return Spec.model_json_schema()
 

@@ -14,7 +14,17 @@ from pivotspec.outputfiles import write_bytes_atomic
 
 from . import batchfigures, filmstrip, replayfigures, runfigures, trialfigures
 from .document import Document, Drawn, markdown, to_html
-from .source import SUMMARY_FILE, TRIALS_FILE, BatchData, ReportInputError, RunData, is_batch_dir, is_run_dir, load_batch, load_run
+from .source import (
+    SUMMARY_FILE,
+    TRIALS_FILE,
+    BatchData,
+    ReportInputError,
+    RunData,
+    is_batch_dir,
+    is_run_dir,
+    load_batch,
+    load_run,
+)
 from .style import FORMATS, figure_bytes, paper_style, save
 
 MD_FILE, HTML_FILE = "report.md", "report.html"

@@ -28,7 +28,7 @@ FORCE_STYLE = {  # colour and width per force; they also differ by where they ac
 
 def filmstrip_knots(N: int, panels: int = PANELS) -> list[int]:
     """`panels` knots evenly spread over 0..N, first and last included."""
-    return sorted({int(round(x)) for x in np.linspace(0, N, min(panels, N + 1))})
+    return sorted({round(float(x)) for x in np.linspace(0, N, min(panels, N + 1))})
 
 
 def _forces(run: RunData, k: int) -> dict[str, tuple[tuple[float, float], tuple[float, float]]]:

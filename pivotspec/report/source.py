@@ -17,7 +17,17 @@ from pydantic import ValidationError
 
 from pivotspec.inputfiles import InputFileError, InputProblems, read_json_bounded
 from pivotspec.model import (
-    CERTIFICATE_FILE, MAX_PLAN_BYTES, PLAN_FILE, Certificate, Plan, PlanInputError, Problem, load_plan, plan_problem, read_model, uncertainty_sets,
+    CERTIFICATE_FILE,
+    MAX_PLAN_BYTES,
+    PLAN_FILE,
+    Certificate,
+    Plan,
+    PlanInputError,
+    Problem,
+    load_plan,
+    plan_problem,
+    read_model,
+    uncertainty_sets,
 )
 from pivotspec.spec import Spec, with_defaults
 
@@ -95,13 +105,13 @@ def _read_trials(path: Path) -> dict | None:
     data = _read_json(path)
     form = data.get("format") if isinstance(data, dict) else None
     if isinstance(data, dict) and form != TRIALS_FORMAT:
-        raise ReportInputError(str(path), [f"format {form!r}: expected {TRIALS_FORMAT!r} (verdicts pivoted and as_planned; "
-                                           "`pivotspec replay` of this version writes it, run it again)"])
+        raise ReportInputError(str(path), [(f"format {form!r}: expected {TRIALS_FORMAT!r} (verdicts pivoted and as_planned; "
+                                            "`pivotspec replay` of this version writes it, run it again)")])
     trials = data.get("trials") if isinstance(data, dict) else None
     if not isinstance(trials, list) or not all(isinstance(t, dict) and isinstance(t.get("pivoted"), bool)
                                                and isinstance(t.get("as_planned"), bool) for t in trials):
-        raise ReportInputError(str(path), [f'expected {{"format": "{TRIALS_FORMAT}", "trials": [{{"seed": ..., "pivoted": true|false, '
-                                           '"as_planned": true|false, "misses": [...], "reason": ...}, ...]}'])
+        raise ReportInputError(str(path), [(f'expected {{"format": "{TRIALS_FORMAT}", "trials": [{{"seed": ..., "pivoted": true|false, '
+                                            '"as_planned": true|false, "misses": [...], "reason": ...}, ...]}')])
     return data
 
 

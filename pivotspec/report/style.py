@@ -16,10 +16,10 @@ import matplotlib
 
 matplotlib.use("Agg")  # headless: the report never opens a window
 
-import matplotlib.pyplot as plt  # noqa: E402
-from cycler import cycler  # noqa: E402
+import matplotlib.pyplot as plt
+from cycler import cycler
 
-from pivotspec.outputfiles import write_bytes_atomic  # noqa: E402
+from pivotspec.outputfiles import write_bytes_atomic
 
 FORMATS = ("png", "svg", "pdf")
 SINGLE, DOUBLE = 3.5, 7.16  # column widths of a two-column paper [in]

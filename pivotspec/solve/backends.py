@@ -24,11 +24,11 @@ from .reformulation import MPECError, MPECReformulation
 from .translator import compile_translator
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _asl_ipopt(path: str) -> bool:
     """Does ``path -v`` print an AMPL/ASL banner (and not, say, a Python wrapper's)?"""
     try:
-        out = subprocess.run([path, "-v"], capture_output=True, text=True, timeout=10)
+        out = subprocess.run([path, "-v"], capture_output=True, text=True, timeout=10, check=False)  # any exit: the banner decides
     except (OSError, subprocess.SubprocessError):
         return False
     return "ASL" in out.stdout + out.stderr
@@ -74,7 +74,7 @@ def build_engine(reform: MPECReformulation, profile: SolverProfile, eps0: float,
         return BuiltEngine(_casadi(compile_nl(reform, eps0), profile, rescalable), "nl")
     except MPECError:
         raise
-    except Exception as exc:  # noqa: BLE001 - any NL write/import failure falls back
+    except Exception as exc:  # any NL write/import failure falls back
         interrupt.check()  # CasADi turns a signal into its own error: that is no reason to fall back
         if choice == "nl":
             raise

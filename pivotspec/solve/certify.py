@@ -74,9 +74,8 @@ class CompiledValues:
     in about a millisecond, where Pyomo's expression walk took 0.1 s (gear1-bilevel-mass)."""
 
     def __init__(self, rows, pairs: list[Pair]):
-        from pyomo.core.expr.visitor import identify_variables
-
         import casadi as ca
+        from pyomo.core.expr.visitor import identify_variables
 
         from .translator import _ToSX
 

@@ -50,7 +50,7 @@ class Schedule(BaseModel):
     polish_iter_limit: int | None = Field(None, gt=0)
 
     @model_validator(mode="after")
-    def _ordered(self) -> "Schedule":
+    def _ordered(self) -> Schedule:
         if self.eps_end > self.eps_start:
             raise ValueError(f"eps_end ({self.eps_end}) must not exceed eps_start ({self.eps_start})")
         count = self.stage_count()
@@ -122,7 +122,7 @@ class Start(BaseModel):
         return {"kind": data} if isinstance(data, str) else data
 
     @model_validator(mode="after")
-    def _benchmark_alone(self) -> "Start":
+    def _benchmark_alone(self) -> Start:
         if self.kind == "benchmark" and (self.p_y is not None or self.schedule != "linear"):
             raise ValueError("a benchmark start takes no p_y or schedule (it starts from the benchmark plan)")
         return self
@@ -195,7 +195,7 @@ class SolverProfile(BaseModel):
         return options
 
     @model_validator(mode="after")
-    def _distinct_starts(self) -> "SolverProfile":
+    def _distinct_starts(self) -> SolverProfile:
         names = [s.name for s in self.starts]
         if len(set(names)) != len(names):
             raise ValueError(f"starts must be distinct, got {names}")
@@ -254,7 +254,7 @@ def _ipopt_refuses(options: dict[str, Any]) -> str | None:
     return None
 
 
-def load_profile(profile: "str | Path | SolverProfile" = "default", **overrides: Any) -> SolverProfile:
+def load_profile(profile: str | Path | SolverProfile = "default", **overrides: Any) -> SolverProfile:
     """Return a validated profile from a name in ``solvers/``, a YAML path or a profile object.
 
     ``overrides`` replace top-level fields; a dict for a nested field (``schedule``,
@@ -274,7 +274,7 @@ def load_profile(profile: "str | Path | SolverProfile" = "default", **overrides:
     return SolverProfile.model_validate(data)
 
 
-def positioned(profile: "str | Path", exc: ValidationError) -> str:
+def positioned(profile: str | Path, exc: ValidationError) -> str:
     """The validation errors of a profile file with the line and field of each, as a spec's are reported."""
     from pivotspec.spec.loader import validation_issues
     from pivotspec.spec.yamlio import read_yaml
@@ -282,7 +282,7 @@ def positioned(profile: "str | Path", exc: ValidationError) -> str:
     return "\n".join(str(issue) for issue in validation_issues(read_yaml(_profile_path(profile)), exc, SolverProfile))
 
 
-def _profile_path(profile: "str | Path") -> Path:
+def _profile_path(profile: str | Path) -> Path:
     """A path as given, or the shipped profile of that name (FileNotFoundError if none)."""
     path = Path(profile)
     try:

@@ -30,9 +30,7 @@ def _data_path(data, loc: tuple) -> tuple:
     """The path into the data that a pydantic `loc` names (union tags and validator names skipped)."""
     path: tuple = ()
     for part in loc:
-        if isinstance(data, dict) and part in data:
-            data = data[part]
-        elif isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data):
+        if isinstance(data, dict) and part in data or isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data):
             data = data[part]
         elif isinstance(data, dict) and (part == data.get("shape") or "[" in str(part)):
             continue  # a union tag or a validator's name, not a field

@@ -8,7 +8,7 @@ omega_max, eps_max, the last margin knot) is `None` here and filled by `resolve_
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal, Union
+from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
@@ -264,7 +264,7 @@ class RangeSweep(_Model):
     num: int = Field(ge=2, le=1000)
 
 
-SweepValues = Union[list, RangeSweep]
+SweepValues = list | RangeSweep
 
 
 class Spec(_Model):

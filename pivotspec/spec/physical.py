@@ -8,7 +8,7 @@ dependent defaults are filled in.
 from __future__ import annotations
 
 import sys
-from typing import Callable
+from collections.abc import Callable
 
 from pivotspec import mechanics
 from pivotspec.paths import PROFILE_DIR

@@ -19,7 +19,6 @@ from typing import Annotated
 
 from pydantic import BeforeValidator, Field
 
-
 #: optional packages pint probes for at import and that unit conversion never uses; scipy is the
 #: costly one: once anything imports it, Pyomo's deferred-import hook loads scipy.stats, .sparse,
 #: .spatial and .integrate (0.6-1 s of every compile-solve, issue 15)
@@ -56,7 +55,7 @@ def _registry():
     if folder.is_dir():
         try:
             return pint.UnitRegistry(cache_folder=folder)
-        except Exception:  # unreadable (pint raises EOFError, UnpicklingError, ...): parse without
+        except Exception:  # noqa: BLE001 - unreadable (pint raises EOFError, UnpicklingError, ...): parse without
             _discard(folder)  # and let the next process build it anew
             return pint.UnitRegistry()
     try:
@@ -132,11 +131,11 @@ def to_si(value: object, dimension: str | None = None) -> float:
     _, si, example = DIMENSIONS[dimension] if dimension else ("", None, "140 g")
     expected = f"a {dimension}: a number in {si} or a number with a unit such as '{example}'" if dimension else "a number or a quantity such as '140 g'"
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise ValueError(f"expected {expected}")
+        raise ValueError(f"expected {expected}")  # noqa: TRY004 - pydantic's validators report a ValueError as the field's error
     if isinstance(value, str):
         try:
             magnitude = _parse(value, si)
-        except Exception:  # pint raises many types (undefined unit, dimensionality, syntax)
+        except Exception:  # noqa: BLE001 - pint raises many types (undefined unit, dimensionality, syntax)
             hint = number_as_text_hint(value)  # a number YAML read as text: say so, not "cannot read"
             raise ValueError(f"expected {expected}{hint}" if hint else f"cannot read {value!r}; expected {expected}") from None
     else:
@@ -182,7 +181,7 @@ def number_as_text_hint(text: str, integer: bool = False) -> str:
     return f"; YAML reads {text} as text, not a number: write {number!r}{mantissa}"
 
 
-def _float(number: int | float) -> float:
+def _float(number: float) -> float:
     """A number as a float; an integer beyond a double's range (10**400) becomes inf, as 1e400 does."""
     try:
         return float(number)

@@ -103,7 +103,7 @@ class _Converter:
             return self.loader.construct_object(node, deep=True)
         except yaml.YAMLError:  # the constructor's own errors carry their mark: read_yaml reports them
             raise
-        except Exception as exc:  # the constructors raise ValueError, OverflowError, binascii.Error, ...
+        except Exception as exc:  # noqa: BLE001 - the constructors raise ValueError, OverflowError, binascii.Error, ...
             raise _issue(self.pos(node), _unbuildable(node, exc), path) from None
 
     def convert(self, node, path: Path_) -> Any:

@@ -23,13 +23,21 @@ import json
 import math
 from collections import defaultdict
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from pivotspec.mechanics import G
 from pivotspec.outputfiles import write_text_atomic
-from pivotspec.replay import (MpcSettings, Perturbation, load_replay_profile, load_run, run_specs, summarize, trial_specs,
-                              verdict_counts)
+from pivotspec.replay import (
+    MpcSettings,
+    Perturbation,
+    load_replay_profile,
+    load_run,
+    run_specs,
+    summarize,
+    trial_specs,
+    verdict_counts,
+)
 from pivotspec.rundir import is_complete, run_path
 from pivotspec.spec import Spec
 
@@ -69,7 +77,7 @@ class StudyConfig:
     friction_trials: int = 10  # per friction-sweep cell
     force_noise: float = 0.05  # N per axis (std)
     controls: tuple[str, ...] = ("open",)  # the controllers that replay every cell's trials (replay.mpc.CONTROLS)
-    mpc: MpcSettings = MpcSettings(latency="0")  # how the mpc control re-plans (latency 0: a reproducible record)
+    mpc: MpcSettings = field(default_factory=lambda: MpcSettings(latency="0"))  # how the mpc control re-plans (latency 0: a reproducible record)
 
     def control(self, name: str) -> MpcSettings | None:
         """The replay's control settings for the controller `name` (None: open loop)."""

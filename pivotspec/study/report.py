@@ -128,5 +128,19 @@ def speed_line(speed: dict | None) -> str | None:
             f"({speed['trials']} trials, {speed['wall_time']:.0f} s wall on {speed['workers']} processes){resolves}")
 
 
-__all__ = ["HEADER", "NAME_COLUMNS", "PLAN_HEADER", "TRIAL_HEADER", "header", "TextTable", "cell_row", "count", "fmt", "reasons", "speed_line", "tables", "tests_line",
-           "unreplayed_row"]
+__all__ = [
+    "HEADER",
+    "NAME_COLUMNS",
+    "PLAN_HEADER",
+    "TRIAL_HEADER",
+    "TextTable",
+    "cell_row",
+    "count",
+    "fmt",
+    "header",
+    "reasons",
+    "speed_line",
+    "tables",
+    "tests_line",
+    "unreplayed_row",
+]

@@ -10,11 +10,21 @@ iterate over `uncertainty_sets()`, so a new kind is one new module with `@regist
 
 from __future__ import annotations
 
-from ._base import MarginInfo, UncertaintySet, joint_sets, margin_sets, register, uncertainty_set, uncertainty_sets, unregister
+from ._base import (
+    MarginInfo,
+    UncertaintySet,
+    joint_sets,
+    margin_sets,
+    register,
+    uncertainty_set,
+    uncertainty_sets,
+    unregister,
+)
+
 # importing a kind's module registers it; this order is the order of every table
-from . import mass  # noqa: E402,F401  isort: skip
-from . import com  # noqa: E402,F401  isort: skip
-from . import friction  # noqa: E402,F401  isort: skip
-from . import joint  # noqa: E402,F401  isort: skip
+from . import mass  # noqa: F401  isort: skip
+from . import com  # noqa: F401  isort: skip
+from . import friction  # noqa: F401  isort: skip
+from . import joint  # noqa: F401  isort: skip
 
 __all__ = ["MarginInfo", "UncertaintySet", "joint_sets", "margin_sets", "register", "uncertainty_set", "uncertainty_sets", "unregister"]

@@ -11,8 +11,9 @@ k s*_k and s*_k. These kinds are pivotspec's own (the paper's Remark 1 leaves ma
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
