@@ -10,13 +10,13 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate
+from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan
 from pivotspec.pipeline.solving import Solved, solve_spec
 from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_run
 from pivotspec.solve import load_profile
 from pivotspec.spec import Spec
 
-__all__ = ["Run", "Solved", "run", "solve_spec"]
+__all__ = ["Run", "Solved", "run", "solve_spec", "write_solved"]
 
 
 @dataclass
@@ -45,17 +45,21 @@ def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: 
 
         certificate = certify_plan(solved.plan, prof)  # the profile solved with: a user's file is not in solvers/
     result = Run(run_path(spec, profile, out), solved, certificate)
-    record = {
-        "complete": True,
-        "status": result.status,
-        "solve_status": solved.plan.status,
-        "verdict": None if certificate is None else certificate.verdict,
-        "profile": profile,
-        "wall_time": solved.wall_time,
-    }
-    files = {"spec.yaml": spec_yaml(spec), PLAN_FILE: solved.plan.model_dump_json(indent=1)}
+    result.path = write_solved(result.path, spec, profile, solved.plan, certificate, solved.wall_time)
+    return result
+
+
+def write_solved(path: Path, spec: Spec, profile: str, plan: Plan, certificate: Certificate | None, wall_time: float,
+                 **extra) -> Path:  # fmt: skip
+    """Write a solved spec's run directory `path` atomically: spec.yaml, plan.json, certificate.json
+    (if checked) and run.json (status, verdict, the profile's name, the solve's wall time [s] and
+    `extra` fields); return where it went (`rundir.write_run`)."""
+    verdict = None if certificate is None else certificate.verdict
+    status = run_status(plan.status, verdict)
+    record = {"complete": True, "status": status, "solve_status": plan.status, "verdict": verdict, "profile": profile,
+              "wall_time": wall_time, **extra}  # fmt: skip
+    files = {"spec.yaml": spec_yaml(spec), PLAN_FILE: plan.model_dump_json(indent=1)}
     if certificate is not None:
         files[CERTIFICATE_FILE] = certificate.model_dump_json(indent=1)
     files[RUN_FILE] = json.dumps(record, indent=1)
-    result.path = write_run(result.path, files, certified=result.status == "optimal" and certificate is not None)
-    return result
+    return write_run(path, files, certified=status == "optimal" and certificate is not None)

@@ -24,7 +24,6 @@ how the plan was solved: `planner` (COMPILED, REUSED or FALLBACK) and `planner_r
 
 from __future__ import annotations
 
-import json
 import time
 import traceback
 from collections import OrderedDict
@@ -33,8 +32,8 @@ from pathlib import Path
 
 from pivotspec import api
 from pivotspec.compile.data import data_values
-from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Plan, problem_from_spec
-from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_run
+from pivotspec.model import Plan, problem_from_spec
+from pivotspec.rundir import run_path
 from pivotspec.solve import SolverProfile, load_profile
 from pivotspec.spec import Spec
 
@@ -153,22 +152,5 @@ def write_variant(spec: Spec, profile: str, prof: SolverProfile, out: Path, solu
     where it went (`rundir.write_run`: atomic)."""
     from pivotspec.check import certify_plan  # CVXPY and the LP solvers load with the first check
 
-    certificate = certify_plan(solution.plan, prof)
-    status = run_status(solution.plan.status, certificate.verdict)
-    record = {
-        "complete": True,
-        "status": status,
-        "solve_status": solution.plan.status,
-        "verdict": certificate.verdict,
-        "profile": profile,
-        "wall_time": solution.wall_time,
-        "planner": solution.planner,
-        "planner_reason": solution.reason,
-    }
-    files = {
-        "spec.yaml": spec_yaml(spec),
-        PLAN_FILE: solution.plan.model_dump_json(indent=1),
-        CERTIFICATE_FILE: certificate.model_dump_json(indent=1),
-        RUN_FILE: json.dumps(record, indent=1),
-    }
-    return write_run(run_path(spec, profile, out), files, certified=status == "optimal")
+    return api.write_solved(run_path(spec, profile, out), spec, profile, solution.plan, certify_plan(solution.plan, prof),
+                            solution.wall_time, planner=solution.planner, planner_reason=solution.reason)  # fmt: skip

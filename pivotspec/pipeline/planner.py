@@ -32,14 +32,15 @@ import pyomo.core as pyo
 
 from pivotspec.compile import CompiledMPEC
 from pivotspec.compile.data import DataView, data_values, numbers, structure
-from pivotspec.compile.initial import quasi_static_sweep, set_trajectory, trajectory_from_plan
+from pivotspec.compile.initial import set_trajectory, trajectory_from_plan
 from pivotspec.compile.model import start_lower_levels
-from pivotspec.model import Plan, Problem, constraints as eq13, problem_from_spec, uncertainty_set
+from pivotspec.model import Plan, Problem, problem_from_spec, uncertainty_set
+from pivotspec.model import constraints as eq13
 from pivotspec.solve import SolverProfile, load_profile
 from pivotspec.solve.mpec import MPECResult, PreparedMPEC
 from pivotspec.spec import Spec, with_defaults
 
-from .stages import Benchmark, Bilevel, Chain, Select, Stage, StageResult, chain_plan
+from .stages import Benchmark, Bilevel, Chain, Select, Stage, StageResult, chain_plan, initial_start
 
 
 @dataclass(frozen=True)
@@ -146,7 +147,7 @@ class _Compiled:
 class Planner:
     """A spec's stages compiled once, re-solved from new data and start states (module docstring)."""
 
-    def __init__(self, spec: Spec, profile: "str | SolverProfile | None" = None, *, selection: bool = True):
+    def __init__(self, spec: Spec, profile: str | SolverProfile | None = None, *, selection: bool = True):
         self.spec = spec
         self.problem = problem_from_spec(spec)
         self.profile = load_profile(profile or spec.solver)
@@ -165,13 +166,13 @@ class Planner:
         self._chain: list[Stage] = [primary, Select()] if self.selection else [primary]
 
     @classmethod
-    def from_plan(cls, plan: Plan, profile: "str | SolverProfile | None" = None, *, selection: bool = True) -> "Planner":
+    def from_plan(cls, plan: Plan, profile: str | SolverProfile | None = None, *, selection: bool = True) -> Planner:
         """The Planner of a plan's own spec (and, by default, its own solver profile)."""
         spec = Spec.model_validate(plan.spec)
         return cls(spec, profile or plan.solver.get("profile") or spec.solver, selection=selection)
 
     @classmethod
-    def for_mpc(cls, plan: Plan) -> "Planner":
+    def for_mpc(cls, plan: Plan) -> Planner:
         """The MPC's Planner of a plan (docs/mpc.md): the plan's own problem (its formulation and
         uncertainty set) in the `aligned` reformulation, with the `mpc` profile and no selection
         stage. Aligned has the kkt form's optimal worst case (docs/reformulations.md) and no
@@ -182,7 +183,7 @@ class Planner:
             spec = spec.model_copy(update={"robustness": spec.robustness.model_copy(update={"reformulation": "aligned"})})
         return cls(spec, "mpc", selection=False)
 
-    def solve(self, state: PlanState | None = None, *, warm: "Replan | Plan | None" = None, spec: Spec | None = None,
+    def solve(self, state: PlanState | None = None, *, warm: Replan | Plan | None = None, spec: Spec | None = None,
               time_limit: float | None = None) -> Replan:  # fmt: skip
         """Solve from `state` (None: the spec's own start at knot 0) with the data of `spec` (None: the
         last); `warm` a previous Replan of this Planner or a Plan to start from at the final relaxation
@@ -228,13 +229,14 @@ class Planner:
         return self._stages[stage.name]
 
     def _start(self, state: PlanState, warm) -> dict[str, np.ndarray]:
-        """Trajectory arrays to start from: a Plan's, else the quasi-static sweep of the remaining
-        motion from the state (at knots state.knot..N; the knots before it repeat the state)."""
+        """Trajectory arrays to start from: a Plan's, else the profile's quasi-static sweep of the
+        remaining motion from the state (at knots state.knot..N; the knots before it repeat the state),
+        at knot 0 the start of a fresh solve (`stages.initial_start`)."""
         if isinstance(warm, Plan):
             return trajectory_from_plan(warm)
         prob = self.problem
         j = state.knot
-        rest = quasi_static_sweep(dataclasses.replace(prob, N=prob.N - j, theta_start=state.theta, p_y_start=state.p_y))
+        rest = initial_start(dataclasses.replace(prob, N=prob.N - j, theta_start=state.theta, p_y_start=state.p_y), self.profile.start)
         return {name: np.concatenate([np.repeat(v[:1], j), v]) if len(v) == prob.N - j + 1 else np.concatenate([np.zeros(j), v])
                 for name, v in rest.items()}  # fmt: skip
 
