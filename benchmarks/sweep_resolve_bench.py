@@ -14,7 +14,8 @@ In one process, as a batch solver process runs them (`pivotspec.batch.resolve`),
   far those plans and the batch's move from each variant's fresh compile-solve, in this process (per knot, in units of 1e-6 x (1 + max |value|)).
 Against: `pivotspec compile-solve VARIANT --no-check --no-figures` as its own process (Python start
 and imports included: what a user runs today for one variant), median of `--fresh` runs after one
-not counted, and the same with the check for the whole-variant figure.
+not counted, and the same with the check for the whole-variant figure; and today's path in this
+warm process (`api.solve_spec` of every variant, the imports paid: what the batch did before).
 """
 
 from __future__ import annotations
@@ -86,6 +87,12 @@ def fresh(spec_file: Path, runs: int, check: bool) -> list[float]:
     return [whole_process(spec_file, check)["wall"] for _ in range(runs)]
 
 
+def _timed(fn, *args):
+    """(fn(*args), its wall time [s])."""
+    start = time.perf_counter()
+    return fn(*args), time.perf_counter() - start
+
+
 def _spread(values: list[float]) -> str:
     return f"median {statistics.median(values):.3f} s (min {min(values):.3f}, max {max(values):.3f})"
 
@@ -103,7 +110,8 @@ def main(runs: int) -> None:
         rows = measured["rows"]
         from pivotspec.api import solve_spec
 
-        plans = [solve_spec(v.spec, v.profile).plan for v in variants]  # each variant's fresh compile-solve
+        today = [_timed(solve_spec, v.spec, v.profile) for v in variants]  # each variant's fresh compile-solve, in this process
+        plans = [solved.plan for solved, _ in today]
         cold, warm = planner_sweep(variants, plans, warm=False), planner_sweep(variants, plans, warm=True)
         bare, checked = fresh(one, runs, check=False), fresh(one, runs, check=True)
     fresh_bare, fresh_checked = statistics.median(bare), statistics.median(checked)
@@ -124,6 +132,9 @@ def main(runs: int) -> None:
               f"max {max(finite):.3g} x 1e-6 scale")  # fmt: skip
     apart = [max(moved(plan_arrays(w), plan_arrays(c)).values()) for w, c in zip(warm["plans"][1:], cold["plans"][1:]) if w and c]
     print(f"warm against cold plans: largest move {max(apart):.3g} x 1e-6 scale")
+    in_process = statistics.median(t for _, t in today[1:])
+    print(f"today's path in this warm process (api.solve_spec per variant, variants 2..20): median {in_process:.3f} s; "
+          f"the batch's solve / it: {batch_solve / in_process:.3f}")
     print(f"fresh `compile-solve --no-check` process: median {fresh_bare:.3f} s of {runs} ({min(bare):.3f} .. {max(bare):.3f})")
     print(f"fresh `compile-solve` process (with the check): median {fresh_checked:.3f} s of {runs} ({min(checked):.3f} .. {max(checked):.3f})")
     print("ratios against the fresh --no-check process (target <= 0.3):")
