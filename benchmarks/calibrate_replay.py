@@ -33,38 +33,45 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from pivotspec.replay import Perturbation, ReplayProfile, load_run, run_specs, trial_specs  # noqa: E402
+from pivotspec.replay import Perturbation, ReplayProfile, load_replay_profile, load_run, run_specs, trial_specs  # noqa: E402
+from pivotspec.replay.fingers import finger, fingers
 from pivotspec.replay.profiles import PROFILES  # noqa: E402
 from pivotspec.spec import load_spec  # noqa: E402
 from pivotspec.study.massmismatch import plan_all  # noqa: E402
 
 PLANS = [f"{family}{obj}-{form}.yaml" for family in ("", "exec/") for obj in ("gear2", "peg2")
          for form in ("benchmark", "bilevel-mass")]
-FINGERS = ("floating", "iiwa")
+FINGERS = fingers()  # every registered finger
 STIFFNESS = (15.0, 30.0, 60.0)  # N/m
 LEAD_KNOTS = (0.5, 1.0, 2.0, 4.0)
 CONE_FRACTION = (0.7, 1.0)
 RADIUS = (0.001, 0.004)  # m
 SHARED = (LEAD_KNOTS, CONE_FRACTION, RADIUS)  # one value for both fingers
 LEVELS = {"soft": 0.5, "default": 1.0, "stiff": 2.0}  # stiffness factor of each shipped profile
-STIFF_ARM_DAMPING = 15.0  # N s/m: the arm's damping at the stiff level (replay-notes: 10 rang at 60 N/m)
 
 
-def overrides(floating: float, iiwa: float, shared: tuple, arm_damping: float | None = None) -> dict:
-    """The profile fields a candidate sets: the stiffness of each finger [N/m] and the shared
-    (lead [knots], cone fraction, fingertip radius [m]); the arm's damping [N s/m] when given."""
+def overrides(stiffness: dict[str, float], shared: tuple, factor: float = 1.0) -> dict:
+    """The profile fields a candidate sets: each finger's section for its stiffness [N/m] at the
+    level `factor` (`Finger.calibration_fields`) and the shared (lead [knots], cone fraction,
+    fingertip radius [m])."""
     lead, cone, radius = shared
-    arm = {"stiffness_along": iiwa, "stiffness_across": iiwa} | ({"damping": arm_damping} if arm_damping else {})
     return {"fingertip_radius": radius, "schedule": {"lead_knots": lead, "cone_fraction": cone},
-            "floating": {"stiffness": floating}, "iiwa": arm}
+            **{f: finger(f).calibration_fields(k, factor) for f, k in stiffness.items()}}
 
 
-def profile_for(stiffness: float, *shared) -> ReplayProfile:
-    """The reference profile (the code's defaults) with a candidate's constants, both fingers at `stiffness`."""
+def profile_for(stiffness: float, *shared, names: tuple[str, ...] = FINGERS) -> ReplayProfile:
+    """The reference profile (the code's defaults) with a candidate's constants, every finger at `stiffness`."""
     data = ReplayProfile().model_dump()
-    for field, value in overrides(stiffness, stiffness, shared).items():
+    for field, value in overrides(dict.fromkeys(names, stiffness), shared).items():
         data[field] = data[field] | value if isinstance(value, dict) else value
     return ReplayProfile.model_validate(data | {"name": "candidate"})
+
+
+def shipped_shared() -> tuple:
+    """The shipped default profile's shared constants (lead, cone fraction, fingertip radius), for
+    calibrating a new finger without choosing them again."""
+    prof = load_replay_profile("default")
+    return (prof.schedule.lead_knots, prof.schedule.cone_fraction, prof.fingertip_radius)
 
 
 def score(results: list[dict]) -> tuple:
@@ -73,14 +80,14 @@ def score(results: list[dict]) -> tuple:
     return (sum(r["as_planned"] for r in results), sum(r["pivoted"] for r in results), -round(drive, 4))
 
 
-def run_candidates(runs, workers: int) -> dict[tuple, list[dict]]:
+def run_candidates(runs, workers: int, names: tuple[str, ...] = FINGERS, options: tuple = SHARED) -> dict[tuple, list[dict]]:
     """Every (finger, stiffness, lead, cone, radius) candidate's trials on every calibration plan."""
     batch, owners = [], []
-    for finger, k, *shared in itertools.product(FINGERS, STIFFNESS, *SHARED):
-        prof = profile_for(k, *shared)
+    for name, k, *shared in itertools.product(names, STIFFNESS, *options):
+        prof = profile_for(k, *shared, names=names)
         for run in runs:
-            batch += trial_specs(run, 1, 0, finger, prof, Perturbation())
-            owners.append((finger, k, *shared))
+            batch += trial_specs(run, 1, 0, name, prof, Perturbation())
+            owners.append((name, k, *shared))
     results, wall = run_specs(batch, workers)
     print(f"{len(results)} calibration trials in {wall:.0f} s on {workers} processes")
     grouped: dict[tuple, list[dict]] = {}
@@ -89,12 +96,13 @@ def run_candidates(runs, workers: int) -> dict[tuple, list[dict]]:
     return grouped
 
 
-def choose(grouped: dict[tuple, list[dict]]) -> tuple[tuple, dict[str, float], dict]:
-    """((lead, cone, radius), stiffness per finger, the per-finger scores) by the module's criterion."""
+def choose(grouped: dict[tuple, list[dict]], names: tuple[str, ...] = FINGERS, options: tuple = SHARED) -> tuple[tuple, dict[str, float], dict]:
+    """((lead, cone, radius), stiffness per finger, the per-finger scores) by the module's criterion,
+    over the fingers `names` and the shared constants' `options`."""
     best = None
-    for shared in itertools.product(*SHARED):
-        per_finger = {f: max(STIFFNESS, key=lambda k: (score(grouped[(f, k, *shared)]), -k)) for f in FINGERS}
-        scores = {f: score(grouped[(f, per_finger[f], *shared)]) for f in FINGERS}
+    for shared in itertools.product(*options):
+        per_finger = {f: max(STIFFNESS, key=lambda k: (score(grouped[(f, k, *shared)]), -k)) for f in names}
+        scores = {f: score(grouped[(f, per_finger[f], *shared)]) for f in names}
         total = tuple(sum(s[i] for s in scores.values()) for i in range(3))
         key = (total, *(-x for x in shared))
         if best is None or key > best[0]:
@@ -104,20 +112,19 @@ def choose(grouped: dict[tuple, list[dict]]) -> tuple[tuple, dict[str, float], d
 
 def print_table(grouped: dict[tuple, list[dict]], n_plans: int) -> None:
     print(f"{'finger':9} {'K N/m':>6} {'lead':>5} {'cone':>5} {'r mm':>5} {'as planned':>11} {'pivoted':>8} {'drive N':>8}  failures / misses")
-    for (finger, k, lead, cone, radius), res in sorted(grouped.items()):
+    for (name, k, lead, cone, radius), res in sorted(grouped.items()):
         planned, pivoted, drive = score(res)
         why = ", ".join(sorted(f"{r['plan_name']}: {r['reason'] or '+'.join(r['misses'])}" for r in res
                                if not r["as_planned"]))
-        print(f"{finger:9} {k:6g} {lead:5g} {cone:5g} {1e3 * radius:5g} {planned:>5}/{n_plans:<5} {pivoted:>4}/{n_plans:<3} {-drive:8.3f}  {why}")
+        print(f"{name:9} {k:6g} {lead:5g} {cone:5g} {1e3 * radius:5g} {planned:>5}/{n_plans:<5} {pivoted:>4}/{n_plans:<3} {-drive:8.3f}  {why}")
 
 
 def write_profiles(shared: tuple, stiffness: dict[str, float], why: str) -> None:
-    """The shipped profiles: the choice at three stiffness levels (the arm's damping raised when stiff)."""
+    """The shipped profiles: the choice at three stiffness levels (an arm's damping raised when stiff)."""
     for name, factor in LEVELS.items():
-        k = {f: factor * stiffness[f] for f in FINGERS}
-        fields = overrides(k["floating"], k["iiwa"], shared, STIFF_ARM_DAMPING if factor > 1 else None)
-        description = (f"{name} impedance ({factor:g} x calibrated: floating {k['floating']:g} N/m, iiwa {k['iiwa']:g} N/m), "
-                       f"drive lead {shared[0]:g} knots")
+        fields = overrides(stiffness, shared, factor)
+        description = (f"{name} impedance ({factor:g} x calibrated: "
+                       + ", ".join(f"{f} {factor * k:g} N/m" for f, k in stiffness.items()) + f"), drive lead {shared[0]:g} knots")
         text = yaml.safe_dump({"description": description, **fields}, sort_keys=False, default_flow_style=None, width=120)
         header = (f"# Written by benchmarks/calibrate_replay.py (docs/replay.md, \"Calibration\"): {why}\n"
                   f"# This level: {factor:g} x the calibrated stiffness. Edit the calibration, not this file.\n")
@@ -125,29 +132,46 @@ def write_profiles(shared: tuple, stiffness: dict[str, float], why: str) -> None
         print(f"wrote {PROFILES / f'{name}.yaml'}")
 
 
+def shipped_stiffness() -> dict[str, float]:
+    """Each registered finger's calibrated stiffness [N/m] in the shipped default profile (the field
+    its `calibration_fields` sets first), for the fingers the profile has a section for."""
+    prof = load_replay_profile("default")
+    given = prof.model_extra or {}
+    return {f: float(getattr(prof.section(f), next(iter(finger(f).calibration_fields(1.0, 1.0))))) for f in FINGERS if f in given}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=ROOT / "runs" / "calibration", help="run directories of the calibration plans")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--dry-run", action="store_true", help="print the choice without writing the profiles")
+    ap.add_argument("--fingers", help="comma-separated: calibrate only these fingers' stiffness, with the shipped shared "
+                    "constants and the other fingers' shipped stiffness kept (a finger added after the calibration)")
     args = ap.parse_args()
+    names = FINGERS if args.fingers is None else tuple(f.strip() for f in args.fingers.split(","))
+    for name in names:
+        finger(name)  # an unknown name: the registered ones
+    options = SHARED if args.fingers is None else tuple((v,) for v in shipped_shared())
     specs = [load_spec(ROOT / "specs" / name) for name in PLANS]
     runs = [load_run(p) for p in plan_all(specs, args.out, args.workers)]
     bad = [r.plan.spec["name"] for r in runs if r.verdict != "certified"]
     if bad:
         sys.exit(f"calibration plans not certified: {', '.join(bad)}")
-    grouped = run_candidates(runs, args.workers)
+    grouped = run_candidates(runs, args.workers, names, options)
     for res in grouped.values():
         for run, r in zip(runs, res):
             r["plan_name"] = run.plan.spec["name"]
     print("calibration plans (planned mass, no noise, seed 0): " + ", ".join(r.plan.spec["name"] for r in runs))
     print_table(grouped, len(runs))
-    shared, stiffness, scores = choose(grouped)
+    shared, stiffness, scores = choose(grouped, names, options)
     lead, cone, radius = shared
-    why = (f"lead {lead:g} knots, cone fraction {cone:g}, fingertip radius {1e3 * radius:g} mm, "
-           f"stiffness floating {stiffness['floating']:g} N/m, "
-           f"iiwa {stiffness['iiwa']:g} N/m; as planned / pivoted of {len(runs)}: "
+    why = (f"lead {lead:g} knots, cone fraction {cone:g}, fingertip radius {1e3 * radius:g} mm, stiffness "
+           + ", ".join(f"{f} {k:g} N/m" for f, k in stiffness.items()) + f"; as planned / pivoted of {len(runs)}: "
            + ", ".join(f"{f} {s[0]}/{s[1]} (drive {-s[2]:.3f} N)" for f, s in scores.items()))
+    if args.fingers is not None:  # the earlier calibration's line stays, this one is added
+        earlier = (PROFILES / "default.yaml").read_text().splitlines()[0].split(": ", 1)[1]
+        why = f"{earlier}; then {why} (the shared constants kept)"
+        stiffness = shipped_stiffness() | stiffness
     print("criterion: most as planned, then most pivoted, then the smallest median drive, then the smaller constants")
     print(f"chosen: {why}")
     if not args.dry_run:

@@ -10,7 +10,7 @@ import typer
 from .batch import batch_command
 from .check import check_command
 from .plan import compile_command, compile_solve_command
-from .replay import replay_command
+from .replay import FingerHelp, replay_command
 from .report import report_command
 from .specs import schema_command, show_command, validate_command
 from .study import study_app
@@ -29,7 +29,7 @@ app.command("compile-solve")(compile_solve_command)
 app.command("compile")(compile_command)
 app.command("check")(check_command)
 app.command("report")(report_command)
-app.command("replay")(replay_command)
+app.command("replay", cls=FingerHelp)(replay_command)
 app.add_typer(study_app, name="study")
 app.command("batch")(batch_command)
 

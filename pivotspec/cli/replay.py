@@ -4,15 +4,33 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.markup import escape
 from rich.table import Table
+from typer.core import TyperCommand, TyperOption
 
 from .console import EXIT_BAD_INPUT, err, out, print_spec_error, writable_folder
 
+if TYPE_CHECKING:
+    from typer import _click  # Typer's own copy of click, whose objects its commands get
+
 MU_PAIRS = ("wall", "floor", "finger")
+
+
+class FingerHelp(TyperCommand):
+    """A command whose `--finger` / `--fingers` help names the registered fingers, read from the
+    registry only when the help is shown (it imports PyBullet: every command would start slower)."""
+
+    def format_help(self, ctx: _click.Context, formatter: _click.HelpFormatter) -> None:
+        from pivotspec.replay.fingers import finger, fingers
+
+        names = ", ".join(f"{name} ({finger(name).summary})" for name in fingers())
+        for param in self.params:
+            if isinstance(param, TyperOption) and param.help and "{fingers}" in param.help:
+                param.help = param.help.format(fingers=names)
+        super().format_help(ctx, formatter)
 
 
 def _fail(message: str) -> None:
@@ -118,7 +136,7 @@ def replay_command(
     force_noise: Annotated[str, typer.Option("--force-noise", help="finger-force noise per axis (std), e.g. 0.05N")] = "0",
     record: Annotated[Path | None, typer.Option("--record", help="MCAP recording (FILE-<seed>.mcap for several trials)")] = None,
     workers: Annotated[int | None, typer.Option("--workers", "-j", min=1, help="parallel processes (default: CPU count)")] = None,
-    finger: Annotated[str, typer.Option("--finger", help="floating (gantry fingertip) or iiwa (torque-controlled arm)")] = "floating",
+    finger: Annotated[str, typer.Option("--finger", help="a registered finger: {fingers}")] = "floating",
     profile: Annotated[str, typer.Option("--profile", help="replay profile (pivotspec/replay/profiles) or a YAML file")] = "default",
     force: Annotated[bool, typer.Option("--force", help="replay a plan that is not certified")] = False,
     frames: Annotated[int, typer.Option("--frames", min=0, max=60, help="rendered frames per trial, in RUN_DIR/replay/ (0: none)")] = 6,  # = replay.trials.FRAMES, MAX_FRAMES (not imported for --help)
@@ -129,12 +147,13 @@ def replay_command(
     """Replay a plan in PyBullet on a part whose true parameters may differ from the planned ones."""
     from pivotspec.model import problem_from_spec
     from pivotspec.outputfiles import not_replaceable
-    from pivotspec.replay import FINGERS, Perturbation, ReplayInputError, load_replay_profile, load_run, replay_run
+    from pivotspec.replay import Perturbation, ReplayInputError, load_replay_profile, load_run, replay_run
+    from pivotspec.replay.fingers import fingers
     from pivotspec.replay.trials import record_path
     from pivotspec.spec import Spec, SpecError
 
-    if finger not in FINGERS:
-        _fail(f"--finger: expected one of {', '.join(FINGERS)}, got {finger!r}")
+    if finger not in fingers():
+        _fail(f"--finger: expected one of {', '.join(fingers())}, got {finger!r}")
     try:
         prof = load_replay_profile(profile)
         mass = None if true_mass is None else parse_quantity(true_mass, "mass", "--true-mass")

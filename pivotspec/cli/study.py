@@ -12,6 +12,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from .console import EXIT_BAD_INPUT, err, out, print_spec_error, writable_folder
+from .replay import FingerHelp
 
 study_app = typer.Typer(help="Studies that plan and replay several specs.", no_args_is_help=True)
 
@@ -58,7 +59,7 @@ def _print(record: dict, speed: dict | None) -> None:
         out.print(line)
 
 
-@study_app.command("mass-mismatch")
+@study_app.command("mass-mismatch", cls=FingerHelp)
 def mass_mismatch_command(
     specs: Annotated[list[Path] | None, typer.Argument(help="spec files (sweeps expanded), one target each; default: gear 1 and peg 1, paper and exec sweeps (package data)", show_default=False)] = None,
     out_dir: Annotated[Path, typer.Option("--out", help="folder of the run directories and mass-mismatch.json")] = Path("runs"),
@@ -68,7 +69,7 @@ def mass_mismatch_command(
     peg_trials: Annotated[int | None, typer.Option("--peg-trials", min=1, help="trials per mass cell of peg 1 (default: 20)", show_default=False)] = None,
     friction_trials: Annotated[int | None, typer.Option("--friction-trials", min=1, help="trials per friction-sweep cell (default: 20)", show_default=False)] = None,
     seed: Annotated[int, typer.Option("--seed", min=0, help="trial i uses seed S + i")] = 0,
-    fingers: Annotated[str | None, typer.Option("--fingers", help="comma-separated: floating, iiwa (default: floating,iiwa)", show_default=False)] = None,
+    fingers: Annotated[str | None, typer.Option("--fingers", help="comma-separated registered fingers: {fingers} (default: all)", show_default=False)] = None,
     profiles: Annotated[str | None, typer.Option("--profiles", help="comma-separated replay profiles (stiffness levels) (default: default,stiff)", show_default=False)] = None,
     mu_noise: Annotated[float, typer.Option("--mu-noise", min=0, help="relative friction error (std) of the mass cells")] = 0.1,
     friction_levels: Annotated[str | None, typer.Option("--friction-levels", help="friction errors of the sweep on the plans for the true mass ('' for none) (default: 0,0.1,0.2,0.3)", show_default=False)] = None,
@@ -82,7 +83,8 @@ def mass_mismatch_command(
     intervals, the tests of bilevel > benchmark and one verdict per configuration."""
     from pydantic import ValidationError
 
-    from pivotspec.replay import CONTROLS, FINGERS, MpcSettings, load_replay_profile
+    from pivotspec.replay import CONTROLS, MpcSettings, load_replay_profile
+    from pivotspec.replay.fingers import fingers as finger_names
     from pivotspec.spec import SpecError
     from pivotspec.study import FULL, QUICK, Scope, StudyConfig, default_targets, run_study
 
@@ -112,9 +114,8 @@ def mass_mismatch_command(
         for t in targets:  # built once here for its checks: a bad mass or noise is found before anything is planned
             for mu in (cfg.mu_noise, *cfg.friction_levels):
                 cfg.perturbation(t.true_mass, mu)
-        bad = [f for f in cfg.fingers if f not in FINGERS]
-        if bad or not cfg.fingers:
-            raise ValueError(f"--fingers: expected some of {', '.join(FINGERS)}, got {fingers!r}")
+        if not cfg.fingers or any(f not in finger_names() for f in cfg.fingers):
+            raise ValueError(f"--fingers: expected some of {', '.join(finger_names())}, got {fingers!r}")
         if not cfg.profiles:
             raise ValueError(f"--profiles: expected some replay profiles, got {profiles!r}")
         for name in cfg.profiles:

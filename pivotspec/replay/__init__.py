@@ -1,12 +1,14 @@
 """pivotspec.replay: replay a plan in PyBullet, judge it, run seeded trials, record MCAP; keep
 each trial's measured-against-planned series and rendered frames in RUN_DIR/replay/ (store.py).
 
+The fingers are a registry (`pivotspec.replay.fingers`: `fingers()`, `finger(name)`, `register`).
 Reads plans through `pivotspec.model` only (no Pyomo, CasADi or CVXPY): docs/replay.md.
 """
 
+from .fingers import Finger, FingerSection
 from .mpc import CONTROLS, MpcSettings
 from .profiles import ReplayProfile, load_replay_profile, profile_names
-from .trial import FINGERS, Perturbation, TrialSpec, run_trial
+from .trial import Perturbation, TrialSpec, run_trial
 from .trials import (
                      TRIALS_FILE,
                      ReplayInputError,
@@ -21,8 +23,9 @@ from .trials import (
 
 __all__ = [
                      "CONTROLS",
-                     "FINGERS",
                      "TRIALS_FILE",
+                     "Finger",
+                     "FingerSection",
                      "MpcSettings",
                      "Perturbation",
                      "ReplayInputError",

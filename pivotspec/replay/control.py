@@ -7,21 +7,21 @@ the plan's contact point on the plan's own timeline: the knot the plan is at at 
 `lead_knots` of the knot at the measured angle (contact point + radius along the far face's
 outward normal). So the drive is a function of the plan: a part on the plan's timeline feels no
 spring, one that lags is pulled on by at most the plan's motion over `lead_knots` knots, one that
-runs ahead is held back. K is stiff along the planned force and soft across it for the arm,
-isotropic for the floating finger (replay-notes), and f_loop an optional PI on the measured
-contact force. `FingerController.drive` is what all but the feed-forward add (docs/replay.md).
+runs ahead is held back. K is the finger's own (`Finger.stiffness`: stiff along the planned force
+and soft across it for an arm, isotropic for the floating finger, replay-notes), and f_loop an
+optional PI on the measured contact force. `FingerController.drive` is what all but the feed-forward add (docs/replay.md).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from pivotspec import mechanics
 from pivotspec.mechanics import Geometry
 
+from .fingers import finger as finger_kind
 from .profiles import ForceLoop, ReplayProfile
 from .schedule import PlanPoint, PlanSchedule
 
@@ -39,33 +39,6 @@ def tip_target(geom: Geometry, theta: float, p_y: float, radius: float, edge_mar
     p_y = min(max(p_y, margin), geom.w_F - margin)
     P = mechanics.body_to_world(geom, theta, geom.L, geom.y_F + p_y)
     return to_world3((float(P[0]) + radius * math.cos(theta), float(P[1]) + radius * math.sin(theta)))
-
-
-@dataclass(frozen=True)
-class Stiffness:
-    """Impedance gains: along / across the planned force in the plane, out of plane [N/m]; damping [N s/m]."""
-
-    along: float
-    across: float
-    out_of_plane: float
-    damping: float
-    out_of_plane_damping: float
-
-    def matrix(self, direction: np.ndarray) -> np.ndarray:
-        """3 x 3 stiffness with `along` on the in-plane unit `direction` (x, 0, z)."""
-        u = direction / max(np.linalg.norm(direction), 1e-12)
-        v = np.array([-u[2], 0.0, u[0]])
-        y = np.array([0.0, 1.0, 0.0])
-        return self.along * np.outer(u, u) + self.across * np.outer(v, v) + self.out_of_plane * np.outer(y, y)
-
-
-def stiffness_of(profile: ReplayProfile, finger: str) -> Stiffness:
-    """The impedance of the named finger from the profile."""
-    if finger == "floating":
-        f = profile.floating
-        return Stiffness(f.stiffness, f.stiffness, f.out_of_plane_stiffness, f.damping, f.out_of_plane_damping)
-    a = profile.iiwa
-    return Stiffness(a.stiffness_along, a.stiffness_across, a.stiffness_out_of_plane, a.damping, a.damping)
 
 
 class LowPass:
@@ -104,7 +77,7 @@ class FingerController:
     def __init__(self, schedule: PlanSchedule, profile: ReplayProfile, finger: str):
         self.schedule, self.profile = schedule, profile
         self.geom, self.mu_P = schedule.prob.geom, schedule.prob.mu_P
-        self.gains = stiffness_of(profile, finger)
+        self.gains = finger_kind(finger).stiffness(profile.section(finger))
         self.lead = profile.schedule.lead_knots
         self.loop = ForcePI(profile.force_loop, profile.engine.time_step)
         self.radius = profile.fingertip_radius

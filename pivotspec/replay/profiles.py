@@ -9,12 +9,16 @@ All numbers are SI (m, N, s, rad) unless the field name says otherwise (`_deg`).
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ModelWrapValidatorHandler, ValidationError, model_validator
+from pydantic_core import PydanticCustomError
 
 from pivotspec.spec import SpecError
 from pivotspec.spec.loader import validation_issues
 from pivotspec.spec.yamlio import read_yaml
+
+from .fingers import FingerSection, finger, fingers
 
 PROFILES = Path(__file__).resolve().parent / "profiles"
 
@@ -38,36 +42,6 @@ class Schedule(_Strict):
     lead_knots: float = Field(1.0, ge=0, description="the impedance target is the plan at the present time, kept within this many knots of the knot at the measured angle [-]")
     cone_fraction: float = Field(0.7, gt=0, le=1, description="the feed-forward's tangential part is kept within this fraction of the plan's friction cone mu_P f_nP")
     edge_margin: float = Field(0.003, ge=0, description="the target contact point stays this far inside the far face's edges [m]; a sphere aimed at an edge rolls over it")
-
-
-class Floating(_Strict):
-    """A fingertip on a three-axis gantry (no arm): planned force feed-forward plus a soft spring."""
-
-    mass: float = Field(0.05, gt=0, description="moving mass of each gantry axis [kg]")
-    stiffness: float = Field(30.0, ge=0, description="in-plane spring toward the planned contact point [N/m]")
-    damping: float = Field(2.0, ge=0, description="in-plane damping [N s/m]")
-    out_of_plane_stiffness: float = Field(300.0, ge=0, description="keeps the finger on the mid-plane [N/m]")
-    out_of_plane_damping: float = Field(5.0, ge=0, description="[N s/m]")
-
-
-class Iiwa(_Strict):
-    """The torque-controlled KUKA iiwa: Cartesian impedance at the fingertip + planned force feed-forward.
-
-    The stiffness may differ along the planned force and across it (replay-notes); the reference
-    uses 30 N/m both ways, since 300 N/m along it pressed about three times the planned force.
-    The base sits `base_x` from the wall: every joint stays 0.67 rad or more from its limits
-    through the whole pivot of gear 1.
-    """
-
-    base_x: float = Field(0.85, gt=0, description="base distance from the wall along x [m]")
-    stiffness_along: float = Field(30.0, ge=0, description="along the planned finger force [N/m]")
-    stiffness_across: float = Field(30.0, ge=0, description="across it, in the plane [N/m]")
-    stiffness_out_of_plane: float = Field(300.0, ge=0, description="[N/m]")
-    damping: float = Field(10.0, ge=0, description="Cartesian damping [N s/m]")
-    orientation_stiffness: float = Field(2.0, ge=0, description="[N m/rad]")
-    orientation_damping: float = Field(0.2, ge=0, description="[N m s/rad]; 2 was unstable at 1 ms")
-    posture_stiffness: float = Field(2.0, ge=0, description="null-space pull to the start posture [N m/rad]")
-    posture_damping: float = Field(0.3, ge=0, description="null-space joint damping [N m s/rad]")
 
 
 class ForceLoop(_Strict):
@@ -101,17 +75,60 @@ class Judge(_Strict):
 
 
 class ReplayProfile(_Strict):
-    """Everything that fixes a replay's controller and judge."""
+    """Everything that fixes a replay's controller and judge, and a section per registered finger
+    (`floating:`, `iiwa:`, `panda:`, ...), each validated by its finger's model (`Finger.Section`)."""
+
+    model_config = ConfigDict(extra="allow")  # the finger sections, validated in `_finger_sections`
 
     name: str = "custom"
     description: str = ""
     engine: Engine = Field(default_factory=Engine)
     fingertip_radius: float = Field(0.004, gt=0, description="spherical fingertip [m]")
     schedule: Schedule = Field(default_factory=Schedule)
-    floating: Floating = Field(default_factory=Floating)
-    iiwa: Iiwa = Field(default_factory=Iiwa)
     force_loop: ForceLoop = Field(default_factory=ForceLoop)
     judge: Judge = Field(default_factory=Judge)
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _finger_sections(cls, data: Any, handler: ModelWrapValidatorHandler[ReplayProfile]) -> ReplayProfile:
+        """The settings validated as fields, every other key as the section of the registered finger
+        it names (its defaults for a finger not given); all problems reported together."""
+        if not isinstance(data, dict):
+            return handler(data)
+        errors: list[Any] = []
+        sections: dict[str, FingerSection] = {}
+        for key, value in data.items():
+            if key in cls.model_fields:
+                continue
+            if key not in fingers():
+                errors.append({"type": PydanticCustomError("unknown_section", "unknown field '{key}'; expected a setting "
+                                                           "({settings}) or a registered finger ({names})",
+                                                           {"key": key, "settings": ", ".join(cls.model_fields),
+                                                            "names": ", ".join(fingers())}),
+                               "loc": (key,), "input": value})
+                continue
+            try:
+                sections[key] = finger(key).Section.model_validate(value)
+            except ValidationError as exc:
+                errors += [{**e, "loc": (key, *e["loc"])} for e in exc.errors()]
+        try:
+            profile = handler({k: v for k, v in data.items() if k in cls.model_fields})
+        except ValidationError as exc:
+            errors = [*exc.errors(), *errors]
+        if errors:
+            raise ValidationError.from_exception_data(cls.__name__, errors)
+        for name in fingers():
+            setattr(profile, name, sections.get(name) or finger(name).Section())
+        return profile
+
+    def section(self, name: str) -> FingerSection:
+        """The finger `name`'s section: the profile's, or its defaults for a finger registered after
+        the profile was read; ValueError for an unregistered name."""
+        kind = finger(name)
+        given = (self.__pydantic_extra__ or {}).get(name)
+        if given is None:
+            return kind.Section()
+        return given if isinstance(given, kind.Section) else kind.Section.model_validate(given)
 
 
 def profile_names() -> list[str]:
@@ -127,7 +144,7 @@ def load_replay_profile(name: str | Path = "default") -> ReplayProfile:
         if not path.exists():
             raise ValueError(f"no replay profile {str(name)!r} (shipped: {', '.join(profile_names())})")
     # read as a spec is (bounded, no alias bombs): every problem is a SpecError with its line and field
-    doc = read_yaml(path, "replay profile", "a mapping of replay settings (engine, floating, iiwa, force_loop, judge, ...)")
+    doc = read_yaml(path, "replay profile", f"a mapping of replay settings (engine, schedule, force_loop, judge, ..., and a section per finger: {', '.join(fingers())})")
     doc.data.setdefault("name", path.stem)
     try:
         return ReplayProfile.model_validate(doc.data)

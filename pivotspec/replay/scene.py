@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,7 +20,9 @@ from pivotspec.mechanics import G, Geometry
 
 from ._quiet import BulletClient, quiet_fds
 from ._quiet import pybullet as p
-from .profiles import Engine
+
+if TYPE_CHECKING:  # the profile imports the fingers, which build themselves in a Scene
+    from .profiles import Engine
 
 SLAB = 0.05  # half thickness of the floor and wall slabs [m]
 VISUAL_HALF_DEPTH = 0.15  # the slabs are drawn this deep (each side of y = 0) for rendered frames [m]

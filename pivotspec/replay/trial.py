@@ -19,13 +19,13 @@ from pivotspec.model import Plan, problem_from_spec
 from pivotspec.spec import Spec
 
 from .control import FingerController, tip_target, to_world3
+from .fingers import Finger
+from .fingers import finger as finger_kind
 from .judge import ReplayJudge
 from .mpc import MpcController, MpcSettings
 from .profiles import ReplayProfile
 from .scene import Scene, TrueParams, make_client
 from .schedule import PlanSchedule
-
-FINGERS = ("floating", "iiwa")
 
 
 @dataclass(frozen=True)
@@ -97,14 +97,9 @@ def true_params(plan_spec: Spec, pert: Perturbation, rng: np.random.Generator) -
                       mu_wall=mu["wall"], mu_floor=mu["floor"], mu_finger=mu["finger"])
 
 
-def make_finger(kind: str, scene: Scene, profile: ReplayProfile, start: np.ndarray):
-    if kind == "floating":
-        from .fingers import FloatingFinger
-
-        return FloatingFinger(scene, profile, start)
-    from .iiwa import IiwaFinger
-
-    return IiwaFinger(scene, profile, start)
+def make_finger(kind: str, scene: Scene, profile: ReplayProfile, start: np.ndarray) -> Finger:
+    """The registered finger `kind` in `scene`, its fingertip centre at `start` (ValueError for an unknown name)."""
+    return finger_kind(kind)(scene, profile, start)
 
 
 def run_trial(ts: TrialSpec) -> dict:
@@ -156,6 +151,7 @@ def run_trial(ts: TrialSpec) -> dict:
         "profile": ts.profile.name,
         **judge.verdict(),
         "true_params": asdict(true),
+        "joint_margins": finger.joint_margins(),
         "sim_time": round(sim_time, 4),
         "wall_time": round(wall, 3),
         **extra,
@@ -195,7 +191,7 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, mpc: 
     withdraw = None if ts.perturbation.withdraw_at_deg is None else math.radians(ts.perturbation.withdraw_at_deg)
     push_at = None if ts.perturbation.push_at_deg is None else math.radians(ts.perturbation.push_at_deg)
     if push_at is not None and not hasattr(finger, "displace"):
-        raise ValueError(f"push: only the floating finger can be displaced, not {finger.kind!r}")
+        raise ValueError(f"push: only the floating finger can be displaced, not {finger.name!r}")
     bodies = {"wall": scene.wall, "floor": scene.floor, "finger": finger.body}
     released: np.ndarray | None = None
     step = 0

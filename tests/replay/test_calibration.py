@@ -11,6 +11,8 @@ from pathlib import Path
 import pytest
 
 from pivotspec.replay import load_replay_profile
+from pivotspec.replay.fingers import finger
+from pivotspec.replay.fingers.arm import ArmSection
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -21,15 +23,18 @@ def _trials(as_planned: int, pivoted: int, drive: float, n: int = 8) -> list[dic
     return [{"as_planned": i < as_planned, "pivoted": i < pivoted, "drive": {"rms": drive}} for i in range(n)]
 
 
+NAMES = ("floating", "iiwa")  # the criterion over two fingers (any registered ones would do)
+
+
 def _grid(best: dict[tuple, list[dict]], rest: list[dict]) -> dict[tuple, list[dict]]:
-    keys = itertools.product(cal.FINGERS, cal.STIFFNESS, *cal.SHARED)
+    keys = itertools.product(NAMES, cal.STIFFNESS, *cal.SHARED)
     return {k: best.get(k, rest) for k in keys}
 
 
 def test_more_as_planned_beats_a_smaller_drive():
     shared = tuple(values[-1] for values in cal.SHARED)
     best = {("floating", 60.0, *shared): _trials(5, 5, 0.9), ("iiwa", 15.0, *shared): _trials(4, 6, 0.5)}
-    got = cal.choose(_grid(best, _trials(3, 8, 0.01)))
+    got = cal.choose(names=NAMES, grouped=_grid(best, _trials(3, 8, 0.01)))
     assert got[:2] == (shared, {"floating": 60.0, "iiwa": 15.0})
 
 
@@ -37,11 +42,11 @@ def test_pivoted_then_the_smallest_drive_then_the_smaller_constants_break_ties()
     shared = (cal.LEAD_KNOTS[1], cal.CONE_FRACTION[0], cal.RADIUS[-1])
     best = {("floating", 30.0, *shared): _trials(2, 6, 0.3), ("iiwa", 60.0, *shared): _trials(2, 6, 0.2),
             ("iiwa", 30.0, *shared): _trials(2, 6, 0.25)}
-    got = cal.choose(_grid(best, _trials(2, 5, 0.1)))
+    got = cal.choose(names=NAMES, grouped=_grid(best, _trials(2, 5, 0.1)))
     assert got[:2] == (shared, {"floating": 30.0, "iiwa": 60.0})
     # all equal: the smallest stiffness, lead, cone fraction and radius
-    got = cal.choose(_grid({}, _trials(2, 5, 0.1)))
-    assert got[:2] == (tuple(values[0] for values in cal.SHARED), {f: cal.STIFFNESS[0] for f in cal.FINGERS})
+    got = cal.choose(names=NAMES, grouped=_grid({}, _trials(2, 5, 0.1)))
+    assert got[:2] == (tuple(values[0] for values in cal.SHARED), {f: cal.STIFFNESS[0] for f in NAMES})
 
 
 @pytest.mark.parametrize("name", sorted(cal.LEVELS))
@@ -50,7 +55,10 @@ def test_the_shipped_profiles_are_the_calibration_at_three_stiffness_levels(name
     assert text.startswith("# Written by benchmarks/calibrate_replay.py")
     default, level = load_replay_profile("default"), load_replay_profile(name)
     factor = cal.LEVELS[name]
-    assert level.floating.stiffness == pytest.approx(factor * default.floating.stiffness)
-    assert level.iiwa.stiffness_along == level.iiwa.stiffness_across == pytest.approx(factor * default.iiwa.stiffness_along)
+    for kind in cal.FINGERS:  # every registered finger has its calibrated section at this level
+        k = cal.shipped_stiffness()[kind]
+        assert level.section(kind).model_dump() == default.section(kind).model_copy(update=finger(kind).calibration_fields(k, factor)).model_dump()
+        assert kind in text.splitlines()[2]  # the description names it
     assert level.schedule == default.schedule and level.fingertip_radius == default.fingertip_radius
-    assert level.iiwa.damping == (cal.STIFF_ARM_DAMPING if factor > 1 else default.iiwa.damping)
+    arm = level.section("iiwa")
+    assert isinstance(arm, ArmSection) and arm.damping == (finger("iiwa").stiff_damping if factor > 1 else 10.0)

@@ -8,7 +8,7 @@ import pytest
 
 from pivotspec.mechanics import G, box_geometry
 from pivotspec.replay import load_replay_profile
-from pivotspec.replay.fingers import FloatingFinger
+from pivotspec.replay.fingers.floating import FloatingFinger
 from pivotspec.replay.scene import Scene, TrueParams, make_client, set_contact_dynamics
 
 GEOM = box_geometry(0.084, 0.02)
@@ -80,7 +80,7 @@ def test_finger_friction_is_the_pair_coefficient(scene):
         v.append(finger.tip().vel[2])
     a = (v[1] - v[0]) / 0.05
     assert v[0] > 0.05 and finger.tip().pos[2] < GEOM.w_wall
-    moving = 2 * profile.floating.mass  # the z axis carries the z and y carriages
+    moving = 2 * profile.section("floating").mass  # the z axis carries the z and y carriages
     assert (f_t - moving * a) / f_n == pytest.approx(MU["finger"], rel=0.01)
 
 

@@ -1,41 +1,49 @@
-"""Fingers: a floating fingertip on a gantry, and the torque-controlled KUKA iiwa (`iiwa.py`).
-
-Both take a desired Cartesian force at the fingertip centre (PyBullet world, N) every step; the
-force comes from `control.py` (planned feed-forward + impedance + optional force loop).
-"""
+"""A floating fingertip: a sphere on a three-axis gantry (no arm), the reference finger."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from pydantic import Field
 
 from pivotspec.mechanics import G
 
-from ._quiet import pybullet as p
-from .profiles import ReplayProfile
-from .scene import COLOURS, Scene, set_contact_dynamics
+from .._quiet import pybullet as p
+from ..scene import COLOURS, set_contact_dynamics
+from ._base import Finger, FingerSection, Stiffness, Tip, register
+
+if TYPE_CHECKING:
+    from ..profiles import ReplayProfile
+    from ..scene import Scene
 
 
-@dataclass(frozen=True)
-class Tip:
-    """Fingertip centre position and velocity, PyBullet world [m, m/s]."""
+class FloatingSection(FingerSection):
+    """A fingertip on a three-axis gantry (no arm): planned force feed-forward plus a soft spring."""
 
-    pos: np.ndarray
-    vel: np.ndarray
+    mass: float = Field(0.05, gt=0, description="moving mass of each gantry axis [kg]")
+    stiffness: float = Field(30.0, ge=0, description="in-plane spring toward the planned contact point [N/m]")
+    damping: float = Field(2.0, ge=0, description="in-plane damping [N s/m]")
+    out_of_plane_stiffness: float = Field(300.0, ge=0, description="keeps the finger on the mid-plane [N/m]")
+    out_of_plane_damping: float = Field(5.0, ge=0, description="[N s/m]")
 
 
-class FloatingFinger:
+@register
+class FloatingFinger(Finger):
     """A sphere on three prismatic axes (x, z, y), so it cannot roll; gravity compensated.
 
     Only the last axis carries the sphere's collision shape; the finger collides with the part
     only (not with the floor or wall), as a gantry above the scene would.
     """
 
-    kind = "floating"
+    name = "floating"
+    summary = "a fingertip on a gantry"
+    Section = FloatingSection
 
-    def __init__(self, scene: Scene, profile: ReplayProfile, start: np.ndarray):
-        bc, m = scene.bc, profile.floating.mass
+    def __init__(self, scene: Scene, profile: ReplayProfile, start: np.ndarray) -> None:
+        cfg = profile.section(self.name)
+        assert isinstance(cfg, FloatingSection)  # the profile validated it with `Section`
+        bc, m = scene.bc, cfg.mass
         self.bc, self.scene = bc, scene
         sphere = bc.createCollisionShape(p.GEOM_SPHERE, radius=profile.fingertip_radius)
         zero, ident = [0, 0, 0], [0, 0, 0, 1]
@@ -58,6 +66,17 @@ class FloatingFinger:
                 bc.setCollisionFilterPair(self.body, other, link, -1, 0)
         self._lift = -2 * m * G  # the z axis carries the z and y carriages
 
+    @classmethod
+    def stiffness(cls, section: FingerSection) -> Stiffness:
+        """Isotropic in the plane (replay-notes: the gantry has no arm to wedge the part)."""
+        assert isinstance(section, FloatingSection)
+        s = section
+        return Stiffness(s.stiffness, s.stiffness, s.out_of_plane_stiffness, s.damping, s.out_of_plane_damping)
+
+    @classmethod
+    def calibration_fields(cls, stiffness: float, factor: float) -> dict[str, float]:
+        return {"stiffness": factor * stiffness}
+
     def tip(self) -> Tip:
         (qx, vx), (qz, vz), (qy, vy) = [s[:2] for s in self.bc.getJointStates(self.body, [0, 1, 2])]
         return Tip(pos=self.start + np.array([qx, qy, qz]), vel=np.array([vx, vy, vz]))
@@ -72,7 +91,3 @@ class FloatingFinger:
         for joint, axis in enumerate((0, 2, 1)):  # the axes x, z, y
             q, v = self.bc.getJointState(self.body, joint)[:2]
             self.bc.resetJointState(self.body, joint, q + float(delta[axis]), v)
-
-    def frames(self) -> dict[str, tuple[list[float], list[float]]]:
-        """Named link frames for a recording: fingertip only."""
-        return {"fingertip": (self.tip().pos.tolist(), [0.0, 0.0, 0.0, 1.0])}
