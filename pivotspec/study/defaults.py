@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pivotspec.paths import SPEC_DIR
+from pivotspec.replay.fingers import fingers as finger_names
 from pivotspec.spec import load_specs
 
 from .massmismatch import Target
@@ -47,7 +48,7 @@ class Scope:
     friction_levels: tuple[float, ...]
 
 
-FULL = Scope(trials=50, peg_trials=20, friction_trials=20, fingers=("floating", "iiwa"),
+FULL = Scope(trials=50, peg_trials=20, friction_trials=20, fingers=finger_names(),  # every registered finger
              profiles=("default", "stiff"), friction_levels=(0.0, 0.1, 0.2, 0.3))
 #: every plan, one finger and profile, two trials a cell and no friction sweep: a smoke run that
 #: fits in 5 minutes on 2 cores from nothing (docs/replay.md)

@@ -38,6 +38,7 @@ from pivotspec.replay import (
     trial_specs,
     verdict_counts,
 )
+from pivotspec.replay.fingers import fingers as finger_names
 from pivotspec.rundir import is_complete, run_path
 from pivotspec.spec import Spec
 
@@ -70,7 +71,7 @@ class StudyConfig:
     """How every target is replayed: seeds, fingers, profiles, the friction errors and force noise."""
 
     seed: int = 0
-    fingers: tuple[str, ...] = ("floating", "iiwa")
+    fingers: tuple[str, ...] = field(default_factory=finger_names)  # every registered finger
     profiles: tuple[str, ...] = ("default", "stiff")
     mu_noise: float = 0.1  # relative friction error (std) of the mass cells
     friction_levels: tuple[float, ...] = (0.0, 0.1, 0.2, 0.3)  # the friction sweep, plans for the true mass

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from pivotspec.replay.fingers import fingers
 from pivotspec.study import FULL, QUICK, SWEEP_DIR, StudyConfig, default_targets
 from pivotspec.study.massmismatch import cell_plan, family
 
@@ -40,7 +41,8 @@ def test_the_help_states_the_full_study_s_defaults():
     command = typer.main.get_command(app).commands["study"].commands["mass-mismatch"]
     helps = {p.name: p.help for p in command.params}
     expected = {"trials": FULL.trials, "peg_trials": FULL.peg_trials, "friction_trials": FULL.friction_trials,
-                "fingers": ",".join(FULL.fingers), "profiles": ",".join(FULL.profiles),
+                "fingers": "all", "profiles": ",".join(FULL.profiles),
                 "friction_levels": ",".join(f"{mu:g}" for mu in FULL.friction_levels)}
     for name, value in expected.items():
         assert helps[name].endswith(f"(default: {value})"), (name, helps[name])
+    assert FULL.fingers == fingers()  # "all": every registered finger
