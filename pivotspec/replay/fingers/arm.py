@@ -36,10 +36,10 @@ class ArmSection(FingerSection):
     """A torque-controlled arm: Cartesian impedance at the fingertip + planned force feed-forward.
 
     The stiffness may differ along the planned force and across it (replay-notes). The base sits
-    `base_x` from the wall on the floor, facing it; each arm's subclass sets its own default.
+    `base_x` from the wall on the floor; each arm's subclass sets its default.
     """
 
-    base_x: float = Field(0.85, gt=0, description="base distance from the wall along x [m]")
+    base_x: float = Field(gt=0, description="base distance from the wall along x [m] (each arm's own default)")
     stiffness_along: float = Field(30.0, ge=0, description="along the planned finger force [N/m]")
     stiffness_across: float = Field(30.0, ge=0, description="across it, in the plane [N/m]")
     stiffness_out_of_plane: float = Field(300.0, ge=0, description="[N/m]")
@@ -145,8 +145,8 @@ class TorqueArm(Finger):
     def stiffness(cls, section: FingerSection) -> Stiffness:
         """Stiff along the planned force, soft across it (replay-notes); one damping in the plane and out of it."""
         assert isinstance(section, ArmSection)
-        a = section
-        return Stiffness(a.stiffness_along, a.stiffness_across, a.stiffness_out_of_plane, a.damping, a.damping)
+        return Stiffness(section.stiffness_along, section.stiffness_across, section.stiffness_out_of_plane,
+                         section.damping, section.damping)
 
     @classmethod
     def calibration_fields(cls, stiffness: float, factor: float) -> dict[str, float]:

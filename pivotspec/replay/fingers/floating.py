@@ -70,8 +70,8 @@ class FloatingFinger(Finger):
     def stiffness(cls, section: FingerSection) -> Stiffness:
         """Isotropic in the plane (replay-notes: the gantry has no arm to wedge the part)."""
         assert isinstance(section, FloatingSection)
-        s = section
-        return Stiffness(s.stiffness, s.stiffness, s.out_of_plane_stiffness, s.damping, s.out_of_plane_damping)
+        k = section.stiffness
+        return Stiffness(k, k, section.out_of_plane_stiffness, section.damping, section.out_of_plane_damping)
 
     @classmethod
     def calibration_fields(cls, stiffness: float, factor: float) -> dict[str, float]:
