@@ -32,3 +32,16 @@ def test_the_panda_urdf_has_a_fingertip_and_no_gripper():
     assert 'ixx="0.1"' not in text
     assert text.rstrip().endswith("</robot>") and text.count('<sphere radius="0.001"/>') == 1
     assert np.isclose(finger("panda").stick, 0.105)
+
+
+def test_on_the_gear1_execution_plan_the_panda_does_what_the_floating_finger_does(gear1_exec_run, profile):
+    """The issue's plan at its planned mass: the Panda reaches the floating finger's verdict (today
+    both `finger_slipped` near 10 deg, where the plan slides the finger up the face and the
+    reference controller's finger sticks, docs/replay.md "Fingers"), with the finger force tracked
+    within the judge's tolerance and its joints off their limits: what the arm adds is not the failure."""
+    got = {f: run_trial(TrialSpec(plan_json=gear1_exec_run.plan_json, seed=0, finger=f, profile=profile)) for f in ("panda", "floating")}
+    assert got["panda"]["true_params"]["mass"] == gear1_exec_run.plan.spec["object"]["mass"]
+    assert (got["panda"]["pivoted"], got["panda"]["reason"]) == (got["floating"]["pivoted"], got["floating"]["reason"]), got["panda"]["events"]
+    for r in got.values():
+        assert r["finger_force"]["within_tolerance"], r["finger_force"]
+    assert min(got["panda"]["joint_margins"].values()) >= MARGIN
