@@ -14,13 +14,6 @@ from .console import EXIT_BAD_INPUT, err, out, print_data, print_spec_error
 SpecPaths = Annotated[list[Path], typer.Argument(help="spec files (YAML)", show_default=False)]
 
 
-def _size(spec) -> str:
-    obj = spec.object
-    if obj.shape == "box":
-        return f"{obj.length * 1e3:g} x {obj.width * 1e3:g} mm"
-    return " + ".join(f"{r.length * 1e3:g}x{r.width * 1e3:g}" for r in obj.rectangles) + " mm"
-
-
 def _summary(rows: list) -> Table:
     """(path, spec, number of runs) per valid file, as a table."""
     from pivotspec.spec import with_defaults
@@ -31,7 +24,7 @@ def _summary(rows: list) -> Table:
     for path, spec, runs in rows:
         k = with_defaults(spec).robustness.margin_knots
         table.add_row(
-            spec.name if runs == 1 else str(path), f"{spec.object.shape} {_size(spec)}", f"{spec.object.mass * 1e3:g} g",
+            spec.name if runs == 1 else str(path), f"{spec.object.shape} {spec.object.dimensions()}", f"{spec.object.mass * 1e3:g} g",
             str(spec.task.horizon), spec.robustness.uncertainty, f"{k.first}..{k.last}", spec.solver,
             str(runs) if runs == 1 else f"{runs} (sweep)",
         )  # fmt: skip

@@ -10,22 +10,49 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 __all__ = [
     "ALIGNMENTS",
     "COM_WEIGHTINGS",
     "Geometry",
+    "Rect",
     "box_geometry",
     "finger_height",
     "peg_geometry",
     "peg_is_valid",
     "peg_offsets",
+    "rects_geometry",
 ]
 
 ALIGNMENTS = ("coaxial", "bottom", "top")
 COM_WEIGHTINGS = ("area", "volume")
 _TOL = 1e-12
+
+
+class Rect(NamedTuple):
+    """One rectangle of the part in the body frame F_B (m): the primitive every shape's side view is
+    built from, and what the scene (collision boxes), the filmstrip and the MCAP recording draw."""
+
+    x: float  # body x of its near (wall-side) edge [m]
+    y: float  # body y of its bottom edge [m]
+    length: float  # extent along x_B [m]
+    width: float  # extent along y_B [m]
+
+    @property
+    def area(self) -> float:
+        """l w [m^2]: the rectangle's weight in an area-weighted centre of mass."""
+        return self.length * self.width
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        """Its centroid (x + l/2, y + w/2) in the body frame [m]."""
+        return self.x + self.length / 2, self.y + self.width / 2
+
+    def corners(self) -> tuple[tuple[float, float, float, float], tuple[float, float, float, float]]:
+        """Body x and y of its corners [m], counter-clockwise from the lower near one (a closed outline)."""
+        x1, y1 = self.x + self.length, self.y + self.width
+        return (self.x, x1, x1, self.x), (self.y, self.y, y1, y1)
 
 
 @dataclass(frozen=True)
@@ -40,7 +67,8 @@ class Geometry:
     w_F    : width of the far face (m); the finger coordinate p_y lies in [0, w_F].
     c_x, c_y : centre of mass in the body frame, measured from B (m).
     depth  : out-of-plane thickness (m), only for drawing / simulation; None if unknown.
-    rects  : the rectangles (X_i, y_i, l_i, w_i) in body coordinates, wall end first (drawing).
+    rects  : the part's side view as rectangles (`Rect`) in body coordinates, wall end first: what
+             the replay's collision shape, its inertia and the drawings are made of.
     """
 
     w_wall: float
@@ -50,7 +78,7 @@ class Geometry:
     c_x: float
     c_y: float
     depth: float | None = None
-    rects: tuple[tuple[float, float, float, float], ...] = ()
+    rects: tuple[Rect, ...] = ()
 
     def __post_init__(self) -> None:
         if not (self.w_wall > 0 and self.L > 0 and self.w_F > 0):
@@ -62,6 +90,12 @@ class Geometry:
                 f"w_wall={self.w_wall}")
         if self.depth is not None and not self.depth > 0:
             raise ValueError(f"depth must be > 0 or None, got {self.depth}")
+
+    @property
+    def extent(self) -> tuple[float, float, float, float]:
+        """(x_min, x_max, y_min, y_max) of the box that holds the rectangles, body frame [m]."""
+        return (min(r.x for r in self.rects), max(r.x + r.length for r in self.rects),
+                min(r.y for r in self.rects), max(r.y + r.width for r in self.rects))
 
     @property
     def length(self) -> float:
@@ -99,7 +133,31 @@ def box_geometry(length: float, width: float, depth: float | None = None) -> Geo
     """
     l, w = float(length), float(width)
     return Geometry(w_wall=w, L=l, y_F=0.0, w_F=w, c_x=l / 2, c_y=w / 2, depth=depth,
-                    rects=((0.0, 0.0, l, w),))
+                    rects=(Rect(0.0, 0.0, l, w),))
+
+
+def rects_geometry(rects: Sequence[Rect], far: int = -1, weights: Sequence[float] | None = None,
+                   depth: float | None = None) -> Geometry:
+    """The geometry of a part made of `rects` (body frame, m; the shapes' common constructor).
+
+    A = (0, w_wall) is the top of the rectangles on the wall face x_B = 0; the finger face is the
+    far edge of `rects[far]` (at L, the largest x_B); the CoM weights each rectangle's centroid by
+    `weights` (default: its area l w, a uniform planar density). Raises ValueError, as `Geometry`
+    does, when the finger face does not lie within the wall-end width (model.md 1.4).
+    """
+    on_wall = [r.y + r.width for r in rects if r.x == 0]
+    if not on_wall:
+        raise ValueError(f"no rectangle on the wall face x_B = 0, where A and B lie (model.md 1.3): {list(rects)}")
+    weights = [r.area for r in rects] if weights is None else weights
+    sw = sx = sy = 0.0
+    for r, weight in zip(rects, weights):
+        cx, cy = r.centre
+        sw += weight
+        sx += weight * cx
+        sy += weight * cy
+    face = rects[far]
+    return Geometry(w_wall=max(on_wall), L=max(r.x + r.length for r in rects),
+                    y_F=face.y, w_F=face.width, c_x=sx / sw, c_y=sy / sw, depth=depth, rects=tuple(rects))
 
 
 def _check_rects(rects: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:
@@ -160,16 +218,10 @@ def peg_geometry(rects: Iterable[tuple[float, float]], align: str = "coaxial",
         raise ValueError(
             f"invalid peg {rs} with align={align!r}: every rectangle must satisfy 0 <= y_i and "
             "y_i + w_i <= w_wall (the wall-end rectangle must be the widest, model.md 1.4)")
-    w_wall = rs[0][1]
     X = 0.0
     boxes = []
-    sw = sx = sy = 0.0
     for (l, w), y in zip(rs, ys):
-        weight = l * w if com_weighting == "area" else l * w * w
-        sw += weight
-        sx += weight * (X + l / 2)
-        sy += weight * (y + w / 2)
-        boxes.append((X, y, l, w))
+        boxes.append(Rect(X, y, l, w))
         X += l
-    return Geometry(w_wall=w_wall, L=X, y_F=ys[-1], w_F=rs[-1][1], c_x=sx / sw, c_y=sy / sw,
-                    depth=depth, rects=tuple(boxes))
+    weights = [r.area if com_weighting == "area" else r.area * r.width for r in boxes]
+    return rects_geometry(boxes, weights=weights, depth=depth)

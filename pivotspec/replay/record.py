@@ -139,8 +139,8 @@ class Recorder:
         g, depth = self.prob.geom, self.scene.depth
         floor = CubePrimitive(pose=Pose(position=_vec3(0.5, 0, -SLAB), orientation=Quaternion(w=1.0)), size=_vec3(2, 2, 2 * SLAB), color=grey)
         wall = CubePrimitive(pose=Pose(position=_vec3(-SLAB, 0, 0.5), orientation=Quaternion(w=1.0)), size=_vec3(2 * SLAB, 2, 1), color=grey)
-        part = [CubePrimitive(pose=Pose(position=_vec3(X + l / 2, 0, y + w / 2), orientation=Quaternion(w=1.0)),
-                              size=_vec3(l, depth, w), color=brown) for X, y, l, w in g.rects]
+        part = [CubePrimitive(pose=Pose(position=_vec3(r.centre[0], 0, r.centre[1]), orientation=Quaternion(w=1.0)),
+                              size=_vec3(r.length, depth, r.width), color=brown) for r in g.rects]
         r = self.finger.radius
         tip = SpherePrimitive(pose=Pose(position=_vec3(0, 0, 0), orientation=Quaternion(w=1.0)), size=_vec3(2 * r, 2 * r, 2 * r),
                               color=Color(r=0.2, g=0.4, b=0.9, a=1.0))

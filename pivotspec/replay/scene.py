@@ -106,12 +106,11 @@ def _static_box(bc: BulletClient, half, pos, mu: float, colour: list[float]) -> 
 
 def part_inertia(geom: Geometry, depth: float, mass: float, com: tuple[float, float]) -> list[float]:
     """Principal inertia diagonal [kg m^2] of the rectangles (uniform density) about the CoM, body axes."""
-    vols = [l * w for _, _, l, w in geom.rects]
-    total = sum(vols)
+    total = sum(r.area for r in geom.rects)
     I = np.zeros(3)
-    for (X, y, l, w), v in zip(geom.rects, vols):
-        m = mass * v / total
-        cx, cz = X + l / 2 - com[0], y + w / 2 - com[1]
+    for r in geom.rects:
+        m, l, w = mass * r.area / total, r.length, r.width
+        cx, cz = r.centre[0] - com[0], r.centre[1] - com[1]
         I += m * np.array([(depth**2 + w**2) / 12 + cz**2, (l**2 + w**2) / 12 + cx**2 + cz**2, (l**2 + depth**2) / 12 + cx**2])
     return I.tolist()
 
@@ -130,8 +129,8 @@ class Scene:
 
     def _make_part(self, theta0: float, fixed: bool) -> int:
         bc, g = self.bc, self.geom
-        halves = [[l / 2, self.depth / 2, w / 2] for _, _, l, w in g.rects]
-        centres = [[X + l / 2, 0.0, y + w / 2] for X, y, l, w in g.rects]
+        halves = [[r.length / 2, self.depth / 2, r.width / 2] for r in g.rects]
+        centres = [[r.centre[0], 0.0, r.centre[1]] for r in g.rects]
         shape = bc.createCollisionShapeArray([p.GEOM_BOX] * len(halves), halfExtents=halves, collisionFramePositions=centres)
         B = (g.w_wall * math.sin(theta0), 0.0)  # model.md 1.3: B_W = (w s, 0)
         q = _unit_quaternion_theta(theta0)

@@ -61,8 +61,7 @@ class Perturbation:
     def com_problem(self, geom) -> str | None:
         """Why the shifted CoM is no CoM of the part `geom` (None: it lies in the box that holds its
         rectangles, body frame)."""
-        lo_x, hi_x = min(X for X, _, _, _ in geom.rects), max(X + l for X, _, l, _ in geom.rects)
-        lo_y, hi_y = min(y for _, y, _, _ in geom.rects), max(y + w for _, y, _, w in geom.rects)
+        lo_x, hi_x, lo_y, hi_y = geom.extent
         x, y = geom.c_x + self.com[0], geom.c_y + self.com[1]
         if lo_x <= x <= hi_x and lo_y <= y <= hi_y:
             return None

@@ -47,9 +47,9 @@ def _outline(run: RunData, theta: float) -> list[np.ndarray]:
     """The part's rectangles in world coordinates [mm] at angle theta."""
     geom = run.prob.geom
     polys = []
-    for X, y, l, w in geom.rects or ((0.0, 0.0, geom.L, geom.w_wall),):
-        xb, yb = np.array([X, X + l, X + l, X]), np.array([y, y, y + w, y + w])
-        wx, wy = mechanics.body_to_world(geom, theta, xb, yb)
+    for rect in geom.rects:
+        xb, yb = rect.corners()
+        wx, wy = mechanics.body_to_world(geom, theta, np.array(xb), np.array(yb))
         polys.append(1e3 * np.column_stack([wx, wy]))
     return polys
 

@@ -17,6 +17,7 @@ from .errors import SpecError, SpecIssue, path_str, short_value
 from .extends import resolve_extends
 from .models import RangeSweep, Spec
 from .physical import resolve
+from .shapes import shape_names
 from .units import number_as_text_hint, range_si
 from .yamlio import Document
 
@@ -93,9 +94,15 @@ def field_exists(data: dict, path: tuple) -> bool:
 
 _MESSAGES = {
     "missing": "required field is missing",
-    "union_tag_not_found": "missing 'shape'; expected 'box' or 'peg'",
-    "union_tag_invalid": "unknown shape; expected 'box' or 'peg'",
+    "union_tag_not_found": "missing 'shape'; expected {shapes}",
+    "union_tag_invalid": "unknown shape; expected {shapes}",
 }
+
+
+def _shapes_text() -> str:
+    """The registered shapes as a message lists them: `'box' or 'peg'`."""
+    names = [f"'{n}'" for n in shape_names()]
+    return " or ".join(filter(None, [", ".join(names[:-1]), names[-1]]))
 
 
 _REWORDING = [
@@ -112,7 +119,8 @@ def _format(err: dict) -> str:
     msg = err["msg"]
     for theirs, ours in _REWORDING:
         msg = msg.replace(theirs, ours)
-    return (_MESSAGES.get(err["type"]) or msg) + _yaml_number_hint(err)
+    ours = _MESSAGES.get(err["type"])
+    return (ours.format(shapes=_shapes_text()) if ours else msg) + _yaml_number_hint(err)
 
 
 def _yaml_number_hint(err: dict) -> str:

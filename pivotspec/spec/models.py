@@ -8,59 +8,19 @@ omega_max, eps_max, the last margin knot) is `None` here and filled by `resolve_
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import Field, field_validator
+from pydantic.fields import FieldInfo
 
+from . import shapes
+from ._model import _Model
 from .units import quantity
 
 SPEC_VERSION = 1
 
 
-class _Model(BaseModel):
-    """Strict base: unknown keys are errors, NaN/inf refused, values re-validated on copy, no type
-    coercion (an integer is an integer, not the string '60'; a number is not a string)."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_assignment=True, strict=True)
-
-
-PositiveLength = quantity("length", "a positive length", gt=0)
-#: at most 1000 kg: every solver and check tolerance is absolute (1e-7 N), which forces of 1e4 N
-#: still resolve in double precision and forces of 1e21 N (a 1e20 kg part) do not
-Mass = quantity("mass", "mass of the part, at most 1000 kg", gt=0, le=1000)
 Friction = Annotated[float, Field(ge=0, le=2, description="Coulomb friction coefficient [-]")]
-
-
-class Rectangle(_Model):
-    """One rectangle of a two-rectangle peg, in the side view."""
-
-    length: PositiveLength = Field(description="extent along the part's long axis x_B [m]")
-    width: PositiveLength = Field(description="extent across the part, along y_B [m]")
-
-
-class Box(_Model):
-    """A single l x w rectangle in the side view (a gear: l = diameter, w = thickness; model.md 1.3)."""
-
-    shape: Literal["box"] = Field(description="side-view shape")
-    mass: Mass
-    length: PositiveLength = Field(description="l: long side, from the wall face to the finger face [m]")
-    width: PositiveLength = Field(description="w: the end faces' width; A is w above B [m]")
-    depth: PositiveLength = Field(0.02, description="out-of-plane extent, used by the replay only [m]")
-
-
-class Peg(_Model):
-    """Two (or more) rectangles from the wall end to the far end (model.md 1.4)."""
-
-    shape: Literal["peg"] = Field(description="side-view shape")
-    mass: Mass
-    rectangles: list[Rectangle] = Field(
-        min_length=2, max_length=8, description="rectangles listed from the wall end to the far (finger) end"
-    )
-    align: Literal["coaxial", "bottom", "top"] = Field("coaxial", description="how narrower rectangles sit on the wall-end one")
-    com_weighting: Literal["area", "volume"] = Field(
-        "area", description="CoM from area (planar density) or l*w^2 (coaxial cylinders) weights"
-    )
-    depth: PositiveLength = Field(0.02, description="out-of-plane extent, used by the replay only [m]")
 
 
 class Contact(_Model):
@@ -267,13 +227,19 @@ class RangeSweep(_Model):
 SweepValues = list | RangeSweep
 
 
+if TYPE_CHECKING:
+    ShapeModel = shapes.Shape
+else:  # the registered shapes' models, discriminated on `shape` (rebuilt by `_rebuild_object` on register)
+    ShapeModel = shapes.shape_union()
+
+
 class Spec(_Model):
     """A pivoting problem: object, contacts, task, robustness, solver profile, output."""
 
     pivotspec: Literal[1] = Field(description="spec language version; must be 1")
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.=-]*$", max_length=120, description="run name (letters, digits, _ . = -)")
     description: str = Field("", description="free text")
-    object: Box | Peg = Field(discriminator="shape", description="the part")
+    object: ShapeModel = Field(discriminator="shape", description="the part")
     contacts: Contacts = Contacts()
     gravity: quantity("acceleration", "signed gravity g, y up (model.md 1.2)", lt=0) = -9.81
     task: Task = Task()
@@ -288,3 +254,13 @@ class Spec(_Model):
     def mg(self) -> float:
         """Signed weight m g [N] (negative: y is up)."""
         return self.object.mass * self.gravity
+
+
+def _rebuild_object() -> None:
+    """Make `Spec.object` the union of the shapes registered now (a shape registered after this
+    module loaded, e.g. outside the package, becomes a valid `object:`)."""
+    Spec.model_fields["object"] = FieldInfo.merge_field_infos(Spec.model_fields["object"], annotation=shapes.shape_union())
+    Spec.model_rebuild(force=True)
+
+
+shapes.on_change(_rebuild_object)

@@ -13,15 +13,13 @@ from collections.abc import Callable
 from pivotspec import mechanics
 from pivotspec.paths import PROFILE_DIR
 
-from .models import Box, Peg, Spec
+from .models import Spec
+from .shapes import Shape
 
 
-def object_geometry(obj: Box | Peg) -> mechanics.Geometry:
-    """The side-view geometry of the part (body frame, origin B, SI)."""
-    if isinstance(obj, Box):
-        return mechanics.box_geometry(obj.length, obj.width)
-    rects = [(r.length, r.width) for r in obj.rectangles]
-    return mechanics.peg_geometry(rects, obj.align, obj.com_weighting)
+def object_geometry(obj: Shape) -> mechanics.Geometry:
+    """The side-view geometry of the part (body frame, origin B, SI): the shape's own."""
+    return obj.geometry()
 
 
 def p_y_from_bottom(p_y: float, origin: str, w_F: float) -> float:
@@ -77,13 +75,9 @@ def resolve(spec: Spec, written: Written | None = None) -> tuple[Spec, list[Issu
     cause a problem (frictions that leave no finger position with an equilibrium), the issue names
     the one the user wrote.
     """
-    obj = spec.object
-    if isinstance(obj, Peg):
-        rects = [(r.length, r.width) for r in obj.rectangles]
-        if not mechanics.peg_is_valid(rects, obj.align):
-            widths = ", ".join(f"{w * 1e3:g} mm" for _, w in rects)
-            why = "the wall-end (first) rectangle must be the widest so that A and B are the extreme corners (model.md 1.4)"
-            return spec, [(("object", "rectangles"), why, widths)]  # no geometry to check further
+    layout = [(("object", *path), why, value) for path, why, value in spec.object.issues()]
+    if layout:
+        return spec, layout  # no geometry to check further
     written = written or (lambda path: False)
     too_small = _scale_issues(spec, written)
     if too_small:
@@ -107,15 +101,15 @@ def _scale_issues(spec: Spec, written: Written) -> list[Issue]:
         issues.append((cause, why, f"{mass:g} kg x {abs(g):g} m/s^2 = {abs(spec.mg):g} N"))
     c_x = _lever_arm(spec.object)
     if c_x < _TINY:
-        field = ("object", "length") if isinstance(spec.object, Box) else ("object", "rectangles")
+        field = ("object", spec.object.size_field)
         why = f"a CoM at least {_TINY:.3g} m from the wall face, the least length double precision holds in full (robustness.joint.eps_per_mm's default divides by it)"
         issues.append((field, why, f"c_x = {c_x:g} m"))
     return issues
 
 
-def _lever_arm(obj: Box | Peg) -> float:
-    """The CoM's distance c_x from the wall face, 0 where it underflows: a peg's CoM divides by the
-    sum of its rectangles' areas, which is 0 for rectangles too small for double precision."""
+def _lever_arm(obj: Shape) -> float:
+    """The CoM's distance c_x from the wall face, 0 where it underflows: a CoM of several rectangles
+    divides by the sum of their areas, which is 0 for rectangles too small for double precision."""
     try:
         return object_geometry(obj).c_x
     except ZeroDivisionError:
