@@ -155,9 +155,12 @@ def rects_geometry(rects: Sequence[Rect], far: int = -1, weights: Sequence[float
         sw += weight
         sx += weight * cx
         sy += weight * cy
-    face = rects[far]
-    return Geometry(w_wall=max(on_wall), L=max(r.x + r.length for r in rects),
-                    y_F=face.y, w_F=face.width, c_x=sx / sw, c_y=sy / sw, depth=depth, rects=tuple(rects))
+    face, L = rects[far], max(r.x + r.length for r in rects)
+    if face.x + face.length != L:
+        raise ValueError(f"the finger face, the far end of rectangle {far}, must be the part's far end x_B = L = {L:g} m, "
+                         f"got {face.x + face.length:g} m")
+    return Geometry(w_wall=max(on_wall), L=L, y_F=face.y, w_F=face.width, c_x=sx / sw, c_y=sy / sw, depth=depth,
+                    rects=tuple(rects))
 
 
 def _check_rects(rects: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:

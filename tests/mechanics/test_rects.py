@@ -54,6 +54,8 @@ def test_rects_geometry_places_A_the_finger_face_and_the_centroid():
 def test_rects_geometry_refuses_a_part_off_the_wall_or_a_face_above_it():
     with pytest.raises(ValueError, match="no rectangle on the wall face"):
         rects_geometry([Rect(1 * MM, 0.0, 10 * MM, 10 * MM)])
+    with pytest.raises(ValueError, match="must be the part's far end"):
+        rects_geometry([Rect(0.0, 0.0, 10 * MM, 10 * MM), Rect(0.0, 10 * MM, 20 * MM, 5 * MM)], far=0)
     with pytest.raises(ValueError, match="far face must lie within the wall-end width"):
         rects_geometry([Rect(0.0, 0.0, 10 * MM, 10 * MM), Rect(10 * MM, 0.0, 10 * MM, 20 * MM)])
     assert isinstance(rects_geometry([Rect(0.0, 0.0, 10 * MM, 10 * MM)]), Geometry)

@@ -113,6 +113,10 @@ def test_the_toy_shapes_own_checks_name_its_field_and_line(steps, tmp_path):
     (issue,) = exc.value.issues
     assert issue.field == "object.layers" and issue.position.line == 7  # the `layers:` line
     assert "bottom layer longer" in issue.message and "50 mm, 60 mm, 20 mm" in str(issue)
+    # a shape that words no check of its own gets its geometry's reason, at its size field
+    overhang = Steps.model_validate({"shape": "steps", "mass": 0.06, "layers": [{"length": 0.05, "width": 0.016}, {"length": 0.06, "width": 0.008}]})
+    ((path, why, value),) = Shape.issues(overhang)
+    assert path == ("layers",) and "the far end of rectangle 0, must be the part's far end" in why and value == "50x16 / 60x8 mm"
     with pytest.raises(SpecError) as exc:
         load_spec(_steps_yaml(tmp_path, ((100, 16), (50, -8), (20, 6)), name="steps-negative"))
     (issue,) = exc.value.issues

@@ -50,7 +50,15 @@ class Shape(_Model):
         raise NotImplementedError
 
     def issues(self) -> list[ShapeIssue]:
-        """What no single field shows (a layout `geometry` cannot build); empty when it can build it."""
+        """What no single field shows (a layout `geometry` cannot build); empty when it can build it.
+        By default the reason `geometry` gives (its ValueError), at `size_field`; a shape says it in
+        its own words by overriding this."""
+        try:
+            self.geometry()
+        except ValueError as exc:
+            return [((self.size_field,), str(exc), self.dimensions())]
+        except ZeroDivisionError:  # sizes too small for double precision: spec.physical names them
+            return []
         return []
 
 
