@@ -79,14 +79,6 @@ def _violation(forces: dict[str, np.ndarray], axis: tuple[int, ...]) -> np.ndarr
     return np.maximum(-np.min(worst, axis=axis), 0.0)
 
 
-def _knot_data(plan: Plan, prob: Problem):
-    K = list(prob.margin_knots)
-    kn = plan.knots
-    theta, p_y = np.asarray(kn.theta)[K], np.asarray(kn.p_y)[K]
-    f_x, f_y = mechanics.finger_force(theta, np.asarray(kn.f_nP)[K], np.asarray(kn.f_tP)[K])
-    return K, mechanics.fk(prob.geom, theta, p_y), f_x, f_y
-
-
 def _on_box(prob, kind, pos, f_x, f_y, s, points: np.ndarray) -> np.ndarray:
     """Per knot, the worst violation over the box of size s (array over knots) at `points` in [-1, 1]^2."""
     k = uncertainty_set(kind).ratio(prob)
@@ -122,7 +114,8 @@ def joint_checks(plan: Plan, prob: Problem, table: list[LPRecord], tol: dict[str
         return []
     u = uncertainty_set(kind)
     z_field = u.margins[1].field
-    K, pos, f_x, f_y = _knot_data(plan, prob)
+    state = plan.knots.margin_state(prob)
+    K, pos, f_x, f_y = state.K, state.pos, state.f_x, state.f_y
     margin_tol = Tolerance(u.tolerance, u.tolerance_source)
     force_tol = tol["equilibrium"]
     own = box_sizes(prob, kind, pos, f_x, f_y)

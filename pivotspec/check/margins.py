@@ -31,26 +31,17 @@ def _solve(sol: lp.LPSolution) -> LPSolve:
     return LPSolve(status=sol.status, value=sol.value, iterations=sol.iterations, polished=sol.polished)
 
 
-def _knot_inputs(plan: Plan, prob: Problem) -> tuple[mechanics.Positions, np.ndarray, np.ndarray]:
-    """Positions (m, relative to B) and world finger force (f_x, f_y) (N) at every knot of K, the plan's own."""
-    K = list(prob.margin_knots)
-    kn = plan.knots
-    theta, p_y = np.asarray(kn.theta)[K], np.asarray(kn.p_y)[K]
-    f_x, f_y = mechanics.finger_force(theta, np.asarray(kn.f_nP)[K], np.asarray(kn.f_tP)[K])
-    return mechanics.fk(prob.geom, theta, p_y), f_x, f_y
-
-
 def knot_lps(plan: Plan, prob: Problem, u: UncertaintySet) -> list[mechanics.MarginLP]:
     """The "+" and "-" LPs of kind ``u`` at each knot of K (float rows, model.md 3.3)."""
-    pos, f_x, f_y = _knot_inputs(plan, prob)
-    at = [mechanics.Positions(*(float(v) for v in knot)) for knot in zip(*(np.atleast_1d(v) for v in pos))]
-    return [u.rows(prob, pos_k, float(fx), float(fy)) for pos_k, fx, fy in zip(at, f_x, f_y)]
+    state = plan.knots.margin_state(prob)
+    at = [mechanics.Positions(*(float(v) for v in knot)) for knot in zip(*(np.atleast_1d(v) for v in state.pos))]
+    return [u.rows(prob, pos_k, float(fx), float(fy)) for pos_k, fx, fy in zip(at, state.f_x, state.f_y)]
 
 
 def lp_table(plan: Plan, prob: Problem, solvers: Sequence[str]) -> list[LPRecord]:
     """Every LP at every knot of K, kind and direction: closed form, each solver, plan and MPEC values."""
-    K = list(prob.margin_knots)
-    pos, f_x, f_y = _knot_inputs(plan, prob)
+    state = plan.knots.margin_state(prob)
+    K, pos, f_x, f_y = state.K, state.pos, state.f_x, state.f_y
     planned = plan.mpec.get("uncertainty")
     records = []
     for u in uncertainty_sets():

@@ -11,8 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pyomo.core as pyo
 
-from pivotspec import mechanics
-from pivotspec.model import Problem
+from pivotspec.model import Problem, margin_state
 from pivotspec.model.constraints import finger_force, positions
 from pivotspec.model.uncertainty import uncertainty_set
 
@@ -38,11 +37,8 @@ def add_joint_objective(m: pyo.ConcreteModel, prob: Problem) -> RobustComponents
 def start_joint(m: pyo.ConcreteModel, prob: Problem, robust: RobustComponents) -> None:
     """t- at the worst box size of the current trajectory (feasible for every vertex row), t+ = k t-."""
     u = uncertainty_set(prob.uncertainty)
-    K = list(prob.margin_knots)
-    theta = np.array([pyo.value(m.theta[k]) for k in K])
-    p_y = np.array([pyo.value(m.p_y[k]) for k in K])
-    f_x, f_y = mechanics.finger_force(theta, np.array([pyo.value(m.f_nP[k]) for k in K]), np.array([pyo.value(m.f_tP[k]) for k in K]))
-    _, s = u.closed_forms(prob, mechanics.fk(prob.geom, theta, p_y), f_x, f_y)
+    state = margin_state(prob, *([pyo.value(v[k]) for k in prob.knots] for v in (m.theta, m.p_y, m.f_nP, m.f_tP)))
+    _, s = u.closed_forms(prob, state.pos, state.f_x, state.f_y)
     worst = float(np.nanmin(np.atleast_1d(s))) if np.any(np.isfinite(s)) else 0.0
     robust.t["minus"].set_value(max(worst, 0.0))
     robust.t["plus"].set_value(u.ratio(prob) * max(worst, 0.0))

@@ -24,6 +24,7 @@ from .plan import (
     knots_from_arrays,
 )
 from .problem import Problem, problem_from_spec
+from .state import MarginState, margin_state
 from .uncertainty import MarginInfo, UncertaintySet, register, uncertainty_set, uncertainty_sets, unregister
 
 __all__ = [
@@ -41,6 +42,7 @@ __all__ = [
     "LPRecord",
     "LPSolve",
     "MarginInfo",
+    "MarginState",
     "Margins",
     "Plan",
     "PlanInputError",
@@ -53,6 +55,7 @@ __all__ = [
     "closed_form_margins",
     "knots_from_arrays",
     "load_plan",
+    "margin_state",
     "plan_problem",
     "problem_from_spec",
     "read_model",

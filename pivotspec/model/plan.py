@@ -19,6 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, model_validator
 from pivotspec import mechanics
 
 from .problem import Problem
+from .state import MarginState, margin_state
 from .uncertainty import joint_sets, margin_sets, uncertainty_set, uncertainty_sets
 
 PLAN_FORMAT = "pivotspec-plan/1"
@@ -67,6 +68,10 @@ class Knots(_Strict):
     B: list[tuple[float, float]]
     C: list[tuple[float, float]]
     P: list[tuple[float, float]]
+
+    def margin_state(self, prob: Problem) -> MarginState:
+        """This trajectory at the margin knots K of `prob` (`model.state.margin_state`)."""
+        return margin_state(prob, self.theta, self.p_y, self.f_nP, self.f_tP)
 
 
 class Intervals(_Strict):
@@ -199,10 +204,8 @@ def _worst(values: list[float | None], knots: list[int], capped: list[bool]) -> 
 
 def closed_form_margins(prob: Problem, knots: Knots) -> Margins:
     """Margins of every registered kind at the knots of K from the plan's own angles, positions and forces."""
-    K = list(prob.margin_knots)
-    theta, p_y = np.asarray(knots.theta)[K], np.asarray(knots.p_y)[K]
-    f_x, f_y = mechanics.finger_force(theta, np.asarray(knots.f_nP)[K], np.asarray(knots.f_tP)[K])
-    pos = mechanics.fk(prob.geom, theta, p_y)
+    state = knots.margin_state(prob)
+    K, pos, f_x, f_y = state.K, state.pos, state.f_x, state.f_y
     values, capped = {}, {}
     for u in margin_sets(prob.uncertainty):  # every LP kind, and a joint box planned for
         fields = [m.field for m in u.margins]
@@ -215,7 +218,7 @@ def closed_form_margins(prob: Problem, knots: Knots) -> Margins:
             capped[field] = [bool(x) for x in np.broadcast_to(c, (len(K),))]
     worst = {field: _worst(v, K, capped[field]) for field, v in values.items()}
     # the finger's own margin with the real mu_P (docs/execution.md E6); no cap: never capped
-    finger = _clean(np.atleast_1d(mechanics.finger_margin(np.asarray(knots.f_nP)[K], np.asarray(knots.f_tP)[K], prob.mu_P)))
+    finger = _clean(np.atleast_1d(mechanics.finger_margin(state.f_nP, state.f_tP, prob.mu_P)))
     worst["finger_margin"] = _worst(finger, K, [False] * len(K))
     cap = np.array(capped["eps_plus"]) | np.array(capped["eps_minus"])
     return Margins(knots=K, **values, finger_margin=finger, eps_cap_active=[bool(c) for c in cap], capped=capped, worst=worst)

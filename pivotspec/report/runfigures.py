@@ -11,7 +11,6 @@ import math
 
 import numpy as np
 
-from pivotspec import mechanics
 from pivotspec.model import MarginInfo, Problem, UncertaintySet, uncertainty_sets
 
 from .source import RunData
@@ -33,15 +32,12 @@ def contact_bounds(prob: Problem, run: RunData, u: UncertaintySet) -> dict[str, 
     """Per margin field of kind `u`: the upper bound b/a (si_unit) that each row with a > 0 puts on
     y at each knot of K ("A", "B" and "cap" rows), nan where the row bounds nothing (a <= 0) or the
     kind is undefined for the task. The margin is the least of them (where the LP is feasible)."""
-    K = list(prob.margin_knots)
-    n = len(K)
     fields = [m.field for m in u.margins]
     if u.undefined(prob):
         return {f: {} for f in fields}
-    knots = run.plan.knots
-    theta, p_y = np.asarray(knots.theta)[K], np.asarray(knots.p_y)[K]
-    f_x, f_y = mechanics.finger_force(theta, np.asarray(knots.f_nP)[K], np.asarray(knots.f_tP)[K])
-    lp = u.rows(prob, mechanics.fk(prob.geom, theta, p_y), f_x, f_y)
+    state = run.plan.knots.margin_state(prob)
+    n = len(state.K)
+    lp = u.rows(prob, state.pos, state.f_x, state.f_y)
     out = {}
     for f, rows in zip(fields, (lp.plus, lp.minus)):
         bounds = {}
