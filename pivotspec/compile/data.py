@@ -16,6 +16,7 @@ import math
 
 import pyomo.core as pyo
 
+from pivotspec import mechanics
 from pivotspec.model import Problem, uncertainty_set
 
 #: the Problem's scalar data fields that a compiled model reads as variables: signed weight m g [N],
@@ -69,8 +70,7 @@ class DataView:
     @property
     def mu_P_plan(self):
         """(1 - m_P) mu_P as an expression of the data (docs/execution.md, E1)."""
-        m_P = self.problem.finger_margin
-        return self.data["mu_P"] if m_P is None else (1.0 - m_P) * self.data["mu_P"]
+        return mechanics.planned_finger_mu(self.data["mu_P"], self.problem.finger_margin)
 
 
 def numbers(prob) -> Problem:

@@ -51,6 +51,7 @@ from .margins import (
     mass_b,
     mass_margins,
     mass_rows,
+    planned_finger_mu,
     slacks,
     stationarity,
 )
@@ -114,6 +115,7 @@ __all__ = [
     "peg_geometry",
     "peg_is_valid",
     "peg_offsets",
+    "planned_finger_mu",
     "rotate",
     "slacks",
     "slip_residuals",

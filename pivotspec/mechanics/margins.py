@@ -298,6 +298,14 @@ def finger_margin(f_nP: Any, f_tP: Any, mu_P: Any) -> Any:
         return out(np.where(n > 0, 1.0 - np.abs(t) / (mu_P * np.where(n > 0, n, 1.0)), np.nan))
 
 
+def planned_finger_mu(mu_P: Any, m_P: float | None) -> Any:
+    """The finger friction a plan's slip law and cone (5) use, (1 - m_P) mu_P [-] (docs/execution.md
+    E1): planned with it, the real finger keeps the relative margin m_P of `finger_margin`; mu_P
+    itself without a margin (m_P None). Floats and Pyomo expressions (mu_P may be a data variable).
+    """
+    return mu_P if m_P is None else (1.0 - m_P) * mu_P
+
+
 # --------------------------------------------------------------------------------------------
 # Dispatch and generic one-dimensional LP tools (float/numpy)
 # --------------------------------------------------------------------------------------------

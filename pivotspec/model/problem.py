@@ -60,7 +60,7 @@ class Problem:
     def mu_P_plan(self) -> float:
         """The finger friction the plan's slip law and cone (5) use: (1 - m_P) mu_P, so that the
         real finger keeps the relative friction margin m_P (docs/execution.md, eq. E1)."""
-        return self.mu_P if self.finger_margin is None else (1.0 - self.finger_margin) * self.mu_P
+        return mechanics.planned_finger_mu(self.mu_P, self.finger_margin)
 
     @property
     def knots(self) -> range:

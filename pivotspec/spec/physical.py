@@ -191,11 +191,6 @@ def _on_face_issue(path: tuple, p_y: float, origin: str, w_F: float, edge: float
     return (path, f"a finger position on the far face{where}, in [{lo * 1e3:g}, {hi * 1e3:g}] mm", f"{p_y * 1e3:g} mm")
 
 
-def planned_finger_mu(spec: Spec) -> float:
-    """The finger friction a plan is made with: (1 - m_P) mu_P with an execution margin m_P."""
-    return spec.contacts.finger.mu * (1.0 - (spec.task.execution.finger_margin or 0.0))
-
-
 def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list, written: Written) -> None:
     """The initial state must admit a static equilibrium within the force limits (model.md 2.3).
 
@@ -204,7 +199,7 @@ def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list,
     limits; or the frictions, when no finger position on the far face would do; or p_y itself.
     """
     task, contacts = spec.task, spec.contacts
-    mu_A, mu_B, mu_P = contacts.wall.mu, contacts.floor.mu, planned_finger_mu(spec)
+    mu_A, mu_B, mu_P = contacts.wall.mu, contacts.floor.mu, mechanics.planned_finger_mu(contacts.finger.mu, task.execution.finger_margin)
     weight = abs(spec.mg)
     p_y = p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
 

@@ -21,6 +21,7 @@ from pivotspec.mechanics import (
     com_rows,
     equilibrium_residuals,
     finger_force,
+    finger_margin,
     fk,
     friction_b,
     friction_margins,
@@ -30,6 +31,7 @@ from pivotspec.mechanics import (
     mass_b,
     mass_margins,
     mass_rows,
+    planned_finger_mu,
     slacks,
     stationarity,
     static_force_interval,
@@ -434,3 +436,14 @@ def test_row_layout_matches_model_3_4():
     assert [(r.a, r.b) for r in f.minus] == [(-pos.A_x, -D(pos, MU_A)), (fx, b2), (1.0, MU_A), (-1.0, 0.0)]
     with pytest.raises(ValueError):
         margin_rows("weight", pos, fx, fy, MU_A, MU_B, mg)
+
+
+@pytest.mark.parametrize("m_P", [None, 0.0, 0.25, 0.6])
+def test_a_force_on_the_planned_cone_keeps_the_finger_margin(m_P):
+    """E1 and E6 of docs/execution.md: a finger force on the cone of the planned friction
+    (1 - m_P) mu_P has the relative margin m_P against the real mu_P (0 without a margin)."""
+    mu = planned_finger_mu(MU_P, m_P)
+    f_nP = np.array([0.5, 2.0, 7.0])
+    for sign in (1.0, -1.0):
+        assert np.allclose(finger_margin(f_nP, sign * mu * f_nP, MU_P), m_P or 0.0, rtol=0, atol=1e-15)
+    assert planned_finger_mu(MU_P, None) == MU_P  # no margin: the real friction, exactly
