@@ -9,6 +9,7 @@ Formulas evaluate on floats, numpy arrays and Pyomo expressions, except where a 
 "float/numpy" (closed forms) or "floats only" (equilibrium-set interval).
 """
 
+from .face import P_Y_ORIGINS, face_span, p_y_from_bottom, p_y_in_origin
 from .geometry import (
     ALIGNMENTS,
     COM_WEIGHTINGS,
@@ -74,6 +75,7 @@ G = -9.81  # signed gravitational acceleration (m/s^2), model.md 1.2
 __all__ = [
     "ALIGNMENTS",
     "COM_WEIGHTINGS",
+    "P_Y_ORIGINS",
     "UNCERTAINTY_KINDS",
     "D",
     "EquilibriumResiduals",
@@ -94,6 +96,7 @@ __all__ = [
     "equilibrium_residuals",
     "equilibrium_residuals_explicit",
     "equilibrium_residuals_pos",
+    "face_span",
     "finger_force",
     "finger_force_cs",
     "finger_height",
@@ -112,6 +115,8 @@ __all__ = [
     "mass_margins",
     "mass_rows",
     "newton_euler_residuals",
+    "p_y_from_bottom",
+    "p_y_in_origin",
     "peg_geometry",
     "peg_is_valid",
     "peg_offsets",

@@ -72,20 +72,6 @@ class Geometry:
         """Body-y of the finger contact P (m): y_F + p_y (model.md 1.4)."""
         return self.y_F + p_y
 
-    def p_y_at(self, origin: str = "bottom", fraction: float = 0.25) -> float:
-        """Finger coordinate p_y (m) at ``fraction`` of the face width measured from ``origin``.
-
-        origin "bottom" (default, model.md 6 #4): p_y = fraction * w_F; "top": (1 - fraction) w_F;
-        "centre": w_F/2 + fraction * w_F (fraction may be negative).
-        """
-        if origin == "bottom":
-            return fraction * self.w_F
-        if origin == "top":
-            return (1.0 - fraction) * self.w_F
-        if origin == "centre":
-            return 0.5 * self.w_F + fraction * self.w_F
-        raise ValueError(f"origin must be 'bottom', 'top' or 'centre', got {origin!r}")
-
 
 def finger_height(geom: Geometry, p_y: Any) -> Any:
     """Body-y of the finger contact P (m): y_F + p_y (model.md 1.4)."""

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from pivotspec import mechanics
 from pivotspec.model.uncertainty import uncertainty_sets
-from pivotspec.spec import Spec, object_geometry, p_y_from_bottom, with_defaults
+from pivotspec.spec import Spec, object_geometry, with_defaults
 
 
 @dataclass(frozen=True)
@@ -99,8 +99,8 @@ def problem_from_spec(spec: Spec) -> Problem:
         dt=task.dt,
         theta_start=task.start.theta,
         theta_goal=task.goal.theta,
-        p_y_start=p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F),
-        p_y_goal=None if task.goal.p_y is None else p_y_from_bottom(task.goal.p_y, task.p_y_origin, geom.w_F),
+        p_y_start=mechanics.p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F),
+        p_y_goal=None if task.goal.p_y is None else mechanics.p_y_from_bottom(task.goal.p_y, task.p_y_origin, geom.w_F),
         Q=tuple(task.cost.Q),
         R=tuple(task.cost.R),
         omega_max=task.limits.omega_max,

@@ -3,7 +3,7 @@
 from .errors import Position, SpecError, SpecIssue
 from .loader import build_spec, field_exists, load_spec, load_specs, parse_path, sweep_variants
 from .models import SPEC_VERSION, Spec
-from .physical import object_geometry, p_y_from_bottom, with_defaults
+from .physical import object_geometry, with_defaults
 from .schema import json_schema
 
 __all__ = [
@@ -18,7 +18,6 @@ __all__ = [
     "load_spec",
     "load_specs",
     "object_geometry",
-    "p_y_from_bottom",
     "parse_path",
     "sweep_variants",
     "with_defaults",

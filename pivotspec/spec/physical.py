@@ -24,14 +24,9 @@ def object_geometry(obj: Box | Peg) -> mechanics.Geometry:
     return mechanics.peg_geometry(rects, obj.align, obj.com_weighting)
 
 
-def p_y_from_bottom(p_y: float, origin: str, w_F: float) -> float:
-    """Finger position measured from the far face's bottom edge [m], from a spec value in `origin`."""
-    return {"bottom": p_y, "top": w_F - p_y, "centre": w_F / 2 + p_y}[origin]
-
-
 def _p_y_default(origin: str, w_F: float) -> float:
-    """The paper's x_s: the finger w_F/4 above the face's bottom edge, in the spec's origin."""
-    return {"bottom": w_F / 4, "top": 3 * w_F / 4, "centre": -w_F / 4}[origin]
+    """The paper's x_s: the finger w_F/4 above the face's bottom edge, in the spec's origin [m]."""
+    return mechanics.p_y_in_origin(w_F / 4, origin, w_F)
 
 
 def with_defaults(spec: Spec) -> Spec:
@@ -175,15 +170,12 @@ def _is_shipped_profile(name: str) -> bool:
         return False
 
 
-#: the far face's extent in each p_y origin, in units of its width w_F
-_FACE = {"bottom": (0.0, 1.0), "top": (0.0, 1.0), "centre": (-0.5, 0.5)}
-
 
 def _on_face_issue(path: tuple, p_y: float, origin: str, w_F: float, edge: float | None = None) -> Issue | None:
     """An issue if the finger position `p_y` (given in the spec's origin) is off the far face, or
     nearer to one of its edges than `edge` (task.execution.edge_distance)."""
     d = edge or 0.0
-    lo, hi = (f * w_F for f in _FACE[origin])
+    lo, hi = mechanics.face_span(origin, w_F)
     lo, hi = lo + d, hi - d
     if lo <= p_y <= hi:
         return None
@@ -201,7 +193,7 @@ def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list,
     task, contacts = spec.task, spec.contacts
     mu_A, mu_B, mu_P = contacts.wall.mu, contacts.floor.mu, mechanics.planned_finger_mu(contacts.finger.mu, task.execution.finger_margin)
     weight = abs(spec.mg)
-    p_y = p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
+    p_y = mechanics.p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
 
     def equilibrium(at: float, f_u: float, f_P_max: float) -> bool:
         return mechanics.static_force_interval(geom, task.start.theta, at, mu_A, mu_B, mu_P, -1.0, f_u, f_P_max) is not None

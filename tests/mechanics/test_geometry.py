@@ -9,11 +9,15 @@ import pytest
 
 from mech_data import MM, OBJECTS, random_geometry
 from pivotspec.mechanics import (
+    P_Y_ORIGINS,
     Geometry,
     body_to_world,
     box_geometry,
+    face_span,
     finger_height,
     fk,
+    p_y_from_bottom,
+    p_y_in_origin,
     peg_geometry,
     peg_is_valid,
     peg_offsets,
@@ -136,7 +140,16 @@ def test_geometry_rejects_face_outside_wall_width():
         Geometry(w_wall=0.01, L=0.05, y_F=0.002, w_F=0.009, c_x=0.02, c_y=0.005)
     with pytest.raises(ValueError):
         Geometry(w_wall=0.01, L=-0.05, y_F=0.0, w_F=0.01, c_x=0.02, c_y=0.005)
-    g = Geometry(w_wall=0.01, L=0.05, y_F=0.001, w_F=0.009, c_x=0.02, c_y=0.005)
-    assert g.p_y_at("bottom", 0.25) == pytest.approx(0.00225)
-    assert g.p_y_at("top", 0.25) == pytest.approx(0.00675)
-    assert g.p_y_at("centre", 0.0) == pytest.approx(0.0045)
+
+
+@pytest.mark.parametrize("origin", list(P_Y_ORIGINS))
+def test_p_y_origins_convert_both_ways_and_span_the_face(origin):
+    """model.md 6 #4: a spec's p_y from the face's bottom edge, top edge (measured down) or centre."""
+    w_F = 0.009
+    bottom_edge, top_edge = {"bottom": (0.0, w_F), "top": (w_F, 0.0), "centre": (-w_F / 2, w_F / 2)}[origin]
+    assert p_y_from_bottom(bottom_edge, origin, w_F) == pytest.approx(0.0, abs=1e-18)
+    assert p_y_from_bottom(top_edge, origin, w_F) == pytest.approx(w_F, abs=1e-18)
+    assert face_span(origin, w_F) == (min(bottom_edge, top_edge), max(bottom_edge, top_edge))
+    for p in np.linspace(0.0, w_F, 7):
+        assert p_y_from_bottom(p_y_in_origin(p, origin, w_F), origin, w_F) == pytest.approx(p, abs=1e-18)
+    assert p_y_from_bottom(0.00225, "bottom", w_F) == 0.00225  # the shipped specs' origin: exactly the spec's value

@@ -52,6 +52,22 @@ def test_units_and_dependent_defaults_are_si():
     assert (spec.robustness.margin_knots.first, spec.robustness.margin_knots.last) == (1, 60)
 
 
+@pytest.mark.parametrize(("origin", "start", "goal"), [("top", 0.015, 0.008), ("centre", -0.005, 0.002)])
+def test_a_p_y_origin_is_folded_away_in_the_problem(tmp_path, origin, start, goal):
+    """model.md 6 #4: the same finger positions written from the top edge (measured down) or the
+    centre give the Problem of the bottom origin (the 20 mm face: 5 mm and 12 mm from its bottom)."""
+    base = ROOT / "specs/gear1-bilevel-mass.yaml"
+    written = tmp_path / f"{origin}.yaml"
+    written.write_text(f"pivotspec: 1\nextends: {base}\ntask:\n  p_y_origin: {origin}\n  start: {{p_y: {start}}}\n  goal: {{p_y: {goal}}}\n")
+    prob = problem_from_spec(load_spec(written))
+    assert (prob.p_y_start, prob.p_y_goal) == pytest.approx((0.005, 0.012), abs=1e-15)
+    assert problem_from_spec(load_spec(base)).p_y_start == pytest.approx(prob.p_y_start, abs=1e-15)  # the default w_F/4
+    off = tmp_path / f"{origin}-off.yaml"
+    off.write_text(f"pivotspec: 1\nextends: {base}\ntask:\n  p_y_origin: {origin}\n  start: {{p_y: {0.021 if origin == 'top' else 0.011}}}\n")
+    with pytest.raises(SpecError, match="on the far face"):
+        load_spec(off)
+
+
 def test_a_spec_keeps_what_the_user_wrote_and_defaults_follow_edits():
     spec = load_spec(ROOT / "specs/gear1-bilevel-mass.yaml")
     assert spec.task.limits.f_u is None and spec.robustness.eps_max is None  # not written: not baked in
