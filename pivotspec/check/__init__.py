@@ -20,7 +20,7 @@ from pivotspec.model import (
 )
 
 from .certificate import certify_plan, write_certificate
-from .lp import SOLVER_OPTIONS, SOLVERS, LPSolution, solve_lp
+from .lp import SOLVER_OPTIONS, SOLVERS, solve_lp
 from .tolerances import MARGIN_TOLERANCE, residual_tolerances
 
 __all__ = [
@@ -33,7 +33,6 @@ __all__ = [
     "Certificate",
     "Check",
     "LPRecord",
-    "LPSolution",
     "LPSolve",
     "PlanInputError",
     "certify_plan",

@@ -18,12 +18,12 @@ import sys
 import threading
 import warnings
 from collections.abc import Sequence
-from dataclasses import dataclass
 from importlib import metadata
 
 import numpy as np
 
 from pivotspec import mechanics
+from pivotspec.model import LPSolve
 from pivotspec.versions import package_versions
 
 
@@ -74,24 +74,13 @@ OPTIMAL = "optimal"
 VERSIONED = ("cvxpy", "osqp", "clarabel", "highspy", "numpy")
 
 
-@dataclass(frozen=True)
-class LPSolution:
-    """Outcome of one LP: status, optimum (None unless optimal; unit of y), solver iterations and,
-    for OSQP, whether polishing succeeded (None for other solvers)."""
-
-    status: str
-    value: float | None
-    iterations: int | None = None
-    polished: bool | None = None
-
-
-def closed_form(value: float) -> LPSolution:
+def closed_form(value: float) -> LPSolve:
     """A closed-form optimum as an LP outcome: nan means infeasible, inf unbounded (mechanics' convention)."""
     if np.isnan(value):
-        return LPSolution("infeasible", None)
+        return LPSolve(status="infeasible", value=None)
     if np.isinf(value):
-        return LPSolution("unbounded", None)
-    return LPSolution(OPTIMAL, float(value))
+        return LPSolve(status="unbounded", value=None)
+    return LPSolve(status=OPTIMAL, value=float(value))
 
 
 # an inaccurate solution is reported by its status instead; one filter set at import, since
@@ -146,7 +135,7 @@ def _iterations(stats) -> int | None:
     return None if stats is None or stats.num_iters is None else int(stats.num_iters)
 
 
-def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolution:
+def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolve:
     """Solve ``max y s.t. a_j y <= b_j`` (float rows) with the solver ``solver`` (a key of SOLVER_OPTIONS).
 
     Thread-safe: each thread solves its own CVXPY problems."""
@@ -154,13 +143,13 @@ def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolution:
     a.value = np.array([float(r.a) for r in rows])
     b.value = np.array([float(r.b) for r in rows])
     if not _run(problem, solver):
-        return LPSolution("solver_error", None)
+        return LPSolve(status="solver_error", value=None)
     stats = problem.solver_stats
     value = float(y.value) if problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) and y.value is not None else None
-    return LPSolution(str(problem.status), value, _iterations(stats), _polished(solver, stats))
+    return LPSolve(status=str(problem.status), value=value, iterations=_iterations(stats), polished=_polished(solver, stats))
 
 
-def solve_lps(lps: Sequence[Sequence[mechanics.Row]], solver: str) -> list[LPSolution]:
+def solve_lps(lps: Sequence[Sequence[mechanics.Row]], solver: str) -> list[LPSolve]:
     """Solve LPs ``max y s.t. a_j y <= b_j`` of one row count m: one outcome per LP, as `solve_lp` gives.
 
     The LPs are separable, so the well-posed ones are solved as ONE stacked problem (model.md 3.3:
@@ -180,7 +169,7 @@ def solve_lps(lps: Sequence[Sequence[mechanics.Row]], solver: str) -> list[LPSol
     return [stacked.get(k) or solve_lp(rows, solver) for k, rows in enumerate(lps)]
 
 
-def _solve_stacked(a: np.ndarray, b: np.ndarray, solver: str) -> list[LPSolution | None]:
+def _solve_stacked(a: np.ndarray, b: np.ndarray, solver: str) -> list[LPSolve | None]:
     """Block k's outcome of the stacked problem with rows a[j, k] y_k <= b[j, k] (unit of y); all
     None unless the stack is ``optimal`` (each LP then has to be solved alone for its own status)."""
     m, n = a.shape
@@ -201,7 +190,7 @@ def _solve_stacked(a: np.ndarray, b: np.ndarray, solver: str) -> list[LPSolution
         return [None] * n
     stats = problem.solver_stats
     iters, polished = _iterations(stats), _polished(solver, stats)
-    return [LPSolution(OPTIMAL, float(v), iters, polished) for v in y.value]
+    return [LPSolve(status=OPTIMAL, value=float(v), iterations=iters, polished=polished) for v in y.value]
 
 
 def _polished(solver: str, stats) -> bool | None:

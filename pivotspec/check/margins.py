@@ -27,10 +27,6 @@ PLAN_NULL = "null"  # status of a margin stored as null: no finite margin (infea
 Pair = tuple[int, str, LPSolve, LPSolve]  # (knot, sign, reference, candidate)
 
 
-def _solve(sol: lp.LPSolution) -> LPSolve:
-    return LPSolve(status=sol.status, value=sol.value, iterations=sol.iterations, polished=sol.polished)
-
-
 def knot_lps(plan: Plan, prob: Problem, u: UncertaintySet) -> list[mechanics.MarginLP]:
     """The "+" and "-" LPs of kind ``u`` at each knot of K (float rows, model.md 3.3)."""
     state = plan.knots.margin_state(prob)
@@ -69,12 +65,12 @@ def _solved(lps: Sequence[mechanics.MarginLP], sign: str, closed: np.ndarray, so
     by_solver = {s.lower(): lp.solve_lps(rows, s) for s in solvers}
     out = []
     for i, rows_k in enumerate(rows):
-        exact = _solve(lp.closed_form(closed[i]))
+        exact = lp.closed_form(closed[i])
         binding = mechanics.binding_row(rows_k)
         out.append({
             "closed_form": exact,
             "binding": rows_k[binding].name if exact.status == lp.OPTIMAL and binding >= 0 else None,
-            "solvers": {s: _solve(sols[i]) for s, sols in by_solver.items()},
+            "solvers": {s: sols[i] for s, sols in by_solver.items()},
         })  # fmt: skip
     return out
 

@@ -10,8 +10,9 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-from pivotspec.check import Certificate
+from pivotspec.check import Certificate, write_certificate
 from pivotspec.cli.check import check_command
+from pivotspec.model import read_model
 from pivotspec.outputfiles import write_text_atomic
 
 app = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
@@ -55,6 +56,16 @@ def test_certified_plan_exits_0_and_writes_the_certificate(run_dir):
     cert = Certificate.model_validate_json((run_dir / "certificate.json").read_text())
     assert cert.verdict == "certified"
     assert not list(run_dir.glob(".*.tmp"))  # the atomic write left no temporary file
+
+
+def test_a_certificate_read_and_written_again_is_byte_identical(run_dir, tmp_path):
+    """certificate.json holds the check's LP records as they are (`model.LPSolve`): read back and
+    written again, not one byte moves."""
+    assert run(str(run_dir)).exit_code == 0
+    written = run_dir / "certificate.json"
+    again = write_certificate(read_model(written, Certificate), tmp_path / "again.json")
+    assert again.read_bytes() == written.read_bytes()
+    assert any(r.solvers for r in Certificate.model_validate_json(written.read_text()).lp)
 
 
 def test_plan_file_argument_and_no_write(run_dir):

@@ -12,6 +12,7 @@ import pytest
 from pivotspec import mechanics
 from pivotspec.check import SOLVERS, solve_lp
 from pivotspec.check.lp import closed_form, solve_lps
+from pivotspec.model import LPSolve
 
 Row = mechanics.Row
 
@@ -22,6 +23,9 @@ def test_bounded_lp_optimum(solver):
     rows = [Row(2.0, 3.0, "A"), Row(-1.0, 0.5, "B"), Row(1.0, 10.0, "cap"), Row(-1.0, 0.0, "nonneg")]
     sol = solve_lp(rows, solver)
     assert sol.status == "optimal" and abs(sol.value - 1.5) <= 1e-9
+    # one LP record: the re-solve's outcome is the certificate's own, stored as it is
+    assert type(sol) is LPSolve and type(solve_lps([rows], solver)[0]) is LPSolve and type(closed_form(1.5)) is LPSolve
+    assert LPSolve.model_validate_json(sol.model_dump_json()) == sol
 
 
 @pytest.mark.parametrize("solver", SOLVERS)
