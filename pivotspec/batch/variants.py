@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from pivotspec.outputfiles import folder_problem
-from pivotspec.paths import PROFILE_DIR
+from pivotspec.paths import shipped_profile, unknown_profile
 from pivotspec.rundir import run_key
 from pivotspec.spec import Spec, SpecError, build_spec, parse_path, sweep_variants
 from pivotspec.spec.extends import resolve_extends
@@ -92,10 +92,9 @@ def _file_variants(path: Path) -> list[tuple[Spec, dict[str, object]]]:
 
 def _profile_problem(source: Path, name: str) -> str | None:
     """A spec's `solver` that names no profile in solvers/ (read by the workers, checked here first)."""
-    if (PROFILE_DIR / f"{name}.yaml").is_file():
+    if shipped_profile(name) is not None:
         return None
-    known = ", ".join(sorted(p.stem for p in PROFILE_DIR.glob("*.yaml")))
-    return f"{source}: solver: no solver profile {name!r} in {PROFILE_DIR} (known: {known})"
+    return f"{source}: solver: {unknown_profile(name)}"
 
 
 def load_variants(paths: list[Path]) -> tuple[list[Variant], list[str]]:

@@ -16,7 +16,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from pivotspec.paths import PROFILE_DIR
+from pivotspec.paths import shipped_profile, unknown_profile
 
 #: Profiles shipped with the repository (``<repo>/solvers``), found relative to the package.
 
@@ -288,14 +288,12 @@ def _profile_path(profile: str | Path) -> Path:
     try:
         if path.suffix in (".yaml", ".yml") or path.exists():
             return path  # read_yaml reports a path it cannot read
-        candidate = PROFILE_DIR / f"{profile}.yaml"
-        found = candidate.exists()
-    except (OSError, ValueError):  # a name no file system takes (too long, a NUL byte): no such profile
-        found = False
-    if not found:
-        known = sorted(p.stem for p in PROFILE_DIR.glob("*.yaml"))
-        raise FileNotFoundError(f"no solver profile {profile!r} in {PROFILE_DIR} (known: {known})")
-    return candidate
+    except (OSError, ValueError):  # a name no file system takes (too long, a NUL byte): no such path
+        pass
+    shipped = shipped_profile(str(profile))
+    if shipped is None:
+        raise FileNotFoundError(unknown_profile(str(profile)))
+    return shipped
 
 
 def _read_yaml(path: Path) -> dict[str, Any]:

@@ -11,7 +11,7 @@ import sys
 from collections.abc import Callable
 
 from pivotspec import mechanics
-from pivotspec.paths import PROFILE_DIR
+from pivotspec.paths import known_profiles, shipped_profile
 
 from .models import Box, Peg, Spec
 
@@ -153,21 +153,12 @@ def _state_issues(spec: Spec, written: Written) -> list[Issue]:
         issues.append(
             (("task", "limits", "omega_max"), f"omega_max * dt * N >= {task.goal.theta - task.start.theta:.4g} rad so that the goal is reachable", f"{reach:.4g} rad")
         )
-    if not _is_shipped_profile(spec.solver):
-        known = ", ".join(sorted(p.stem for p in PROFILE_DIR.glob("*.yaml")))
-        issues.append((("solver",), f"the name of a solver profile in solvers/ ({known})", spec.solver))
+    if shipped_profile(spec.solver) is None:
+        issues.append((("solver",), f"the name of a solver profile in solvers/ ({known_profiles()})", spec.solver))
     knots = rob.margin_knots
     if not knots.first <= knots.last <= task.horizon:
         issues.append((("robustness", "margin_knots"), f"0 <= first <= last <= N = {task.horizon}", f"first={knots.first}, last={knots.last}"))
     return issues
-
-
-def _is_shipped_profile(name: str) -> bool:
-    """Whether solvers/ holds the profile `name`; a name too long for a file name names none."""
-    try:
-        return (PROFILE_DIR / f"{name}.yaml").is_file()
-    except OSError:  # is_file() answers False for a missing file, but raises for a name too long
-        return False
 
 
 

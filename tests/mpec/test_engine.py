@@ -1,5 +1,7 @@
 """The MPEC engine's own guarantees: signs, presolve mapping, certification, refusal, profiles."""
 
+from pathlib import Path
+
 import numpy as np
 import pydantic
 import pyomo.environ as pe
@@ -14,6 +16,7 @@ from pivotspec.solve.nl_backend import compile_nl, write_nl
 from pivotspec.solve.reformulation import MPECReformulation
 from pivotspec.solve.translator import compile_translator
 
+ROOT = Path(__file__).resolve().parents[2]
 # max 3x + 2y  s.t.  x + y <= 4,  x + 3y <= 7,  x <= 3,  x, y >= 0   (optimum x = 3, y = 1)
 C, A, B = np.array([3.0, 2.0]), np.array([[1.0, 1.0], [1.0, 3.0], [1.0, 0.0]]), np.array([4.0, 7.0, 3.0])
 
@@ -177,6 +180,28 @@ def test_profiles_load_and_validate(tmp_path):
         load_profile(bad)
     with pytest.raises(FileNotFoundError):
         load_profile("no-such-profile")
+
+
+@pytest.mark.parametrize("name", ["pivoting", "mpc", "no-such-profile", "x" * 300])
+def test_the_spec_the_batch_and_the_solver_look_a_profile_name_up_alike(name):
+    """One look-up (`paths.shipped_profile`): a name the spec accepts is one the batch accepts and
+    the solver loads, and a name refused is refused by all three, naming the shipped profiles."""
+    from pivotspec.batch.variants import _profile_problem
+    from pivotspec.paths import known_profiles, shipped_profile
+    from pivotspec.spec import load_spec
+    from pivotspec.spec.physical import resolve
+
+    shipped = shipped_profile(name) is not None
+    assert shipped == (name in known_profiles().split(", "))
+    _, issues = resolve(load_spec(ROOT / "specs" / "peg1-benchmark.yaml").model_copy(update={"solver": name}))
+    assert any(path == ("solver",) for path, _, _ in issues) == (not shipped)
+    batch = _profile_problem(Path("s.yaml"), name)
+    if shipped:
+        assert batch is None and load_profile(name).name == name
+        return
+    assert known_profiles() in batch
+    with pytest.raises(FileNotFoundError, match=f"known: {known_profiles()}"):
+        load_profile(name)
 
 
 def test_stage_iteration_limit_caps_the_stages_before_eps_end():
