@@ -127,11 +127,10 @@ def replay_command(
     mpc_latency: Annotated[str | None, typer.Option("--mpc-latency", help="measured (a re-plan takes effect after its solve time) or 0 (the simulation waits) (default: measured)", show_default=False)] = None,
 ) -> None:
     """Replay a plan in PyBullet on a part whose true parameters may differ from the planned ones."""
-    from pivotspec.model import problem_from_spec
     from pivotspec.outputfiles import not_replaceable
     from pivotspec.replay import FINGERS, Perturbation, ReplayInputError, load_replay_profile, load_run, replay_run
     from pivotspec.replay.trials import record_path
-    from pivotspec.spec import Spec, SpecError
+    from pivotspec.spec import SpecError
 
     if finger not in FINGERS:
         _fail(f"--finger: expected one of {', '.join(FINGERS)}, got {finger!r}")
@@ -142,7 +141,7 @@ def replay_command(
                             force_noise=parse_quantity(force_noise, "force", "--force-noise"))
         mpc = _control(control, mpc_period, mpc_latency)
         run = load_run(run_dir)
-        prob = problem_from_spec(Spec.model_validate(run.plan.spec))
+        prob = run.problem
         if mpc is not None:
             mpc.check(prob)
     except SpecError as exc:  # the replay profile, with the line and field of each problem

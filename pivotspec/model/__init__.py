@@ -2,12 +2,12 @@
 
 `Problem` (a spec as plain SI numbers, the one place derived defaults are computed), the `Plan`
 and `Certificate` file formats, reading a plan.json with clear input errors (`load_plan`,
-`plan_problem`), and the registry of uncertainty sets. It imports only `mechanics`,
+`plan_task`, `plan_problem`), and the registry of uncertainty sets. It imports only `mechanics`,
 `spec`, pydantic and numpy, so check, replay, report and batch read plans without the compiler.
 """
 
 from .certificate import CERTIFICATE_FILE, CERTIFICATE_FORMAT, Certificate, Check, LPRecord, LPSolve, Verdict
-from .inputs import MAX_PLAN_BYTES, PlanInputError, load_plan, plan_problem, read_model, read_plan
+from .inputs import MAX_PLAN_BYTES, PlanInputError, load_plan, plan_problem, plan_task, read_model, read_plan
 from .plan import (
     KNOT_FIELDS,
     MARGIN_FIELDS,
@@ -57,6 +57,7 @@ __all__ = [
     "load_plan",
     "margin_state",
     "plan_problem",
+    "plan_task",
     "problem_from_spec",
     "read_model",
     "read_plan",

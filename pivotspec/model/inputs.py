@@ -146,11 +146,13 @@ def _mpec_problems(plan: Plan, prob: Problem) -> list[str]:
     return problems
 
 
-def plan_problem(plan: Plan, where: str = "plan") -> Problem:
-    """The Problem rebuilt from ``plan.spec``, after checking the plan's arrays fit it.
+def plan_task(plan: Plan, where: str = "plan") -> tuple[Spec, Problem]:
+    """The task a plan claims to solve: its resolved spec and the Problem rebuilt from it, after
+    checking the plan's arrays fit it (PlanInputError listing every defect, named by `where`).
 
-    The spec goes through the loader's physical validation and default filling (a no-op on the
-    resolved spec a solver writes; it lets a hand-written plan leave defaults out).
+    The one reader of a plan's task for every stage (the check, the report, the replay and the MPC's
+    Planner). The spec goes through the loader's physical validation and default filling (a no-op
+    on the resolved spec a solver writes; it lets a hand-written plan leave defaults out).
     """
     try:
         spec, issues = resolve(Spec.model_validate(plan.spec))
@@ -162,4 +164,9 @@ def plan_problem(plan: Plan, where: str = "plan") -> Problem:
     problems = _length_problems(plan, prob) + _finite_problems(plan) + _mpec_problems(plan, prob)
     if problems:
         raise PlanInputError(where, problems)
-    return prob
+    return spec, prob
+
+
+def plan_problem(plan: Plan, where: str = "plan") -> Problem:
+    """The Problem of `plan_task`: what the check and the report evaluate a plan against."""
+    return plan_task(plan, where)[1]

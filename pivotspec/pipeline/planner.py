@@ -34,7 +34,7 @@ from pivotspec.compile import CompiledMPEC
 from pivotspec.compile.data import DataView, data_values, numbers, structure
 from pivotspec.compile.initial import set_trajectory, trajectory_from_plan
 from pivotspec.compile.model import start_lower_levels
-from pivotspec.model import Plan, Problem, problem_from_spec, uncertainty_set
+from pivotspec.model import Plan, Problem, plan_task, problem_from_spec, uncertainty_set
 from pivotspec.model import constraints as eq13
 from pivotspec.solve import SolverProfile, load_profile
 from pivotspec.solve.mpec import MPECResult, PreparedMPEC
@@ -168,7 +168,7 @@ class Planner:
     @classmethod
     def from_plan(cls, plan: Plan, profile: str | SolverProfile | None = None, *, selection: bool = True) -> Planner:
         """The Planner of a plan's own spec (and, by default, its own solver profile)."""
-        spec = Spec.model_validate(plan.spec)
+        spec, _ = plan_task(plan)
         return cls(spec, profile or plan.solver.get("profile") or spec.solver, selection=selection)
 
     @classmethod
@@ -178,7 +178,7 @@ class Planner:
         stage. Aligned has the kkt form's optimal worst case (docs/reformulations.md) and no
         lower-level complementarity to re-converge from a warm start: on gear1-bilevel-mass its warm
         re-plans took 31 IPOPT iterations (median) where kkt took 88 and failed 24 of 58."""
-        spec = Spec.model_validate(plan.spec)
+        spec, _ = plan_task(plan)
         if spec.robustness.uncertainty != "none":
             spec = spec.model_copy(update={"robustness": spec.robustness.model_copy(update={"reformulation": "aligned"})})
         return cls(spec, "mpc", selection=False)

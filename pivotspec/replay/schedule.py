@@ -16,8 +16,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pivotspec import mechanics
-from pivotspec.model import Plan, Problem, problem_from_spec
-from pivotspec.spec import Spec
+from pivotspec.model import Plan, Problem
 
 COLUMNS = ("p_y", "f_nP", "f_tP", "f_nA", "f_nB")
 
@@ -41,9 +40,9 @@ class PlanPoint:
 class PlanSchedule:
     """Interpolates a plan's knots `first`..N (default: all) at a measured angle."""
 
-    def __init__(self, plan: Plan, prob: Problem | None = None, first: int = 0):
+    def __init__(self, plan: Plan, prob: Problem, first: int = 0):
         self.plan = plan
-        self.prob = prob or problem_from_spec(Spec.model_validate(plan.spec))
+        self.prob = prob
         k = plan.knots
         self.first = first
         self.theta = np.maximum.accumulate(np.asarray(k.theta[first:], dtype=float))

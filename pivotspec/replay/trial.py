@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from pivotspec import interrupt
-from pivotspec.model import Plan, problem_from_spec
+from pivotspec.model import Plan, plan_task
 from pivotspec.spec import Spec
 
 from .control import FingerController, tip_target, to_world3
@@ -111,8 +111,7 @@ def run_trial(ts: TrialSpec) -> dict:
     """Simulate one trial and return its trials.json record."""
     wall0 = time.perf_counter()
     plan = Plan.model_validate_json(ts.plan_json)
-    spec = Spec.model_validate(plan.spec)
-    prob = problem_from_spec(spec)
+    spec, prob = plan_task(plan)
     sched = PlanSchedule(plan, prob)
     rng = np.random.default_rng(np.random.SeedSequence(ts.seed))
     true = true_params(spec, ts.perturbation, rng)

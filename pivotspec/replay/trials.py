@@ -17,7 +17,16 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from pivotspec.inputfiles import InputFileError, read_json_bounded
-from pivotspec.model import CERTIFICATE_FILE, MAX_PLAN_BYTES, PLAN_FILE, Plan, PlanInputError, read_plan
+from pivotspec.model import (
+    CERTIFICATE_FILE,
+    MAX_PLAN_BYTES,
+    PLAN_FILE,
+    Plan,
+    PlanInputError,
+    Problem,
+    plan_problem,
+    read_plan,
+)
 from pivotspec.outputfiles import write_text_atomic
 
 from .mpc import MpcSettings, control_config, replan_summary
@@ -37,11 +46,13 @@ class ReplayInputError(ValueError):
 
 @dataclass(frozen=True)
 class RunPlan:
-    """A run directory's plan (JSON text, parsed) and its certificate verdict (None: no certificate)."""
+    """A run directory's plan (JSON text, parsed), the Problem it solves (`model.plan_problem`) and
+    its certificate verdict (None: no certificate)."""
 
     path: Path
     plan_json: str
     plan: Plan
+    problem: Problem
     verdict: str | None
 
 
@@ -50,14 +61,15 @@ def load_run(run_dir: Path) -> RunPlan:
     plan_file = run_dir / PLAN_FILE
     if not run_dir.is_dir():
         raise ReplayInputError(f"{run_dir}: not a run directory (expected a folder holding plan.json)")
-    try:  # bounded and typed, as `pivotspec check` reads it: a FIFO or /dev/zero is an error, not a hang
+    try:  # bounded, typed and fitted to its spec as `pivotspec check` reads it: a FIFO is an error, not a hang
         plan = read_plan(plan_file)
+        prob = plan_problem(plan, str(plan_file))
     except PlanInputError as exc:
         more = f" (and {len(exc.problems) - 1} more)" if len(exc.problems) > 1 else ""
         raise ReplayInputError(f"{plan_file}: not a pivotspec plan: {exc.problems[0]}{more}") from None
     if plan.status != "optimal":
         raise ReplayInputError(f"{plan_file}: the solve did not succeed (status {plan.status!r}); nothing to replay")
-    return RunPlan(run_dir, plan.model_dump_json(), plan, _verdict(run_dir / CERTIFICATE_FILE, plan))
+    return RunPlan(run_dir, plan.model_dump_json(), plan, prob, _verdict(run_dir / CERTIFICATE_FILE, plan))
 
 
 def _verdict(cert: Path, plan: Plan) -> str | None:

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from pivotspec.api import solve_spec
+from pivotspec.model import PlanInputError
 from pivotspec.pipeline import Planner, PlanState
 from pivotspec.spec import load_spec
 
@@ -135,6 +136,18 @@ def test_a_structure_change_is_refused(planner):
     longer = spec.model_copy(update={"task": spec.task.model_copy(update={"horizon": spec.task.horizon + 2})})
     with pytest.raises(ValueError, match="beyond its data"):
         planner.solve(spec=longer)
+
+
+def test_a_planner_of_a_plan_reads_it_as_every_stage_does(planner):
+    """`Planner.from_plan` and `for_mpc` read the plan through `model.plan_task`: its own problem,
+    and a plan whose arrays do not fit its spec is the reader's clear error, not a compile."""
+    plan = planner.solve(spec=load_spec(SPEC)).plan
+    assert Planner.from_plan(plan).problem == planner.problem
+    short = plan.model_copy(deep=True)
+    short.knots.theta.pop()
+    for make in (Planner.from_plan, Planner.for_mpc):
+        with pytest.raises(PlanInputError, match="knots.theta has"):
+            make(short)
 
 
 def test_a_time_limit_too_short_is_reported_not_planned(planner):

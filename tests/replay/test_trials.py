@@ -102,6 +102,30 @@ def test_bad_input_exits_2_with_a_message(gear1_copy, tmp_path):
     assert res.exit_code == 2 and "not a pivotspec plan" in res.output
 
 
+TAMPERED = {  # a hand edit of plan.json that types check but its spec does not fit -> the reader's words
+    "a knot short": (lambda d: d["knots"]["theta"].pop(), "knots.theta has 60 entries"),
+    "another kind": (lambda d: d["mpec"].update(uncertainty="com"), "mpec.uncertainty is 'com'"),
+    "a bad spec": (lambda d: d["spec"]["contacts"]["finger"].update(mu=-1.0), "spec.contacts.finger.mu"),
+}
+
+
+@pytest.mark.parametrize("tamper", list(TAMPERED))
+def test_a_tampered_plan_gets_the_readers_error_in_replay_and_report(gear1_copy, tamper):
+    """replay (forced past the stale certificate) and report read a plan through `model.plan_problem`:
+    exit 2 with its message, before anything is simulated or drawn (no traceback)."""
+    edit, message = TAMPERED[tamper]
+    path = gear1_copy / "plan.json"
+    doc = json.loads(path.read_text())
+    edit(doc)
+    path.write_text(json.dumps(doc))
+    for command in (("replay", str(gear1_copy), "--force", "--trials", "1", "--frames", "0"), ("report", str(gear1_copy))):
+        res = _cli(*command)
+        output = " ".join(res.output.split())  # the console wraps long lines
+        assert res.exit_code == 2 and message in output, (command, res.output)
+        assert res.exception is None or isinstance(res.exception, SystemExit), res.exception
+    assert not (gear1_copy / "trials.json").exists()
+
+
 def test_a_bad_replay_profile_names_its_lines(gear1_copy, tmp_path):
     """A replay profile is read as a spec is: every problem with its file, line and field (it was
     the first pydantic error, without a line; a FIFO hung it, /dev/zero was a MemoryError)."""
