@@ -11,7 +11,7 @@ import sys
 from collections.abc import Callable
 
 from pivotspec import mechanics
-from pivotspec.paths import PROFILE_DIR
+from pivotspec.paths import known_profiles, shipped_profile
 
 from .models import Spec
 from .shapes import Shape
@@ -22,14 +22,9 @@ def object_geometry(obj: Shape) -> mechanics.Geometry:
     return obj.geometry()
 
 
-def p_y_from_bottom(p_y: float, origin: str, w_F: float) -> float:
-    """Finger position measured from the far face's bottom edge [m], from a spec value in `origin`."""
-    return {"bottom": p_y, "top": w_F - p_y, "centre": w_F / 2 + p_y}[origin]
-
-
 def _p_y_default(origin: str, w_F: float) -> float:
-    """The paper's x_s: the finger w_F/4 above the face's bottom edge, in the spec's origin."""
-    return {"bottom": w_F / 4, "top": 3 * w_F / 4, "centre": -w_F / 4}[origin]
+    """The paper's x_s: the finger w_F/4 above the face's bottom edge, in the spec's origin [m]."""
+    return mechanics.p_y_in_origin(w_F / 4, origin, w_F)
 
 
 def with_defaults(spec: Spec) -> Spec:
@@ -152,42 +147,25 @@ def _state_issues(spec: Spec, written: Written) -> list[Issue]:
         issues.append(
             (("task", "limits", "omega_max"), f"omega_max * dt * N >= {task.goal.theta - task.start.theta:.4g} rad so that the goal is reachable", f"{reach:.4g} rad")
         )
-    if not _is_shipped_profile(spec.solver):
-        known = ", ".join(sorted(p.stem for p in PROFILE_DIR.glob("*.yaml")))
-        issues.append((("solver",), f"the name of a solver profile in solvers/ ({known})", spec.solver))
+    if shipped_profile(spec.solver) is None:
+        issues.append((("solver",), f"the name of a solver profile in solvers/ ({known_profiles()})", spec.solver))
     knots = rob.margin_knots
     if not knots.first <= knots.last <= task.horizon:
         issues.append((("robustness", "margin_knots"), f"0 <= first <= last <= N = {task.horizon}", f"first={knots.first}, last={knots.last}"))
     return issues
 
 
-def _is_shipped_profile(name: str) -> bool:
-    """Whether solvers/ holds the profile `name`; a name too long for a file name names none."""
-    try:
-        return (PROFILE_DIR / f"{name}.yaml").is_file()
-    except OSError:  # is_file() answers False for a missing file, but raises for a name too long
-        return False
-
-
-#: the far face's extent in each p_y origin, in units of its width w_F
-_FACE = {"bottom": (0.0, 1.0), "top": (0.0, 1.0), "centre": (-0.5, 0.5)}
-
 
 def _on_face_issue(path: tuple, p_y: float, origin: str, w_F: float, edge: float | None = None) -> Issue | None:
     """An issue if the finger position `p_y` (given in the spec's origin) is off the far face, or
     nearer to one of its edges than `edge` (task.execution.edge_distance)."""
     d = edge or 0.0
-    lo, hi = (f * w_F for f in _FACE[origin])
+    lo, hi = mechanics.face_span(origin, w_F)
     lo, hi = lo + d, hi - d
     if lo <= p_y <= hi:
         return None
     where = f" at least {d * 1e3:g} mm from its edges (task.execution.edge_distance)" if d else ""
     return (path, f"a finger position on the far face{where}, in [{lo * 1e3:g}, {hi * 1e3:g}] mm", f"{p_y * 1e3:g} mm")
-
-
-def planned_finger_mu(spec: Spec) -> float:
-    """The finger friction a plan is made with: (1 - m_P) mu_P with an execution margin m_P."""
-    return spec.contacts.finger.mu * (1.0 - (spec.task.execution.finger_margin or 0.0))
 
 
 def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list, written: Written) -> None:
@@ -198,9 +176,9 @@ def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list,
     limits; or the frictions, when no finger position on the far face would do; or p_y itself.
     """
     task, contacts = spec.task, spec.contacts
-    mu_A, mu_B, mu_P = contacts.wall.mu, contacts.floor.mu, planned_finger_mu(spec)
+    mu_A, mu_B, mu_P = contacts.wall.mu, contacts.floor.mu, mechanics.planned_finger_mu(contacts.finger.mu, task.execution.finger_margin)
     weight = abs(spec.mg)
-    p_y = p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
+    p_y = mechanics.p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
 
     def equilibrium(at: float, f_u: float, f_P_max: float) -> bool:
         return mechanics.static_force_interval(geom, task.start.theta, at, mu_A, mu_B, mu_P, -1.0, f_u, f_P_max) is not None
