@@ -112,7 +112,9 @@ def summary_table(rows: list[dict], title: str) -> Table:
     headers = ["name", "pairing", "status", "verdict", *(c.header for c in margins), CAPPED, "solve [s]", "it", "planner", "reused"]
     table = Table(title=title, title_justify="left")
     for col in headers:
-        table.add_column(escape(col), overflow="fold", justify="left" if col in ("name", "pairing", "status", "verdict") else "right")  # "[mm]" is no markup
+        name = col == "name"  # a row is looked up by its name: never wrapped or folded, at any width (the others give way)
+        table.add_column(escape(col), no_wrap=name, overflow="ignore" if name else "fold",
+                         justify="left" if col in ("name", "pairing", "status", "verdict") else "right")  # "[mm]" is no markup
     for row in rows:
         style = None if row.get("verdict") == "certified" else "red"
         table.add_row(*(escape(_cell(row.get(c))) for c in shown), style=style)
