@@ -136,11 +136,13 @@ def compile_solve_command(
             err.print(f"[bold red]FAILED[/] {escape(line)}")
         for line in cert.warnings:
             err.print(f"[yellow]warning[/] {escape(line)}")
+    path = result.path
+    assert path is not None  # run() writes the run directory unless told not to
     if figures:
-        draw_margin_figure(result.path)
-    out.print(f"run directory: {escape(str(result.path))}")
-    if result.path.name.endswith(UNCERTIFIED):
-        kept = result.path.with_name(result.path.name.removesuffix(UNCERTIFIED))
+        draw_margin_figure(path)
+    out.print(f"run directory: {escape(str(path))}")
+    if path.name.endswith(UNCERTIFIED):
+        kept = path.with_name(path.name.removesuffix(UNCERTIFIED))
         err.print(f"[yellow]kept[/] the certified run {escape(str(kept))}: this run ({result.status}) is not certified and was written beside it")
     if result.status != "optimal":
         raise typer.Exit(EXIT_FAILED)

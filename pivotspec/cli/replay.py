@@ -127,28 +127,19 @@ def replay_command(
     mpc_latency: Annotated[str | None, typer.Option("--mpc-latency", help="measured (a re-plan takes effect after its solve time) or 0 (the simulation waits) (default: measured)", show_default=False)] = None,
 ) -> None:
     """Replay a plan in PyBullet on a part whose true parameters may differ from the planned ones."""
-    from pivotspec.model import problem_from_spec
+    from pivotspec.api import replay
     from pivotspec.outputfiles import not_replaceable
-    from pivotspec.replay import FINGERS, Perturbation, ReplayInputError, load_replay_profile, load_run, replay_run
+    from pivotspec.replay import FINGERS, ReplayInputError
     from pivotspec.replay.trials import record_path
-    from pivotspec.spec import Spec, SpecError
+    from pivotspec.spec import SpecError
 
     if finger not in FINGERS:
         _fail(f"--finger: expected one of {', '.join(FINGERS)}, got {finger!r}")
     try:
-        prof = load_replay_profile(profile)
         mass = None if true_mass is None else parse_quantity(true_mass, "mass", "--true-mass")
-        pert = Perturbation(mass=mass, com=parse_com(true_com), mu=parse_mu(true_mu), mu_noise=mu_noise,
-                            force_noise=parse_quantity(force_noise, "force", "--force-noise"))
+        com, mu, noise = parse_com(true_com), parse_mu(true_mu), parse_quantity(force_noise, "force", "--force-noise")
         mpc = _control(control, mpc_period, mpc_latency)
-        run = load_run(run_dir)
-        prob = problem_from_spec(Spec.model_validate(run.plan.spec))
-        if mpc is not None:
-            mpc.check(prob)
-    except SpecError as exc:  # the replay profile, with the line and field of each problem
-        print_spec_error(exc)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    except (ValueError, ReplayInputError) as exc:
+    except ValueError as exc:
         _fail(str(exc))
     if record is not None:  # before any trial: a recording that cannot be written is not found out at the end
         for seed_i in range(seed, seed + trials):
@@ -156,12 +147,16 @@ def replay_command(
             if why := not_replaceable(path):
                 _fail(f"--record {path}: {why} (an MCAP file path, FILE.mcap)")
         writable_folder(record.parent, "--record's folder")
-    if why := pert.com_problem(prob.geom):
-        _fail(f"--true-com: {why}")
-    if run.verdict != "certified" and not force:
-        _fail(f"{run_dir}: the plan is not certified (certificate verdict: {run.verdict or 'no certificate.json'}); "
-              "run `pivotspec check` on it, or pass --force to replay it anyway")
-    payload = replay_run(run, trials, seed, finger, prof, pert, record, workers or os.cpu_count() or 1, frames=frames, control=mpc)
+    try:
+        result = replay(run_dir, trials, seed=seed, finger=finger, true_mass=mass, true_com=com, true_mu=mu, mu_noise=mu_noise,
+                        force_noise=noise, profile=profile, mpc=mpc, frames=frames, workers=workers or os.cpu_count() or 1,
+                        record=record, force=force)  # fmt: skip
+    except SpecError as exc:  # the replay profile, with the line and field of each problem
+        print_spec_error(exc)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except (ValueError, ReplayInputError) as exc:
+        _fail(str(exc))
+    payload = result.data
     out.print(_table(payload))
     s = payload["summary"]
     reasons = ", ".join(f"{k} {v}" for k, v in s["reasons"].items()) or "none"

@@ -164,3 +164,11 @@ NEVER = {"compile": {"solve", "pipeline", "api", "check", "replay", "batch", "st
 def test_no_lower_layer_imports_up(layer):
     bad = {str(p.relative_to(ROOT)): sorted(_pivotspec_imports(p) & NEVER[layer]) for p in sorted((ROOT / "pivotspec" / layer).glob("*.py"))}
     assert not {k: v for k, v in bad.items() if v}
+
+
+def test_import_pivotspec_and_its_api_names_load_no_heavy_package():
+    """`import pivotspec as ps` and looking up its API's names (not calling them) load no solver,
+    simulator or plotting library: they come with the call that needs them (PEP 562, pivotspec/__init__.py)."""
+    heavy = {*HEAVY, "pybullet", "matplotlib"}
+    assert not imported(["-c", "import pivotspec"]) & heavy
+    assert not imported(["-c", "import pivotspec as ps; ps.load_spec, ps.solve, ps.check, ps.replay, ps.batch, ps.report, ps.Run, ps.Plan"]) & heavy
