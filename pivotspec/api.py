@@ -21,7 +21,7 @@ from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_ru
 from pivotspec.solve import load_profile
 from pivotspec.spec import Spec, load_spec
 
-if TYPE_CHECKING:  # loaded on first use (module __getattr__): Pyomo and CasADi come with them
+if TYPE_CHECKING:  # types only: the modules load inside the functions that use them (the pipeline: Pyomo, CasADi)
     from rich.console import Console
 
     from pivotspec.batch import BatchResult
@@ -90,7 +90,7 @@ class SolveFailed(RuntimeError):
     its message, `run` the Run written for it (`run.path`; its `run.plan` is the last iterate, kept
     for diagnosis and never a plan to execute)."""
 
-    def __init__(self, run: Run):
+    def __init__(self, run: Run) -> None:
         self.run, self.status, self.message = run, run.solve_status, run.plan.message
         where = "" if run.path is None else f" (written to {run.path})"
         super().__init__(f"{run.plan.spec.get('name', 'spec')}: solve failed: status {self.status}: {self.message}{where}")
