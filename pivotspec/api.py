@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan
+from pivotspec.model import CERTIFICATE_FILE, PLAN_FILE, Certificate, Plan, Problem
 from pivotspec.rundir import RUN_FILE, run_path, run_status, spec_yaml, write_run
 from pivotspec.solve import load_profile
 from pivotspec.spec import Spec, load_spec
@@ -207,19 +207,30 @@ class Replay:
         return sum(t.as_planned for t in self.trials)
 
 
-def _replayed_run(target: Run | Plan | StrPath) -> tuple[RunPlan, bool]:
-    """The plan to replay and whether its trials are written into its run directory: a run directory
-    (read with its certificate's verdict) or a written Run are; an unwritten Run (its certificate's
-    verdict) or a bare Plan (no verdict) are replayed in memory."""
-    from pivotspec.replay import RunPlan, load_run
+def _replayed_run(target: Run | Plan | StrPath) -> tuple[RunPlan, Problem, bool]:
+    """The plan to replay, the Problem it solves (read with the model's checks) and whether its trials
+    are written into its run directory: a run directory (read with its certificate's verdict) or a
+    written Run are; an unwritten Run (its certificate's verdict) or a bare Plan (no verdict) are
+    replayed in memory. ReplayInputError for a plan that is no plan or has no solution."""
+    from pivotspec.model import PlanInputError, plan_problem
+    from pivotspec.replay import ReplayInputError, RunPlan, load_run
 
     if isinstance(target, Run) and target.path is not None:
         target = target.path
     if isinstance(target, (Run, Plan)):
         plan = target.plan if isinstance(target, Run) else target
         verdict = target.certificate.verdict if isinstance(target, Run) and target.certificate is not None else None
-        return RunPlan(Path(), plan.model_dump_json(), plan, verdict), False  # no folder: replay_run(write=False) reads none
-    return load_run(Path(target)), True
+        where, write = f"plan {plan.spec.get('name')!r}", False
+        if plan.status != "optimal":  # a failed solve's last iterate: load_run refuses it the same way
+            raise ReplayInputError(f"{where}: the solve did not succeed (status {plan.status!r}); nothing to replay")
+        run_plan = RunPlan(Path(), plan.model_dump_json(), plan, verdict)  # no folder: replay_run(write=False) reads none
+    else:
+        run_plan, write = load_run(Path(target)), True
+        where = str(run_plan.path / PLAN_FILE)
+    try:
+        return run_plan, plan_problem(run_plan.plan, where), write
+    except PlanInputError as exc:
+        raise ReplayInputError(f"{where}: not a pivotspec plan: {'; '.join(exc.problems)}") from None
 
 
 def replay(target: Run | Plan | StrPath, trials: int = 1, *, seed: int = 0, finger: str = "floating",
@@ -239,7 +250,6 @@ def replay(target: Run | Plan | StrPath, trials: int = 1, *, seed: int = 0, fing
     `force` (a bare Plan has no certificate). Raises ReplayInputError or ValueError for bad input,
     SpecError for a replay profile with errors. Error messages name the CLI's options (--true-com).
     """
-    from pivotspec.model import problem_from_spec
     from pivotspec.replay import (
         TRIALS_FILE,
         Perturbation,
@@ -251,8 +261,7 @@ def replay(target: Run | Plan | StrPath, trials: int = 1, *, seed: int = 0, fing
 
     prof = profile if isinstance(profile, ReplayProfile) else load_replay_profile(profile)
     pert = Perturbation(mass=true_mass, com=true_com, mu=dict(true_mu or {}), mu_noise=mu_noise, force_noise=force_noise)
-    run_plan, write = _replayed_run(target)
-    prob = problem_from_spec(Spec.model_validate(run_plan.plan.spec))
+    run_plan, prob, write = _replayed_run(target)
     if mpc is not None:
         mpc.check(prob)
     if why := pert.com_problem(prob.geom):

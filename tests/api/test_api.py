@@ -99,6 +99,16 @@ def test_replay_in_memory_and_into_the_run_directory(run):
     assert in_memory.trials[0].record["theta_max_deg"] == written.trials[0].record["theta_max_deg"]
 
 
+def test_replay_refuses_a_failed_or_broken_plan_in_memory(run):
+    failed = run.plan.model_copy(update={"status": "infeasible"})
+    with pytest.raises(ps.ReplayInputError, match="did not succeed"):
+        ps.replay(failed, force=True)
+    broken = run.plan.model_copy(deep=True)
+    broken.knots.theta.pop()  # one knot short of its spec's horizon: the reader's check, not a simulator's IndexError
+    with pytest.raises(ps.ReplayInputError, match="not a pivotspec plan: knots.theta"):
+        ps.replay(broken, force=True)
+
+
 def test_report_draws_the_run_from_its_files(run):
     report = ps.report(run)
     assert report.kind == "run" and report.figures
