@@ -21,12 +21,11 @@ from pivotspec.model import (
 
 from .certificate import certify_plan, write_certificate
 from .lp import SOLVER_OPTIONS, SOLVERS, LPSolution, solve_lp
-from .tolerances import MARGIN_TOLERANCE, residual_tolerances
+from .tolerances import margin_tolerance, residual_tolerances
 
 __all__ = [
     "CERTIFICATE_FILE",
     "CERTIFICATE_FORMAT",
-    "MARGIN_TOLERANCE",
     "PLAN_FILE",
     "SOLVERS",
     "SOLVER_OPTIONS",
@@ -38,6 +37,7 @@ __all__ = [
     "PlanInputError",
     "certify_plan",
     "load_plan",
+    "margin_tolerance",
     "plan_problem",
     "residual_tolerances",
     "solve_lp",

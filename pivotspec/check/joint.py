@@ -1,9 +1,10 @@
 """Independent checks of a joint box (docs/joint-uncertainty.md): the plan's box is tolerated everywhere.
 
 The contact forces at a perturbed point (eps, z) are solved here from the equilibrium equations (1)
-themselves (`mechanics.newton_euler_residuals` with the perturbed weight, CoM or wall friction), in
-the paper's split: f_nA from the moment about B, f_nB from the two force equations (the mass
-model, eq. 10) and, for the CoM, from (11a)+(11b) or (11b) with that f_nA (eq. 12b). Nothing of the
+themselves (`mechanics.newton_euler_residuals` with the weight, CoM or wall friction the box's kind
+perturbs: its `perturb`), in the paper's split: f_nA from the moment about B (with its lever, which
+must keep its sign), f_nB from the two force equations (the mass model, eq. 10) and, for a box
+holding the CoM's conditions, from (11a)+(11b) or (11b) with that f_nA (eq. 12b). Nothing of the
 kind's own bilinear conditions or closed forms is used. Then:
 
 - `joint.box`: the largest box each knot tolerates, by bisection on these forces at the vertices,
@@ -19,8 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from typing import Any
+
 from pivotspec import mechanics
-from pivotspec.model import Check, LPRecord, Plan, Problem, uncertainty_set
+from pivotspec.model import Check, LPRecord, Plan, Problem, joint_sets, uncertainty_set
 
 from . import lp
 from .tolerances import Tolerance
@@ -28,8 +31,6 @@ from .worst import worst_check
 
 GRID = 21  # points per axis of the dense grid (vertices included)
 BISECTIONS = 60  # halvings of the box size: 2^-60 (1e-18) of the cap, far below every tolerance
-#: the two one-dimensional kinds of each joint box: (kind of eps, kind of z)
-AXES = {"mass+com": ("mass", "com"), "mass+friction": ("mass", "friction")}
 
 
 def _solve_linear(residual, unknowns: int):
@@ -49,11 +50,9 @@ def _solve_linear(residual, unknowns: int):
     return np.linalg.solve(J, -r0[..., None])[..., 0]
 
 
-def contact_forces(prob: Problem, kind: str, pos: mechanics.Positions, f_x, f_y, eps, z) -> dict[str, np.ndarray]:
-    """The normal forces [N] (and, for the friction box, the lever -D' [m] of f_nA) at the perturbed point."""
-    mg = prob.mg + eps
-    mu_A = prob.mu_A + (z if kind == "mass+friction" else 0.0)
-    shifted = pos._replace(C_x=pos.C_x + z) if kind == "mass+com" else pos
+def contact_forces(prob: Problem, kind: str, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, z: Any) -> dict[str, np.ndarray]:
+    """The normal forces [N] and the lever -D' [m] of f_nA at the point (eps, z) of the box `kind`."""
+    mg, mu_A, shifted, com_split = uncertainty_set(kind).perturb(prob, pos, eps, z)
 
     def balance(f_nA, f_nB):
         return mechanics.newton_euler_residuals(shifted, f_nA, mu_A * f_nA, f_nB, -prob.mu_B * f_nB, f_x, f_y, mg)
@@ -62,14 +61,15 @@ def contact_forces(prob: Problem, kind: str, pos: mechanics.Positions, f_x, f_y,
     moment = lambda x: (balance(x[0], 0.0)[2],)
     f_nA = _solve_linear(moment, 1)[..., 0]
     forces = {"f_nB (10)": _solve_linear(lambda x: balance(x[0], x[1])[:2], 2)[..., 1]}  # (6a), (6b) alone
-    if kind == "mass+com":
-        if prob.com_variant == "sum":  # (11a) + (11b) with f_nA from (11c)
+    if com_split:  # the CoM model's B: (11a) + (11b) with f_nA from (11c), or (11b) alone
+        if prob.com_variant == "sum":
             rest = lambda x: (sum(balance(f_nA, x[0])[:2]),)
-        else:  # (11b) alone
+        else:
             rest = lambda x: (balance(f_nA, x[0])[1],)
         forces["f_nB (12b)"] = _solve_linear(rest, 1)[..., 0]
-    else:  # the lever of f_nA must keep its sign for the moment equation to give f_nA >= 0 (model.md 4)
-        forces["lever -D'"] = -(mu_A * shifted.A_x - shifted.A_y) * np.ones_like(f_nA)
+    # the lever of f_nA must keep its sign for the moment equation to give f_nA >= 0 (model.md 4);
+    # only a changed wall friction moves it, and the nominal lever -D is > 0
+    forces["lever -D'"] = -(mu_A * shifted.A_x - shifted.A_y) * np.ones_like(f_nA)
     return {"f_nA": f_nA, **forces}
 
 
@@ -118,7 +118,7 @@ def box_sizes(prob: Problem, kind: str, pos, f_x, f_y) -> np.ndarray:
 def joint_checks(plan: Plan, prob: Problem, table: list[LPRecord], tol: dict[str, Tolerance]) -> list[Check]:
     """Every check of a plan's joint box; none for a plan of another kind."""
     kind = prob.uncertainty
-    if kind not in AXES:
+    if kind not in [u.name for u in joint_sets()]:
         return []
     u = uncertainty_set(kind)
     z_field = u.margins[1].field
@@ -153,7 +153,8 @@ def _axes_check(table: list[LPRecord], kind: str, K: list[int], half: tuple[floa
     """Each one-dimensional margin of the box's two kinds (every LP re-solve, both signs) >= its half-width."""
     shortfall = np.zeros(len(K))
     where = {k: i for i, k in enumerate(K)}
-    for axis, width in zip(AXES[kind], half):
+    axes = uncertainty_set(kind).axes
+    for axis, width in zip(axes, half):
         # the eps half-width is in N, the LP tolerance of the z kind in its own unit: compare relative to it
         scale = width / half[1] if half[1] > 0 else 1.0
         for r in table:
@@ -163,4 +164,4 @@ def _axes_check(table: list[LPRecord], kind: str, K: list[int], half: tuple[floa
                 value = solve.value if solve.status == lp.OPTIMAL else -np.inf
                 shortfall[where[r.knot]] = max(shortfall[where[r.knot]], (width - value) / scale)
     return worst_check("joint.axes", shortfall, tol, uncertainty_set(kind).si_unit, at="knot", index=K,
-                       detail=f"one-dimensional margins of {' and '.join(AXES[kind])} (LP re-solves) below the box's half-widths, in units of z")  # fmt: skip
+                       detail=f"one-dimensional margins of {' and '.join(axes)} (LP re-solves) below the box's half-widths, in units of z")  # fmt: skip

@@ -16,12 +16,12 @@ from collections.abc import Sequence
 import numpy as np
 
 from pivotspec import mechanics
-from pivotspec.model import MARGIN_FIELDS, Check, LPRecord, LPSolve, Plan, Problem, UncertaintySet, uncertainty_sets
+from pivotspec.model import Check, LPRecord, LPSolve, Plan, Problem, UncertaintySet, uncertainty_set, uncertainty_sets
 
 from . import lp
-from .tolerances import MARGIN_UNIT, Tolerance, margin_tolerance
+from .tolerances import Tolerance, margin_tolerance
 
-SIGNS = {"+": 0, "-": 1}  # position of each direction in MARGIN_FIELDS and the closed forms' pair
+SIGNS = {"+": 0, "-": 1}  # position of each direction in a kind's `margins` and the closed forms' pair
 UNDEFINED = "undefined"  # status of an LP that does not exist for the task (CoM with mu_B >= 1)
 PLAN_NULL = "null"  # status of a margin stored as null: no finite margin (infeasible, or undefined)
 Pair = tuple[int, str, LPSolve, LPSolve]  # (knot, sign, reference, candidate)
@@ -136,8 +136,8 @@ def lp_checks(table: Sequence[LPRecord], solvers: Sequence[str]) -> list[Check]:
     """Each solver against the closed form, and the first solver against each other one, per type."""
     checks = []
     names = [s.lower() for s in solvers]
-    for kind in MARGIN_FIELDS:
-        recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]
+    for kind, unit in ((u.name, u.si_unit) for u in uncertainty_sets()):
+        recs, tol = _records(table, kind), margin_tolerance(kind)
         for s in names:
             pairs = [(r.knot, r.sign, r.closed_form, r.solvers[s]) for r in recs]
             checks.append(agreement_check(f"lp.{kind}.{s}", pairs, tol, unit, f"{s} vs closed form"))
@@ -159,13 +159,14 @@ def plan_margin_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[
     """plan.margins (per knot and worst case with its knot) against every solver's LP optimum."""
     checks = []
     names = [s.lower() for s in solvers]
-    for kind in MARGIN_FIELDS:
-        recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]
+    for u in uncertainty_sets():
+        kind, unit = u.name, u.si_unit
+        recs, tol = _records(table, kind), margin_tolerance(kind)
         pairs = [(r.knot, r.sign, r.solvers[s], _stored(r.plan)) for r in recs for s in names]
         checks.append(agreement_check(f"margins.{kind}.plan", pairs, tol, unit, "plan.margins vs LP re-solves"))
         worst_pairs = []
         for sign, j in SIGNS.items():
-            stored = plan.margins.worst[MARGIN_FIELDS[kind][j]]
+            stored = plan.margins.worst[u.margins[j].field]
             for s in names:
                 lp_worst, by_knot = _lp_worst(recs, s, sign)
                 worst_pairs.append((stored.knot, sign, lp_worst, _stored(stored.value)))
@@ -205,9 +206,9 @@ def claim_check(name: str, claims: Sequence[tuple[int | None, float | None, LPSo
 def mpec_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[str]) -> list[Check]:
     """The MPEC's own t+, t- (worst cases) and y+_k, y-_k (lower-level values) against the LP re-solves."""
     kind = plan.mpec.get("uncertainty")
-    if kind not in MARGIN_FIELDS:
+    if kind not in [u.name for u in uncertainty_sets()]:  # the benchmark, or a joint box (check/joint.py)
         return []
-    recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]
+    recs, tol, unit = _records(table, kind), margin_tolerance(kind), uncertainty_set(kind).si_unit
     # the KKT form makes every y_k the LP optimum; the aligned form and the selection problem
     # (docs/selection.md) only keep y_k feasible (y_k <= y*_k)
     selected = plan.mpec.get("stage") == "selection"

@@ -2,16 +2,15 @@
 
 Residual checks take their tolerance from the certification tolerances of the solver profile
 that produced the plan (``plan.solver["profile"]``): the plan is held to exactly the standard the
-solver stage claimed to meet. Margin comparisons use the fixed accuracy of issue 5: 1e-6 N for
-eps, 1e-6 mm for r, 1e-6 for delta.
+solver stage claimed to meet. Margin comparisons use each kind's own `tolerance` (the registry;
+issue 5's fixed accuracy for the shipped kinds: 1e-6 N for eps, 1e-6 mm for r, 1e-6 for delta).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
 
-from pivotspec.model import uncertainty_set, uncertainty_sets
+from pivotspec.model import uncertainty_set
 from pivotspec.solve import SolverProfile, load_profile
 
 #: Residual family -> the profile tolerance it is held to.
@@ -27,30 +26,6 @@ PROFILE_FIELD = {
     "execution": "constraint_violation",  # force and rotation-rate limits (docs/execution.md)
     "constraint": "constraint_violation",  # a measured quantity against a limit of the spec
 }
-
-MARGIN_SOURCE = "issue 5: margins agree to 1e-6 N (eps), 1e-6 mm (r), 1e-6 (delta)"
-
-
-class _PerKind(Mapping):
-    """Registered uncertainty kind -> one of its class attributes, read live from the registry."""
-
-    def __init__(self, attribute: str):
-        self._attribute = attribute
-
-    def __getitem__(self, kind: str):
-        return getattr(uncertainty_set(kind), self._attribute)
-
-    def __iter__(self):
-        return (u.name for u in uncertainty_sets())
-
-    def __len__(self) -> int:
-        return len(uncertainty_sets())
-
-
-#: Agreement required between margins of one kind (issue 5): eps in N, r in m, delta in 1.
-MARGIN_TOLERANCE = _PerKind("tolerance")
-MARGIN_UNIT = _PerKind("si_unit")
-
 
 @dataclass(frozen=True)
 class Tolerance:

@@ -41,7 +41,7 @@ def structure(prob: Problem) -> tuple:
     blank = {name: 0.0 for name in SCALARS + BOUND_FIELDS}
     caps = {k: ("data" if k in finite_caps(prob) else v) for k, v in prob.caps.items()}
     if prob.uncertainty == "none" or uncertainty_set(prob.uncertainty).lower_level == "lp":
-        blank.update(eps_per_m=None, eps_per_delta=None)  # a joint box's proportions (defaults from mg): no LP kind reads them
+        blank["ratios"] = {}  # the joint boxes' proportions (defaults from mg): no LP kind reads them
     return tuple(sorted((f.name, repr(v)) for f, v in zip(dataclasses.fields(prob), dataclasses.astuple(dataclasses.replace(prob, name="", caps=caps, **blank)))))
 
 

@@ -12,9 +12,8 @@ import numpy as np
 import pyomo.core as pyo
 
 from pivotspec import mechanics
-from pivotspec.model import Problem
+from pivotspec.model import Problem, uncertainty_set
 from pivotspec.model.constraints import finger_force, positions
-from pivotspec.model.uncertainty import uncertainty_set
 
 from .robust import SIGNS, RobustComponents
 

@@ -8,8 +8,7 @@ import numpy as np
 import pyomo.core as pyo
 
 from pivotspec import mechanics
-from pivotspec.model import Intervals, Plan, Problem, closed_form_margins, knots_from_arrays
-from pivotspec.model.uncertainty import uncertainty_set
+from pivotspec.model import Intervals, Plan, Problem, closed_form_margins, knots_from_arrays, uncertainty_set
 
 from .data import DataView, numbers
 from .initial import quasi_static_sweep, set_trajectory, trajectory_values, trajectory_vars

@@ -18,9 +18,8 @@ from dataclasses import dataclass, field
 import pyomo.core as pyo
 
 from pivotspec import mechanics
-from pivotspec.model import Problem
+from pivotspec.model import Problem, uncertainty_set
 from pivotspec.model.constraints import finger_force, positions
-from pivotspec.model.uncertainty import uncertainty_set
 
 from .data import numbers
 from .lowerlevel import LowerLevelLP

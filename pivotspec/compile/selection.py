@@ -24,9 +24,8 @@ from __future__ import annotations
 import numpy as np
 import pyomo.core as pyo
 
-from pivotspec.model import Problem
+from pivotspec.model import Problem, uncertainty_set
 from pivotspec.model.constraints import finger_force, positions
-from pivotspec.model.uncertainty import uncertainty_set
 
 from .data import DataView, numbers
 from .initial import set_trajectory, trajectory_vars

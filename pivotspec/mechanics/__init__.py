@@ -34,7 +34,6 @@ from .kinematics import (
     world_positions,
 )
 from .margins import (
-    UNCERTAINTY_KINDS,
     MarginLP,
     Row,
     binding_row,
@@ -47,7 +46,6 @@ from .margins import (
     friction_margins,
     friction_rows,
     lp1d_max,
-    margin_rows,
     mass_b,
     mass_margins,
     mass_rows,
@@ -73,7 +71,6 @@ G = -9.81  # signed gravitational acceleration (m/s^2), model.md 1.2
 __all__ = [
     "ALIGNMENTS",
     "COM_WEIGHTINGS",
-    "UNCERTAINTY_KINDS",
     "D",
     "EquilibriumResiduals",
     "ExplicitEquilibriumResiduals",
@@ -106,7 +103,6 @@ __all__ = [
     "friction_rows",
     "h_min",
     "lp1d_max",
-    "margin_rows",
     "mass_b",
     "mass_margins",
     "mass_rows",

@@ -31,7 +31,6 @@ from ._dispatch import as_array, is_pyomo, out
 from .kinematics import D, Positions, finger_moment
 
 __all__ = [
-    "UNCERTAINTY_KINDS",
     "MarginLP",
     "Row",
     "binding_row",
@@ -44,15 +43,12 @@ __all__ = [
     "friction_margins",
     "friction_rows",
     "lp1d_max",
-    "margin_rows",
     "mass_b",
     "mass_margins",
     "mass_rows",
     "slacks",
     "stationarity",
 ]
-
-UNCERTAINTY_KINDS = ("mass", "com", "friction")
 
 
 class Row(NamedTuple):
@@ -301,21 +297,6 @@ def finger_margin(f_nP: Any, f_tP: Any, mu_P: Any) -> Any:
 # --------------------------------------------------------------------------------------------
 # Dispatch and generic one-dimensional LP tools (float/numpy)
 # --------------------------------------------------------------------------------------------
-
-def margin_rows(kind: str, pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mu_B: Any, mg: Any,
-                cap: Any = None, variant: str = "sum") -> MarginLP:
-    """Rows of the uncertainty type ``kind`` in {"mass", "com", "friction"} (see the *_rows functions).
-
-    ``cap`` is eps_max (N), r_max (m) or delta_max (-) respectively; None selects each default.
-    """
-    if kind == "mass":
-        return mass_rows(pos, f_x, f_y, mu_A, mg, eps_max=cap)
-    if kind == "com":
-        return com_rows(pos, f_x, f_y, mu_A, mu_B, mg, variant=variant, r_max=cap)
-    if kind == "friction":
-        return friction_rows(pos, f_x, f_y, mu_A, mg, delta_max=cap)
-    raise ValueError(f"kind must be one of {UNCERTAINTY_KINDS}, got {kind!r}")
-
 
 def _bounds(rows: Sequence[Row]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     arrs = as_array(*[r.a for r in rows], *[r.b for r in rows])

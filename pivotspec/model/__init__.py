@@ -2,15 +2,15 @@
 
 `Problem` (a spec as plain SI numbers, the one place derived defaults are computed), the `Plan`
 and `Certificate` file formats, reading a plan.json with clear input errors (`load_plan`,
-`plan_problem`), and the registry of uncertainty sets. It imports only `mechanics`,
-`spec`, pydantic and numpy, so check, replay, report and batch read plans without the compiler.
+`plan_problem`), and the registry of uncertainty sets (which lives in `pivotspec.spec.uncertainty`,
+below the model, and is named here for the stages above). It imports only `mechanics`, `spec`,
+pydantic and numpy, so check, replay, report and batch read plans without the compiler.
 """
 
 from .certificate import CERTIFICATE_FILE, CERTIFICATE_FORMAT, Certificate, Check, LPRecord, LPSolve, Verdict
 from .inputs import MAX_PLAN_BYTES, PlanInputError, load_plan, plan_problem, read_model, read_plan
 from .plan import (
     KNOT_FIELDS,
-    MARGIN_FIELDS,
     PLAN_FILE,
     PLAN_FORMAT,
     Intervals,
@@ -22,15 +22,24 @@ from .plan import (
     Worst,
     closed_form_margins,
     knots_from_arrays,
+    margins_model,
 )
 from .problem import Problem, problem_from_spec
-from .uncertainty import MarginInfo, UncertaintySet, register, uncertainty_set, uncertainty_sets, unregister
+from pivotspec.spec.uncertainty import (
+    MarginInfo,
+    UncertaintySet,
+    joint_sets,
+    margin_sets,
+    register,
+    uncertainty_set,
+    uncertainty_sets,
+    unregister,
+)
 
 __all__ = [
     "CERTIFICATE_FILE",
     "CERTIFICATE_FORMAT",
     "KNOT_FIELDS",
-    "MARGIN_FIELDS",
     "MAX_PLAN_BYTES",
     "PLAN_FILE",
     "PLAN_FORMAT",
@@ -51,8 +60,11 @@ __all__ = [
     "Verdict",
     "Worst",
     "closed_form_margins",
+    "joint_sets",
     "knots_from_arrays",
     "load_plan",
+    "margin_sets",
+    "margins_model",
     "plan_problem",
     "problem_from_spec",
     "read_model",

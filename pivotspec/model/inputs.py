@@ -19,8 +19,9 @@ from pydantic import BaseModel, ValidationError
 from pivotspec.inputfiles import InputFileError, InputProblems, parse_json, read_text_bounded
 from pivotspec.spec import Spec
 from pivotspec.spec.physical import resolve
+from pivotspec.spec.uncertainty import uncertainty_sets
 
-from .plan import MARGIN_FIELDS, PLAN_FILE, Plan
+from .plan import PLAN_FILE, Plan
 from .problem import Problem, problem_from_spec
 
 M = TypeVar("M", bound=BaseModel)
@@ -98,7 +99,7 @@ def _length_problems(plan: Plan, prob: Problem) -> list[str]:
     n_knots, n_int, K = prob.N + 1, prob.N, list(prob.margin_knots)
     expect = {f"knots.{name}": n_knots for name in type(plan.knots).model_fields}
     expect |= {f"intervals.{name}": n_int for name in type(plan.intervals).model_fields}
-    expect |= {f"margins.{name}": len(K) for names in MARGIN_FIELDS.values() for name in names}
+    expect |= {f"margins.{m.field}": len(K) for u in uncertainty_sets() for m in u.margins}
     expect["margins.eps_cap_active"] = len(K)
     problems = []
     for field, n in expect.items():
@@ -108,7 +109,7 @@ def _length_problems(plan: Plan, prob: Problem) -> list[str]:
             problems.append(f"{field} has {got} entries, expected {n} (horizon N = {prob.N}, K = {K[0]}..{K[-1]})")
     if plan.margins.knots != K:
         problems.append(f"margins.knots {plan.margins.knots[:5]}... is not the spec's margin knots {K[0]}..{K[-1]}")
-    missing = [name for names in MARGIN_FIELDS.values() for name in names if name not in plan.margins.worst]
+    missing = [m.field for u in uncertainty_sets() for m in u.margins if m.field not in plan.margins.worst]
     if missing:
         problems.append(f"margins.worst lacks {', '.join(missing)}")
     for side in ("y_plus", "y_minus"):

@@ -8,42 +8,23 @@ are kept apart under `mpec`.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
-from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, model_validator
+from pydantic import BaseModel, ConfigDict, Field, SerializeAsAny, ValidationInfo, create_model, field_validator
 
 from pivotspec import mechanics
+from pivotspec.spec.uncertainty import margin_sets
 
 from .problem import Problem
-from .uncertainty import joint_sets, margin_sets, uncertainty_set, uncertainty_sets
 
 PLAN_FORMAT = "pivotspec-plan/1"
 PLAN_FILE = "plan.json"  # a plan's name in a run directory
 KNOT_FIELDS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB")
-
-
-class _MarginFields(Mapping):
-    """Registered kind -> its ("+", "-") margin field names in plan.json, read live from the registry."""
-
-    def __getitem__(self, kind: str) -> tuple[str, str]:
-        return tuple(m.field for m in uncertainty_set(kind).margins)
-
-    def __iter__(self):
-        return (u.name for u in uncertainty_sets())
-
-    def __len__(self) -> int:
-        return len(uncertainty_sets())
-
-    def __contains__(self, kind) -> bool:  # the LP kinds only, as iteration lists them (not a joint box)
-        return kind in set(self)
-
-
-MARGIN_FIELDS = _MarginFields()
-_MARGIN_VALUES = TypeAdapter(list[float | None])
 
 
 class _Strict(BaseModel):
@@ -87,41 +68,56 @@ class Worst(_Strict):
 
 
 class Margins(BaseModel):
-    """Closed-form margins on K of every registered kind (model.md 3.3, 4), SI: eps in N, r in m,
-    delta unitless; one list per margin field (`MARGIN_FIELDS`), in the order of `knots`.
+    """Closed-form margins on K (model.md 3.3, 4), SI: eps in N, r in m, delta unitless; one list per
+    margin field, in the order of `knots`; null marks an infeasible lower level (a lost contact at
+    the nominal point), never 0.
 
-    null marks an infeasible lower level (a lost contact at the nominal point), never 0. The fields
-    of the shipped kinds are declared; a kind registered later adds its fields as extra keys.
+    Its fields come from the registry (`margins_model`): every LP kind's two fields, in registry
+    order, and a joint box's two when the plan was made for it. This class holds what every plan's
+    margins share; the annotations below are for the type checker only (the fields' order in
+    plan.json is the registry's, see `_COMMON`).
     """
 
-    model_config = ConfigDict(extra="allow")
+    model_config = ConfigDict(extra="forbid")
 
-    knots: list[int]
-    eps_plus: list[float | None]
-    eps_minus: list[float | None]
-    r_plus: list[float | None]
-    r_minus: list[float | None]
-    delta_plus: list[float | None]
-    delta_minus: list[float | None]
-    finger_margin: list[float | None] = Field(
-        default_factory=list, description="1 - |f_tP| / (mu_P f_nP): tolerable relative decrease of the finger friction [-]"
-    )
-    eps_cap_active: list[bool] = Field(description="the eps_max row sets eps+ or eps- (model.md 3.6 item 1)")
-    capped: dict[str, list[bool]] = Field(default_factory=dict, description="margin field -> the cap row sets it, per knot")
-    worst: dict[str, Worst]
-
-    @model_validator(mode="after")
-    def _known_extra_fields(self) -> Margins:
-        known = {f for fields in MARGIN_FIELDS.values() for f in fields} | {m.field for u in joint_sets() for m in u.margins}
-        for name, values in (self.model_extra or {}).items():
-            if name not in known:
-                raise ValueError(f"unknown margin field {name!r} (registered: {', '.join(sorted(known))})")
-            setattr(self, name, _MARGIN_VALUES.validate_python(values, strict=True))
-        return self
+    if TYPE_CHECKING:
+        knots: list[int]
+        finger_margin: list[float | None]
+        eps_cap_active: list[bool]
+        capped: dict[str, list[bool]]
+        worst: dict[str, Worst]
 
     def of(self, field: str) -> list[float | None]:
         """The per-knot values of margin `field` (e.g. "eps_plus")."""
         return getattr(self, field)
+
+
+#: the fields every plan's margins have beside the kinds', after the LP kinds' (as plan.json lists them)
+_COMMON: dict[str, Any] = {
+    "finger_margin": (
+        list[float | None],
+        Field(default_factory=list, description="1 - |f_tP| / (mu_P f_nP): tolerable relative decrease of the finger friction [-]"),
+    ),
+    "eps_cap_active": (list[bool], Field(description="the eps_max row sets eps+ or eps- (model.md 3.6 item 1)")),
+    "capped": (dict[str, list[bool]], Field(default_factory=dict, description="margin field -> the cap row sets it, per knot")),
+    "worst": (dict[str, Worst], ...),
+}
+
+
+def margins_model(uncertainty: str = "none") -> type[Margins]:
+    """The `Margins` of a plan for `uncertainty` with the registry in force: `knots`, every LP
+    kind's two fields, `_COMMON`, then its own joint box's two fields (a plan of another kind has none)."""
+    kinds = tuple((u.lower_level, tuple(m.field for m in u.margins)) for u in margin_sets(uncertainty))
+    return _margins_model(kinds)
+
+
+@functools.cache
+def _margins_model(kinds: tuple[tuple[str, tuple[str, ...]], ...]) -> type[Margins]:
+    # one model per registry state and joint box: registering a kind (a test's) makes a new one
+    per_knot = (list[float | None], ...)
+    lp = {f: per_knot for level, fields in kinds if level == "lp" for f in fields}
+    box = {f: per_knot for level, fields in kinds if level != "lp" for f in fields}
+    return create_model("Margins", __base__=Margins, knots=(list[int], ...), **lp, **_COMMON, **box)
 
 
 class StartOutcome(_Strict):
@@ -170,12 +166,22 @@ class Plan(_Strict):
     spec: dict
     knots: Knots
     intervals: Intervals
-    margins: Margins
+    margins: SerializeAsAny[Margins]  # of `margins_model(its uncertainty)`: serialised with its own fields
     mpec: dict = Field(default_factory=dict, description="the MPEC's own t+, t-, lower-level values")
     solver: dict = Field(default_factory=dict)
     versions: dict = Field(default_factory=dict)
     starts: list[StartOutcome] | None = Field(None, description="every start's outcome of a multi-start solve; absent otherwise")
     selection: Selection | None = Field(None, description="the selection among the optimal plans (docs/selection.md); absent for a plan made without one")
+
+    @field_validator("margins", mode="before")
+    @classmethod
+    def _registered_margins(cls, value: Any, info: ValidationInfo) -> Any:
+        # the margins' fields depend on the plan's kind: read it from the resolved spec validated before them
+        if not isinstance(value, dict):
+            return value
+        robustness = info.data.get("spec", {}).get("robustness", {})
+        uncertainty = robustness.get("uncertainty", "none") if isinstance(robustness, dict) else "none"
+        return margins_model(uncertainty if isinstance(uncertainty, str) else "none").model_validate(value, strict=True)
 
     def digest(self) -> str:
         """sha256 of the plan's canonical JSON (keys sorted, no spaces), what a certificate names as
@@ -218,7 +224,7 @@ def closed_form_margins(prob: Problem, knots: Knots) -> Margins:
     finger = _clean(np.atleast_1d(mechanics.finger_margin(np.asarray(knots.f_nP)[K], np.asarray(knots.f_tP)[K], prob.mu_P)))
     worst["finger_margin"] = _worst(finger, K, [False] * len(K))
     cap = np.array(capped["eps_plus"]) | np.array(capped["eps_minus"])
-    return Margins(knots=K, **values, finger_margin=finger, eps_cap_active=[bool(c) for c in cap], capped=capped, worst=worst)
+    return margins_model(prob.uncertainty)(knots=K, **values, finger_margin=finger, eps_cap_active=[bool(c) for c in cap], capped=capped, worst=worst)
 
 
 def knots_from_arrays(prob: Problem, values: dict[str, np.ndarray]) -> Knots:

@@ -8,11 +8,12 @@ this object.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from pivotspec import mechanics
-from pivotspec.model.uncertainty import uncertainty_sets
 from pivotspec.spec import Spec, object_geometry, p_y_from_bottom, with_defaults
+from pivotspec.spec.uncertainty import joint_sets, uncertainty_sets
 
 
 @dataclass(frozen=True)
@@ -37,11 +38,11 @@ class Problem:
     f_P_max: float  # finger force bound [N]
     f_u: float  # bound on f_nA, f_nB [N]
     implicit_pairing: bool  # finger slip of interval k pairs with knot k+1 (True) or k
-    uncertainty: str  # none, or a registered uncertainty kind (pivotspec.model.uncertainty)
+    uncertainty: str  # none, or a registered uncertainty kind (pivotspec.spec.uncertainty)
     alpha: float  # weight of the "-" margin
     margin_knots: tuple[int, ...]  # K
     reformulation: str  # kkt | aligned
-    caps: dict  # registered kind -> cap of its LPs (eps_max N, delta_max -; None: no cap row)
+    caps: dict[str, float | None]  # LP kind -> cap of its LPs, in its si_unit (eps_max N, delta_max -; None: no cap row)
     com_variant: str  # "sum" (12b as printed) or "11b"
     # execution limits (docs/execution.md); None: off
     finger_margin: float | None = None  # m_P: the finger law (5) is planned with (1 - m_P) mu_P [-]
@@ -52,8 +53,8 @@ class Problem:
     # beyond the paper (docs/beyond.md, docs/joint-uncertainty.md)
     objective: str = "weighted"  # weighted (t+ + alpha t-) | lexicographic (then t- with t+ held)
     primary_fraction: float = 1.0  # F: the lexicographic second solve holds t+ >= F x its first optimum [-]
-    eps_per_m: float | None = None  # mass+com box: eps half-width per m of its r half-width [N/m]
-    eps_per_delta: float | None = None  # mass+friction box: eps half-width per unit of its delta_A half-width [N]
+    # joint box -> k, its eps half-width per unit of its z half-width [N per si_unit: N/m for mass+com, N for mass+friction]
+    ratios: dict[str, float] = dataclasses.field(default_factory=dict)
     selection: str = "margins"  # margins | effort | smooth: which max-min plan is the plan | none (docs/selection.md)
 
     @property
@@ -115,8 +116,7 @@ def problem_from_spec(spec: Spec) -> Problem:
         com_variant=rob.com_bound,
         objective=rob.objective,
         primary_fraction=rob.primary_fraction,
-        eps_per_m=1e3 * rob.joint.eps_per_mm,
-        eps_per_delta=rob.joint.eps_per_delta,
+        ratios={u.name: u.ratio_si * getattr(rob.joint, u.ratio_field) for u in joint_sets()},
         selection=rob.selection,
         **task.execution.model_dump(),
     )

@@ -12,6 +12,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
+from .uncertainty import joint_sets, uncertainty_sets
 from .units import quantity
 
 SPEC_VERSION = 1
@@ -173,7 +174,7 @@ class Robustness(_Model):
     uncertainty: str = Field(
         "none",
         description="none: benchmark (13); mass, com: bilevel (17); friction: pivotspec's extension (model.md 4); "
-        "[mass, com] or [mass, friction]: a joint box (docs/joint-uncertainty.md); or any kind registered in pivotspec.model.uncertainty",
+        "[mass, com] or [mass, friction]: a joint box (docs/joint-uncertainty.md); or any kind registered in pivotspec.spec.uncertainty",
         json_schema_extra=lambda schema: _uncertainty_schema(schema),
     )
     alpha: float = Field(0.001, ge=0, le=1, description="weight of the '-' margin in t+ + alpha t- [-]")
@@ -221,24 +222,17 @@ def joint_name(kinds: list[str]) -> str:
     """The registered name of the joint kind over `kinds` (`[com, mass]` -> `mass+com`): the
     kinds in registry order, joined by '+'; names it does not know are kept, in their order, for
     the error message."""
-    from pivotspec.model.uncertainty import uncertainty_sets
-
     order = [u.name for u in uncertainty_sets()]
     return "+".join(sorted(kinds, key=lambda k: order.index(k) if k in order else len(order)))
 
 
 def uncertainty_names() -> list[str]:
-    """`none` and every kind in the registry of uncertainty sets (pivotspec.model.uncertainty)."""
-    # imported here, not at the top: pivotspec.model builds on the spec, so it loads after it
-    from pivotspec.model.uncertainty import uncertainty_sets
-
+    """`none` and every kind in the registry of uncertainty sets (pivotspec.spec.uncertainty)."""
     return ["none", *(u.name for u in uncertainty_sets())]
 
 
 def joint_names() -> list[str]:
     """Every joint box kind of the registry (`mass+com`, `mass+friction`; docs/joint-uncertainty.md)."""
-    from pivotspec.model.uncertainty import joint_sets
-
     return [u.name for u in joint_sets()]
 
 

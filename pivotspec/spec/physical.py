@@ -14,6 +14,7 @@ from pivotspec import mechanics
 from pivotspec.paths import PROFILE_DIR
 
 from .models import Box, Peg, Spec
+from .uncertainty import joint_sets, uncertainty_set, uncertainty_sets
 
 
 def object_geometry(obj: Box | Peg) -> mechanics.Geometry:
@@ -53,15 +54,10 @@ def with_defaults(spec: Spec) -> Spec:
         }
     )
     knots = rob.margin_knots.model_copy(update={"last": n if rob.margin_knots.last is None else rob.margin_knots.last})
-    # a joint box tolerates the same fraction of the weight and of the CoM's lever arm c_x by default
-    mu_A = spec.contacts.wall.mu
-    joint = rob.joint.model_copy(update={
-        "eps_per_mm": rob.joint.eps_per_mm or weight / (1e3 * geom.c_x),
-        "eps_per_delta": rob.joint.eps_per_delta or (weight / mu_A if mu_A > 0 else weight),
-    })
-    rob = rob.model_copy(
-        update={"margin_knots": knots, "eps_max": rob.eps_max or weight, "delta_max": rob.delta_max or spec.contacts.wall.mu, "joint": joint}
-    )
+    # each kind's cap and each joint box's proportion k default by the kind (its `default_cap`, `default_ratio`)
+    caps = {u.cap_field: u.default_cap(spec) for u in uncertainty_sets() if u.cap_field and getattr(rob, u.cap_field) is None}
+    ratios = {u.ratio_field: u.default_ratio(spec, geom) for u in joint_sets() if getattr(rob.joint, u.ratio_field) is None}
+    rob = rob.model_copy(update={"margin_knots": knots, **caps, "joint": rob.joint.model_copy(update=ratios)})
     task = task.model_copy(update={"start": start, "limits": limits})
     return spec.model_copy(update={"task": task, "robustness": rob})
 
@@ -122,25 +118,15 @@ def _lever_arm(obj: Box | Peg) -> float:
         return 0.0
 
 
-def _lp_kinds() -> list[str]:
-    # the kinds with a "+" and a "-" LP (not `none`, not a joint box); the registry loads after the spec
-    from pivotspec.model.uncertainty import uncertainty_sets
-
-    return [u.name for u in uncertainty_sets()]
-
-
 def _state_issues(spec: Spec, written: Written) -> list[Issue]:
     """Problems of the task on a valid geometry: friction, start and goal, limits, margin knots."""
     issues: list[Issue] = []
     obj, task, rob = spec.object, spec.task, spec.robustness
     geom = object_geometry(obj)
-    mu_B = spec.contacts.floor.mu
-    if rob.objective == "lexicographic" and rob.uncertainty not in _lp_kinds():
+    if rob.objective == "lexicographic" and rob.uncertainty not in [u.name for u in uncertainty_sets()]:
         issues.append((("robustness", "objective"), "weighted, or an uncertainty kind with a '+' and a '-' margin for lexicographic (docs/beyond.md)", rob.uncertainty))
-    if rob.uncertainty in ("com", "mass+com") and rob.com_bound == "sum" and mu_B >= 1:
-        issues.append((("contacts", "floor", "mu"), "mu_B < 1 for CoM uncertainty: (12b) divides by 1 - mu_B (model.md 3.6 item 4)", mu_B))
-    if rob.uncertainty == "friction" and not rob.delta_max > 0:  # its default is mu_A, so mu_A = 0 leaves no cap
-        issues.append((("contacts", "wall", "mu"), "mu_A > 0, or a robustness.delta_max > 0: the friction LPs' cap delta_max defaults to mu_A (model.md 4)", spec.contacts.wall.mu))
+    if rob.uncertainty != "none":  # `none` (the benchmark) is no kind: the registry refuses the name
+        issues += uncertainty_set(rob.uncertainty).spec_issues(spec)
     goal_above_start = task.start.theta < task.goal.theta
     if not goal_above_start:
         issues.append((("task", "goal", "theta"), f"a goal angle above the start angle {task.start.theta:.4g} rad", f"{task.goal.theta:.4g} rad"))

@@ -40,7 +40,7 @@ def _instances(seed: int = 13):
         prob = dataclasses.replace(
             base, geom=geom, mu_A=mu_A, mu_B=mu_B, mu_P=mu_P, mg=mg,
             caps={"mass": abs(mg), "com": None, "friction": mu_A},
-            eps_per_m=abs(mg) / geom.c_x * rng.uniform(0.2, 5.0), eps_per_delta=abs(mg) / mu_A * rng.uniform(0.2, 5.0),
+            ratios={"mass+com": abs(mg) / geom.c_x * rng.uniform(0.2, 5.0), "mass+friction": abs(mg) / mu_A * rng.uniform(0.2, 5.0)},
         )  # fmt: skip
         f_x, f_y = mechanics.finger_force(theta, f_nP, f_tP)
         out.append((prob, mechanics.fk(geom, theta, p_y), f_x, f_y))

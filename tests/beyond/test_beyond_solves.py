@@ -88,7 +88,7 @@ def test_the_gear1_mass_com_box_is_solved_and_certified(joint):
     for name in ("joint.box", "joint.grid", "joint.vertices", "joint.axes", "joint.mpec"):
         assert verdicts[name] == "pass", name
     w = plan.margins.worst
-    assert w["box_mc_r"].value > 0 and w["box_mc_eps"].value == pytest.approx(plan_problem(plan).eps_per_m * w["box_mc_r"].value)
+    assert w["box_mc_r"].value > 0 and w["box_mc_eps"].value == pytest.approx(plan_problem(plan).ratios["mass+com"] * w["box_mc_r"].value)
     assert plan.mpec["t_minus"] == pytest.approx(w["box_mc_r"].value, abs=1e-9)  # the MPEC's box is the plan's
 
 

@@ -26,7 +26,7 @@ def test_a_list_of_two_kinds_is_their_joint_box(tmp_path, kinds):
     spec = load_spec(_write(tmp_path, f"robustness: {{uncertainty: {kinds}}}"))
     assert spec.robustness.uncertainty == "mass+com"
     prob = problem_from_spec(spec)
-    assert prob.eps_per_m == pytest.approx(1.3734 / 0.042)  # |mg| / c_x: equal fractions of weight and lever arm
+    assert prob.ratios["mass+com"] == pytest.approx(1.3734 / 0.042)  # |mg| / c_x: equal fractions of weight and lever arm
 
 
 def test_the_joint_proportions_can_be_set(tmp_path):

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from check_support import SHIPPED
 
-from pivotspec.check import MARGIN_TOLERANCE, SOLVERS
-from pivotspec.model import MARGIN_FIELDS
+from pivotspec.check import SOLVERS, margin_tolerance
+from pivotspec.model import uncertainty_sets
 
 NAMES = [p.stem for p in SHIPPED]
 SOLVER_KEYS = [s.lower() for s in SOLVERS]
@@ -32,7 +32,7 @@ def test_every_solver_matches_the_closed_form_on_every_knot_and_type(shipped, na
     K = plan.margins.knots
     # every type, not only the planned one: a mass-robust plan also shows its CoM and friction margins
     assert sorted((r.kind, r.sign, r.knot) for r in cert.lp) == sorted(
-        (kind, sign, k) for kind in MARGIN_FIELDS for sign in "+-" for k in K
+        (u.name, sign, k) for u in uncertainty_sets() for sign in "+-" for k in K
     )
     for r in cert.lp:
         assert r.closed_form.status == "optimal", r
@@ -41,18 +41,18 @@ def test_every_solver_matches_the_closed_form_on_every_knot_and_type(shipped, na
             assert sol.status == "optimal", (r.kind, r.sign, r.knot, s, sol)
             # OSQP's polish can fail at a degenerate vertex (cap and contact A active together); its
             # eps = 1e-10 solution must then still be within the tolerance
-            assert abs(sol.value - r.closed_form.value) <= MARGIN_TOLERANCE[r.kind], (r.kind, r.sign, r.knot, s)
+            assert abs(sol.value - r.closed_form.value) <= margin_tolerance(r.kind).value, (r.kind, r.sign, r.knot, s)
 
 
 @pytest.mark.parametrize("name", NAMES)
 def test_stored_margins_are_the_lp_optima(shipped, name):
     plan, cert = shipped[name]
     for r in cert.lp:
-        assert abs(r.plan - r.solvers["highs"].value) <= MARGIN_TOLERANCE[r.kind]
-    for kind, (plus, minus) in MARGIN_FIELDS.items():
-        for field, sign in ((plus, "+"), (minus, "-")):
-            lp_worst = min(r.solvers["highs"].value for r in cert.lp if r.kind == kind and r.sign == sign)
-            assert abs(plan.margins.worst[field].value - lp_worst) <= MARGIN_TOLERANCE[kind]
+        assert abs(r.plan - r.solvers["highs"].value) <= margin_tolerance(r.kind).value
+    for u in uncertainty_sets():
+        for margin, sign in zip(u.margins, "+-"):
+            lp_worst = min(r.solvers["highs"].value for r in cert.lp if r.kind == u.name and r.sign == sign)
+            assert abs(plan.margins.worst[margin.field].value - lp_worst) <= u.tolerance
 
 
 @pytest.mark.parametrize("name", [n for n in NAMES if "bilevel" in n])
@@ -60,7 +60,7 @@ def test_mpec_worst_case_matches_the_lp_worst_case(shipped, name):
     plan, cert = shipped[name]
     kind = plan.mpec["uncertainty"]
     assert kind == ("mass" if name.endswith("mass") else "com")
-    tol = MARGIN_TOLERANCE[kind]
+    tol = margin_tolerance(kind).value
     for side, sign in (("plus", "+"), ("minus", "-")):
         lp_worst = min(r.solvers["highs"].value for r in cert.lp if r.kind == kind and r.sign == sign)
         gap = plan.mpec[f"t_{side}"] - lp_worst

@@ -26,7 +26,6 @@ from pivotspec.mechanics import (
     friction_margins,
     friction_rows,
     lp1d_max,
-    margin_rows,
     mass_b,
     mass_margins,
     mass_rows,
@@ -313,12 +312,15 @@ def linprog_max(rows):
     return res.x[0], -res.ineqlin.marginals
 
 
-def closed_forms(kind, pos, fx, fy, mu_A, mu_B, mg, cap):
-    if kind == "mass":
-        return mass_margins(pos, fx, fy, mu_A, mg, eps_max=cap)
-    if kind == "com":
-        return com_margins(pos, fx, fy, mu_A, mu_B, mg, r_max=cap)
-    return friction_margins(pos, fx, fy, mu_A, mg, delta_max=cap)
+#: each type's rows and closed forms with a cap: (rows, margins) of (pos, fx, fy, mu_A, mu_B, mg, cap)
+TYPES = {
+    "mass": (lambda pos, fx, fy, mu_A, mu_B, mg, cap: mass_rows(pos, fx, fy, mu_A, mg, eps_max=cap),
+             lambda pos, fx, fy, mu_A, mu_B, mg, cap: mass_margins(pos, fx, fy, mu_A, mg, eps_max=cap)),
+    "com": (lambda pos, fx, fy, mu_A, mu_B, mg, cap: com_rows(pos, fx, fy, mu_A, mu_B, mg, r_max=cap),
+            lambda pos, fx, fy, mu_A, mu_B, mg, cap: com_margins(pos, fx, fy, mu_A, mu_B, mg, r_max=cap)),
+    "friction": (lambda pos, fx, fy, mu_A, mu_B, mg, cap: friction_rows(pos, fx, fy, mu_A, mg, delta_max=cap),
+                 lambda pos, fx, fy, mu_A, mu_B, mg, cap: friction_margins(pos, fx, fy, mu_A, mg, delta_max=cap)),
+}  # fmt: skip
 
 
 def _agree(x, y, tol):
@@ -330,10 +332,10 @@ def _agree(x, y, tol):
 
 
 def check_point(pos, fx, fy, mu_A, mu_B, mg, counts):
-    for kind in ("mass", "com", "friction"):
+    for kind, (rows_of, margins_of) in TYPES.items():
         for cap in (None, math.inf):
-            lp = margin_rows(kind, pos, fx, fy, mu_A, mu_B, mg, cap=cap)
-            cf = closed_forms(kind, pos, fx, fy, mu_A, mu_B, mg, cap)
+            lp = rows_of(pos, fx, fy, mu_A, mu_B, mg, cap)
+            cf = margins_of(pos, fx, fy, mu_A, mu_B, mg, cap)
             for sign, value in zip("+-", cf):
                 rows = lp.rows(sign)
                 ref, w = linprog_max(rows)
@@ -432,5 +434,3 @@ def test_row_layout_matches_model_3_4():
     f = friction_rows(pos, fx, fy, MU_A, mg)
     assert [(r.a, r.b) for r in f.plus] == [(pos.A_x, -D(pos, MU_A)), (-fx, b2), (1.0, MU_A), (-1.0, 0.0)]
     assert [(r.a, r.b) for r in f.minus] == [(-pos.A_x, -D(pos, MU_A)), (fx, b2), (1.0, MU_A), (-1.0, 0.0)]
-    with pytest.raises(ValueError):
-        margin_rows("weight", pos, fx, fy, MU_A, MU_B, mg)

@@ -1,11 +1,17 @@
 """The registry of uncertainty sets, in the spirit of Pyomo's `TransformationFactory`.
 
 An uncertainty set is one small module that declares everything the stages need to know about
-one kind of model error: its margin names, units and labels, its lower-level LP rows, its closed
-forms, its cap and whether it is defined for a task. The compiler (lower levels), the plan
+one kind of model error: its margin names, units and labels, its cap and the cap's default, what a
+spec planned for it must satisfy, its lower-level LP rows, its closed forms and whether it is
+defined for a task. The spec (names, defaults, checks), the compiler (lower levels), the plan
 extraction (closed-form margins), the checker (LP re-solves), the CLI tables and the report all
 iterate over `uncertainty_sets()`, so a new kind is one new module with `@register` on a subclass of
 `UncertaintySet` (docs/architecture.md, "Adding an uncertainty kind").
+
+It lives in the spec, below the model: the spec validates `robustness.uncertainty` and fills the
+caps' defaults with it, and the model builds on the spec. It imports only mechanics and numpy at
+run time; what a kind reads of a problem is the protocol `ProblemLike`, which `pivotspec.model.Problem`
+satisfies.
 """
 
 from __future__ import annotations

@@ -2,15 +2,38 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 
 import numpy as np
 
 from pivotspec import mechanics
 
-if TYPE_CHECKING:  # Problem imports the spec; the registry must not (the spec validates names with it)
-    from pivotspec.model.problem import Problem
+if TYPE_CHECKING:  # the spec's own modules, for annotations only: models.py and physical.py import the registry
+    from ..models import Spec
+    from ..physical import Issue
+
+
+class ProblemLike(Protocol):
+    """What a kind reads of a problem: `pivotspec.model.Problem` (and the compiler's view of it)
+    satisfies it. The registry sits below the model (the spec validates kind names with it), so
+    it names the attributes it needs instead of importing the model."""
+
+    @property
+    def geom(self) -> mechanics.Geometry: ...  # the part's side view (body frame, m)
+    @property
+    def mu_A(self) -> Any: ...  # wall friction [-] (a number, or the compiler's data variable)
+    @property
+    def mu_B(self) -> Any: ...  # floor friction [-]
+    @property
+    def mg(self) -> Any: ...  # signed weight m g [N], < 0
+    @property
+    def com_variant(self) -> str: ...  # "sum" (12b as printed) or "11b"
+    @property
+    def caps(self) -> Mapping[str, Any]: ...  # LP kind -> its cap (si_unit), None for no cap row
+    @property
+    def ratios(self) -> Mapping[str, float]: ...  # joint box -> its eps half-width per unit of z [N / si_unit]
 
 
 @dataclass(frozen=True)
@@ -40,41 +63,51 @@ class UncertaintySet:
     tolerance: ClassVar[float]  # agreement required between two solutions of one LP, in si_unit
     tolerance_source: ClassVar[str]  # where that tolerance comes from
     margins: ClassVar[tuple[MarginInfo, MarginInfo]]  # ("+" margin, "-" margin)
-    cap_field: ClassVar[str | None] = None  # the `robustness` field holding the cap (defaults: spec.with_defaults)
+    cap_field: ClassVar[str | None] = None  # the `robustness` field holding the cap; its default is `default_cap`
     extension: ClassVar[bool] = False  # pivotspec's own kind, not the paper's
     # "lp": one-dimensional "+" and "-" LPs (`rows`), the margins every plan carries; "vertex": a joint
     # box of size s held by vertex conditions (`vertex_conditions`, docs/joint-uncertainty.md)
     lower_level: ClassVar[str] = "lp"
 
-    def cap(self, prob: Problem) -> float | None:
+    def default_cap(self, spec: Spec) -> float:
+        """The cap (si_unit) when the spec leaves `robustness.<cap_field>` out; a kind with a
+        `cap_field` defines it (`spec.with_defaults` fills the field with it)."""
+        raise NotImplementedError
+
+    def spec_issues(self, spec: Spec) -> list[Issue]:
+        """What a spec planned for this kind needs beyond its fields (checked on the spec with its
+        defaults filled): (field path, what was expected, the bad value) per problem."""
+        return []
+
+    def cap(self, prob: ProblemLike) -> Any:
         """The cap row y <= cap of both LPs (unit si_unit), or None for no cap row."""
         return prob.caps[self.name]
 
-    def undefined(self, prob: Problem) -> str | None:
+    def undefined(self, prob: ProblemLike) -> str | None:
         """Why this kind has no LP for `prob` (a sentence), or None when it is defined."""
         return None
 
-    def scale(self, prob: Problem) -> float:
+    def scale(self, prob: ProblemLike) -> float:
         """A typical size of the margins for `prob` (si_unit): the compiler scales the MPEC by it."""
         raise NotImplementedError
 
-    def rows(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> mechanics.MarginLP:
+    def rows(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any) -> mechanics.MarginLP:
         """Both LPs at positions `pos` (m, relative to B) and world finger force (f_x, f_y) (N).
 
         Evaluates on floats, numpy arrays and Pyomo expressions (the compiler's KKT rows, eq. 16)."""
         raise NotImplementedError
 
-    def closed_forms(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[Any, Any]:
+    def closed_forms(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[Any, Any]:
         """The two LP optima (y+*, y-*) in si_unit, float/numpy: nan infeasible, inf unbounded."""
         lp = self.rows(prob, pos, f_x, f_y)
         return mechanics.lp1d_max(lp.plus), mechanics.lp1d_max(lp.minus)
 
-    def vertex_conditions(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any, s: Any) -> list[tuple[str, Any]]:
+    def vertex_conditions(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, s: Any) -> list[tuple[str, Any]]:
         """A "vertex" kind only: (name, g) pairs, g >= 0 for every pair iff the box of size s is tolerated
         (floats, numpy or Pyomo expressions, like `rows`)."""
         raise NotImplementedError
 
-    def capped(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
+    def capped(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
         """Where the cap row sets the "+" and the "-" optimum (model.md 3.6 item 1 asks to report it)."""
         lp = self.rows(prob, pos, f_x, f_y)
         return tuple(np.atleast_1d(mechanics.cap_active(side)) for side in (lp.plus, lp.minus))

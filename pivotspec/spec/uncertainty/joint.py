@@ -13,14 +13,18 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple
 
 import numpy as np
 
 from pivotspec import mechanics
 from pivotspec.mechanics.kinematics import D, finger_moment
 
-from ._base import MarginInfo, UncertaintySet, register, uncertainty_set
+from ._base import MarginInfo, ProblemLike, UncertaintySet, register, uncertainty_set
+
+if TYPE_CHECKING:
+    from ..models import Spec
+    from ..physical import Issue
 
 #: the four vertices (sign of eps, sign of z)
 VERTICES = ((1, 1), (1, -1), (-1, 1), (-1, -1))
@@ -60,28 +64,53 @@ def _first_negative(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     return np.where(a < 0, np.nan, best)
 
 
+class Perturbed(NamedTuple):
+    """The part at a point (eps, z) of a joint box, as the equilibrium equations (1) see it:
+    weight `mg` [N], wall friction `mu_A` [-], positions `pos` relative to B [m] (the CoM's C_x
+    moved), and whether contact B is also judged by the CoM model's split (12b) (`com_split`:
+    the box holds the CoM LPs' conditions)."""
+
+    mg: Any
+    mu_A: Any
+    pos: mechanics.Positions
+    com_split: bool
+
+
 class JointSet(UncertaintySet):
-    """A box of two errors (eps, z) held at its vertices; subclasses give the conditions and ratio."""
+    """A box of two errors (eps, z) held at its vertices; subclasses give the conditions, the
+    perturbation and where the ratio k lives in the spec."""
 
     lower_level = "vertex"
     cap_field = "eps_max"
-    z_unit: str  # the unit of z in SI
+    #: the LP kinds of eps and of z: on its axes the box lies inside their one-dimensional margins
+    axes: ClassVar[tuple[str, str]]
+    #: the `robustness.joint` field holding k, and the factor from its unit to N per si_unit
+    ratio_field: ClassVar[str]
+    ratio_si: ClassVar[float] = 1.0
 
-    def conditions(self, prob) -> tuple[Condition, ...]:
+    def default_ratio(self, spec: Spec, geom: mechanics.Geometry) -> float:
+        """k in the unit of `robustness.joint.<ratio_field>` when the spec leaves it out."""
         raise NotImplementedError
 
-    def ratio(self, prob) -> float:
+    def conditions(self, prob: ProblemLike) -> tuple[Condition, ...]:
+        raise NotImplementedError
+
+    def perturb(self, prob: ProblemLike, pos: mechanics.Positions, eps: Any, z: Any) -> Perturbed:
+        """The part at the point (eps [N], z [si_unit]) of the box (the checker solves eq. (1) there)."""
+        raise NotImplementedError
+
+    def ratio(self, prob: ProblemLike) -> float:
         """k: the box's eps half-width per unit of its z half-width [N per si_unit]."""
-        raise NotImplementedError
+        return prob.ratios[self.name]
 
-    def z_cap(self, prob) -> float | None:
+    def z_cap(self, prob: ProblemLike) -> Any:
         """A cap on the z half-width (si_unit), or None."""
         return None
 
-    def cap(self, prob):
+    def cap(self, prob: ProblemLike) -> Any:
         return prob.caps["mass"]  # eps_max: the mass LPs' cap bounds the box's eps half-width too
 
-    def vertex_conditions(self, prob, pos, f_x, f_y, s):
+    def vertex_conditions(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, s: Any) -> list[tuple[str, Any]]:
         k, out = self.ratio(prob), []
         for cond in self.conditions(prob):
             for se, sz in _signs(cond.uses):
@@ -92,7 +121,7 @@ class JointSet(UncertaintySet):
             out.append(("cap z", self.z_cap(prob) - s))
         return out
 
-    def _box_sizes(self, prob, pos, f_x, f_y) -> tuple[np.ndarray, np.ndarray]:
+    def _box_sizes(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
         """(s*_k from the contact conditions, s*_k with the caps) per knot; float/numpy."""
         h = self.scale(prob)
         # each vertex condition is a quadratic in s along its vertex ray: three values fix it exactly
@@ -108,27 +137,27 @@ class JointSet(UncertaintySet):
         caps = [self.cap(prob) / self.ratio(prob)] + ([self.z_cap(prob)] if self.z_cap(prob) is not None else [])
         return contact, np.minimum(contact, min(caps))
 
-    def closed_forms(self, prob, pos, f_x, f_y):
+    def closed_forms(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[Any, Any]:
         _, s = self._box_sizes(prob, pos, f_x, f_y)
         return self.ratio(prob) * s, s
 
-    def capped(self, prob, pos, f_x, f_y):
+    def capped(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
         contact, s = self._box_sizes(prob, pos, f_x, f_y)
         cap = np.atleast_1d(contact > s)  # the contact bound lies beyond the cap: the cap sets s* (nan: not capped)
         return cap, cap
 
 
-def _A_moment(prob, pos, f_x, f_y, eps, r):
+def _A_moment(prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, r: Any) -> Any:
     # eq. (1c) with weight mg + eps at C_x + r: |D| f_nA = (C_x + r)(mg + eps) + M_P [N m]
     return (pos.C_x + r) * (prob.mg + eps) + finger_moment(pos, f_x, f_y)
 
 
-def _B_forces(prob, pos, f_x, f_y, eps, z):
+def _B_forces(prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, z: Any) -> Any:
     # eq. (10), the mass model's f_nB from the force equations (6a), (6b): (1 + mu_A mu_B) f_nB [N]
     return mechanics.mass_b(pos, f_x, f_y, prob.mu_A, prob.mg)[1] - eps
 
 
-def _B_com(prob, pos, f_x, f_y, eps, r):
+def _B_com(prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, r: Any) -> Any:
     # the CoM model's f_nB with f_nA from (11c), as (12b) ("sum": (11a)+(11b); "11b": (11b) alone),
     # times |D| > 0 to stay polynomial: |D| (1 - mu_B) f_nB or |D| f_nB [N m]
     absD, gA = -D(pos, prob.mu_A), _A_moment(prob, pos, f_x, f_y, eps, r)
@@ -151,30 +180,40 @@ class MassCoM(JointSet):
         MarginInfo("box_mc_r", "box r* (mass+com)", "mm", 1e3, "tolerable CoM shift in the joint box, either sign"),
     )
 
-    def undefined(self, prob):
+    axes = ("mass", "com")
+    ratio_field = "eps_per_mm"
+    ratio_si = 1e3  # N/mm -> N/m
+
+    def default_ratio(self, spec: Spec, geom: mechanics.Geometry) -> float:
+        return abs(spec.mg) / (1e3 * geom.c_x)  # |mg| / c_x: equal fractions of the weight and of the CoM's lever arm
+
+    def spec_issues(self, spec: Spec) -> list[Issue]:
+        return uncertainty_set("com").spec_issues(spec)  # it holds (12b), like the CoM kind
+
+    def undefined(self, prob: ProblemLike) -> str | None:
         return uncertainty_set("com").undefined(prob)  # it holds (12b): undefined where the CoM kind is
 
-    def scale(self, prob):
+    def scale(self, prob: ProblemLike) -> float:
         return uncertainty_set("com").scale(prob)
 
-    def ratio(self, prob):
-        return prob.eps_per_m
+    def perturb(self, prob: ProblemLike, pos: mechanics.Positions, eps: Any, z: Any) -> Perturbed:
+        return Perturbed(prob.mg + eps, prob.mu_A, pos._replace(C_x=pos.C_x + z), com_split=True)  # weight and CoM
 
-    def conditions(self, prob):
+    def conditions(self, prob: ProblemLike) -> tuple[Condition, ...]:
         return (Condition("A", "eps,z", _A_moment), Condition("B(10)", "eps", _B_forces), Condition("B(12b)", "eps,z", _B_com))
 
 
-def _A_friction(prob, pos, f_x, f_y, eps, delta):
+def _A_friction(prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, delta: Any) -> Any:
     # eq. (1c) with mu_A + delta: (|D| - A_x delta) f_nA = C_x (mg + eps) + M_P [N m] (model.md 4)
     return pos.C_x * (prob.mg + eps) + finger_moment(pos, f_x, f_y)
 
 
-def _A_lever(prob, pos, f_x, f_y, eps, delta):
+def _A_lever(prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, delta: Any) -> Any:
     # the lever of f_nA keeps its sign: |D| - A_x delta >= 0 [m] (model.md 4's never-binding row)
     return -D(pos, prob.mu_A) - pos.A_x * delta
 
 
-def _B_friction(prob, pos, f_x, f_y, eps, delta):
+def _B_friction(prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, delta: Any) -> Any:
     # (6a), (6b) with mu_A + delta: (1 + (mu_A + delta) mu_B) f_nB = b2 + delta f_x - eps [N]
     return mechanics.mass_b(pos, f_x, f_y, prob.mu_A, prob.mg)[1] + delta * f_x - eps
 
@@ -193,14 +232,21 @@ class MassFriction(JointSet):
         MarginInfo("box_mf_delta", "box delta* (mass+friction)", "-", 1.0, "tolerable wall-friction error in the joint box, either sign"),
     )
 
-    def scale(self, prob):
+    axes = ("mass", "friction")
+    ratio_field = "eps_per_delta"
+
+    def default_ratio(self, spec: Spec, geom: mechanics.Geometry) -> float:
+        mu_A = spec.contacts.wall.mu  # |mg| / mu_A: equal fractions of the weight and of the wall friction
+        return abs(spec.mg) / mu_A if mu_A > 0 else abs(spec.mg)
+
+    def scale(self, prob: ProblemLike) -> float:
         return 1.0
 
-    def ratio(self, prob):
-        return prob.eps_per_delta
+    def perturb(self, prob: ProblemLike, pos: mechanics.Positions, eps: Any, z: Any) -> Perturbed:
+        return Perturbed(prob.mg + eps, prob.mu_A + z, pos, com_split=False)  # weight and wall friction
 
-    def z_cap(self, prob):
+    def z_cap(self, prob: ProblemLike) -> Any:
         return prob.caps["friction"]  # delta_max (default mu_A): mu_A - delta stays >= 0
 
-    def conditions(self, prob):
+    def conditions(self, prob: ProblemLike) -> tuple[Condition, ...]:
         return (Condition("A", "eps", _A_friction), Condition("A lever", "z", _A_lever), Condition("B", "eps,z", _B_friction))
