@@ -18,12 +18,12 @@ kind's own bilinear conditions or closed forms is used. Then:
 
 from __future__ import annotations
 
-import numpy as np
-
 from typing import Any
 
+import numpy as np
+
 from pivotspec import mechanics
-from pivotspec.model import Check, LPRecord, Plan, Problem, joint_sets, uncertainty_set
+from pivotspec.model import Check, JointSet, LPRecord, Plan, Problem, joint_sets
 
 from . import lp
 from .tolerances import Tolerance
@@ -31,6 +31,14 @@ from .worst import worst_check
 
 GRID = 21  # points per axis of the dense grid (vertices included)
 BISECTIONS = 60  # halvings of the box size: 2^-60 (1e-18) of the cap, far below every tolerance
+
+
+def _box(kind: str) -> JointSet:
+    """The registered joint box `kind`; KeyError naming the registered boxes otherwise."""
+    boxes = {u.name: u for u in joint_sets()}
+    if kind not in boxes:
+        raise KeyError(f"no joint box {kind!r}; registered: {', '.join(boxes)}")
+    return boxes[kind]
 
 
 def _solve_linear(residual, unknowns: int):
@@ -52,7 +60,7 @@ def _solve_linear(residual, unknowns: int):
 
 def contact_forces(prob: Problem, kind: str, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, z: Any) -> dict[str, np.ndarray]:
     """The normal forces [N] and the lever -D' [m] of f_nA at the point (eps, z) of the box `kind`."""
-    mg, mu_A, shifted, com_split = uncertainty_set(kind).perturb(prob, pos, eps, z)
+    mg, mu_A, shifted, com_split = _box(kind).perturb(prob, pos, eps, z)
 
     def balance(f_nA, f_nB):
         return mechanics.newton_euler_residuals(shifted, f_nA, mu_A * f_nA, f_nB, -prob.mu_B * f_nB, f_x, f_y, mg)
@@ -89,7 +97,7 @@ def _knot_data(plan: Plan, prob: Problem):
 
 def _on_box(prob, kind, pos, f_x, f_y, s, points: np.ndarray) -> np.ndarray:
     """Per knot, the worst violation over the box of size s (array over knots) at `points` in [-1, 1]^2."""
-    k = uncertainty_set(kind).ratio(prob)
+    k = _box(kind).ratio(prob)
     e, zz = np.meshgrid(points, points, indexing="ij")
     col = lambda x: np.asarray(x, dtype=float)[:, None, None]  # knots first, then the grid
     pos3 = mechanics.Positions(*(col(v) for v in pos))
@@ -101,7 +109,7 @@ def _on_box(prob, kind, pos, f_x, f_y, s, points: np.ndarray) -> np.ndarray:
 def box_sizes(prob: Problem, kind: str, pos, f_x, f_y) -> np.ndarray:
     """The largest tolerated box per knot, by bisection on the vertex forces (boxes nest, so the
     tolerated sizes are an interval); nan where the nominal point itself loses a contact."""
-    u = uncertainty_set(kind)
+    u = _box(kind)
     caps = [u.cap(prob) / u.ratio(prob)] + ([u.z_cap(prob)] if u.z_cap(prob) is not None else [])
     n = len(np.atleast_1d(f_x))
     lo, hi = np.zeros(n), np.full(n, min(caps))
@@ -118,9 +126,9 @@ def box_sizes(prob: Problem, kind: str, pos, f_x, f_y) -> np.ndarray:
 def joint_checks(plan: Plan, prob: Problem, table: list[LPRecord], tol: dict[str, Tolerance]) -> list[Check]:
     """Every check of a plan's joint box; none for a plan of another kind."""
     kind = prob.uncertainty
-    if kind not in [u.name for u in joint_sets()]:
+    if kind not in [u.name for u in joint_sets()]:  # a plan of an LP kind, or the benchmark
         return []
-    u = uncertainty_set(kind)
+    u = _box(kind)
     z_field = u.margins[1].field
     K, pos, f_x, f_y = _knot_data(plan, prob)
     margin_tol = Tolerance(u.tolerance, u.tolerance_source)
@@ -153,7 +161,7 @@ def _axes_check(table: list[LPRecord], kind: str, K: list[int], half: tuple[floa
     """Each one-dimensional margin of the box's two kinds (every LP re-solve, both signs) >= its half-width."""
     shortfall = np.zeros(len(K))
     where = {k: i for i, k in enumerate(K)}
-    axes = uncertainty_set(kind).axes
+    axes = _box(kind).axes
     for axis, width in zip(axes, half):
         # the eps half-width is in N, the LP tolerance of the z kind in its own unit: compare relative to it
         scale = width / half[1] if half[1] > 0 else 1.0
@@ -163,5 +171,5 @@ def _axes_check(table: list[LPRecord], kind: str, K: list[int], half: tuple[floa
             for solve in r.solvers.values():
                 value = solve.value if solve.status == lp.OPTIMAL else -np.inf
                 shortfall[where[r.knot]] = max(shortfall[where[r.knot]], (width - value) / scale)
-    return worst_check("joint.axes", shortfall, tol, uncertainty_set(kind).si_unit, at="knot", index=K,
+    return worst_check("joint.axes", shortfall, tol, _box(kind).si_unit, at="knot", index=K,
                        detail=f"one-dimensional margins of {' and '.join(axes)} (LP re-solves) below the box's half-widths, in units of z")  # fmt: skip

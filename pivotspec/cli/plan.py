@@ -54,8 +54,8 @@ def _profile(name: str):
 def margins_table(plan) -> Table:
     """The worst-case margins over K of every registered kind, with the knot where each occurs; a
     margin that the LP's cap sets (not a contact) is marked "capped": it is a bound, not a measurement."""
-    from pivotspec.model.constraints import plan_pairing
     from pivotspec.model import margin_sets
+    from pivotspec.model.constraints import plan_pairing
 
     K = plan.margins.knots
     table = Table(title=f"{plan.spec['name']}: worst cases over K = {K[0]}..{K[-1]}", title_justify="left",

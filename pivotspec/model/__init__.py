@@ -7,6 +7,18 @@ below the model, and is named here for the stages above). It imports only `mecha
 pydantic and numpy, so check, replay, report and batch read plans without the compiler.
 """
 
+from pivotspec.spec.uncertainty import (
+    JointSet,
+    MarginInfo,
+    UncertaintySet,
+    joint_sets,
+    margin_sets,
+    register,
+    uncertainty_set,
+    uncertainty_sets,
+    unregister,
+)
+
 from .certificate import CERTIFICATE_FILE, CERTIFICATE_FORMAT, Certificate, Check, LPRecord, LPSolve, Verdict
 from .inputs import MAX_PLAN_BYTES, PlanInputError, load_plan, plan_problem, read_model, read_plan
 from .plan import (
@@ -25,16 +37,6 @@ from .plan import (
     margins_model,
 )
 from .problem import Problem, problem_from_spec
-from pivotspec.spec.uncertainty import (
-    MarginInfo,
-    UncertaintySet,
-    joint_sets,
-    margin_sets,
-    register,
-    uncertainty_set,
-    uncertainty_sets,
-    unregister,
-)
 
 __all__ = [
     "CERTIFICATE_FILE",
@@ -46,6 +48,7 @@ __all__ = [
     "Certificate",
     "Check",
     "Intervals",
+    "JointSet",
     "Knots",
     "LPRecord",
     "LPSolve",

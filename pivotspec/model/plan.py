@@ -114,9 +114,9 @@ def margins_model(uncertainty: str = "none") -> type[Margins]:
 @functools.cache
 def _margins_model(kinds: tuple[tuple[str, tuple[str, ...]], ...]) -> type[Margins]:
     # one model per registry state and joint box: registering a kind (a test's) makes a new one
-    per_knot = (list[float | None], ...)
-    lp = {f: per_knot for level, fields in kinds if level == "lp" for f in fields}
-    box = {f: per_knot for level, fields in kinds if level != "lp" for f in fields}
+    per_knot: Any = (list[float | None], ...)
+    lp: dict[str, Any] = {f: per_knot for level, fields in kinds if level == "lp" for f in fields}
+    box: dict[str, Any] = {f: per_knot for level, fields in kinds if level != "lp" for f in fields}
     return create_model("Margins", __base__=Margins, knots=(list[int], ...), **lp, **_COMMON, **box)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import re
@@ -133,14 +134,56 @@ def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path)
     assert len(list((elsewhere / "runs").glob("peg2-bilevel-mass-*/plan.json"))) == 1
 
 
-def _pivotspec_imports(path: Path) -> set[str]:
-    """The pivotspec packages a module imports (at any depth of its code), by their top folder."""
-    import ast
+# ---- the direction of pivotspec's own imports, against the table of docs/architecture.md ----
 
-    tree = ast.parse(path.read_text())
+PACKAGE = ROOT / "pivotspec"
+ARCHITECTURE = ROOT / "docs" / "architecture.md"
+EVERYTHING_ABOVE = "everything above"
+
+
+def _unit(name: str) -> str:
+    """The row a file or a dotted module of pivotspec belongs to: its top folder (`spec/`) or its
+    top-level module (`api.py`); `pivotspec` itself, or a name defined in it, is `__init__.py`."""
+    top = name.split(".")[1] if "." in name else ""
+    if (PACKAGE / top).is_dir():
+        return f"{top}/"
+    if (PACKAGE / f"{top}.py").is_file():
+        return f"{top}.py"
+    return "__init__.py"
+
+
+def documented_order(text: str) -> dict[str, set[str]]:
+    """Row -> the rows it may import, from the table whose header has "imports of pivotspec", in
+    the table's order; raises if a row may import a row that is not above it."""
+    rows: dict[str, set[str]] = {}
+    lines = iter(text.splitlines())
+    for line in lines:
+        if line.startswith("|") and "imports of pivotspec" in line:
+            header = [c.strip() for c in line.strip("|").split("|")]
+            column = header.index("imports of pivotspec")
+            next(lines)  # the |---| line
+            break
+    else:
+        raise AssertionError("docs/architecture.md has no table with an 'imports of pivotspec' column")
+    for line in lines:
+        if not line.startswith("|"):
+            break
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        (name,) = re.findall(r"`([\w.]+/?)`", cells[0])
+        listed = re.sub(r"\([^)]*\)", "", cells[column])  # a note in parentheses says why, and names no row
+        allowed = set(rows) if listed.strip().startswith(EVERYTHING_ABOVE) else set(re.findall(r"`([\w.]+/?)`", listed))
+        below = allowed - set(rows)
+        assert not below, f"the row {name} may import {sorted(below)}, which is not above it"
+        rows[name] = allowed
+    return rows
+
+
+def own_imports(path: Path) -> list[tuple[str, int]]:
+    """(row, line) of every import of pivotspec's own in a module, at any depth of its code:
+    module level, inside functions, under `if TYPE_CHECKING:`, and `import_module("pivotspec...")`."""
     package = path.relative_to(ROOT).parts[:-1]  # e.g. ("pivotspec", "solve")
-    found = set()
-    for node in ast.walk(tree):
+    found = []
+    for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.Import):
             names = [a.name for a in node.names]
         elif isinstance(node, ast.ImportFrom):
@@ -148,19 +191,60 @@ def _pivotspec_imports(path: Path) -> set[str]:
             module = ".".join([*base, node.module] if node.module else base)
             # `from pivotspec import api` imports the package's module `api`
             names = [f"{module}.{a.name}" for a in node.names] if module == "pivotspec" else [module]
+        elif isinstance(node, ast.Call) and getattr(node.func, "id", getattr(node.func, "attr", None)) == "import_module":
+            names = [a.value for a in node.args[:1] if isinstance(a, ast.Constant) and isinstance(a.value, str)]
         else:
             continue
-        found |= {n.split(".")[1] if n.count(".") else "" for n in names if n.startswith("pivotspec")} - {""}
+        found += [(_unit(n), node.lineno) for n in names if n == "pivotspec" or n.startswith("pivotspec.")]
     return found
 
 
-#: what each lower layer may never import: nothing below calls up into the pipeline or api (issue 27)
-NEVER = {"compile": {"solve", "pipeline", "api", "check", "replay", "batch", "study", "cli"},
-         "solve": {"pipeline", "api", "check", "replay", "batch", "study", "cli"},
-         "pipeline": {"api", "check", "replay", "batch", "study", "cli", "report"}}  # fmt: skip
+def upward_edges(order: dict[str, set[str]]) -> list[str]:
+    """Every import of a module of pivotspec that its row does not allow, as `file:line -> row`."""
+    bad = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        source = _unit("pivotspec." + ".".join(path.relative_to(PACKAGE).with_suffix("").parts))
+        for target, line in own_imports(path):
+            if target != source and target not in order.get(source, set()):
+                bad.append(f"{path.relative_to(ROOT)}:{line} ({source}) -> {target}")
+    return bad
 
 
-@pytest.mark.parametrize("layer", sorted(NEVER))
-def test_no_lower_layer_imports_up(layer):
-    bad = {str(p.relative_to(ROOT)): sorted(_pivotspec_imports(p) & NEVER[layer]) for p in sorted((ROOT / "pivotspec" / layer).glob("*.py"))}
-    assert not {k: v for k, v in bad.items() if v}
+def test_every_module_of_the_package_has_a_row_in_the_documented_order():
+    rows = documented_order(ARCHITECTURE.read_text())
+    units = {_unit("pivotspec." + ".".join(p.relative_to(PACKAGE).with_suffix("").parts)) for p in PACKAGE.rglob("*.py")}
+    assert units <= set(rows), f"no row in docs/architecture.md for {sorted(units - set(rows))}"
+    assert set(rows) <= units, f"rows for no module of pivotspec: {sorted(set(rows) - units)}"
+
+
+def test_pivotspec_imports_only_what_the_documented_order_allows():
+    assert upward_edges(documented_order(ARCHITECTURE.read_text())) == []
+
+
+def test_the_walk_sees_deferred_and_type_checking_imports(tmp_path, monkeypatch):
+    """The walker is the test's eyes: an import inside a function, under TYPE_CHECKING, relative
+    or through import_module is an edge, and one the order forbids is reported with its line."""
+    module = tmp_path / "pivotspec" / "spec" / "probe.py"
+    module.parent.mkdir(parents=True)
+    module.write_text("from typing import TYPE_CHECKING\n"
+                      "from . import models\n"
+                      "if TYPE_CHECKING:\n    from ..model import Problem\n"
+                      "def f():\n    from pivotspec.compile import joint\n"
+                      "    import_module('pivotspec.check')\n")  # fmt: skip
+    monkeypatch.setattr(sys.modules[__name__], "ROOT", tmp_path)
+    assert sorted(own_imports(module), key=lambda edge: edge[1]) == [("spec/", 2), ("model/", 4), ("compile/", 6), ("check/", 7)]
+
+
+def test_an_edge_the_order_does_not_list_is_reported():
+    order = documented_order(ARCHITECTURE.read_text())
+    order["solve/"] = order["solve/"] - {"spec/"}  # as if the profiles' YAML reader were not documented
+    bad = upward_edges(order)
+    assert bad and all(e.startswith("pivotspec/solve/profiles.py:") and e.endswith("(solve/) -> spec/") for e in bad), bad
+
+
+def test_an_order_that_lists_a_row_below_is_refused():
+    table = ("| folder or module | owns | imports of pivotspec |\n| --- | --- | --- |\n"
+             "| `mechanics/` | physics | nothing |\n| `spec/` | the language | `mechanics/`, `model/` (a loop) |\n"
+             "| `model/` | the problem | `spec/`, `mechanics/` |\n")  # fmt: skip
+    with pytest.raises(AssertionError, match=r"spec/ may import \['model/'\]"):
+        documented_order(table)

@@ -32,5 +32,6 @@ from . import mass  # noqa: F401  isort: skip
 from . import com  # noqa: F401  isort: skip
 from . import friction  # noqa: F401  isort: skip
 from . import joint  # noqa: F401  isort: skip
+from .joint import JointSet  # isort: skip  (the joint boxes' base class; after the kinds, whose order is the tables')
 
-__all__ = ["MarginInfo", "UncertaintySet", "joint_sets", "margin_sets", "register", "uncertainty_set", "uncertainty_sets", "unregister"]
+__all__ = ["JointSet", "MarginInfo", "UncertaintySet", "joint_sets", "margin_sets", "register", "uncertainty_set", "uncertainty_sets", "unregister"]

@@ -13,6 +13,7 @@ from pivotspec import mechanics
 if TYPE_CHECKING:  # the spec's own modules, for annotations only: models.py and physical.py import the registry
     from ..models import Spec
     from ..physical import Issue
+    from .joint import JointSet
 
 
 class ProblemLike(Protocol):
@@ -110,7 +111,7 @@ class UncertaintySet:
     def capped(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
         """Where the cap row sets the "+" and the "-" optimum (model.md 3.6 item 1 asks to report it)."""
         lp = self.rows(prob, pos, f_x, f_y)
-        return tuple(np.atleast_1d(mechanics.cap_active(side)) for side in (lp.plus, lp.minus))
+        return np.atleast_1d(mechanics.cap_active(lp.plus)), np.atleast_1d(mechanics.cap_active(lp.minus))
 
 
 _REGISTRY: dict[str, UncertaintySet] = {}
@@ -135,10 +136,12 @@ def uncertainty_sets() -> tuple[UncertaintySet, ...]:
     return tuple(u for u in _REGISTRY.values() if u.lower_level == "lp")
 
 
-def joint_sets() -> tuple[UncertaintySet, ...]:
+def joint_sets() -> tuple[JointSet, ...]:
     """Every registered "vertex" kind (a joint box: mass+com, mass+friction); a plan carries its
     margins only when it was planned for it (`margin_sets`)."""
-    return tuple(u for u in _REGISTRY.values() if u.lower_level == "vertex")
+    from .joint import JointSet  # the boxes' base class builds on this module
+
+    return tuple(u for u in _REGISTRY.values() if isinstance(u, JointSet))
 
 
 def margin_sets(uncertainty: str) -> tuple[UncertaintySet, ...]:

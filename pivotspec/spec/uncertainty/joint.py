@@ -121,7 +121,7 @@ class JointSet(UncertaintySet):
             out.append(("cap z", self.z_cap(prob) - s))
         return out
 
-    def _box_sizes(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
+    def _box_sizes(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[Any, Any]:
         """(s*_k from the contact conditions, s*_k with the caps) per knot; float/numpy."""
         h = self.scale(prob)
         # each vertex condition is a quadratic in s along its vertex ray: three values fix it exactly
