@@ -4,7 +4,7 @@ The variants of a mass sweep differ only in data that a `pivotspec.pipeline.Plan
 bounds of its compiled NLP (mass, the three frictions, the caps), so a solver process keeps one
 Planner per `Planner.structure` and re-solves it per variant instead of compiling the variant again
 (issue 27, part 4). A variant of another structure (horizon, uncertainty, reformulation, profile...)
-gets its own Planner. A variant goes through today's path (`api.solve_spec`) instead, its run.json
+gets its own Planner. A variant goes through today's path (`pipeline.solving.solve_spec`) instead, its run.json
 saying why, where a Planner cannot express it (a multi-start or benchmark-start profile, a joint
 box, the lexicographic objective), or where its re-solve raises or does not end optimal. (The
 mass-robust margins are scaled by |m g|: the Planner rescales its NLP to each variant's mass,
@@ -17,7 +17,7 @@ as a fresh compile-solve). Cold re-solves save only the compile, and were no fas
 process; warm ones were 15x faster on the gear-1 mass sweep, and on the sweeps measured moved the
 plan from its fresh compile-solve about as far as the cold ones (docs/mpc.md, "Sweeps that re-solve").
 
-Every run directory is written as `api.run` writes it (spec.yaml, plan.json, certificate.json,
+Every run directory is written as `planning.run` writes it (spec.yaml, plan.json, certificate.json,
 run.json; atomically), and every plan is checked by the certificate as before; run.json also says
 how the plan was solved: `planner` (COMPILED, REUSED or FALLBACK) and `planner_reason`.
 """
@@ -30,16 +30,16 @@ from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pivotspec import api
 from pivotspec.compile.data import data_values
 from pivotspec.model import Plan, problem_from_spec
+from pivotspec.planning import write_solved
 from pivotspec.rundir import run_path
 from pivotspec.solve import SolverProfile, load_profile
 from pivotspec.spec import Spec
 
 COMPILED = "compiled"  # this variant compiled the Planner's NLP
 REUSED = "reused"  # re-solved on a Planner that an earlier variant of this solver process compiled
-FALLBACK = "fallback"  # solved by today's path (api.solve_spec); `planner_reason` says why
+FALLBACK = "fallback"  # solved by today's path (pipeline.solving.solve_spec); `planner_reason` says why
 
 # Planners kept per solver process, the least recently used dropped first: each holds its compiled
 # stages (Pyomo models, NLs, CasADi functions), and the driver submits a sweep's variants of one
@@ -134,8 +134,10 @@ def solve_variant(spec: Spec, profile: SolverProfile, time_limit: float | None =
 
 def _fallback(spec: Spec, profile: SolverProfile, time_limit: float | None, begin: float, reason: str) -> Solution:
     """Today's path for one variant, with what remains of `time_limit` (s since `begin`)."""
+    from pivotspec.pipeline.solving import solve_spec
+
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - begin), 1e-2)
-    solved = api.solve_spec(spec, profile, left)
+    solved = solve_spec(spec, profile, left)
     return Solution(solved.plan, time.perf_counter() - begin, FALLBACK, reason)
 
 
@@ -148,9 +150,9 @@ def run_variant(spec: Spec, profile: str, out: Path, time_limit: float | None = 
 
 def write_variant(spec: Spec, profile: str, prof: SolverProfile, out: Path, solution: Solution) -> Path:
     """Check a variant's plan with the profile `prof` (named `profile`: the run key's) and write its
-    run directory as `api.run` does, run.json also with `planner` and `planner_reason`; return
+    run directory as `planning.run` does, run.json also with `planner` and `planner_reason`; return
     where it went (`rundir.write_run`: atomic)."""
     from pivotspec.check import certify_plan  # CVXPY and the LP solvers load with the first check
 
-    return api.write_solved(run_path(spec, profile, out), spec, profile, solution.plan, certify_plan(solution.plan, prof),
+    return write_solved(run_path(spec, profile, out), spec, profile, solution.plan, certify_plan(solution.plan, prof),
                             solution.wall_time, planner=solution.planner, planner_reason=solution.reason)  # fmt: skip

@@ -11,9 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pyomo.core as pyo
 
-from pivotspec.model import Problem, margin_state
+from pivotspec.model import Problem, margin_state, uncertainty_set
 from pivotspec.model.constraints import finger_force, positions
-from pivotspec.model.uncertainty import uncertainty_set
 
 from .robust import SIGNS, RobustComponents
 

@@ -37,7 +37,6 @@ from .kinematics import (
     world_positions,
 )
 from .margins import (
-    UNCERTAINTY_KINDS,
     MarginLP,
     Row,
     binding_row,
@@ -50,7 +49,6 @@ from .margins import (
     friction_margins,
     friction_rows,
     lp1d_max,
-    margin_rows,
     mass_b,
     mass_margins,
     mass_rows,
@@ -78,7 +76,6 @@ __all__ = [
     "ALIGNMENTS",
     "COM_WEIGHTINGS",
     "P_Y_ORIGINS",
-    "UNCERTAINTY_KINDS",
     "D",
     "EquilibriumResiduals",
     "ExplicitEquilibriumResiduals",
@@ -113,7 +110,6 @@ __all__ = [
     "friction_rows",
     "h_min",
     "lp1d_max",
-    "margin_rows",
     "mass_b",
     "mass_margins",
     "mass_rows",

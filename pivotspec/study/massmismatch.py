@@ -1,6 +1,6 @@
 """The mass-mismatch study (docs/replay.md): plan with believed masses, replay on the true part.
 
-Every spec is planned in its own process through `pivotspec.api.run` (complete run directories
+Every spec is planned in its own process through `pivotspec.planning.run` (complete run directories
 are reused); every certified plan is replayed on its target's true part for seeded trials per
 cell, a cell being (plan, finger, replay profile, friction error, controller). The mass cells use
 the friction error `mu_noise`; plans for the true mass are also replayed at every level of
@@ -102,7 +102,7 @@ def rounded(x: float | None, digits: int = DIGITS) -> float | None:
 
 def _solve(spec: Spec, out: Path) -> str:
     """Compile, solve and check one spec in this process; the run directory's path."""
-    from pivotspec.api import run
+    from pivotspec.planning import run
 
     return str(run(spec, out=out).path)
 
