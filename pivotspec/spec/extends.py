@@ -81,6 +81,7 @@ def resolve_extends(path: Path | str, _chain: tuple[Path, ...] = ()) -> Document
         else:
             _merge(merged, base)
     del doc.data[EXTENDS]
+    assert merged is not None  # _base_names gives at least one name where the document has EXTENDS
     _merge(merged, doc)
     merged.positions[()] = doc.positions[()]
     return merged

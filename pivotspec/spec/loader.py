@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 from pydantic import BaseModel, ValidationError
+from pydantic_core import ErrorDetails
 
 from .errors import SpecError, SpecIssue, path_str, short_value
 from .extends import resolve_extends
@@ -107,7 +108,7 @@ _REWORDING = [
 ]
 
 
-def _format(err: dict) -> str:
+def _format(err: ErrorDetails) -> str:
     """A pydantic error message in our words: what was expected."""
     msg = err["msg"]
     for theirs, ours in _REWORDING:
@@ -115,7 +116,7 @@ def _format(err: dict) -> str:
     return (_MESSAGES.get(err["type"]) or msg) + _yaml_number_hint(err)
 
 
-def _yaml_number_hint(err: dict) -> str:
+def _yaml_number_hint(err: ErrorDetails) -> str:
     """Why a number the user wrote is text (`number_as_text_hint`), for a pydantic number error."""
     value = err.get("input")
     if not (err["type"].startswith(("float_", "int_")) and isinstance(value, str)):

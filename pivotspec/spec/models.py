@@ -24,10 +24,10 @@ class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_assignment=True, strict=True)
 
 
-PositiveLength = quantity("length", "a positive length", gt=0)
+PositiveLength = Annotated[float, *quantity("length", "a positive length", gt=0)]
 #: at most 1000 kg: every solver and check tolerance is absolute (1e-7 N), which forces of 1e4 N
 #: still resolve in double precision and forces of 1e21 N (a 1e20 kg part) do not
-Mass = quantity("mass", "mass of the part, at most 1000 kg", gt=0, le=1000)
+Mass = Annotated[float, *quantity("mass", "mass of the part, at most 1000 kg", gt=0, le=1000)]
 Friction = Annotated[float, Field(ge=0, le=2, description="Coulomb friction coefficient [-]")]
 
 
@@ -80,8 +80,8 @@ class Contacts(_Model):
 class Start(_Model):
     """Initial state x_s (model.md 2.3: theta_0 = 0, p_y,0 = w_F/4)."""
 
-    theta: quantity("angle", "initial angle theta_0 from flat", ge=0, le=math.pi / 2) = 0.0
-    p_y: quantity("length", "initial finger position on the far face, from the p_y origin") | None = Field(
+    theta: Annotated[float, *quantity("angle", "initial angle theta_0 from flat", ge=0, le=math.pi / 2)] = 0.0
+    p_y: Annotated[float, *quantity("length", "initial finger position on the far face, from the p_y origin")] | None = Field(
         None, description="default w_F/4 from the p_y origin [m; unit strings accepted]"
     )
 
@@ -89,8 +89,8 @@ class Start(_Model):
 class Goal(_Model):
     """Goal state: only theta is constrained (model.md 6 #9)."""
 
-    theta: quantity("angle", "final angle theta_N", gt=0, le=math.pi / 2) = math.pi / 2
-    p_y: quantity("length", "finger position tracked by Q[1], from the p_y origin") | None = Field(
+    theta: Annotated[float, *quantity("angle", "final angle theta_N", gt=0, le=math.pi / 2)] = math.pi / 2
+    p_y: Annotated[float, *quantity("length", "finger position tracked by Q[1], from the p_y origin")] | None = Field(
         None, description="target of the Q[1] term of (13a); none in the paper [m; unit strings accepted]"
     )
 
@@ -105,11 +105,11 @@ class Cost(_Model):
 class Limits(_Model):
     """Bounds of model.md 2.3; `None` means the documented default."""
 
-    omega_max: quantity("angular velocity", "rotation-rate bound", gt=0) | None = Field(
+    omega_max: Annotated[float, *quantity("angular velocity", "rotation-rate bound", gt=0)] | None = Field(
         None, description="omega_max, default 3 (theta_goal - theta_0) / (N dt) [rad/s]"
     )
-    f_P_max: quantity("force", "finger force bound", gt=0) | None = Field(None, description="f_P,max, default 10 |mg| [N]")
-    f_u: quantity("force", "external normal force bound", gt=0) | None = Field(None, description="f_u bound on f_nA, f_nB, default 10 |mg| [N]")
+    f_P_max: Annotated[float, *quantity("force", "finger force bound", gt=0)] | None = Field(None, description="f_P,max, default 10 |mg| [N]")
+    f_u: Annotated[float, *quantity("force", "external normal force bound", gt=0)] | None = Field(None, description="f_u bound on f_nA, f_nB, default 10 |mg| [N]")
 
 
 class Execution(_Model):
@@ -119,16 +119,16 @@ class Execution(_Model):
     finger_margin: float | None = Field(
         None, ge=0, lt=1, description="m_P: plan the finger's slip law and cone (5) with (1 - m_P) mu_P [-]"
     )
-    edge_distance: quantity("length", "least distance of the finger contact from both edges of the far face", ge=0) | None = Field(
+    edge_distance: Annotated[float, *quantity("length", "least distance of the finger contact from both edges of the far face", ge=0)] | None = Field(
         None, description="d: d <= p_y <= w_F - d (e.g. the fingertip's radius) [m; unit strings accepted]"
     )
-    slide_rate_max: quantity("velocity", "bound on the finger's slide rate along the face", gt=0) | None = Field(
+    slide_rate_max: Annotated[float, *quantity("velocity", "bound on the finger's slide rate along the face", gt=0)] | None = Field(
         None, description="p_dot+, p_dot- <= this [m/s; unit strings accepted]"
     )
-    force_rate_max: quantity("force rate", "bound on the change of each finger force component per second", gt=0) | None = Field(
+    force_rate_max: Annotated[float, *quantity("force rate", "bound on the change of each finger force component per second", gt=0)] | None = Field(
         None, description="|f_nP,k+1 - f_nP,k|, |f_tP,k+1 - f_tP,k| <= dt * this [N/s; unit strings accepted]"
     )
-    omega_rate_max: quantity("angular acceleration", "bound on the change of the rotation rate per second", gt=0) | None = Field(
+    omega_rate_max: Annotated[float, *quantity("angular acceleration", "bound on the change of the rotation rate per second", gt=0)] | None = Field(
         None, description="|omega_k+1 - omega_k| <= dt * this: no jump onto the goal [rad/s^2; unit strings accepted]"
     )
 
@@ -137,7 +137,7 @@ class Task(_Model):
     """The pivoting task: horizon, time step, boundary states, cost and limits (eq. 13)."""
 
     horizon: int = Field(60, ge=2, le=2000, description="N: number of intervals (knots 0..N) [-]")
-    dt: quantity("time", "time step", gt=0) = 0.1
+    dt: Annotated[float, *quantity("time", "time step", gt=0)] = 0.1
     start: Start = Start()
     goal: Goal = Goal()
     p_y_origin: Literal["bottom", "top", "centre"] = Field("bottom", description="where p_y = 0 lies on the finger face (model.md 6 #4)")
@@ -178,7 +178,7 @@ class Robustness(_Model):
     )
     alpha: float = Field(0.001, ge=0, le=1, description="weight of the '-' margin in t+ + alpha t- [-]")
     margin_knots: MarginKnots = MarginKnots()
-    eps_max: quantity("force", "cap of the mass LPs", gt=0) | None = Field(None, description="eps_max, default |mg| (model.md 3.6) [N]")
+    eps_max: Annotated[float, *quantity("force", "cap of the mass LPs", gt=0)] | None = Field(None, description="eps_max, default |mg| (model.md 3.6) [N]")
     delta_max: float | None = Field(None, gt=0, description="cap of the friction LPs on delta_A, default mu_A (model.md 4) [-]")
     reformulation: Literal["kkt", "aligned"] = Field("kkt", description="kkt: each LP by its KKT conditions (16); aligned: feasibility rows only")
     com_bound: Literal["sum", "11b"] = Field(
@@ -275,7 +275,7 @@ class Spec(_Model):
     description: str = Field("", description="free text")
     object: Box | Peg = Field(discriminator="shape", description="the part")
     contacts: Contacts = Contacts()
-    gravity: quantity("acceleration", "signed gravity g, y up (model.md 1.2)", lt=0) = -9.81
+    gravity: Annotated[float, *quantity("acceleration", "signed gravity g, y up (model.md 1.2)", lt=0)] = -9.81
     task: Task = Task()
     robustness: Robustness = Robustness()
     solver: str = Field("pivoting", pattern=r"^[A-Za-z0-9_-]+$", description="solver profile name in solvers/")

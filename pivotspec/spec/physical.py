@@ -135,6 +135,8 @@ def _state_issues(spec: Spec, written: Written) -> list[Issue]:
     obj, task, rob = spec.object, spec.task, spec.robustness
     geom = object_geometry(obj)
     mu_B = spec.contacts.floor.mu
+    # with_defaults filled these (the caller passes its copy)
+    assert rob.delta_max is not None and task.start.p_y is not None and task.limits.omega_max is not None
     if rob.objective == "lexicographic" and rob.uncertainty not in _lp_kinds():
         issues.append((("robustness", "objective"), "weighted, or an uncertainty kind with a '+' and a '-' margin for lexicographic (docs/beyond.md)", rob.uncertainty))
     if rob.uncertainty in ("com", "mass+com") and rob.com_bound == "sum" and mu_B >= 1:
@@ -162,6 +164,7 @@ def _state_issues(spec: Spec, written: Written) -> list[Issue]:
         known = ", ".join(sorted(p.stem for p in PROFILE_DIR.glob("*.yaml")))
         issues.append((("solver",), f"the name of a solver profile in solvers/ ({known})", spec.solver))
     knots = rob.margin_knots
+    assert knots.last is not None  # with_defaults filled it
     if not knots.first <= knots.last <= task.horizon:
         issues.append((("robustness", "margin_knots"), f"0 <= first <= last <= N = {task.horizon}", f"first={knots.first}, last={knots.last}"))
     return issues
@@ -206,6 +209,7 @@ def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list,
     task, contacts = spec.task, spec.contacts
     mu_A, mu_B, mu_P = contacts.wall.mu, contacts.floor.mu, planned_finger_mu(spec)
     weight = abs(spec.mg)
+    assert task.start.p_y is not None and task.limits.f_u is not None and task.limits.f_P_max is not None  # with_defaults filled them
     p_y = p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
 
     def equilibrium(at: float, f_u: float, f_P_max: float) -> bool:

@@ -15,9 +15,9 @@ import tempfile
 import uuid
 from functools import lru_cache
 from pathlib import Path
-from typing import Annotated
 
 from pydantic import BeforeValidator, Field
+from pydantic.fields import FieldInfo
 
 #: optional packages pint probes for at import and that unit conversion never uses; scipy is the
 #: costly one: once anything imports it, Pyomo's deferred-import hook loads scipy.stats, .sparse,
@@ -29,7 +29,7 @@ def _import_pint():
     """pint, imported with its unused optional packages hidden (pint then treats them as absent)."""
     hidden = [name for name in _PINT_UNUSED if name not in sys.modules]
     for name in hidden:
-        sys.modules[name] = None  # `import name` raises ImportError, find_spec gives None
+        sys.modules[name] = None  # type: ignore[assignment]  # None marks a module absent: `import name` raises ImportError, find_spec gives None
     try:
         import pint
     finally:
@@ -189,17 +189,17 @@ def _float(number: float) -> float:
         return math.inf if number > 0 else -math.inf
 
 
-def quantity(dimension: str, description: str, **constraints):
-    """A float field type that accepts units of `dimension` and documents its SI unit.
+def quantity(dimension: str, description: str, **constraints: float) -> tuple[BeforeValidator, FieldInfo]:
+    """The pydantic metadata of a float field that accepts units of `dimension` and documents its SI
+    unit: spread into `Annotated` (a call is no type, so it cannot be the annotation itself).
 
-    Example: `quantity("mass", "part mass", gt=0)`.
+    Example: `mass: Annotated[float, *quantity("mass", "part mass", gt=0)]`.
     """
     si = DIMENSIONS[dimension][1]
-    return Annotated[
-        float,
+    return (
         BeforeValidator(lambda v: _bounded(v, dimension, constraints), json_schema_input_type=float | str),
-        Field(description=f"{description} [{si}; unit strings accepted]", **constraints),
-    ]
+        Field(description=f"{description} [{si}; unit strings accepted]", **constraints),  # type: ignore[call-overload]  # the bounds (gt, ge, lt, le) only; mypy cannot tell they are not the str keywords
+    )
 
 
 
