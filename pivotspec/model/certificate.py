@@ -44,6 +44,13 @@ class LPSolve(_Strict):
     iterations: int | None = None
     polished: bool | None = None
 
+    @property
+    def optimum(self) -> float:
+        """The optimum of an optimal LP, in its kind's SI unit; a ValueError for any other status."""
+        if self.value is None:
+            raise ValueError(f"an LP that ended {self.status} has no optimum")
+        return self.value
+
 
 class LPRecord(_Strict):
     """The lower-level LP of one type, direction and knot, solved every way (per-knot table)."""

@@ -74,6 +74,14 @@ class UncertaintySet:
         (floats, numpy or Pyomo expressions, like `rows`)."""
         raise NotImplementedError
 
+    def ratio(self, prob: Problem) -> float:
+        """A "vertex" kind only: k, the box's eps half-width per unit of its z half-width [N per si_unit]."""
+        raise NotImplementedError
+
+    def z_cap(self, prob: Problem) -> float | None:
+        """A "vertex" kind only: a cap on the box's z half-width (si_unit), or None."""
+        raise NotImplementedError
+
     def capped(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
         """Where the cap row sets the "+" and the "-" optimum (model.md 3.6 item 1 asks to report it)."""
         lp = self.rows(prob, pos, f_x, f_y)
