@@ -8,6 +8,7 @@ from pathlib import Path
 
 from pivotspec.model import Certificate, Plan, PlanInputError, plan_problem
 from pivotspec.outputfiles import write_text_atomic
+from pivotspec.solve import SolverProfile
 
 from . import lp
 from .executability import executability_checks
@@ -20,10 +21,10 @@ from .tolerances import residual_tolerances
 log = logging.getLogger(__name__)
 
 
-def certify_plan(plan: Plan, profile: str | Path | None = None, solvers: Sequence[str] = lp.SOLVERS) -> Certificate:
+def certify_plan(plan: Plan, profile: str | Path | SolverProfile | None = None, solvers: Sequence[str] = lp.SOLVERS) -> Certificate:
     """Check ``plan`` independently of the solver that made it.
 
-    Tolerances come from the solver profile ``profile``, a name in ``solvers/`` or a YAML path
+    Tolerances come from the solver profile ``profile``, a name in ``solvers/``, a YAML path or a profile
     (default: the one named in ``plan.solver["profile"]``, else "default"); LPs are re-solved with ``solvers`` (CVXPY names,
     the first one is compared with every other). Verdict: ``certified`` iff no check fails
     (warnings do not fail). Raises `PlanInputError` for a plan that cannot be checked.

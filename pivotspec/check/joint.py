@@ -102,7 +102,9 @@ def box_sizes(prob: Problem, kind: str, pos, f_x, f_y) -> np.ndarray:
     """The largest tolerated box per knot, by bisection on the vertex forces (boxes nest, so the
     tolerated sizes are an interval); nan where the nominal point itself loses a contact."""
     u = uncertainty_set(kind)
-    caps = [u.cap(prob) / u.ratio(prob)] + ([u.z_cap(prob)] if u.z_cap(prob) is not None else [])
+    eps_cap, z_cap = u.cap(prob), u.z_cap(prob)
+    assert eps_cap is not None  # a joint box's eps cap is eps_max, which spec.with_defaults fills
+    caps = [eps_cap / u.ratio(prob)] + ([z_cap] if z_cap is not None else [])
     n = len(np.atleast_1d(f_x))
     lo, hi = np.zeros(n), np.full(n, min(caps))
     vertices = np.array([-1.0, 1.0])
@@ -160,7 +162,7 @@ def _axes_check(table: list[LPRecord], kind: str, K: list[int], half: tuple[floa
             if r.kind != axis:
                 continue
             for solve in r.solvers.values():
-                value = solve.value if solve.status == lp.OPTIMAL else -np.inf
+                value = solve.optimum if solve.status == lp.OPTIMAL else -np.inf
                 shortfall[where[r.knot]] = max(shortfall[where[r.knot]], (width - value) / scale)
     return worst_check("joint.axes", shortfall, tol, uncertainty_set(kind).si_unit, at="knot", index=K,
                        detail=f"one-dimensional margins of {' and '.join(AXES[kind])} (LP re-solves) below the box's half-widths, in units of z")  # fmt: skip

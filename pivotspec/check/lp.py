@@ -20,6 +20,7 @@ import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from importlib import metadata
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -46,7 +47,10 @@ def _import_cvxpy():
     return cvxpy
 
 
-cp = _import_cvxpy()
+if TYPE_CHECKING:  # the module _import_cvxpy returns, for the checker: annotations name its classes
+    import cvxpy as cp
+else:
+    cp = _import_cvxpy()
 
 #: The solvers and their settings, by our name (the certificate's key, lower-cased). OSQP is a
 #: first-order QP method: an LP is a QP with P = 0; tight eps with polishing (an active-set
@@ -176,7 +180,7 @@ def solve_lps(lps: Sequence[Sequence[mechanics.Row]], solver: str) -> list[LPSol
         return []
     a, b = (np.array([[float(getattr(r, f)) for r in rows] for rows in lps]).T for f in "ab")  # (m, |lps|)
     well = np.flatnonzero(np.isfinite(np.atleast_1d(mechanics.lp1d_max([mechanics.Row(*ab, "") for ab in zip(a, b)]))))
-    stacked = dict(zip(well, _solve_stacked(a[:, well], b[:, well], solver)))
+    stacked = dict(zip(well.tolist(), _solve_stacked(a[:, well], b[:, well], solver)))
     return [stacked.get(k) or solve_lp(rows, solver) for k, rows in enumerate(lps)]
 
 

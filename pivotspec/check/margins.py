@@ -24,7 +24,7 @@ from .tolerances import MARGIN_UNIT, Tolerance, margin_tolerance
 SIGNS = {"+": 0, "-": 1}  # position of each direction in MARGIN_FIELDS and the closed forms' pair
 UNDEFINED = "undefined"  # status of an LP that does not exist for the task (CoM with mu_B >= 1)
 PLAN_NULL = "null"  # status of a margin stored as null: no finite margin (infeasible, or undefined)
-Pair = tuple[int, str, LPSolve, LPSolve]  # (knot, sign, reference, candidate)
+Pair = tuple[int | None, str, LPSolve, LPSolve]  # (knot, sign, reference, candidate); no knot: a stored null worst case
 
 
 def _solve(sol: lp.LPSolution) -> LPSolve:
@@ -120,7 +120,7 @@ def agreement_check(name: str, pairs: Sequence[Pair], tol: Tolerance, unit: str,
         if not _same_status(a, b):
             return Check(**base, value=None, verdict="fail", knot=k,
                          detail=f"{what}: status differs at knot {k} '{sign}': {_describe(a)} vs {_describe(b)}")  # fmt: skip
-    diffs = [(abs(a.value - b.value), k, sign) for k, sign, a, b in pairs if a.status == lp.OPTIMAL]
+    diffs = [(abs(a.optimum - b.optimum), k, sign) for k, sign, a, b in pairs if a.status == lp.OPTIMAL]
     if not diffs:
         return Check(**base, value=0.0, verdict="pass", knot=None, detail=f"{what}: no optimal LP to compare")
     worst, k, sign = max(diffs)
@@ -152,7 +152,7 @@ def _lp_worst(recs: Sequence[LPRecord], solver: str, sign: str) -> tuple[LPSolve
     by_knot = {r.knot: r.solvers[solver] for r in recs if r.sign == sign}
     if any(s.status != lp.OPTIMAL for s in by_knot.values()):
         return LPSolve(status=PLAN_NULL, value=None), by_knot
-    return LPSolve(status=lp.OPTIMAL, value=min(s.value for s in by_knot.values())), by_knot
+    return LPSolve(status=lp.OPTIMAL, value=min(s.optimum for s in by_knot.values())), by_knot
 
 
 def plan_margin_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[str]) -> list[Check]:
@@ -185,11 +185,12 @@ def claim_check(name: str, claims: Sequence[tuple[int | None, float | None, LPSo
     3.6 item 7: report both, flag a gap): a warning when ``warn_below``, else allowed.
     """
     base = {"name": name, "tolerance": tol.value, "unit": unit, "source": tol.source, "at": "knot"}
+    signed = []  # (claimed - LP optimum, knot): > 0 where the MPEC claims more
     for k, claimed, sol in claims:
         if claimed is None or sol.status != lp.OPTIMAL:
             return Check(**base, value=None, verdict="fail", knot=k,
                          detail=f"{what}: MPEC {claimed} vs LP {_describe(sol)}")  # fmt: skip
-    signed = [(claimed - sol.value, k) for k, claimed, sol in claims]  # > 0: the MPEC claims more
+        signed.append((claimed - sol.optimum, k))
     over, k_over = max(signed, default=(0.0, None))
     under, k_under = min(signed, default=(0.0, None))
     if over > tol.value:
@@ -204,7 +205,7 @@ def claim_check(name: str, claims: Sequence[tuple[int | None, float | None, LPSo
 
 def mpec_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[str]) -> list[Check]:
     """The MPEC's own t+, t- (worst cases) and y+_k, y-_k (lower-level values) against the LP re-solves."""
-    kind = plan.mpec.get("uncertainty")
+    kind = plan.mpec.get("uncertainty", "")
     if kind not in MARGIN_FIELDS:
         return []
     recs, tol, unit = _records(table, kind), margin_tolerance(kind), MARGIN_UNIT[kind]

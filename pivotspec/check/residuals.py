@@ -44,6 +44,7 @@ def _violation(row: eq13.Row, v: PlanVars, prob: Problem, k: np.ndarray) -> np.n
         return np.abs(value)
     if row.sense == ">=":
         return np.maximum(-value, 0.0)
+    assert row.right is not None  # the rows left are `perp` rows, which have a second function
     return np.abs(np.minimum(value, np.asarray(row.right(v, prob, k), dtype=float)))
 
 

@@ -67,6 +67,7 @@ def _primary(plan: Plan, prob: Problem) -> Check:
     """Worst margins >= (1 - slack) t* by side (the value: the largest shortfall, in the kind's SI
     unit, within the margin tolerance), and slack <= MAX_SLACK."""
     sel, u = plan.selection, uncertainty_set(prob.uncertainty)
+    assert sel is not None  # selection_checks checks only a plan with a selection
     shortfall, where = -math.inf, None
     for side, info in zip(("plus", "minus"), u.margins):
         worst = plan.margins.worst[info.field]
@@ -84,6 +85,7 @@ def _value(plan: Plan, m) -> Check:
     """The criterion of the selection problem `m` (loaded with the plan's values) against the recorded value."""
     import pyomo.core as pyo
 
+    assert plan.selection is not None  # selection_checks checks only a plan with a selection
     recorded = plan.selection.value
     cost = float(pyo.value(next(m.component_data_objects(pyo.Objective, active=True))))
     diff = math.inf if recorded is None else abs(cost - recorded) / max(abs(cost), 1.0)
@@ -97,6 +99,7 @@ def _selection_model(plan: Plan, prob: Problem):
     from pivotspec.compile.initial import trajectory_from_plan
     from pivotspec.compile.selection import build_selection
 
+    assert plan.selection is not None  # selection_checks checks only a plan with a selection
     values = trajectory_from_plan(plan)
     m = build_selection(prob, values, plan.selection.held)
     for name, array in values.items():  # unclipped: build_selection clips its start into the bounds
@@ -127,7 +130,9 @@ class _Rows:
     """Gradient rows g_i (as {variable index: derivative}) with multiplier bounds, for grad f = sum lambda_i g_i."""
 
     def __init__(self, index: dict):
-        self.index, self.rows, self.lower = index, [], []
+        self.index = index
+        self.rows: list[dict[int, float]] = []
+        self.lower: list[float] = []
 
     def add(self, expr, sign: float, free: bool) -> None:
         """The row sign * grad(expr); its multiplier >= 0 unless `free`."""

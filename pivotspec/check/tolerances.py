@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 
 from pivotspec.model import uncertainty_set, uncertainty_sets
 from pivotspec.solve import SolverProfile, load_profile
@@ -60,7 +61,7 @@ class Tolerance:
     source: str
 
 
-def residual_tolerances(profile: str | SolverProfile) -> dict[str, Tolerance]:
+def residual_tolerances(profile: str | Path | SolverProfile) -> dict[str, Tolerance]:
     """Tolerance of every residual family from the certification tolerances of ``profile``.
 
     Raises FileNotFoundError for a profile name that is not shipped in ``solvers/``.
