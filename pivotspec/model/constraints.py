@@ -67,6 +67,12 @@ def _unpaired(prob: Problem) -> list[int]:
     return [prob.unpaired_knot]
 
 
+def _set(limit: float | None) -> float:
+    """An execution limit in a row of its group: the group's index is empty where the spec leaves it out."""
+    assert limit is not None
+    return limit
+
+
 def positions(v, prob: Problem, k) -> mechanics.Positions:
     """FK positions relative to B [m] at knot(s) k (model.md 1.3, eq. 13b), from cos and sin of theta."""
     return mechanics.fk_cs(prob.geom, v.cos_theta[k], v.sin_theta[k], v.p_y[k])
@@ -155,19 +161,19 @@ EQ13: tuple[Group, ...] = (
     ), _unpaired),
     # execution limits (docs/execution.md E4, E5); no rows when the spec sets no limit
     Group("force_rate", "interval", (
-        Row("limits.force_rate_f_nP", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max - (v.f_nP[k + 1] - v.f_nP[k]),
+        Row("limits.force_rate_f_nP", "E4", ">=", lambda v, p, k: p.dt * _set(p.force_rate_max) - (v.f_nP[k + 1] - v.f_nP[k]),
             "N", "execution", detail="f_nP,k+1 - f_nP,k <= dt force_rate_max"),
-        Row("limits.force_rate_f_nP_down", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max + (v.f_nP[k + 1] - v.f_nP[k]),
+        Row("limits.force_rate_f_nP_down", "E4", ">=", lambda v, p, k: p.dt * _set(p.force_rate_max) + (v.f_nP[k + 1] - v.f_nP[k]),
             "N", "execution", detail="f_nP,k - f_nP,k+1 <= dt force_rate_max"),
-        Row("limits.force_rate_f_tP", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max - (v.f_tP[k + 1] - v.f_tP[k]),
+        Row("limits.force_rate_f_tP", "E4", ">=", lambda v, p, k: p.dt * _set(p.force_rate_max) - (v.f_tP[k + 1] - v.f_tP[k]),
             "N", "execution", detail="f_tP,k+1 - f_tP,k <= dt force_rate_max"),
-        Row("limits.force_rate_f_tP_down", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max + (v.f_tP[k + 1] - v.f_tP[k]),
+        Row("limits.force_rate_f_tP_down", "E4", ">=", lambda v, p, k: p.dt * _set(p.force_rate_max) + (v.f_tP[k + 1] - v.f_tP[k]),
             "N", "execution", detail="f_tP,k - f_tP,k+1 <= dt force_rate_max"),
     ), lambda p: p.intervals if p.force_rate_max is not None else ()),
     Group("omega_rate", "interval", (
-        Row("limits.omega_rate", "E5", ">=", lambda v, p, k: p.dt * p.omega_rate_max - (v.omega[k + 1] - v.omega[k]),
+        Row("limits.omega_rate", "E5", ">=", lambda v, p, k: p.dt * _set(p.omega_rate_max) - (v.omega[k + 1] - v.omega[k]),
             "rad/s", "execution", detail="omega_k+1 - omega_k <= dt omega_rate_max"),
-        Row("limits.omega_rate_down", "E5", ">=", lambda v, p, k: p.dt * p.omega_rate_max + (v.omega[k + 1] - v.omega[k]),
+        Row("limits.omega_rate_down", "E5", ">=", lambda v, p, k: p.dt * _set(p.omega_rate_max) + (v.omega[k + 1] - v.omega[k]),
             "rad/s", "execution", detail="omega_k - omega_k+1 <= dt omega_rate_max"),
     ), lambda p: range(p.N - 1) if p.omega_rate_max is not None else ()),
 )

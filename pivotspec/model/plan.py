@@ -30,7 +30,8 @@ class _MarginFields(Mapping):
     """Registered kind -> its ("+", "-") margin field names in plan.json, read live from the registry."""
 
     def __getitem__(self, kind: str) -> tuple[str, str]:
-        return tuple(m.field for m in uncertainty_set(kind).margins)
+        plus, minus = uncertainty_set(kind).margins
+        return plus.field, minus.field
 
     def __iter__(self):
         return (u.name for u in uncertainty_sets())
@@ -193,7 +194,7 @@ def _worst(values: list[float | None], knots: list[int], capped: list[bool]) -> 
     if not values or any(v is None for v in values):
         bad = next((k for k, v in zip(knots, values) if v is None), None)
         return Worst(value=None, knot=bad)
-    i = int(np.argmin(values))
+    i = int(np.argmin(np.asarray(values, dtype=float)))
     return Worst(value=values[i], knot=knots[i], capped=capped[i])
 
 

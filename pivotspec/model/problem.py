@@ -88,6 +88,10 @@ def problem_from_spec(spec: Spec) -> Problem:
     geom = object_geometry(spec.object)
     task, rob = spec.task, spec.robustness
     knots = rob.margin_knots
+    limits, joint = task.limits, rob.joint
+    # with_defaults filled them
+    assert task.start.p_y is not None and limits.omega_max is not None and limits.f_P_max is not None and limits.f_u is not None
+    assert knots.last is not None and joint.eps_per_mm is not None
     return Problem(
         name=spec.name,
         geom=geom,
@@ -101,11 +105,11 @@ def problem_from_spec(spec: Spec) -> Problem:
         theta_goal=task.goal.theta,
         p_y_start=p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F),
         p_y_goal=None if task.goal.p_y is None else p_y_from_bottom(task.goal.p_y, task.p_y_origin, geom.w_F),
-        Q=tuple(task.cost.Q),
-        R=tuple(task.cost.R),
-        omega_max=task.limits.omega_max,
-        f_P_max=task.limits.f_P_max,
-        f_u=task.limits.f_u,
+        Q=(task.cost.Q[0], task.cost.Q[1]),
+        R=(task.cost.R[0], task.cost.R[1]),
+        omega_max=limits.omega_max,
+        f_P_max=limits.f_P_max,
+        f_u=limits.f_u,
         implicit_pairing=task.finger_pairing == "implicit",
         uncertainty=rob.uncertainty,
         alpha=rob.alpha,
@@ -115,8 +119,8 @@ def problem_from_spec(spec: Spec) -> Problem:
         com_variant=rob.com_bound,
         objective=rob.objective,
         primary_fraction=rob.primary_fraction,
-        eps_per_m=1e3 * rob.joint.eps_per_mm,
-        eps_per_delta=rob.joint.eps_per_delta,
+        eps_per_m=1e3 * joint.eps_per_mm,
+        eps_per_delta=joint.eps_per_delta,
         selection=rob.selection,
         **task.execution.model_dump(),
     )

@@ -85,7 +85,7 @@ class UncertaintySet:
     def capped(self, prob: Problem, pos: mechanics.Positions, f_x: Any, f_y: Any) -> tuple[np.ndarray, np.ndarray]:
         """Where the cap row sets the "+" and the "-" optimum (model.md 3.6 item 1 asks to report it)."""
         lp = self.rows(prob, pos, f_x, f_y)
-        return tuple(np.atleast_1d(mechanics.cap_active(side)) for side in (lp.plus, lp.minus))
+        return np.atleast_1d(mechanics.cap_active(lp.plus)), np.atleast_1d(mechanics.cap_active(lp.minus))
 
 
 _REGISTRY: dict[str, UncertaintySet] = {}

@@ -92,7 +92,7 @@ class JointSet(UncertaintySet):
             out.append(("cap z", self.z_cap(prob) - s))
         return out
 
-    def _box_sizes(self, prob, pos, f_x, f_y) -> tuple[np.ndarray, np.ndarray]:
+    def _box_sizes(self, prob, pos, f_x, f_y) -> tuple[np.ndarray | float, np.ndarray | float]:
         """(s*_k from the contact conditions, s*_k with the caps) per knot; float/numpy."""
         h = self.scale(prob)
         # each vertex condition is a quadratic in s along its vertex ray: three values fix it exactly
