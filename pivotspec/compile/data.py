@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any, cast
 
 import pyomo.core as pyo
 
@@ -38,7 +39,7 @@ def data_values(prob: Problem) -> dict[str, float]:
 def structure(prob: Problem) -> tuple:
     """What a compiled model of `prob` cannot change by data: the Problem with its data blanked.
     Two problems with equal structures share one compiled NLP."""
-    blank = {name: 0.0 for name in SCALARS + BOUND_FIELDS}
+    blank: dict[str, Any] = {name: 0.0 for name in SCALARS + BOUND_FIELDS}  # Problem fields, the values replace() sets
     caps = {k: ("data" if k in finite_caps(prob) else v) for k, v in prob.caps.items()}
     if prob.uncertainty == "none" or uncertainty_set(prob.uncertainty).lower_level == "lp":
         blank.update(eps_per_m=None, eps_per_delta=None)  # a joint box's proportions (defaults from mg): no LP kind reads them
@@ -73,7 +74,13 @@ class DataView:
         return self.data["mu_P"] if m_P is None else (1.0 - m_P) * self.data["mu_P"]
 
 
-def numbers(prob) -> Problem:
+def as_problem(prob: Problem | DataView) -> Problem:
+    """`prob` typed as what the compiler's functions read: a DataView answers every attribute of its
+    Problem (`__getattr__`), the data as Pyomo variables where the Problem has numbers."""
+    return cast(Problem, prob)
+
+
+def numbers(prob: Problem | DataView) -> Problem:
     """The numeric Problem behind `prob` (a `DataView` or a Problem): for what must stay a number
     (scaling factors, start points, which rows exist)."""
     return prob.problem if isinstance(prob, DataView) else prob

@@ -11,7 +11,7 @@ from pivotspec import mechanics
 from pivotspec.model import Intervals, Plan, Problem, closed_form_margins, knots_from_arrays
 from pivotspec.model.uncertainty import uncertainty_set
 
-from .data import DataView, numbers
+from .data import DataView, as_problem, numbers
 from .initial import quasi_static_sweep, set_trajectory, trajectory_values, trajectory_vars
 from .joint import add_joint_objective, start_joint
 from .robust import SIGNS, RobustComponents, add_robust_objective
@@ -57,17 +57,17 @@ def compile_problem(prob: Problem | DataView, start: dict[str, np.ndarray] | Non
     A `DataView` compiles the problem with its data as variables (compile.data, for a Planner).
     """
     m = build_trajectory(prob)
-    robust = None
+    view, robust = as_problem(prob), None
     if prob.uncertainty == "none":
-        m.objective = pyo.Objective(expr=tracking_cost(m, prob), sense=pyo.minimize)
+        m.objective = pyo.Objective(expr=tracking_cost(m, view), sense=pyo.minimize)
     elif uncertainty_set(prob.uncertainty).lower_level == "vertex":  # a joint box (docs/joint-uncertainty.md)
-        robust = add_joint_objective(m, prob)
+        robust = add_joint_objective(m, view)
     else:
-        robust = add_robust_objective(m, prob)
+        robust = add_robust_objective(m, view)
     compiled = CompiledMPEC(m, numbers(prob), trajectory_vars(m), robust)
     set_trajectory(compiled.trajectory, quasi_static_sweep(numbers(prob)) if start is None else start)
     if robust is not None and "vertices" in robust.rows:
-        start_joint(m, prob, robust)
+        start_joint(m, view, robust)
     elif robust is not None:
         start_lower_levels(compiled)
     return compiled
@@ -77,6 +77,7 @@ def start_lower_levels(c: CompiledMPEC) -> None:
     """t at the worst case of the current trajectory, y_k at each LP optimum and, for `kkt`, w on
     its binding row."""
     prob, robust = c.problem, c.robust
+    assert robust is not None  # compile_problem starts the lower levels of a robust problem only
     for side, sign in SIGNS.items():
         best = {}
         for k in prob.margin_knots:

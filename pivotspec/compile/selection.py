@@ -28,7 +28,7 @@ from pivotspec.model import Problem
 from pivotspec.model.constraints import finger_force, positions
 from pivotspec.model.uncertainty import uncertainty_set
 
-from .data import DataView, numbers
+from .data import DataView, as_problem, numbers
 from .initial import set_trajectory, trajectory_vars
 from .robust import SIGNS, margin_lp
 from .trajectory import build_trajectory, tracking_cost
@@ -151,14 +151,15 @@ def build_selection(prob: Problem | DataView, start: dict[str, np.ndarray], held
     if isinstance(prob, DataView):
         prob.add_data(selection_data(numbers(prob), held))
     m = build_trajectory(prob)
+    view = as_problem(prob)
     if prob.uncertainty != "none":
-        margin = _margin_variables(m, prob, held) if prob.selection == "margins" else None
+        margin = _margin_variables(m, view, held) if prob.selection == "margins" else None
         t_held = (lambda side: prob.data[f"held_{side}"]) if isinstance(prob, DataView) else held.__getitem__
-        m.held_margins = _lower_level_rows(m, prob, (lambda side, k: margin[side, k]) if margin is not None else (lambda side, k: t_held(side)))
+        m.held_margins = _lower_level_rows(m, view, (lambda side, k: margin[side, k]) if margin is not None else (lambda side, k: t_held(side)))
         # the rows are in the margins' units (CoM: O(1e-3) m): scaled as the robust objective's
         m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
         for data in [*m.held_margins.values(), *(margin.values() if margin is not None else ())]:
             m.scaling_factor[data] = 1.0 / uncertainty_set(prob.uncertainty).scale(numbers(prob))
-    m.objective = pyo.Objective(expr=CRITERIA[prob.selection](m, prob), sense=pyo.minimize)
+    m.objective = pyo.Objective(expr=CRITERIA[prob.selection](m, view), sense=pyo.minimize)
     set_trajectory(trajectory_vars(m), start)
     return m

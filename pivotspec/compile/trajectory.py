@@ -16,7 +16,7 @@ from pyomo.mpec import Complementarity, complements
 from pivotspec.model import Problem
 from pivotspec.model import constraints as eq13
 
-from .data import DataView
+from .data import DataView, as_problem
 
 
 @dataclass(frozen=True)
@@ -59,7 +59,9 @@ def _rule(row: eq13.Row, v: ModelVars, prob: Problem):
         return lambda m, k: row.expr(v, prob, k) == 0
     if row.sense == ">=":
         return lambda m, k: row.expr(v, prob, k) >= 0
-    return lambda m, k: complements(row.expr(v, prob, k) >= 0, row.right(v, prob, k) >= 0)
+    right = row.right
+    assert right is not None  # the rows left are `perp` rows, which have a second function
+    return lambda m, k: complements(row.expr(v, prob, k) >= 0, right(v, prob, k) >= 0)
 
 
 def _constraints(m: pyo.ConcreteModel, prob: Problem) -> None:
@@ -106,7 +108,8 @@ def build_trajectory(prob: Problem | DataView) -> pyo.ConcreteModel:
     m = pyo.ConcreteModel(name=prob.name)
     if isinstance(prob, DataView):
         m.data = prob.data
-    _variables(m, prob)
-    _constraints(m, prob)
-    _boundary(m, prob)
+    view = as_problem(prob)
+    _variables(m, view)
+    _constraints(m, view)
+    _boundary(m, view)
     return m
