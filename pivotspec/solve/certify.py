@@ -110,7 +110,8 @@ class CompiledValues:
 
     def side(self, side: Side) -> tuple[float, float, float]:
         i = self._at[id(side)]
-        return tuple(float(v) for v in self._values[i:i + 3])
+        lo, body, up = (float(v) for v in self._values[i:i + 3])
+        return lo, body, up
 
 
 def constraint_violations(model: pe.Block, rows=None, values=PyomoValues):

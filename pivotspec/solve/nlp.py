@@ -9,7 +9,7 @@ multipliers into shadow prices of the Pyomo rows.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 import casadi as ca
 import numpy as np
@@ -17,9 +17,12 @@ import pyomo.core as pe
 from pyomo.core.base.constraint import ConstraintData
 from pyomo.core.base.var import VarData
 
+#: CasADi's symbolic type of an NLP: SX from the translator, MX from CasADi's own NL reader (nl_backend)
+Sym = TypeVar("Sym", bound="ca.SX | ca.MX")
+
 
 @dataclass
-class CasadiNLP:
+class CasadiNLP(Generic[Sym]):
     """min f(x) s.t. lbg <= g(x) <= ubg, lbx <= x <= ubx, in *backend* (possibly scaled) space.
 
     ``x_backend = var_scale * x_pyomo``, ``g_backend = con_scale * body_pyomo`` and
@@ -28,9 +31,9 @@ class CasadiNLP:
     """
 
     backend: str
-    x: ca.SX
-    f: ca.SX
-    g: ca.SX
+    x: Sym
+    f: Sym
+    g: Sym
     lbx: np.ndarray
     ubx: np.ndarray
     lbg: np.ndarray
@@ -68,9 +71,10 @@ class CasadiNLP:
         goes to the lower bound then.
         """
         lbg, ubg = self.lbg.copy(), self.ubg.copy()
-        rows = self.product_rows
-        shift = (eps - self.eps_written) * self.con_scale[rows]
-        pos = self.con_scale[rows] > 0
+        rows, con_scale = self.product_rows, self.con_scale
+        assert con_scale is not None  # __post_init__ filled it
+        shift = (eps - self.eps_written) * con_scale[rows]
+        pos = con_scale[rows] > 0
         ubg[rows[pos]] += shift[pos]
         lbg[rows[~pos]] += shift[~pos]
         return lbg, ubg
