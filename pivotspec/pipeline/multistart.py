@@ -66,12 +66,12 @@ def _best(scores: list[float | None], values: list[float | None]) -> int:
     """Index of the kept start: the first certified one, replaced only by a clearly better one, or
     by one as good whose selection value (docs/selection.md: the (13a) cost, lower is better) is
     lower by more than `IMPROVEMENT` relative: the best canonical plan among the starts."""
-    best = None
+    best, top = None, 0.0  # the kept start and its score
     for i, s in enumerate(scores):
         if s is None:
             continue
-        if best is None or s > scores[best] + IMPROVEMENT * abs(scores[best]) or s >= scores[best] - IMPROVEMENT * abs(scores[best]) and _lower(values[i], values[best]):
-            best = i
+        if best is None or s > top + IMPROVEMENT * abs(top) or s >= top - IMPROVEMENT * abs(top) and _lower(values[i], values[best]):
+            best, top = i, s
     return 0 if best is None else best
 
 
@@ -105,14 +105,13 @@ def solve_starts(spec: Spec, prof: SolverProfile, time_limit: float | None) -> P
     """The best certified plan over `prof.starts` (else the first start's plan, with its status),
     with every start's outcome in its `starts` field."""
     workers = start_workers(prof)
-    args = [(spec, prof, s, time_limit) for s in prof.starts]
     if workers == 1:  # one after the other: each start gets what remains of the time limit
         begin, results = time.perf_counter(), []
-        for *rest, limit in args:
-            left = None if limit is None else max(limit - (time.perf_counter() - begin), 1e-2)
-            results.append(_timed(*rest, left))
+        for start in prof.starts:
+            left = None if time_limit is None else max(time_limit - (time.perf_counter() - begin), 1e-2)
+            results.append(_timed(spec, prof, start, left))
     else:
-        results = _in_processes(args, workers)
+        results = _in_processes([(spec, prof, s, time_limit) for s in prof.starts], workers)
     scores = [score(plan) for plan, _ in results]
     ranked = [i for i, s in enumerate(scores) if s is not None]
     best = _best(scores, [plan.selection.value if plan.selection else None for plan, _ in results])

@@ -119,6 +119,7 @@ class _Compiled:
         if suffix is None:  # nothing is scaled (the benchmark)
             self.unit = unit
             return
+        assert unit is not None and self.unit is not None  # a scaled model is a robust one: its margins have a unit
         if any(not math.isclose(factor * self.unit, 1.0, rel_tol=1e-12) for factor in suffix.values()):
             raise RuntimeError("the model's scaling suffix holds factors besides the margins' unit: cannot rescale it")
         step = self.unit / unit
@@ -237,6 +238,7 @@ class Planner:
         prob = self.problem
         j = state.knot
         rest = initial_start(dataclasses.replace(prob, N=prob.N - j, theta_start=state.theta, p_y_start=state.p_y), self.profile.start)
+        assert rest is not None  # a Planner's profile starts from a sweep (__init__)
         return {name: np.concatenate([np.repeat(v[:1], j), v]) if len(v) == prob.N - j + 1 else np.concatenate([np.zeros(j), v])
                 for name, v in rest.items()}  # fmt: skip
 
