@@ -29,6 +29,7 @@ import traceback
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from pivotspec import api
 from pivotspec.compile.data import data_values
@@ -36,6 +37,9 @@ from pivotspec.model import Plan, problem_from_spec
 from pivotspec.rundir import run_path
 from pivotspec.solve import SolverProfile, load_profile
 from pivotspec.spec import Spec
+
+if TYPE_CHECKING:  # for the annotations; kept_planner imports the Planner where it builds one
+    from pivotspec.pipeline import Planner, Replan
 
 COMPILED = "compiled"  # this variant compiled the Planner's NLP
 REUSED = "reused"  # re-solved on a Planner that an earlier variant of this solver process compiled
@@ -61,8 +65,8 @@ class Kept:
     """A solver process's Planner of one structure, its last optimal solve (the next variant's warm
     start) and that solve's data (`compile.data.data_values`)."""
 
-    planner: object
-    last: object = None  # a pivotspec.pipeline.Replan, or None: the next solve is cold
+    planner: Planner
+    last: Replan | None = None  # None: the next solve is cold
     data: dict = field(default_factory=dict)
 
     def warm_for(self, data: dict[str, float]):
@@ -129,6 +133,7 @@ def solve_variant(spec: Spec, profile: SolverProfile, time_limit: float | None =
     kept.last, kept.data = (replan, data) if replan.ok else (None, {})
     if not replan.ok:  # today's path writes the failed solve's last iterate, which a Replan does not hold
         return _fallback(spec, profile, time_limit, begin, f"the Planner's solve ended {replan.status}: {replan.message}")
+    assert replan.plan is not None  # an ok Replan holds its plan
     return Solution(replan.plan, time.perf_counter() - begin, COMPILED if kept.planner.builds > builds else REUSED)
 
 

@@ -88,6 +88,7 @@ class SolverProcess:
 
     def _read_line(self, deadline: float | None, late: str, when: str) -> str:
         """The next reply line; SolverGone(timeout: `late`) after `deadline`, SolverGone(killed ... `when`) on EOF."""
+        assert self.proc.stdout is not None  # Popen(stdout=PIPE)
         fd = self.proc.stdout.fileno()
         while b"\n" not in self._buffer:
             wait = None if deadline is None else max(deadline - time.monotonic(), 0.0)
@@ -107,6 +108,7 @@ class SolverProcess:
         """Send one request and wait for its reply at most `limit` seconds."""
         if not self._ready:
             self._wait_ready()
+        assert self.proc.stdin is not None  # Popen(stdin=PIPE)
         try:
             self.proc.stdin.write((json.dumps(request) + "\n").encode())
             self.proc.stdin.flush()
@@ -128,7 +130,7 @@ class _DriverGone(logging.Filter):
     while the scheduler closed printed a traceback under the driver's "interrupted" line."""
 
     def filter(self, record: logging.LogRecord) -> bool:
-        lost = bool(record.exc_info) and isinstance(record.exc_info[1], OSError)  # a connection lost
+        lost = bool(record.exc_info and isinstance(record.exc_info[1], OSError))  # a connection lost
         return not (lost and str(record.msg).startswith("Failed to communicate with scheduler"))
 
 
