@@ -121,6 +121,7 @@ def static_forces_at(geom: Geometry, theta: Any, p_y: Any, f_nB: Any, mu_A: Any,
     pos = fk(geom, theta, p_y)
     den = D(pos, mu_A) - mu_A * pos.P_x + pos.P_y
     num = (pos.P_x - pos.C_x) * mg + (pos.P_x + mu_B * pos.P_y) * f_nB
+    f_nA: np.ndarray | float  # an array where the state or f_nB is one
     with np.errstate(divide="ignore", invalid="ignore"):
         if isinstance(den, np.ndarray) or isinstance(num, np.ndarray):
             f_nA = np.where(den != 0, num / np.where(den != 0, den, 1.0), np.nan)
@@ -145,7 +146,8 @@ def static_force_family(geom: Geometry, theta: float, p_y: float, mu_A: float, m
     ker M (k = 1 except on a measure-zero set of states, model.md 2.3).
     """
     def res(z):
-        return np.array(equilibrium_residuals(geom, float(theta), float(p_y), *z, mu_A, mu_B, mg),
+        f_nA, f_nB, f_nP, f_tP = z
+        return np.array(equilibrium_residuals(geom, float(theta), float(p_y), f_nA, f_nB, f_nP, f_tP, mu_A, mu_B, mg),
                         dtype=float)
 
     r0 = res(np.zeros(4))
@@ -176,7 +178,7 @@ def _interval_linprog(M, r, G, h):
     for sign in (1.0, -1.0):
         res = linprog(np.array([0, sign, 0, 0]), A_ub=G, b_ub=h, A_eq=M, b_eq=r,
                       bounds=[(None, None)] * 4, method="highs")
-        if res.status != 0:
+        if res.status != 0 or res.x is None:  # status 0: solved, with a point
             return None
         out.append(res.x[1])
     return float(out[0]), float(out[1])
