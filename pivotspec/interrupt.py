@@ -22,10 +22,18 @@ import signal
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
+from typing import TypedDict
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
-_state = {"installed": False, "borrowed": False, "signum": None, "deferred": 0}
+class _State(TypedDict):
+    installed: bool  # our handler is installed (`handling`)
+    borrowed: bool  # `deferred` installed it for its block
+    signum: int | None  # the signal received, if any
+    deferred: int  # depth of nested `deferred` blocks
+
+
+_state: _State = {"installed": False, "borrowed": False, "signum": None, "deferred": 0}
 
 
 class Interrupted(BaseException):
@@ -61,7 +69,9 @@ def stop_requested() -> bool:
 def check() -> None:
     """Raise `Interrupted` if a signal came (a safe point between two pieces of work)."""
     if stop_requested():
-        raise Interrupted(_state["signum"])
+        signum = _state["signum"]
+        assert signum is not None  # what stop_requested says
+        raise Interrupted(signum)
 
 
 @contextmanager
@@ -71,7 +81,7 @@ def handling() -> Iterator[None]:
         yield
         return
     previous = {s: signal.signal(s, _handler) for s in SIGNALS}
-    _state.update(installed=True, signum=None, deferred=0)
+    _state.update({"installed": True, "signum": None, "deferred": 0})
     try:
         yield
     finally:
@@ -91,7 +101,7 @@ def deferred(raise_after: bool = True) -> Iterator[None]:
     )  # fmt: skip
     if borrow:
         previous = signal.signal(signal.SIGINT, _handler)
-        _state.update(borrowed=True, signum=None)
+        _state.update({"borrowed": True, "signum": None})
     _state["deferred"] += 1
     try:
         yield

@@ -135,8 +135,8 @@ def main() -> None:
         except SystemExit as done:
             _finished(done)
         except BaseException as exc:
-            if interrupt.received() is not None:
-                _stopped(interrupt.received())  # a native library turned the signal into its own error
+            if (signum := interrupt.received()) is not None:
+                _stopped(signum)  # a native library turned the signal into its own error
             if isinstance(exc, OSError) and exc.errno in _CANNOT_WRITE:
                 _cannot_write(exc)
             raise
