@@ -15,6 +15,7 @@ from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
+from typing import overload
 
 from pivotspec.inputfiles import InputFileError, read_json_bounded
 from pivotspec.model import CERTIFICATE_FILE, MAX_PLAN_BYTES, PLAN_FILE, Plan, PlanInputError, read_plan
@@ -73,6 +74,10 @@ def _verdict(cert: Path, plan: Plan) -> str | None:
     return verdict if digest == plan.digest() else f"stale: {CERTIFICATE_FILE} was made for another {PLAN_FILE}"
 
 
+@overload
+def record_path(record: Path, seed: int, n: int) -> str: ...
+@overload
+def record_path(record: None, seed: int, n: int) -> None: ...
 def record_path(record: Path | None, seed: int, n: int) -> str | None:
     """The MCAP file of one trial: the given file for a single trial, `<stem>-<seed>.mcap` for several."""
     if record is None:
