@@ -155,6 +155,7 @@ class ReplayJudge:
             if self.touched:
                 self._track(t, th, planned, p_y, drive)
         elif self.failure is None:
+            assert self.time_to_goal is not None  # not turning: in the goal band since then
             if th < self.goal:
                 self._event("unsettled", t, th, f"left the goal band {t - self.time_to_goal:.3f} s into the hold")
             elif t - self.time_to_goal >= cfg.hold_time - 1e-9:

@@ -189,6 +189,7 @@ class MpcController:
         if replan.ok:
             self.warm = replan
         if outcome == "applied":
+            assert replan.plan is not None  # an ok Replan holds its plan
             schedule = PlanSchedule(replan.plan, prob, first=state.knot)
             effective = t + replan.solve_time if measured else t
             if measured:
@@ -218,7 +219,7 @@ def replan_summary(replans: list[dict]) -> dict:
     times = [r["solve_time"] for r in replans]
     count = {k: sum(r["outcome"] == k for r in replans) for k in ("applied", "failed", "overrun")}
     count["clipped"] = sum(r["state"]["knot"] < r["knot_at_angle"] for r in replans)
-    stats = {"solve_time_median": None, "solve_time_p95": None, "solve_time_max": None}
+    stats: dict[str, float | None] = {"solve_time_median": None, "solve_time_p95": None, "solve_time_max": None}
     if times:
         stats = {"solve_time_median": statistics.median(times), "solve_time_p95": float(np.percentile(times, 95)),
                  "solve_time_max": max(times)}

@@ -176,6 +176,7 @@ class Recorder:
     def replan(self, entry: dict) -> None:
         """One MPC re-plan's record (mpc.py), logged at its measurement time."""
         state = entry["state"]
+        assert self.mpc is not None  # re-plans come to the recorder of an MPC trial (mpc=True)
         self.mpc.log({"t": entry["t"], "theta_deg": math.degrees(state["theta"]), "p_y_mm": 1e3 * state["p_y"],
                       "p_y_measured_mm": 1e3 * entry["p_y_measured"], "knot": state["knot"], "status": entry["status"],
                       "solve_time": entry["solve_time"], "iterations": entry["iterations"], "t_plus": entry["t_plus"],

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -167,7 +168,7 @@ class Scene:
         storage order changes from scene to scene; tests/replay checks the force balance.
         """
         names = {body: name for name, body in others.items()}
-        acc = {name: [0, 0.0, 0.0, 0.0, []] for name in others}
+        acc: dict[str, list[Any]] = {name: [0, 0.0, 0.0, 0.0, []] for name in others}  # count, normal, f_x, f_y [N], points
         for c in self.bc.getContactPoints():
             if c[8] >= max_distance:
                 continue

@@ -40,7 +40,7 @@ def _files_of(result: dict) -> dict[str, bytes]:
 def write_trial_files(run_dir: Path, results: list[dict]) -> None:
     """Move the series and frames out of the trial records into `run_dir/replay/` (atomically, as a
     whole folder); the records keep the relative paths. Without any, an old replay/ is removed."""
-    files = {}
+    files: dict[str, bytes] = {}
     for result in results:
         files |= _files_of(result)
     target, tmp, old = (run_dir / f"{prefix}{REPLAY_DIR}" for prefix in ("", f".{os.getpid()}.new-", f".{os.getpid()}.old-"))

@@ -55,8 +55,9 @@ class Perturbation:
         if self.mass is not None and self.mass <= 0:
             raise ValueError(f"true mass: expected a number > 0 kg, got {self.mass}")
         for name in ("friction noise", "force noise", *(f"true mu {k}" for k in self.mu)):
-            if values[name] < 0:
-                raise ValueError(f"{name}: expected a number >= 0, got {values[name]}")
+            value = values[name]
+            if value is not None and value < 0:
+                raise ValueError(f"{name}: expected a number >= 0, got {value}")
 
     def com_problem(self, geom) -> str | None:
         """Why the shifted CoM is no CoM of the part `geom` (None: it lies in the box that holds its
@@ -166,7 +167,7 @@ def _observers(ts: TrialSpec, scene: Scene, finger, prob, judge: ReplayJudge, dt
     """What watches the trial besides the judge, each with `log(t, part, contacts, planned, target,
     judge)` every step and `close(judge)` at the end: the MCAP recorder, the series, the frames;
     the recorder and the series also take every MPC re-plan's record (`replan(entry)`)."""
-    observers = {}
+    observers: dict = {}  # name -> an observer (duck-typed: log, close, replan)
     if ts.record:
         from .record import Recorder
 
