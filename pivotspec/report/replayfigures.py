@@ -29,6 +29,7 @@ def outcome_counts(trials: dict) -> Counter:
 
 def replay_figure(run: RunData):
     """How many replay trials of this plan pivoted, how many as planned, and why the others failed."""
+    assert run.trials is not None  # drawn for a run with trials.json (report.build)
     counts = outcome_counts(run.trials)
     names = [AS_PLANNED, PIVOTED, *sorted(n for n in counts if n not in (AS_PLANNED, PIVOTED))]
     fig, ax = figure(SINGLE, 0.9 + 0.25 * len(names))
@@ -59,6 +60,7 @@ def batch_replay_figure(batch: BatchData):
         pivoted, planned, total = np.zeros(len(masses)), np.zeros(len(masses)), np.zeros(len(masses))
         for run in (r for r in runs if r.formulation == form):
             i = masses.index(run.plan.spec["object"]["mass"])
+            assert run.trials is not None  # runs with trials.json only
             counts = outcome_counts(run.trials)
             planned[i] += counts.get(AS_PLANNED, 0)
             pivoted[i] += counts.get(AS_PLANNED, 0) + counts.get(PIVOTED, 0)

@@ -86,7 +86,7 @@ def _margin_panel(ax, run: RunData, m: MarginInfo, bounds: dict[str, np.ndarray]
     if cap is not None:
         ax.plot(t, cap * m.factor, label="cap", **CAP_STYLE)
     worst = run.plan.margins.worst[m.field]
-    if worst.value is not None:
+    if worst.value is not None and worst.knot is not None:  # a worst case has its knot
         k = run.plan.margins.knots.index(worst.knot)
         ax.plot([t[k]], [y[k]], linestyle="none", marker="*", markersize=9, color="white", markeredgecolor="black", label="worst case")
     _ylim(ax, y, None if cap is None else cap * m.factor)
@@ -96,7 +96,7 @@ def _margin_panel(ax, run: RunData, m: MarginInfo, bounds: dict[str, np.ndarray]
 
 def shared_legend(fig, axes, ncol: int = 6) -> None:
     """One legend under the figure for every line label used in `axes` (each label once)."""
-    entries = {}
+    entries: dict = {}  # label -> its first handle
     for ax in np.ravel(axes):
         for handle, label in zip(*ax.get_legend_handles_labels()):
             entries.setdefault(label, handle)

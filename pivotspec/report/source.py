@@ -150,7 +150,7 @@ def _worst_display(run: RunData) -> dict[str, float | None]:
     """Worst case of every registered margin in display units; None unless the run solved."""
     worst = run.plan.margins.worst
     return {
-        m.field: worst[m.field].value * m.factor if run.solved and worst[m.field].value is not None else None
+        m.field: value * m.factor if run.solved and (value := worst[m.field].value) is not None else None
         for u in uncertainty_sets()
         for m in u.margins
     }
@@ -168,7 +168,7 @@ def _row_of_run(run: RunData, swept: dict) -> BatchRow:
 def _flatten(tree, prefix: str = "") -> dict:
     if not isinstance(tree, dict):
         return {prefix: json.dumps(tree) if isinstance(tree, list) else tree}
-    out = {}
+    out: dict = {}
     for key, value in tree.items():
         out |= _flatten(value, f"{prefix}.{key}" if prefix else key)
     return out

@@ -11,6 +11,7 @@ from __future__ import annotations
 import io
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import matplotlib
 
@@ -20,6 +21,9 @@ import matplotlib.pyplot as plt
 from cycler import cycler
 
 from pivotspec.outputfiles import write_bytes_atomic
+
+if TYPE_CHECKING:  # matplotlib's names of its rcParams (3.10 on; annotations only)
+    from matplotlib.typing import RcKeyType
 
 FORMATS = ("png", "svg", "pdf")
 SINGLE, DOUBLE = 3.5, 7.16  # column widths of a two-column paper [in]
@@ -32,7 +36,7 @@ _CYCLE = (
     + cycler(marker=["o", "s", "^", "v", "D", "x"])
 )
 
-STYLE = {
+STYLE: dict[RcKeyType, Any] = {
     "font.family": "DejaVu Sans",
     "font.size": 7.5,
     "axes.titlesize": 7.5,

@@ -121,6 +121,7 @@ def _frames(run: RunData, record: dict, notes: list[str]) -> list[tuple[dict, np
 
 def load_trial(run: RunData, seed: int | None) -> TrialData:
     """The chosen trial of a run directory's trials.json, with what of its series and frames exists."""
+    assert run.trials is not None  # chosen from a run with trials.json (report.build)
     record, why = choose_trial(run.trials, seed, str(run.path / TRIALS_FILE))
     data = TrialData(record, why)
     data.series = _series(run, record, data.notes)
@@ -145,6 +146,7 @@ def tracking_figure(run: RunData, data: TrialData):
     """Theta, the finger force and the wall and floor normal forces of the trial, measured (solid)
     against planned (dashed: the plan at the measured angle; for theta, the plan's own theta(t))."""
     s = data.series
+    assert s is not None  # drawn for a trial with its series (report.build)
     t = s["t"]
     every = max(1, len(t) // 12)
     fig, (ax_th, ax_f, ax_c) = figure(SINGLE, 4.9, nrows=3, sharex=True)
