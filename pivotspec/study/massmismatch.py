@@ -144,8 +144,8 @@ def pairing_key(spec: dict) -> str:
 def mass_margin(worst: dict) -> float | None:
     """The plan's worst margin of the studied kind [N]: min(eps+*, eps-*); None when either is
     unknown or the minimum is no margin (<= MARGIN_FLOOR)."""
-    values = [worst[k].value if k in worst else None for k in ("eps_plus", "eps_minus")]
-    if any(v is None for v in values) or min(values) <= MARGIN_FLOOR:
+    values = [v for k in ("eps_plus", "eps_minus") if k in worst and (v := worst[k].value) is not None]
+    if len(values) < 2 or min(values) <= MARGIN_FLOOR:  # either unknown, or no margin
         return None
     return min(values)
 

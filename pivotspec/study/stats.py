@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 from scipy.stats import binomtest, fisher_exact
 
 #: the significance level every verdict states (one test per planned mass, uncorrected)
@@ -28,7 +29,7 @@ def wilson(k: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float
 def fisher_greater(k_a: int, n_a: int, k_b: int, n_b: int) -> float:
     """One-sided Fisher exact p-value of "A succeeds more often than B" from A's `k_a` of `n_a`
     and B's `k_b` of `n_b` (1.0 when the table says nothing, e.g. no success at all)."""
-    _, p = fisher_exact([[k_a, n_a - k_a], [k_b, n_b - k_b]], alternative="greater")
+    _, p = fisher_exact(np.array([[k_a, n_a - k_a], [k_b, n_b - k_b]]), alternative="greater")
     return float(p)
 
 
