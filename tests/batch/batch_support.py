@@ -23,7 +23,7 @@ HIDDEN_OK = {".batch.lock"}  # the batch folder's lock file; every other hidden 
 
 def batch(*args, timeout: float = 600, cwd: Path = ROOT) -> subprocess.CompletedProcess:
     """`pivotspec batch ARGS...` to completion."""
-    return subprocess.run([*PIVOTSPEC, "batch", *map(str, args)], capture_output=True, text=True, timeout=timeout, cwd=cwd)
+    return subprocess.run([*PIVOTSPEC, "batch", *map(str, args)], check=False, capture_output=True, text=True, timeout=timeout, cwd=cwd)
 
 
 def start_batch(*args, cwd: Path = ROOT) -> subprocess.Popen:

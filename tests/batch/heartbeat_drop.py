@@ -19,10 +19,12 @@ def _existing():
     import dask
     from distributed import Client, LocalCluster
 
-    with dask.config.set({"distributed.worker.preload": ["pivotspec.batch.worker"]}):
-        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR) as cluster:
-            with Client(cluster, set_as_default=False) as client:
-                yield client
+    with (
+        dask.config.set({"distributed.worker.preload": ["pivotspec.batch.worker"]}),
+        LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR) as cluster,
+        Client(cluster, set_as_default=False) as client,
+    ):
+        yield client
 
 
 def _clients(kind: str):

@@ -27,7 +27,7 @@ def _spec(folder: Path, name: str, extends: Path, extra: str) -> Path:
 def _lock(folder: Path) -> None:
     """Make a directory impossible to rename or replace, also for root (immutable attribute)."""
     if os.geteuid() == 0:
-        if shutil.which("chattr") is None or subprocess.run(["chattr", "+i", str(folder)]).returncode != 0:
+        if shutil.which("chattr") is None or subprocess.run(["chattr", "+i", str(folder)], check=False).returncode != 0:
             pytest.skip("running as root without a filesystem that supports chattr +i")
     else:
         folder.chmod(0o555)  # renaming a directory to another parent needs write access to it

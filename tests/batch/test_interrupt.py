@@ -13,7 +13,19 @@ import signal
 import time
 
 import pytest
-from batch_support import PEGS, batch, complete_runs, descendants, leftovers, running, start_batch, stop_session, summary, wait_for, wait_gone
+from batch_support import (
+    PEGS,
+    batch,
+    complete_runs,
+    descendants,
+    leftovers,
+    running,
+    start_batch,
+    stop_session,
+    summary,
+    wait_for,
+    wait_gone,
+)
 
 
 def _stamps(folder):

@@ -14,7 +14,7 @@ import signal
 import time
 
 import psutil
-from batch_support import SPECS, complete_runs, solver_processes, busy, start_batch, stop_session, summary, wait_for
+from batch_support import SPECS, busy, complete_runs, solver_processes, start_batch, stop_session, summary, wait_for
 
 from pivotspec.batch.worker import THREAD_LIMITS, kill_after
 

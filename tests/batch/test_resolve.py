@@ -21,7 +21,7 @@ from pivotspec.batch import load_variants, resolve
 from pivotspec.model import Plan
 
 sys.path.insert(0, str(ROOT / "tests" / "compile"))
-from canonical_support import moved, plan_arrays  # noqa: E402  (the canonical-plan tests' per-knot 1e-6 comparison)
+from canonical_support import moved, plan_arrays
 
 MASSES = "[40 g, 45 g, 50 g]"
 FINGER = "[0.8, 0.85, 0.9]"  # mu_P

@@ -15,7 +15,7 @@ LOST = "Failed to communicate with scheduler during heartbeat"
 
 def _drop_heartbeats(kind: str) -> str:
     """The workers' stderr while the scheduler drops one heartbeat of each of 2 workers."""
-    result = subprocess.run([sys.executable, SCRIPT, kind], capture_output=True, text=True, timeout=180)
+    result = subprocess.run([sys.executable, SCRIPT, kind], check=False, capture_output=True, text=True, timeout=180)
     assert result.returncode == 0 and result.stdout.strip() == "dropped 2", result.stdout + result.stderr
     return result.stderr
 

@@ -36,7 +36,7 @@ def _instances(seed: int = 13):
         if interval is None:
             continue
         f_nB = rng.uniform(*interval)
-        f_nA, f_nP, f_tP = mechanics.static_forces_at(geom, theta, p_y, f_nB, mu_A, mu_B, mg)
+        _f_nA, f_nP, f_tP = mechanics.static_forces_at(geom, theta, p_y, f_nB, mu_A, mu_B, mg)
         prob = dataclasses.replace(
             base, geom=geom, mu_A=mu_A, mu_B=mu_B, mu_P=mu_P, mg=mg,
             caps={"mass": abs(mg), "com": None, "friction": mu_A},

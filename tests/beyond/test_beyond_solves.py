@@ -32,7 +32,7 @@ def _solve(name: str, **robustness):
 @functools.cache
 def _plans(name: str):
     """(name, weighted plan, lexicographic F = 1 plan, lexicographic F = 0.5 plan), solved once."""
-    lex = dict(objective="lexicographic")
+    lex = {"objective": "lexicographic"}
     return name, _solve(name), _solve(name, **lex, primary_fraction=1.0), _solve(name, **lex, primary_fraction=F)
 
 

@@ -6,13 +6,11 @@ import json
 
 import numpy as np
 import pytest
-
 from check_support import ROOT
 
 from pivotspec.check import certify_plan, load_plan
-from pivotspec.model import Plan, problem_from_spec
 from pivotspec.compile.initial import quasi_static_sweep
-from pivotspec.model import Intervals, closed_form_margins, knots_from_arrays
+from pivotspec.model import Intervals, Plan, closed_form_margins, knots_from_arrays, problem_from_spec
 from pivotspec.spec import load_spec
 
 

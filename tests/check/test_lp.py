@@ -79,7 +79,7 @@ def test_the_lp_solvers_write_nothing_to_standard_output():
         "for solver in SOLVERS:\n"
         "    assert solve_lp(rows, solver).status == 'optimal'\n"
     )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True)
+    done = subprocess.run([sys.executable, "-c", code], check=False, capture_output=True)
     assert done.returncode == 0, done.stderr.decode()
     assert done.stdout == b""
 

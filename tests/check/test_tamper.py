@@ -8,8 +8,7 @@ import pytest
 from pivotspec import mechanics
 from pivotspec.check import SOLVERS, PlanInputError, certify_plan, plan_problem, solve_lp
 from pivotspec.check.margins import knot_lps
-from pivotspec.model import Plan, problem_from_spec, uncertainty_set
-from pivotspec.model import closed_form_margins
+from pivotspec.model import Plan, closed_form_margins, problem_from_spec, uncertainty_set
 from pivotspec.spec import Spec
 
 FORCES = ("f_nP", "f_tP", "f_nA", "f_nB")

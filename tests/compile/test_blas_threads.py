@@ -16,7 +16,6 @@ import sys
 
 import numpy as np
 import pytest
-
 from canonical_support import ROOT, moved
 
 SCRIPT = """

@@ -10,11 +10,11 @@ more than 1e-6 of that quantity's scale, 1e-6 x (1 + its largest magnitude), SI.
 from __future__ import annotations
 
 import pytest
+from canonical_support import ROOT, moved, plan_arrays
 
 from pivotspec.api import solve_spec
 from pivotspec.spec import Spec, load_spec
 
-from canonical_support import ROOT, moved, plan_arrays
 
 def with_mass(spec: Spec, factor: float) -> Spec:
     data = spec.model_dump()

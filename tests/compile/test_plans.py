@@ -5,12 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from canonical_support import ROOT
 
 from pivotspec import mechanics
 from pivotspec.api import solve_spec
 from pivotspec.spec import load_spec
-
-from canonical_support import ROOT
 
 OBJECTS = ("gear1", "gear2", "peg1", "peg2")
 KINDS = ("benchmark", "bilevel-mass", "bilevel-com")

@@ -19,10 +19,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from canonical_support import FIELDS, MARGINS
 
 from pivotspec.pipeline.multistart import score
-
-from canonical_support import FIELDS, MARGINS
 
 ROOT = Path(__file__).resolve().parents[2]
 REFERENCE = json.loads((ROOT / "tests" / "data" / "reference-margins.json").read_text())

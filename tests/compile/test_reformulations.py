@@ -10,8 +10,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from canonical_support import moved, plan_arrays
+
 from pivotspec.api import solve_spec
 from pivotspec.spec import load_spec
 

@@ -39,7 +39,7 @@ def _lines(stream, sink: queue.Queue) -> None:
 def _handles_sigterm(pid: int) -> bool:
     """Whether the process catches SIGTERM yet (pivotspec's handler is installed: /proc's SigCgt mask)."""
     try:
-        status = open(f"/proc/{pid}/status").read()
+        status = Path(f"/proc/{pid}/status").read_text()
     except OSError:
         return False
     caught = int(next(line.split()[1] for line in status.splitlines() if line.startswith("SigCgt:")), 16)
@@ -112,7 +112,7 @@ def test_uncertified_rerun_is_written_beside_the_certified_run(certified_run, tm
     assert tree_digest(run_dir) == before
 
 
-def _starts_with_pyomo(main: "psutil.Process") -> list:
+def _starts_with_pyomo(main: psutil.Process) -> list:
     """The spawned start processes of `main` that have loaded CasADi (so Pyomo, imported first, too)."""
     def loaded(p: psutil.Process) -> bool:
         try:

@@ -10,9 +10,10 @@ import sys
 import numpy as np
 import pyomo.environ as pe
 import pytest
+from mech_data import MU_A, MU_B, OBJECTS
 from pyomo.core.expr.visitor import identify_variables
 
-from mech_data import MU_A, MU_B, OBJECTS
+import pivotspec.mechanics as mech
 from pivotspec.mechanics import (
     D,
     G,
@@ -26,8 +27,6 @@ from pivotspec.mechanics import (
     stationarity,
     world_positions,
 )
-
-import pivotspec.mechanics as mech
 
 
 def _evaluate_all(g, theta, p_y, f_nA, f_nB, f_nP, f_tP, mg):

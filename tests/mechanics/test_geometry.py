@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pytest
-
 from mech_data import MM, OBJECTS, random_geometry
+
 from pivotspec.mechanics import (
     Geometry,
     body_to_world,
@@ -114,9 +114,9 @@ def test_fk_closed_form_and_rigidity(rng):
         p = fk(g, th, py)
         body = {"A": (0, g.w_wall), "C": (g.c_x, g.c_y), "P": (g.L, g.y_F + py), "B": (0, 0)}
         rel = {"A": (p.A_x, p.A_y), "C": (p.C_x, p.C_y), "P": (p.P_x, p.P_y), "B": (0, 0)}
-        for a in body:
-            for b in body:
-                assert math.dist(rel[a], rel[b]) == pytest.approx(math.dist(body[a], body[b]), abs=1e-14)
+        for a, body_a in body.items():
+            for b, body_b in body.items():
+                assert math.dist(rel[a], rel[b]) == pytest.approx(math.dist(body_a, body_b), abs=1e-14)
         # the angle of AB measured in the world equals theta + pi/2 (CCW body rotation)
         assert math.atan2(p.A_y, p.A_x) == pytest.approx(th + math.pi / 2, abs=1e-12)
 

@@ -8,9 +8,9 @@ import math
 
 import numpy as np
 import pytest
+from mech_data import MU_A, MU_B, MU_P, OBJECTS, random_case
 from scipy.optimize import linprog
 
-from mech_data import MU_A, MU_B, MU_P, OBJECTS, random_case
 from pivotspec.mechanics import (
     D,
     G,
@@ -31,9 +31,9 @@ from pivotspec.mechanics import (
     mass_margins,
     mass_rows,
     slacks,
-    stationarity,
     static_force_interval,
     static_forces_at,
+    stationarity,
 )
 
 # ------------------------------------------------------------------------------------------
@@ -104,7 +104,7 @@ def test_mass_rows_equal_contact_conditions_eqs_7_10(rng):
         assert f_nA == pytest.approx((-pos.C_x * (mg + eps) - (pos.P_x * fy - pos.P_y * fx))
                                      / D(pos, mu_A), rel=1e-9, abs=1e-12)
         _, f_nB = solve_forces(g, th, py, fnP, ftP, mu_A, mu_B, mg + eps)
-        b1, b2 = mass_b(pos, fx, fy, mu_A, mg)
+        _b1, b2 = mass_b(pos, fx, fy, mu_A, mg)
         # (10): (1 + mu_A mu_B) f_nB^eps = b2 - eps
         assert (1 + mu_A * mu_B) * f_nB == pytest.approx(b2 - eps, rel=1e-9, abs=1e-12)
         lp = mass_rows(pos, fx, fy, mu_A, mg, eps_max=math.inf)
@@ -123,7 +123,7 @@ def test_mass_direction_of_bound_eq_8(rng):
     mg = m * G
     th, py = 0.3, g.w_F / 4
     lo, hi = static_force_interval(g, th, py, MU_A, MU_B, MU_P, mg)
-    f_nA, f_nP, f_tP = static_forces_at(g, th, py, 0.5 * (lo + hi), MU_A, MU_B, mg)
+    _f_nA, f_nP, f_tP = static_forces_at(g, th, py, 0.5 * (lo + hi), MU_A, MU_B, mg)
     pos = fk(g, th, py)
     fx, fy = finger_force(th, f_nP, f_tP)
     assert pos.C_x > 0
@@ -351,7 +351,7 @@ def check_point(pos, fx, fy, mu_A, mu_B, mg, counts):
 def test_closed_forms_equal_linprog_on_equilibria(rng):
     counts = {"nan": 0, "inf": 0, "finite": 0}
     n_neg = n_cap = 0
-    late = lambda g, rng: rng.uniform(math.atan2(g.c_x, g.c_y), math.pi / 2)  # noqa: E731  C_x <= 0
+    late = lambda g, rng: rng.uniform(math.atan2(g.c_x, g.c_y), math.pi / 2)
     pts = equilibrium_points(rng, 40) + equilibrium_points(rng, 40, theta=late)
     for g, th, py, mu_A, mu_B, mg, pos, fx, fy, f_nA, f_nB in pts:
         check_point(pos, fx, fy, mu_A, mu_B, mg, counts)

@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 import pytest
+from mech_data import MM, MU_A, MU_B, MU_P, OBJECTS, random_case, random_geometry
 from scipy.optimize import linprog
 
-from mech_data import MM, MU_A, MU_B, MU_P, OBJECTS, random_case, random_geometry
 from pivotspec.mechanics import (
     D,
     G,
@@ -193,7 +193,7 @@ def test_best_initial_margins_model_3_6_item_6(name, eps_plus, r_minus_mm, tol_e
     py0 = g.w_F / 4
     lo, hi = static_force_interval(g, 0.0, py0, MU_A, MU_B, MU_P, mg)
     assert lo == pytest.approx(0.0, abs=1e-12)
-    f_nA, f_nP, f_tP = static_forces_at(g, 0.0, py0, hi, MU_A, MU_B, mg)
+    _f_nA, f_nP, f_tP = static_forces_at(g, 0.0, py0, hi, MU_A, MU_B, mg)
     assert f_tP == pytest.approx(MU_P * f_nP, rel=1e-9)  # limited by the finger cone
     pos = fk(g, 0.0, py0)
     fx, fy = finger_force(0.0, f_nP, f_tP)
@@ -204,6 +204,6 @@ def test_best_initial_margins_model_3_6_item_6(name, eps_plus, r_minus_mm, tol_e
     assert rm / MM == pytest.approx(r_minus_mm, abs=tol_r)
     # no other equilibrium at x_s does better: margins are monotone in f_nB along the family
     for f_nB in np.linspace(lo, hi, 5)[:-1]:
-        a, n, t = static_forces_at(g, 0.0, py0, f_nB, MU_A, MU_B, mg)
+        _a, n, t = static_forces_at(g, 0.0, py0, f_nB, MU_A, MU_B, mg)
         e, _ = mass_margins(pos, *finger_force(0.0, n, t), MU_A, mg)
         assert e < ep

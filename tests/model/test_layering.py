@@ -18,9 +18,9 @@ HEAVY = ("pyomo", "casadi", "cvxpy")
 
 def imported_modules(args: list[str], cwd: Path = ROOT) -> set[str]:
     """Modules (dotted names) a fresh interpreter imports to run `python -X importtime ARGS`."""
-    done = subprocess.run([sys.executable, "-X", "importtime", *args], capture_output=True, text=True, cwd=cwd, timeout=300)
+    done = subprocess.run([sys.executable, "-X", "importtime", *args], check=False, capture_output=True, text=True, cwd=cwd, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
-    return {m.group(1) for m in re.finditer(r"\|\s+([\w.]+)\s*$", done.stderr, re.M)}
+    return {m.group(1) for m in re.finditer(r"\|\s+([\w.]+)\s*$", done.stderr, re.MULTILINE)}
 
 
 def top_level(modules: set[str]) -> set[str]:
@@ -71,7 +71,7 @@ def test_pyomo_still_gets_scipy_stats_when_it_asks_after_the_check():
         "from pyomo.common.dependencies import scipy, scipy_available\n"
         "assert scipy_available and scipy.stats.norm.cdf(0.0) == 0.5\n"
     )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    done = subprocess.run([sys.executable, "-c", code], check=False, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
 
 
@@ -87,7 +87,7 @@ DEFAULT_STUDY = (
 
 def _run(args: list[str]) -> str:
     """stdout of this venv's python running ARGS in the repository."""
-    done = subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    done = subprocess.run([sys.executable, *args], check=False, capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert done.returncode == 0, done.stderr[-2000:]
     return done.stdout
 
@@ -99,7 +99,7 @@ def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path)
     must the study's default sweeps, expanding to the same specs as the repository's."""
     wheels = tmp_path / "wheels"
     build = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(wheels), str(ROOT)],
-                           capture_output=True, text=True, timeout=600)  # fmt: skip
+                           check=False, capture_output=True, text=True, timeout=600)  # fmt: skip
     assert build.returncode == 0, build.stderr[-2000:]
     (wheel,) = wheels.glob("pivotspec-*.whl")
     scratch = tmp_path / "venv"
@@ -111,23 +111,23 @@ def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path)
     env = {**os.environ, "PYTHONPATH": ""}  # nothing but the scratch venv and its deps.pth
     # --force-reinstall: through deps.pth pip also sees this venv's editable pivotspec of the same version
     install = subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--no-deps",
-                              "--force-reinstall", str(wheel)], capture_output=True, text=True, env=env, timeout=600)  # fmt: skip
+                              "--force-reinstall", str(wheel)], check=False, capture_output=True, text=True, env=env, timeout=600)  # fmt: skip
     assert install.returncode == 0, install.stderr[-2000:]
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     where = subprocess.run([str(python), "-c", "import pivotspec, pivotspec.paths as p; print(pivotspec.__file__); print(p.PROFILE_DIR)"],
-                           capture_output=True, text=True, cwd=elsewhere, env=env, timeout=60)  # fmt: skip
+                           check=False, capture_output=True, text=True, cwd=elsewhere, env=env, timeout=60)  # fmt: skip
     assert where.returncode == 0, where.stderr[-2000:]
     package_file, profile_dir = where.stdout.split()
     assert str(site) in package_file and Path(profile_dir, "pivoting.yaml").is_file()
     # the study's default sweeps and the bases they extend ship too, and expand to the repository's specs
-    study = subprocess.run([str(python), "-c", DEFAULT_STUDY], capture_output=True, text=True, cwd=elsewhere, env=env, timeout=120)
+    study = subprocess.run([str(python), "-c", DEFAULT_STUDY], check=False, capture_output=True, text=True, cwd=elsewhere, env=env, timeout=120)
     assert study.returncode == 0, study.stderr[-2000:]
     sweep_dir, installed = study.stdout.split("\n", 1)
     assert str(site) in sweep_dir
     assert json.loads(installed) == json.loads(_run(["-c", DEFAULT_STUDY]).split("\n", 1)[1])
     run = subprocess.run([str(python), "-m", "pivotspec", "compile-solve", str(ROOT / "specs/peg2-bilevel-mass.yaml"), "--out", "runs"],
-                         capture_output=True, text=True, cwd=elsewhere, env=env, timeout=600)  # fmt: skip
+                         check=False, capture_output=True, text=True, cwd=elsewhere, env=env, timeout=600)  # fmt: skip
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
     assert "check: certified" in run.stdout
     assert len(list((elsewhere / "runs").glob("peg2-bilevel-mass-*/plan.json"))) == 1

@@ -10,7 +10,7 @@ import pytest
 # The problem library lives with the benchmark so both use the same problems.
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 
-from pivotspec.solve.backends import find_ampl_ipopt  # noqa: E402
+from pivotspec.solve.backends import find_ampl_ipopt
 
 AMPL = find_ampl_ipopt()
 BACKENDS = [

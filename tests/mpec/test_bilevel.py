@@ -6,7 +6,9 @@ returned upper-level point must reach the same lower-level objective, and y must
 
 import numpy as np
 import pytest
-from mpec_support import BACKENDS, assert_literature
+from mpec_support import BACKENDS, assert_literature  # first: it puts benchmarks/ (mpec_problems) on sys.path
+
+# isort: split
 from mpec_problems import BILEVELS, INFEASIBLE_BILEVEL
 from scipy.optimize import linprog
 

@@ -1,7 +1,9 @@
 """MacMPEC problems, written by hand from their mathematics, solved by every available backend."""
 
 import pytest
-from mpec_support import BACKENDS, assert_literature
+from mpec_support import BACKENDS, assert_literature  # first: it puts benchmarks/ (mpec_problems) on sys.path
+
+# isort: split
 from mpec_problems import MPECS
 
 from pivotspec.solve import solve_mpec

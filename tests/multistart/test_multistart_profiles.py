@@ -2,17 +2,18 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import get_args
+
 import numpy as np
 import pytest
 from pydantic import ValidationError
-from typing import get_args
 
 from pivotspec.compile.initial import SCHEDULES, quasi_static_sweep
 from pivotspec.model import problem_from_spec
 from pivotspec.solve import load_profile
 from pivotspec.solve.profiles import ScheduleName, Start
 from pivotspec.spec import load_spec
-from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 

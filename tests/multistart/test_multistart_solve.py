@@ -11,8 +11,8 @@ import pytest
 
 from pivotspec.api import solve_spec
 from pivotspec.model import Plan
-from pivotspec.solve import load_profile
 from pivotspec.pipeline.multistart import IMPROVEMENT, score
+from pivotspec.solve import load_profile
 from pivotspec.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[2]

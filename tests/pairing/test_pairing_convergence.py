@@ -18,7 +18,7 @@ from pivotspec.check import certify_plan
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "benchmarks"))
-from pairing_convergence import base_spec, study_spec  # noqa: E402
+from pairing_convergence import base_spec, study_spec
 
 #: the study's largest gap at dt <= 0.05 s on this case is below 1e-9 N; 1e-6 N is the checker's
 #: margin tolerance scale, far below the 0.126 N gap at dt = 0.1 s

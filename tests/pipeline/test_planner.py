@@ -19,7 +19,6 @@ from pivotspec.api import solve_spec
 from pivotspec.pipeline import Planner, PlanState
 from pivotspec.spec import load_spec
 
-
 SPEC = "specs/gear2-bilevel-mass.yaml"
 KNOT_FIELDS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB")
 

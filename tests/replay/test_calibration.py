@@ -14,7 +14,7 @@ from pivotspec.replay import load_replay_profile
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "benchmarks"))
-import calibrate_replay as cal  # noqa: E402
+import calibrate_replay as cal
 
 
 def _trials(as_planned: int, pivoted: int, drive: float, n: int = 8) -> list[dict]:

@@ -3,6 +3,7 @@ replay/ beside trials.json (real PyBullet, the tiny renderer, the gear-1 plan's 
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import shutil
@@ -45,9 +46,9 @@ def test_frames_decode_are_not_blank_and_show_the_part_turning(replayed):
     for img in images:
         assert img.std() > 20, "a frame looks blank"
     times, angles = [f["t"] for f in frames], [f["theta_deg"] for f in frames]
-    assert times[0] == 0 and all(b > a for a, b in zip(times, times[1:]))
-    assert all(b > a for a, b in zip(angles, angles[1:])) and angles[-1] > 80
-    for a, b in zip(images, images[1:]):
+    assert times[0] == 0 and all(b > a for a, b in itertools.pairwise(times))
+    assert all(b > a for a, b in itertools.pairwise(angles)) and angles[-1] > 80
+    for a, b in itertools.pairwise(images):
         assert np.abs(a - b).mean() > 1.0, "two instants rendered the same picture"
     # the part (brown: red well above blue) leans over: its pixels' horizontal spread shrinks
     spread = [np.ptp(np.nonzero((img[:, :, 0] - img[:, :, 2]) > 60)[1]) for img in images]

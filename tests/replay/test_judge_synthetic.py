@@ -373,6 +373,6 @@ def test_the_drive_is_measured_from_first_contact_to_the_goal_band(sched, clean)
 
 def test_the_edge_margin_is_at_most_half_the_face(sched):
     """edge_margin beyond w_F / 2: the reference is the face's middle (10 mm), whatever the plan's p_y."""
-    at_edge = dict(planned=lambda s: replace(s.planned, p_y=0.0, p_y_span=(0.0, 0.0)))
+    at_edge = {"planned": lambda s: replace(s.planned, p_y=0.0, p_y_span=(0.0, 0.0))}
     _expect(run(sched, during(0.5, 1.0, **at_edge, p_y=0.01 + TOL - 1e-4), edge=0.05), None)
     _expect(run(sched, during(0.5, 1.0, **at_edge, p_y=0.01 + TOL + 1e-4), edge=0.05), "finger_slipped")

@@ -17,12 +17,13 @@ from pivotspec.replay import MpcSettings, Perturbation, TrialSpec, run_trial
 from pivotspec.replay.record import MPC_TOPIC
 
 PERIOD = 0.5  # s
+NOMINAL = Perturbation()
 NOISY = Perturbation(mu_noise=0.1, force_noise=0.05)
 VERDICT = ("pivoted", "as_planned", "misses", "reason", "time_of_failure", "theta_max_deg", "time_to_goal", "settled_at", "events",
            "finger_force", "timeline", "drive", "contact_forces", "p_y", "true_params", "sim_time")
 
 
-def _trial(run, profile, control: MpcSettings | None, pert: Perturbation = Perturbation(), seed: int = 0, **extra) -> dict:
+def _trial(run, profile, control: MpcSettings | None, pert: Perturbation = NOMINAL, seed: int = 0, **extra) -> dict:
     return run_trial(TrialSpec(plan_json=run.plan_json, seed=seed, finger="floating", profile=profile, perturbation=pert,
                                control=control, **extra))
 

@@ -78,6 +78,6 @@ def test_an_interrupted_recording_leaves_the_previous_one_whole(gear1_copy, tmp_
 
 def test_record_into_a_folder_is_refused_before_any_trial(gear1_copy, tmp_path):
     result = subprocess.run([sys.executable, "-m", "pivotspec", "replay", str(gear1_copy), "--record", str(tmp_path)],
-                            capture_output=True, text=True, timeout=120)
+                            check=False, capture_output=True, text=True, timeout=120)
     assert result.returncode == 2 and f"--record {tmp_path}: is a folder; expected a file name (an MCAP file path" in result.stderr, result.stderr  # was IsADirectoryError after the trials
     assert not (gear1_copy / "trials.json").exists()

@@ -10,7 +10,6 @@ import sys
 import typing
 
 import pytest
-
 from typer.testing import CliRunner
 
 from pivotspec.cli import app

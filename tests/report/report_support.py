@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def cli(*args: str) -> subprocess.CompletedProcess:
     """`pivotspec ARGS` as a user runs it (a whole process), output captured."""
-    return subprocess.run([sys.executable, "-m", "pivotspec", *args], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    return subprocess.run([sys.executable, "-m", "pivotspec", *args], check=False, capture_output=True, text=True, cwd=ROOT, timeout=300)
 
 
 def solve(spec_text_or_path, out: Path, name: str = "spec.yaml") -> Path:
@@ -68,6 +68,6 @@ def assert_self_contained(page: Path, n_images: int) -> None:
     """No reference outside the file: no http(s) URL, every src= a data URI, no href, no link tag."""
     text = page.read_text()
     assert "http:" not in text and "https:" not in text
-    srcs = re.findall(r"""src\s*=\s*["']?([^"'\s>]*)""", text, re.I)
+    srcs = re.findall(r"""src\s*=\s*["']?([^"'\s>]*)""", text, re.IGNORECASE)
     assert len(srcs) == n_images and all(s.startswith("data:image/") for s in srcs), [s[:40] for s in srcs]
-    assert not re.search(r"\bhref\s*=|<link\b|@import|url\(", text, re.I)
+    assert not re.search(r"\bhref\s*=|<link\b|@import|url\(", text, re.IGNORECASE)

@@ -11,7 +11,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from report_support import ROOT, RUN_FIGURES, assert_links_exist, assert_png, assert_self_contained, assert_svg, cli, solve
+from report_support import (
+    ROOT,
+    RUN_FIGURES,
+    assert_links_exist,
+    assert_png,
+    assert_self_contained,
+    assert_svg,
+    cli,
+    solve,
+)
 
 from pivotspec.model import uncertainty_sets
 from pivotspec.report import write_report
@@ -86,7 +95,7 @@ def test_a_failed_run_is_drawn_as_far_as_it_goes_and_says_it_failed(tmp_path):
 
 def test_compile_solve_no_figures_draws_nothing_and_loads_no_matplotlib(tmp_path):
     done = subprocess.run([sys.executable, "-X", "importtime", "-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml",
-                           "--out", str(tmp_path), "--no-check", "--no-figures"], capture_output=True, text=True, cwd=ROOT, timeout=300)
+                           "--out", str(tmp_path), "--no-check", "--no-figures"], check=False, capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
     assert "matplotlib" not in done.stderr
     (path,) = tmp_path.iterdir()
@@ -97,9 +106,9 @@ def test_the_report_and_the_cli_help_import_what_they_should():
     """pivotspec.report reads plans through pivotspec.model: no solver, compiler or checker; the
     CLI's help loads no matplotlib."""
     code = "import sys, pivotspec.report; print(sorted(m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', 'pivotspec.solve', 'pivotspec.check') if m in sys.modules))"
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    done = subprocess.run([sys.executable, "-c", code], check=False, capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert done.stdout.strip() == "[]", done.stdout + done.stderr
-    helped = subprocess.run([sys.executable, "-X", "importtime", "-m", "pivotspec", "--help"], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    helped = subprocess.run([sys.executable, "-X", "importtime", "-m", "pivotspec", "--help"], check=False, capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert helped.returncode == 0 and "report" in helped.stdout and "matplotlib" not in helped.stderr
 
 

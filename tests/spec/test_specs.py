@@ -159,5 +159,5 @@ def test_python_dash_m_works():
     import subprocess
     import sys
 
-    proc = subprocess.run([sys.executable, "-m", "pivotspec", "validate", str(SHIPPED[0])], capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-m", "pivotspec", "validate", str(SHIPPED[0])], check=False, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr

@@ -30,7 +30,7 @@ def study(folder: Path, threads: int) -> subprocess.CompletedProcess:
     env = {**os.environ, "OPENBLAS_NUM_THREADS": str(threads), "PYTHONPATH": str(ROOT)}
     args = ["study", "mass-mismatch", str(spec), "--true-mass", "45g", "--trials", "2", "--friction-trials", "2",
             "--fingers", "floating", "--profiles", "default", "--friction-levels", "0.3", "--out", str(folder / "runs"), "-j", "2"]
-    return subprocess.run([sys.executable, "-m", "pivotspec", *args], capture_output=True, text=True, cwd=folder, env=env, timeout=300)
+    return subprocess.run([sys.executable, "-m", "pivotspec", *args], check=False, capture_output=True, text=True, cwd=folder, env=env, timeout=300)
 
 
 def test_the_study_record_is_the_same_bytes_with_1_and_2_blas_threads(tmp_path):
