@@ -120,7 +120,7 @@ def joint_table(rows) -> list[str]:
 
 def front_figure(points, path: Path) -> None:
     """r-* against r+* along the front, with the weighted and the paper's plans, in the report's style."""
-    from pivotspec.report.style import paper_style, figure, save
+    from pivotspec.report.style import figure, paper_style, save
 
     with paper_style():
         fig, ax = figure(3.4, 2.6)
@@ -150,14 +150,14 @@ def main() -> int:
     total = time.perf_counter() - start
     text = "\n".join([
         "# Margins beyond the paper: measured (generated)", "",
-        f"Written by `.venv/bin/python benchmarks/beyond_bench.py --write` ({len(rows)} plans, every one solved and certified; "
-        f"{total:.0f} s wall with {args.workers} workers). What the numbers mean: docs/beyond.md and docs/joint-uncertainty.md.", "",
+        (f"Written by `.venv/bin/python benchmarks/beyond_bench.py --write` ({len(rows)} plans, every one solved and certified; "
+        f"{total:.0f} s wall with {args.workers} workers). What the numbers mean: docs/beyond.md and docs/joint-uncertainty.md."), "",
         "## Lexicographic against weighted, all 8 bilevel specs", "",
         "Worst-case margins '+' / '-' (the primary is '+': eps+* lighter, r+* CoM away from the wall).", "", *lex, "",
         "## The gear-1 CoM front", "", "![gear-1 CoM front](figures/gear1-com-front.png)", "", *front, "",
         "## Joint boxes of the four objects", "",
-        "Box eps in [-k s, k s] x z in [-s, s] with the default proportions k (|mg| / c_x for [mass, com], |mg| / mu_A for "
-        "[mass, friction]); half-widths k s* and s* at the worst knot.", "", *joint, "",
+        ("Box eps in [-k s, k s] x z in [-s, s] with the default proportions k (|mg| / c_x for [mass, com], |mg| / mu_A for "
+        "[mass, friction]); half-widths k s* and s* at the worst knot."), "", *joint, "",
     ])  # fmt: skip
     print(text)
     if args.write:

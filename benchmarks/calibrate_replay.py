@@ -33,10 +33,10 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from pivotspec.replay import Perturbation, ReplayProfile, load_run, run_specs, trial_specs  # noqa: E402
-from pivotspec.replay.profiles import PROFILES  # noqa: E402
-from pivotspec.spec import load_spec  # noqa: E402
-from pivotspec.study.massmismatch import plan_all  # noqa: E402
+from pivotspec.replay import Perturbation, ReplayProfile, load_run, run_specs, trial_specs
+from pivotspec.replay.profiles import PROFILES
+from pivotspec.spec import load_spec
+from pivotspec.study.massmismatch import plan_all
 
 PLANS = [f"{family}{obj}-{form}.yaml" for family in ("", "exec/") for obj in ("gear2", "peg2")
          for form in ("benchmark", "bilevel-mass")]

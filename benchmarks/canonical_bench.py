@@ -26,10 +26,11 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT / "tests" / "compile"))
 sys.path.insert(0, str(ROOT))
 
-from canonical_support import moved, plan_arrays  # noqa: E402
-from pivotspec.api import solve_spec  # noqa: E402
-from pivotspec.spec import load_spec  # noqa: E402
-from doc_tables import write_between  # noqa: E402
+from canonical_support import moved, plan_arrays
+from doc_tables import write_between
+
+from pivotspec.api import solve_spec
+from pivotspec.spec import load_spec
 
 DOC = ROOT / "docs" / "selection.md"
 CHILD = """

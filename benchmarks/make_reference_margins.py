@@ -4,16 +4,19 @@ knot's angle, finger position and forces.
 
     .venv/bin/python benchmarks/make_reference_margins.py [OUT.json]
 """
-import json, sys, multiprocessing
+import json
+import multiprocessing
+import sys
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
+
 ROOT = Path(__file__).resolve().parents[1]
 KNOTS = ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB")
 
 def one(path):
     from pivotspec.api import solve_spec
-    from pivotspec.spec import load_spec
     from pivotspec.pipeline.multistart import score
+    from pivotspec.spec import load_spec
     plan = solve_spec(load_spec(path)).plan
     knots = {name: getattr(plan.knots, name) for name in KNOTS}
     return Path(path).stem, {"status": plan.status, "margins": plan.margins.model_dump(mode="json"), "score": score(plan), "knots": knots}

@@ -44,7 +44,7 @@ def replay(run: Path, trials: int, options: list[str]) -> dict:
     """One whole replay process: its wall time [s] and trials.json's summary."""
     start = time.perf_counter()
     proc = subprocess.run(CLI + ["replay", str(run), "--trials", str(trials), "--workers", "1", "--frames", "0", *options],
-                          capture_output=True, text=True, cwd=ROOT)  # fmt: skip
+                          check=False, capture_output=True, text=True, cwd=ROOT)  # fmt: skip
     if proc.returncode:
         raise SystemExit(f"replay {' '.join(options)} failed: {proc.stdout[-800:]}{proc.stderr[-800:]}")
     return {"wall": time.perf_counter() - start, **json.loads((run / "trials.json").read_text())["summary"]}

@@ -20,9 +20,9 @@ import pyomo
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from mpec_problems import BILEVELS, MPECS, contact_mpec  # noqa: E402
+from mpec_problems import BILEVELS, MPECS, contact_mpec
 
-from pivotspec.solve import solve_mpec  # noqa: E402
+from pivotspec.solve import solve_mpec
 
 RUNS = [("nl", "default"), ("nl", "direct"), ("translator", "default"), ("translator", "direct")]
 KNOTS = [15, 30, 60, 120, 240]
@@ -33,9 +33,8 @@ TRANSLATOR_MAX_KNOTS = 60
 def _cell(result, reference=None) -> str:
     """'status it / compile+solve s' and a mark when the objective misses the reference."""
     miss = ""
-    if reference is not None and result.status == "optimal":
-        if abs(result.objective - reference) > 1e-6 * max(1.0, abs(reference)):
-            miss = f" (f={result.objective:.4g})"
+    if reference is not None and result.status == "optimal" and abs(result.objective - reference) > 1e-6 * max(1.0, abs(reference)):
+        miss = f" (f={result.objective:.4g})"
     status = "ok" if result.status == "optimal" else result.status
     return f"{status}{miss} {result.iterations} it {result.compile_time:.3f}+{result.solve_time:.3f}s"
 
@@ -76,8 +75,8 @@ def report() -> str:
     header = [
         "# MPEC engine benchmark",
         "",
-        f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
-        f"Pyomo {pyomo.version.version}, CasADi {casadi.__version__} (bundled IPOPT, MUMPS).",
+        (f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+        f"Pyomo {pyomo.version.version}, CasADi {casadi.__version__} (bundled IPOPT, MUMPS)."),
         "",
         "Each cell: status (`ok` = certified optimal), total IPOPT iterations, compile + solve time.",
         "`homotopy` = profile `default` (eps 1e-1 -> 1e-10 by x0.1, then a polish stage at 0,",

@@ -13,8 +13,8 @@ Every problem records the source of its optimum. Imported by ``tests/mpec`` and
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import pyomo.environ as pe
 from pyomo.mpec import Complementarity, complements

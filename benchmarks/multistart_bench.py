@@ -57,7 +57,7 @@ def render(done: dict) -> str:
         certified = [s for s in r["starts"] if s["score"] is not None]
         better = [s["start"] for s in certified if first["score"] is not None and s["score"] > first["score"] * (1 + 1e-6)]
 
-        def pm(s):
+        def pm(s, plus=plus, minus=minus, scale=scale, unit=unit):  # this row's fields, bound now
             return f"{s['margins'][plus] * scale:.4g} / {s['margins'][minus] * scale:.4g} {unit}" if s["score"] is not None else s["status"]
 
         gain = "-" if first["score"] is None or kept["score"] is None else f"{(kept['margins'][plus] - first['margins'][plus]) * scale:+.3g} {unit}"

@@ -35,7 +35,7 @@ def solve(path: Path, horizon: int, reformulation: str, schedule: str) -> dict:
     """One solve in a child process (`--child`); its record, or the crash."""
     variant = spec_variant(path, horizon=horizon, reformulation=reformulation)
     try:
-        proc = subprocess.run([sys.executable, __file__, "--child", str(variant), schedule], capture_output=True, text=True, cwd=ROOT)
+        proc = subprocess.run([sys.executable, __file__, "--child", str(variant), schedule], check=False, capture_output=True, text=True, cwd=ROOT)
     finally:
         variant.unlink()
     if proc.returncode != 0:

@@ -33,12 +33,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT))
 
-from pivotspec.api import solve_spec  # noqa: E402
-from pivotspec.solve import load_profile  # noqa: E402
-from pivotspec.pipeline.multistart import score  # noqa: E402
-from pivotspec.solve.profiles import Start  # noqa: E402
-from pivotspec.spec import load_spec  # noqa: E402
-from doc_tables import write_between  # noqa: E402
+from doc_tables import write_between
+
+from pivotspec.api import solve_spec
+from pivotspec.pipeline.multistart import score
+from pivotspec.solve import load_profile
+from pivotspec.solve.profiles import Start
+from pivotspec.spec import load_spec
 
 DOC = ROOT / "docs" / "selection.md"
 
@@ -61,7 +62,7 @@ def paths(spec):
 
 
 def distance(a, b) -> tuple[float, float, float]:
-    d = lambda f: float(np.max(np.abs(np.asarray(getattr(a.knots, f)) - np.asarray(getattr(b.knots, f)))))  # noqa: E731
+    d = lambda f: float(np.max(np.abs(np.asarray(getattr(a.knots, f)) - np.asarray(getattr(b.knots, f)))))
     return d("theta"), 1e3 * d("p_y"), d("f_nP")
 
 

@@ -30,11 +30,12 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT / "tests" / "compile"))
 sys.path.insert(0, str(ROOT))
 
-from canonical_support import moved, plan_arrays  # noqa: E402
-from pivotspec.api import solve_spec  # noqa: E402
-from pivotspec.model import Plan  # noqa: E402
-from pivotspec.spec import load_spec  # noqa: E402
-from doc_tables import write_between  # noqa: E402
+from canonical_support import moved, plan_arrays
+from doc_tables import write_between
+
+from pivotspec.api import solve_spec
+from pivotspec.model import Plan
+from pivotspec.spec import load_spec
 
 SPECS = ("gear2-bilevel-mass", "gear2-bilevel-com", "peg2-bilevel-mass", "peg2-bilevel-com")
 RULES = ("none", "effort", "smooth", "margins")
@@ -91,8 +92,8 @@ def main() -> None:
     parser.add_argument("--write", action="store_true", help=f"write the table into {DOC.relative_to(ROOT)}")
     args = parser.parse_args()
     print("compared against: the `none` row of each spec (no selection: the plan IPOPT lands on)")
-    lines = ["| spec | rule | 1e-9 mass: change / bound | max force rate [N/s] | max omega change [rad/s^2] | (13a) cost | finger margin* "
-             "| replay floating | replay iiwa |", "|" + " --- |" * 9]  # fmt: skip
+    lines = [("| spec | rule | 1e-9 mass: change / bound | max force rate [N/s] | max omega change [rad/s^2] | (13a) cost | finger margin* "
+             "| replay floating | replay iiwa |"), "|" + " --- |" * 9]  # fmt: skip
     print("\n".join(lines))
     with tempfile.TemporaryDirectory() as tmp:
         for stem in SPECS:

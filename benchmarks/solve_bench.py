@@ -64,7 +64,7 @@ def whole_process(spec: Path, check: bool, profile: str | None = None) -> dict:
         cmd = [PIVOTSPEC, "compile-solve", str(spec), "--no-figures", "-o", out] + ([] if check else ["--no-check"])
         cmd += ["--profile", profile] if profile else []
         start = time.perf_counter()
-        proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+        proc = subprocess.run(cmd, check=False, capture_output=True, text=True, cwd=ROOT)
         wall = time.perf_counter() - start
         runs = [d for d in Path(out).iterdir() if d.is_dir()]
         if not runs:
@@ -95,7 +95,7 @@ def _stage_split(stage: dict) -> dict:
 def baseline_process(numbers: Path) -> dict:
     """The hand-written Opti model in a fresh process (it imports only casadi and numpy)."""
     start = time.perf_counter()
-    proc = subprocess.run([sys.executable, str(BASELINE), str(numbers)], capture_output=True, text=True, cwd=ROOT)
+    proc = subprocess.run([sys.executable, str(BASELINE), str(numbers)], check=False, capture_output=True, text=True, cwd=ROOT)
     wall = time.perf_counter() - start
     if proc.returncode != 0:
         return {"status": f"crashed: {proc.stderr.strip()[-200:]}", "wall": wall}
@@ -108,7 +108,7 @@ def baseline_plan(spec: Path, numbers: Path, out: Path) -> dict:
     solution, plan = out / "baseline-solution.json", out / "baseline-plan.json"
     subprocess.run([sys.executable, str(BASELINE), str(numbers), "--out", str(solution)], capture_output=True, check=True, cwd=ROOT)
     subprocess.run([sys.executable, str(BASELINE), "--plan", str(spec), str(solution), str(plan)], capture_output=True, check=True, cwd=ROOT)
-    proc = subprocess.run([PIVOTSPEC, "check", str(plan), "-o", str(out / "baseline-certificate.json")], capture_output=True, text=True, cwd=ROOT)
+    proc = subprocess.run([PIVOTSPEC, "check", str(plan), "-o", str(out / "baseline-certificate.json")], check=False, capture_output=True, text=True, cwd=ROOT)
     verdict = (proc.stdout.strip().splitlines() or ["?"])[-2 if "wrote" in proc.stdout else -1]
     return {"plan": json.loads(plan.read_text()), "check_exit": proc.returncode, "check": verdict}
 
@@ -128,7 +128,7 @@ def fmt_distance(d: dict) -> str:
 
 def child(path: Path, repeats: int) -> dict:
     """`in_process(path, repeats)` in a fresh interpreter; its JSON."""
-    proc = subprocess.run([sys.executable, __file__, "--child", str(path), str(repeats)], capture_output=True, text=True, cwd=ROOT)
+    proc = subprocess.run([sys.executable, __file__, "--child", str(path), str(repeats)], check=False, capture_output=True, text=True, cwd=ROOT)
     if proc.returncode != 0:
         return {"status": f"crashed: {proc.stderr.strip().splitlines()[-1:]}"}
     return json.loads(proc.stdout.strip().splitlines()[-1])
@@ -172,7 +172,7 @@ def targets_child() -> dict:
     plan = plans[TARGET]
     heavier = solve_spec(variant(spec, "object", "mass", lambda m: m * (1 + 1e-9))).plan
     aligned = solve_spec(variant(spec, "robustness", "reformulation", lambda _: "aligned")).plan
-    knots = lambda p: p.knots.model_dump(mode="json")  # noqa: E731
+    knots = lambda p: p.knots.model_dump(mode="json")
     return {
         "mass": {"moved": moved(plan_arrays(plan), plan_arrays(heavier)), "distance": knot_distance(knots(plan), knots(heavier)),
                  "status": [plan.selection.status, heavier.selection.status]},
@@ -200,7 +200,7 @@ def fmt(x, digits=3) -> str:
 
 
 def table(header, rows) -> list[str]:
-    line = lambda cells: "| " + " | ".join(str(c) for c in cells) + " |"  # noqa: E731
+    line = lambda cells: "| " + " | ".join(str(c) for c in cells) + " |"
     return [line(header), line(["---"] * len(header)), *(line(r) for r in rows)]
 
 
@@ -350,12 +350,12 @@ def targets(runs: int) -> list[str]:
     values = (mine["selection"]["value"], bplan["plan"]["selection"]["value"])
     rules = (mine["selection"]["rule"], bplan["plan"]["selection"]["rule"])
     assert rules == (rule, rule), f"pivotspec selected by {rules[0]}, the baseline by {rules[1]}, the spec asks for {rule}"
-    proc = subprocess.run([sys.executable, __file__, "--child-targets"], capture_output=True, text=True, cwd=ROOT)
+    proc = subprocess.run([sys.executable, __file__, "--child-targets"], check=False, capture_output=True, text=True, cwd=ROOT)
     t = json.loads(proc.stdout.strip().splitlines()[-1])
     mass_field = max(t["mass"]["moved"], key=t["mass"]["moved"].get)
     al_field = max(t["aligned"]["moved"], key=t["aligned"]["moved"].get)
     same_optimum = max(t["aligned"]["moved"].values()) <= 1.0
-    wall = lambda rows: _spread([r["wall"] for r in rows])  # noqa: E731
+    wall = lambda rows: _spread([r["wall"] for r in rows])
     rows = [
         ["gear1-bilevel-mass `compile-solve --no-check`, whole process / baseline whole process", BEFORE["ratio"],
          f"{_spread(ratio, 2, 'f')}x ({wall(ours)} s / {wall(base)} s)", "<= 1.5x", "yes" if statistics.median(ratio) <= 1.5 else "no"],
@@ -364,11 +364,11 @@ def targets(runs: int) -> list[str]:
         ["a 1e-9 relative change of the mass: largest per-knot change (gear1-bilevel-mass), in units of 1e-6 x (1 + max |q|)", BEFORE["mass"],
          f"{t['mass']['moved'][mass_field]:.2g} ({mass_field}); {fmt_distance(t['mass']['distance'])}", "<= 1", "yes" if t["mass"]["moved"][mass_field] <= 1 else "no"],
         ["kkt against aligned: per-knot distance of the selected plans; their selection values", BEFORE["aligned"],
-         f"{fmt_distance(t['aligned']['distance'])} ({t['aligned']['moved'][al_field]:.2g} of the 1e-6 scale, {al_field}); "
-         f"{t['aligned']['values'][0]:.10g} / {t['aligned']['values'][1]:.10g}", "same plan (<= 1 of the scale)", "yes" if same_optimum else "no"],
+         (f"{fmt_distance(t['aligned']['distance'])} ({t['aligned']['moved'][al_field]:.2g} of the 1e-6 scale, {al_field}); "
+         f"{t['aligned']['values'][0]:.10g} / {t['aligned']['values'][1]:.10g}"), "same plan (<= 1 of the scale)", "yes" if same_optimum else "no"],
         [f"the baseline's selected plan against pivotspec's: per-knot distance; selection values ({rule} criterion)", "-",
-         f"{fmt_distance(to_baseline)} (knots 0..N-1: {fmt_distance(to_baseline_inner)}); {values[0]:.10g} / {values[1]:.10g}; "
-         f"`pivotspec check`: {bplan['check']} (exit {bplan['check_exit']})",
+         (f"{fmt_distance(to_baseline)} (knots 0..N-1: {fmt_distance(to_baseline_inner)}); {values[0]:.10g} / {values[1]:.10g}; "
+         f"`pivotspec check`: {bplan['check']} (exit {bplan['check_exit']})"),
          "the same optimum", "yes (criterion equal to 1e-6)" if abs(values[1] - values[0]) <= 1e-6 * abs(values[0]) else "no: other optimum, no ratio"],
         ["`compile-solve --profile paper --no-check` (benchmark, bilevel, selection) / baseline", "-",
          f"{_spread(paper_ratio, 2, 'f')}x ({wall(paper)} s)", "-", "-"],
@@ -394,8 +394,8 @@ def targets(runs: int) -> list[str]:
     def med(rows, f):
         return statistics.median(f(r) for r in rows)
 
-    stage = lambda r, name, key: next((s[key] for s in r.get("stages", []) if s["stage"] == name), 0.0)  # noqa: E731
-    bstage = lambda r, name, key: r["stages"][name][key]  # noqa: E731
+    stage = lambda r, name, key: next((s[key] for s in r.get("stages", []) if s["stage"] == name), 0.0)
+    bstage = lambda r, name, key: r["stages"][name][key]
     split = [
         ["process start, imports, spec, run directory (wall - solve)", fmt(med(ours, lambda r: r["wall"] - r["solve_spec"])),
          fmt(med(base, lambda r: r["wall"] - r["time"])) + " (Python, casadi, numpy, the JSON)"],
@@ -414,12 +414,12 @@ def targets(runs: int) -> list[str]:
     lines += ["", *table(["figure", "before (main a21b64a)", "now: median (min-max)", "target", "met"], rows)]
     if rule != "effort":
         e = EFFORT_RUN
-        lines += ["", f"With the effort rule, {e['date']} earlier run (7 rounds): `--no-check` / baseline {e['ratio']}, "
-                      f"the check's share {e['check']}, `--profile paper` / baseline {e['paper']} (baseline {e['baseline']})."]  # fmt: skip
-    lines += ["", "Worst-case margins of the 12 shipped specs: the reference plans of a21b64a (tests/data/reference-margins.json "
+        lines += ["", (f"With the effort rule, {e['date']} earlier run (7 rounds): `--no-check` / baseline {e['ratio']}, "
+                      f"the check's share {e['check']}, `--profile paper` / baseline {e['paper']} (baseline {e['baseline']}).")]  # fmt: skip
+    lines += ["", ("Worst-case margins of the 12 shipped specs: the reference plans of a21b64a (tests/data/reference-margins.json "
               "there) against `solve_spec` now (the planned pair; a benchmark spec plans none: all six compared, eps shown); "
               "largest relative change (new - old) / old of those margins, and of the objective the starts are ranked by "
-              "(t+ + alpha t-; for a benchmark -(13a)):", ""]  # fmt: skip
+              "(t+ + alpha t-; for a benchmark -(13a)):"), ""]  # fmt: skip
     lines += table(["spec", "planned", "a21b64a worst (+, -)", "now worst (+, -)", "largest rel. change", "objective rel. change", "verdict"], mrows)
     lines += ["", f"Where the time goes, gear1-bilevel-mass --no-check against the baseline (s, medians of the {runs} rounds):", ""]
     lines += table(["part", "pivotspec", "baseline"], split)
@@ -465,10 +465,10 @@ def main(write: bool, quick: bool, runs: int, only_targets: bool = False) -> Non
     lines = ["# Solve benchmark", "", *targets_section(runs), "", _header(runs, f"the target spec's are medians of {runs} alternating rounds, the other specs' one round"), "",
         "## Shipped specs: whole process, split, and the ratio to the hand-written baseline",
         "",
-        "`wall` is `pivotspec compile-solve SPEC --no-figures [--no-check]` as a process; "
+        ("`wall` is `pivotspec compile-solve SPEC --no-figures [--no-check]` as a process; "
         "import+load+write = wall - the solve (Python start, imports, spec, run directory); compile = "
         "Pyomo model, NL, CasADi of every stage (bilevel, selection); IPOPT = inside the solver calls; check = wall with "
-        "check - wall without. Baseline: benchmarks/opti_baseline.py as a process (bilevel-mass specs).",
+        "check - wall without. Baseline: benchmarks/opti_baseline.py as a process (bilevel-mass specs)."),
         "",
     ]  # fmt: skip
     body, detail = shipped(specs, runs)
@@ -526,7 +526,7 @@ def _write(target: Path, tables: str) -> None:
     tmp.replace(target)
 
 
-def _args() -> "argparse.Namespace":
+def _args() -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--write", action="store_true", help="also write docs/solve-benchmark.md")
     ap.add_argument("--quick", action="store_true", help="gear1-bilevel-mass only, N = 15, 60, 240")

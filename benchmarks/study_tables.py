@@ -19,7 +19,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
-from doc_tables import write_between  # noqa: E402
+from doc_tables import write_between
 
 DOC = ROOT / "docs" / "replay.md"
 

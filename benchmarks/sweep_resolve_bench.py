@@ -21,6 +21,7 @@ warm process (`api.solve_spec` of every variant, the imports paid: what the batc
 from __future__ import annotations
 
 import argparse
+import math
 import platform
 import statistics
 import sys
@@ -33,8 +34,8 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT / "tests" / "compile"))
 sys.path.insert(0, str(ROOT))
 
-from canonical_support import moved, plan_arrays  # noqa: E402
-from solve_bench import whole_process  # noqa: E402
+from canonical_support import moved, plan_arrays
+from solve_bench import whole_process
 
 BASE = ROOT / "specs" / "gear1-bilevel-mass.yaml"
 MASSES = [f"{120 + 2 * i} g" for i in range(20)]  # 120 .. 158 g around the part's 140 g
@@ -50,7 +51,6 @@ def sweep_file(folder: Path) -> Path:
 def in_one_process(variants, out: Path) -> dict:
     """Per variant as the batch solves it: solve and whole-variant wall times [s], how it was solved and why, its plan."""
     from pivotspec.batch import resolve
-
     from pivotspec.solve import load_profile
 
     rows = []
@@ -126,7 +126,7 @@ def main(runs: int) -> None:
     batch_gaps = [max(moved(plan_arrays(r["plan"]), plan_arrays(p)).values()) for r, p in zip(rows, plans)]
     print(f"  move from each variant's fresh compile-solve: median {statistics.median(batch_gaps):.3g}, max {max(batch_gaps):.3g} x 1e-6 scale")
     for name, sweep in (("cold", cold), ("warm", warm)):
-        finite = [g for g in sweep["gaps"] if g == g]
+        finite = [g for g in sweep["gaps"] if not math.isnan(g)]
         print(f"Planner re-solve, {name}, every variant on one Planner (variants 2..20): {_spread(sweep['times'])}; "
               f"{sweep['failed']} not optimal; NLPs built {sweep['builds']}; move from the fresh plan: median {statistics.median(finite):.3g}, "
               f"max {max(finite):.3g} x 1e-6 scale")  # fmt: skip
