@@ -112,6 +112,8 @@ def plan_pairing(spec: dict) -> str:
     return pairing_label(spec.get("task", {}).get("finger_pairing", Task.model_fields["finger_pairing"].default))
 
 
+# the table of eq. (13) kept one row a line (the formatter would give each argument its own)
+# fmt: off
 EQ13: tuple[Group, ...] = (
     Group("cos_link", "knot", (Row("fk.cos", "(13b)", "==", lambda v, p, k: v.cos_theta[k] - cos(v.theta[k]), "-",
                                    "kinematics", checked=False),), _knots),
@@ -177,6 +179,7 @@ EQ13: tuple[Group, ...] = (
             "rad/s", "execution", detail="omega_k - omega_k+1 <= dt omega_rate_max"),
     ), lambda p: range(p.N - 1) if p.omega_rate_max is not None else ()),
 )
+# fmt: on
 
 
 @dataclass(frozen=True)
