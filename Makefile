@@ -7,8 +7,10 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 MAIN_SPEC ?= specs/gear1-bilevel-mass.yaml
 PYTEST_ARGS ?=
+# what ruff checks and formats (examples/ once it exists); mypy checks the package (pyproject.toml: tool.mypy)
+LINT_PATHS := pivotspec tests benchmarks $(wildcard examples)
 
-.PHONY: setup run test bench figures clean
+.PHONY: setup run lint format test bench figures clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "pivotspec needs Python >= 3.11"'
@@ -22,7 +24,16 @@ setup: $(STAMP)
 run: $(STAMP)
 	$(BIN)/pivotspec compile-solve $(MAIN_SPEC)
 
-test: $(STAMP)
+# ruff's default rules, the formatter's style and mypy, with zero findings, before the suite
+lint: $(STAMP)
+	$(BIN)/ruff check $(LINT_PATHS)
+	$(BIN)/ruff format --check $(LINT_PATHS)
+	$(BIN)/mypy pivotspec
+
+format: $(STAMP)
+	$(BIN)/ruff format $(LINT_PATHS)
+
+test: $(STAMP) lint
 	$(BIN)/python -m pytest -n 2 --dist loadfile -q $(PYTEST_ARGS)
 
 bench: $(STAMP)
