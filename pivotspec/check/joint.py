@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from pivotspec import mechanics
-from pivotspec.model import Check, JointSet, LPRecord, Plan, Problem, joint_sets
+from pivotspec.model import Check, LPRecord, Plan, Problem, joint_set, joint_sets
 
 from . import lp
 from .tolerances import Tolerance
@@ -31,14 +31,6 @@ from .worst import worst_check
 
 GRID = 21  # points per axis of the dense grid (vertices included)
 BISECTIONS = 60  # halvings of the box size: 2^-60 (1e-18) of the cap, far below every tolerance
-
-
-def _box(kind: str) -> JointSet:
-    """The registered joint box `kind`; KeyError naming the registered boxes otherwise."""
-    boxes = {u.name: u for u in joint_sets()}
-    if kind not in boxes:
-        raise KeyError(f"no joint box {kind!r}; registered: {', '.join(boxes)}")
-    return boxes[kind]
 
 
 def _solve_linear(residual, unknowns: int):
@@ -60,7 +52,7 @@ def _solve_linear(residual, unknowns: int):
 
 def contact_forces(prob: Problem, kind: str, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, z: Any) -> dict[str, np.ndarray]:
     """The normal forces [N] and the lever -D' [m] of f_nA at the point (eps, z) of the box `kind`."""
-    mg, mu_A, shifted, com_split = _box(kind).perturb(prob, pos, eps, z)
+    mg, mu_A, shifted, com_split = joint_set(kind).perturb(prob, pos, eps, z)
 
     def balance(f_nA, f_nB):
         return mechanics.newton_euler_residuals(shifted, f_nA, mu_A * f_nA, f_nB, -prob.mu_B * f_nB, f_x, f_y, mg)
@@ -87,9 +79,9 @@ def _violation(forces: dict[str, np.ndarray], axis: tuple[int, ...]) -> np.ndarr
     return np.maximum(-np.min(worst, axis=axis), 0.0)
 
 
-def _on_box(prob, kind, pos, f_x, f_y, s, points: np.ndarray) -> np.ndarray:
+def _onjoint_set(prob, kind, pos, f_x, f_y, s, points: np.ndarray) -> np.ndarray:
     """Per knot, the worst violation over the box of size s (array over knots) at `points` in [-1, 1]^2."""
-    k = _box(kind).ratio(prob)
+    k = joint_set(kind).ratio(prob)
     e, zz = np.meshgrid(points, points, indexing="ij")
     col = lambda x: np.asarray(x, dtype=float)[:, None, None]  # knots first, then the grid
     pos3 = mechanics.Positions(*(col(v) for v in pos))
@@ -101,17 +93,19 @@ def _on_box(prob, kind, pos, f_x, f_y, s, points: np.ndarray) -> np.ndarray:
 def box_sizes(prob: Problem, kind: str, pos, f_x, f_y) -> np.ndarray:
     """The largest tolerated box per knot, by bisection on the vertex forces (boxes nest, so the
     tolerated sizes are an interval); nan where the nominal point itself loses a contact."""
-    u = _box(kind)
-    caps = [u.cap(prob) / u.ratio(prob)] + ([u.z_cap(prob)] if u.z_cap(prob) is not None else [])
+    u = joint_set(kind)
+    eps_cap, z_cap = u.cap(prob), u.z_cap(prob)
+    assert eps_cap is not None  # a joint box's eps cap is eps_max, which spec.with_defaults fills
+    caps = [eps_cap / u.ratio(prob)] + ([z_cap] if z_cap is not None else [])
     n = len(np.atleast_1d(f_x))
     lo, hi = np.zeros(n), np.full(n, min(caps))
     vertices = np.array([-1.0, 1.0])
-    top_ok = _on_box(prob, kind, pos, f_x, f_y, hi, vertices) == 0
+    top_ok = _onjoint_set(prob, kind, pos, f_x, f_y, hi, vertices) == 0
     for _ in range(BISECTIONS):
         mid = 0.5 * (lo + hi)
-        ok = _on_box(prob, kind, pos, f_x, f_y, mid, vertices) == 0
+        ok = _onjoint_set(prob, kind, pos, f_x, f_y, mid, vertices) == 0
         lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
-    nominal = _on_box(prob, kind, pos, f_x, f_y, np.zeros(n), vertices) == 0
+    nominal = _onjoint_set(prob, kind, pos, f_x, f_y, np.zeros(n), vertices) == 0
     return np.where(~nominal, np.nan, np.where(top_ok, min(caps), lo))
 
 
@@ -120,7 +114,7 @@ def joint_checks(plan: Plan, prob: Problem, table: list[LPRecord], tol: dict[str
     kind = prob.uncertainty
     if kind not in [u.name for u in joint_sets()]:  # a plan of an LP kind, or the benchmark
         return []
-    u = _box(kind)
+    u = joint_set(kind)
     z_field = u.margins[1].field
     state = plan.knots.margin_state(prob)
     K, pos, f_x, f_y = state.K, state.pos, state.f_x, state.f_y
@@ -135,8 +129,8 @@ def joint_checks(plan: Plan, prob: Problem, table: list[LPRecord], tol: dict[str
         return checks + [Check(name="joint.grid", value=None, tolerance=force_tol.value, unit="N", verdict="fail", knot=None,
                                at=None, source=force_tol.source, detail="the plan claims no box (a lost contact)")]  # fmt: skip
     s = np.full(len(K), s_c)
-    grid = _on_box(prob, kind, pos, f_x, f_y, s, np.linspace(-1.0, 1.0, GRID))
-    vertices = _on_box(prob, kind, pos, f_x, f_y, s, np.array([-1.0, 1.0]))
+    grid = _onjoint_set(prob, kind, pos, f_x, f_y, s, np.linspace(-1.0, 1.0, GRID))
+    vertices = _onjoint_set(prob, kind, pos, f_x, f_y, s, np.array([-1.0, 1.0]))
     half = f"eps in +-{u.ratio(prob) * s_c:.6g} N, z in +-{s_c:.6g} {u.si_unit}"
     checks.append(worst_check("joint.grid", grid, force_tol, "N", at="knot", index=K,
                               detail=f"most negative contact force on a {GRID}x{GRID} grid of the certified box ({half})"))  # fmt: skip
@@ -154,7 +148,7 @@ def _axes_check(table: list[LPRecord], kind: str, K: list[int], half: tuple[floa
     """Each one-dimensional margin of the box's two kinds (every LP re-solve, both signs) >= its half-width."""
     shortfall = np.zeros(len(K))
     where = {k: i for i, k in enumerate(K)}
-    axes = _box(kind).axes
+    axes = joint_set(kind).axes
     for axis, width in zip(axes, half):
         # the eps half-width is in N, the LP tolerance of the z kind in its own unit: compare relative to it
         scale = width / half[1] if half[1] > 0 else 1.0
@@ -162,7 +156,7 @@ def _axes_check(table: list[LPRecord], kind: str, K: list[int], half: tuple[floa
             if r.kind != axis:
                 continue
             for solve in r.solvers.values():
-                value = solve.value if solve.status == lp.OPTIMAL else -np.inf
+                value = solve.optimum if solve.status == lp.OPTIMAL else -np.inf
                 shortfall[where[r.knot]] = max(shortfall[where[r.knot]], (width - value) / scale)
-    return worst_check("joint.axes", shortfall, tol, _box(kind).si_unit, at="knot", index=K,
+    return worst_check("joint.axes", shortfall, tol, joint_set(kind).si_unit, at="knot", index=K,
                        detail=f"one-dimensional margins of {' and '.join(axes)} (LP re-solves) below the box's half-widths, in units of z")  # fmt: skip

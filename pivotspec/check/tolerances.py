@@ -9,6 +9,7 @@ issue 5's fixed accuracy for the shipped kinds: 1e-6 N for eps, 1e-6 mm for r, 1
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 from pivotspec.model import uncertainty_set
 from pivotspec.solve import SolverProfile, load_profile
@@ -35,7 +36,7 @@ class Tolerance:
     source: str
 
 
-def residual_tolerances(profile: str | SolverProfile) -> dict[str, Tolerance]:
+def residual_tolerances(profile: str | Path | SolverProfile) -> dict[str, Tolerance]:
     """Tolerance of every residual family from the certification tolerances of ``profile``.
 
     Raises FileNotFoundError for a profile name that is not shipped in ``solvers/``.

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pyomo.core as pyo
 
-from pivotspec.model import Problem, margin_state, uncertainty_set
+from pivotspec.model import Problem, joint_set, margin_state
 from pivotspec.model.constraints import finger_force, positions
 
 from .robust import SIGNS, RobustComponents
@@ -19,7 +19,7 @@ from .robust import SIGNS, RobustComponents
 
 def add_joint_objective(m: pyo.ConcreteModel, prob: Problem) -> RobustComponents:
     """t- (the box's z half-width), t+ = k t- (its eps half-width), the vertex rows of every knot, max t-."""
-    u = uncertainty_set(prob.uncertainty)
+    u = joint_set(prob.uncertainty)
     m.t = pyo.Var(list(SIGNS), bounds=(0.0, None), doc="the joint box's half-widths: t+ eps [N], t- z [m or -]")
     m.joint_ratio = pyo.Constraint(expr=m.t["plus"] == u.ratio(prob) * m.t["minus"])
     rows = {k: u.vertex_conditions(prob, positions(m, prob, k), *finger_force(m, k), m.t["minus"]) for k in prob.margin_knots}
@@ -35,7 +35,7 @@ def add_joint_objective(m: pyo.ConcreteModel, prob: Problem) -> RobustComponents
 
 def start_joint(m: pyo.ConcreteModel, prob: Problem, robust: RobustComponents) -> None:
     """t- at the worst box size of the current trajectory (feasible for every vertex row), t+ = k t-."""
-    u = uncertainty_set(prob.uncertainty)
+    u = joint_set(prob.uncertainty)
     state = margin_state(prob, *([pyo.value(v[k]) for k in prob.knots] for v in (m.theta, m.p_y, m.f_nP, m.f_tP)))
     _, s = u.closed_forms(prob, state.pos, state.f_x, state.f_y)
     worst = float(np.nanmin(np.atleast_1d(s))) if np.any(np.isfinite(s)) else 0.0

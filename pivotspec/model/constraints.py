@@ -67,6 +67,12 @@ def _unpaired(prob: Problem) -> list[int]:
     return [prob.unpaired_knot]
 
 
+def _set(limit: float | None) -> float:
+    """An execution limit in a row of its group: the group's index is empty where the spec leaves it out."""
+    assert limit is not None
+    return limit
+
+
 def positions(v, prob: Problem, k) -> mechanics.Positions:
     """FK positions relative to B [m] at knot(s) k (model.md 1.3, eq. 13b), from cos and sin of theta."""
     return mechanics.fk_cs(prob.geom, v.cos_theta[k], v.sin_theta[k], v.p_y[k])
@@ -106,6 +112,8 @@ def plan_pairing(spec: dict) -> str:
     return pairing_label(spec.get("task", {}).get("finger_pairing", Task.model_fields["finger_pairing"].default))
 
 
+# the table of eq. (13) kept one row a line (the formatter would give each argument its own)
+# fmt: off
 EQ13: tuple[Group, ...] = (
     Group("cos_link", "knot", (Row("fk.cos", "(13b)", "==", lambda v, p, k: v.cos_theta[k] - cos(v.theta[k]), "-",
                                    "kinematics", checked=False),), _knots),
@@ -113,8 +121,10 @@ EQ13: tuple[Group, ...] = (
                                    "kinematics", checked=False),), _knots),
     Group("equilibrium", "knot", (
         Row("equilibrium.force_x", "(1a)", "==", _balance(0), "N", "equilibrium", detail="eq. (1a): f_nA + f_tB + f_x"),
-        Row("equilibrium.force_y", "(1b)", "==", _balance(1), "N", "equilibrium", detail="eq. (1b): f_tA + f_nB + mg + f_y"),
-        Row("equilibrium.moment_B", "(1c)", "==", _balance(2), "N m", "equilibrium", detail="eq. (1c): moments about B"),
+        Row("equilibrium.force_y", "(1b)", "==", _balance(1), "N", "equilibrium",
+            detail="eq. (1b): f_tA + f_nB + mg + f_y"),
+        Row("equilibrium.moment_B", "(1c)", "==", _balance(2), "N m", "equilibrium",
+            detail="eq. (1c): moments about B"),
     ), _knots),
     Group("slip", "knot", (
         Row("slip.A", "(4)", "defines", lambda v, p, k: v.f_tA[k] - p.mu_A * v.f_nA[k], "N", "slip",
@@ -143,7 +153,8 @@ EQ13: tuple[Group, ...] = (
             detail="|min(p_dot+, mu_P f_nP - f_tP)|"),
     ), _intervals),
     Group("finger_minus", "interval", (
-        Row("finger.complementarity_minus", "(5)", "perp", lambda v, p, k: v.p_dot_minus[k], "m/s | N", "complementarity",
+        Row("finger.complementarity_minus", "(5)", "perp",
+            lambda v, p, k: v.p_dot_minus[k], "m/s | N", "complementarity",
             right=lambda v, p, k: p.mu_P_plan * v.f_nP[p.paired_knot(k)] + v.f_tP[p.paired_knot(k)],
             detail="|min(p_dot-, mu_P f_nP + f_tP)|"),
     ), _intervals),
@@ -155,22 +166,29 @@ EQ13: tuple[Group, ...] = (
     ), _unpaired),
     # execution limits (docs/execution.md E4, E5); no rows when the spec sets no limit
     Group("force_rate", "interval", (
-        Row("limits.force_rate_f_nP", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max - (v.f_nP[k + 1] - v.f_nP[k]),
+        Row("limits.force_rate_f_nP", "E4", ">=",
+            lambda v, p, k: p.dt * _set(p.force_rate_max) - (v.f_nP[k + 1] - v.f_nP[k]),
             "N", "execution", detail="f_nP,k+1 - f_nP,k <= dt force_rate_max"),
-        Row("limits.force_rate_f_nP_down", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max + (v.f_nP[k + 1] - v.f_nP[k]),
+        Row("limits.force_rate_f_nP_down", "E4", ">=",
+            lambda v, p, k: p.dt * _set(p.force_rate_max) + (v.f_nP[k + 1] - v.f_nP[k]),
             "N", "execution", detail="f_nP,k - f_nP,k+1 <= dt force_rate_max"),
-        Row("limits.force_rate_f_tP", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max - (v.f_tP[k + 1] - v.f_tP[k]),
+        Row("limits.force_rate_f_tP", "E4", ">=",
+            lambda v, p, k: p.dt * _set(p.force_rate_max) - (v.f_tP[k + 1] - v.f_tP[k]),
             "N", "execution", detail="f_tP,k+1 - f_tP,k <= dt force_rate_max"),
-        Row("limits.force_rate_f_tP_down", "E4", ">=", lambda v, p, k: p.dt * p.force_rate_max + (v.f_tP[k + 1] - v.f_tP[k]),
+        Row("limits.force_rate_f_tP_down", "E4", ">=",
+            lambda v, p, k: p.dt * _set(p.force_rate_max) + (v.f_tP[k + 1] - v.f_tP[k]),
             "N", "execution", detail="f_tP,k - f_tP,k+1 <= dt force_rate_max"),
     ), lambda p: p.intervals if p.force_rate_max is not None else ()),
     Group("omega_rate", "interval", (
-        Row("limits.omega_rate", "E5", ">=", lambda v, p, k: p.dt * p.omega_rate_max - (v.omega[k + 1] - v.omega[k]),
+        Row("limits.omega_rate", "E5", ">=",
+            lambda v, p, k: p.dt * _set(p.omega_rate_max) - (v.omega[k + 1] - v.omega[k]),
             "rad/s", "execution", detail="omega_k+1 - omega_k <= dt omega_rate_max"),
-        Row("limits.omega_rate_down", "E5", ">=", lambda v, p, k: p.dt * p.omega_rate_max + (v.omega[k + 1] - v.omega[k]),
+        Row("limits.omega_rate_down", "E5", ">=",
+            lambda v, p, k: p.dt * _set(p.omega_rate_max) + (v.omega[k + 1] - v.omega[k]),
             "rad/s", "execution", detail="omega_k - omega_k+1 <= dt omega_rate_max"),
     ), lambda p: range(p.N - 1) if p.omega_rate_max is not None else ()),
 )
+# fmt: on
 
 
 @dataclass(frozen=True)

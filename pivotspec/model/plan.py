@@ -204,7 +204,7 @@ def _worst(values: list[float | None], knots: list[int], capped: list[bool]) -> 
     if not values or any(v is None for v in values):
         bad = next((k for k, v in zip(knots, values) if v is None), None)
         return Worst(value=None, knot=bad)
-    i = int(np.argmin(values))
+    i = int(np.argmin(np.asarray(values, dtype=float)))
     return Worst(value=values[i], knot=knots[i], capped=capped[i])
 
 

@@ -89,6 +89,10 @@ def problem_from_spec(spec: Spec) -> Problem:
     geom = object_geometry(spec.object)
     task, rob = spec.task, spec.robustness
     knots = rob.margin_knots
+    limits = task.limits
+    # with_defaults filled them
+    assert task.start.p_y is not None and limits.omega_max is not None and limits.f_P_max is not None and limits.f_u is not None
+    assert knots.last is not None
     return Problem(
         name=spec.name,
         geom=geom,
@@ -102,11 +106,11 @@ def problem_from_spec(spec: Spec) -> Problem:
         theta_goal=task.goal.theta,
         p_y_start=mechanics.p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F),
         p_y_goal=None if task.goal.p_y is None else mechanics.p_y_from_bottom(task.goal.p_y, task.p_y_origin, geom.w_F),
-        Q=tuple(task.cost.Q),
-        R=tuple(task.cost.R),
-        omega_max=task.limits.omega_max,
-        f_P_max=task.limits.f_P_max,
-        f_u=task.limits.f_u,
+        Q=(task.cost.Q[0], task.cost.Q[1]),
+        R=(task.cost.R[0], task.cost.R[1]),
+        omega_max=limits.omega_max,
+        f_P_max=limits.f_P_max,
+        f_u=limits.f_u,
         implicit_pairing=task.finger_pairing == "implicit",
         uncertainty=rob.uncertainty,
         alpha=rob.alpha,

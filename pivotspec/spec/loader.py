@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 from pydantic import BaseModel, ValidationError
+from pydantic_core import ErrorDetails
 
 from .errors import SpecError, SpecIssue, path_str, short_value
 from .extends import resolve_extends
@@ -114,16 +115,16 @@ _REWORDING = [
 ]
 
 
-def _format(err: dict) -> str:
+def _format(err: ErrorDetails) -> str:
     """A pydantic error message in our words: what was expected."""
     msg = err["msg"]
-    for theirs, ours in _REWORDING:
-        msg = msg.replace(theirs, ours)
+    for theirs, reworded in _REWORDING:
+        msg = msg.replace(theirs, reworded)
     ours = _MESSAGES.get(err["type"])
     return (ours.format(shapes=_shapes_text()) if ours else msg) + _yaml_number_hint(err)
 
 
-def _yaml_number_hint(err: dict) -> str:
+def _yaml_number_hint(err: ErrorDetails) -> str:
     """Why a number the user wrote is text (`number_as_text_hint`), for a pydantic number error."""
     value = err.get("input")
     if not (err["type"].startswith(("float_", "int_")) and isinstance(value, str)):

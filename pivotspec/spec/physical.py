@@ -112,6 +112,8 @@ def _state_issues(spec: Spec, written: Written) -> list[Issue]:
     issues: list[Issue] = []
     obj, task, rob = spec.object, spec.task, spec.robustness
     geom = object_geometry(obj)
+    # with_defaults filled these (the caller passes its copy)
+    assert task.start.p_y is not None and task.limits.omega_max is not None
     if rob.objective == "lexicographic" and rob.uncertainty not in [u.name for u in uncertainty_sets()]:
         issues.append((("robustness", "objective"), "weighted, or an uncertainty kind with a '+' and a '-' margin for lexicographic (docs/beyond.md)", rob.uncertainty))
     if rob.uncertainty != "none":  # `none` (the benchmark) is no kind: the registry refuses the name
@@ -136,6 +138,7 @@ def _state_issues(spec: Spec, written: Written) -> list[Issue]:
     if shipped_profile(spec.solver) is None:
         issues.append((("solver",), f"the name of a solver profile in solvers/ ({known_profiles()})", spec.solver))
     knots = rob.margin_knots
+    assert knots.last is not None  # with_defaults filled it
     if not knots.first <= knots.last <= task.horizon:
         issues.append((("robustness", "margin_knots"), f"0 <= first <= last <= N = {task.horizon}", f"first={knots.first}, last={knots.last}"))
     return issues
@@ -164,6 +167,7 @@ def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list,
     task, contacts = spec.task, spec.contacts
     mu_A, mu_B, mu_P = contacts.wall.mu, contacts.floor.mu, mechanics.planned_finger_mu(contacts.finger.mu, task.execution.finger_margin)
     weight = abs(spec.mg)
+    assert task.start.p_y is not None and task.limits.f_u is not None and task.limits.f_P_max is not None  # with_defaults filled them
     p_y = mechanics.p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
 
     def equilibrium(at: float, f_u: float, f_P_max: float) -> bool:

@@ -14,10 +14,10 @@ from pivotspec import mechanics
 from .._model import _Model
 from ..units import quantity
 
-PositiveLength = quantity("length", "a positive length", gt=0)
+PositiveLength = typing.Annotated[float, *quantity("length", "a positive length", gt=0)]
 #: at most 1000 kg: every solver and check tolerance is absolute (1e-7 N), which forces of 1e4 N
 #: still resolve in double precision and forces of 1e21 N (a 1e20 kg part) do not
-Mass = quantity("mass", "mass of the part, at most 1000 kg", gt=0, le=1000)
+Mass = typing.Annotated[float, *quantity("mass", "mass of the part, at most 1000 kg", gt=0, le=1000)]
 #: every shape's last field (the replay extrudes the side view by it)
 Depth = typing.Annotated[PositiveLength, Field(description="out-of-plane extent, used by the replay only [m]")]
 

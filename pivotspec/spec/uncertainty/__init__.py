@@ -19,6 +19,7 @@ from __future__ import annotations
 from ._base import (
     MarginInfo,
     UncertaintySet,
+    joint_set,
     joint_sets,
     margin_sets,
     register,
@@ -34,4 +35,4 @@ from . import friction  # noqa: F401  isort: skip
 from . import joint  # noqa: F401  isort: skip
 from .joint import JointSet  # isort: skip  (the joint boxes' base class; after the kinds, whose order is the tables')
 
-__all__ = ["JointSet", "MarginInfo", "UncertaintySet", "joint_sets", "margin_sets", "register", "uncertainty_set", "uncertainty_sets", "unregister"]
+__all__ = ["JointSet", "MarginInfo", "UncertaintySet", "joint_set", "joint_sets", "margin_sets", "register", "uncertainty_set", "uncertainty_sets", "unregister"]

@@ -144,6 +144,14 @@ def joint_sets() -> tuple[JointSet, ...]:
     return tuple(u for u in _REGISTRY.values() if isinstance(u, JointSet))
 
 
+def joint_set(name: str) -> JointSet:
+    """The registered joint box `name`; KeyError naming the registered boxes otherwise."""
+    boxes = {u.name: u for u in joint_sets()}
+    if name not in boxes:
+        raise KeyError(f"no joint box {name!r}; registered: {', '.join(boxes)}")
+    return boxes[name]
+
+
 def margin_sets(uncertainty: str) -> tuple[UncertaintySet, ...]:
     """The kinds whose margins a plan for `uncertainty` carries: every LP kind, and its own joint box."""
     own = tuple(u for u in joint_sets() if u.name == uncertainty)
