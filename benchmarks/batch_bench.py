@@ -67,8 +67,10 @@ def tables(w1: float, rows1: list[dict], w2: float, rows2: list[dict], fresh: di
     lines = [
         "# Batch benchmark",
         "",
-        (f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; load average at the end "
-        f"{load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1 / 5 / 15 min; other jobs shared the machine)."),
+        (
+            f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; load average at the end "
+            f"{load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1 / 5 / 15 min; other jobs shared the machine)."
+        ),
         "Command: `.venv/bin/python benchmarks/batch_bench.py --write`; every time is a whole process's wall time.",
         "",
         "## The 20-variant batch (`pivotspec batch specs/ specs/sweeps/gear1-mass-mismatch.yaml`)",
@@ -78,9 +80,11 @@ def tables(w1: float, rows1: list[dict], w2: float, rows2: list[dict], fresh: di
         f"| 1 | {w1:.1f} | {inside:.1f} | 1 | |",
         f"| 2 | {w2:.1f} | {inside2:.1f} | {w1 / w2:.2f} | >= 1.8 |",
         "",
-        (f"Driver overhead (1 worker): {overhead:.1f} s = {100 * overhead / w1:.1f} % of the batch (target < 3 %): "
-        "wall time not spent inside a spec's compile, solve, check and write (process start, validation, "
-        "cluster start, the solver process's imports, dispatch, summary)."),
+        (
+            f"Driver overhead (1 worker): {overhead:.1f} s = {100 * overhead / w1:.1f} % of the batch (target < 3 %): "
+            "wall time not spent inside a spec's compile, solve, check and write (process start, validation, "
+            "cluster start, the solver process's imports, dispatch, summary)."
+        ),
         "",
         "## Per spec: warm worker against a fresh `pivotspec compile-solve` process",
         "",
@@ -88,9 +92,14 @@ def tables(w1: float, rows1: list[dict], w2: float, rows2: list[dict], fresh: di
         "| --- | --- | --- | --- |",
     ]
     for r in (r for r in rows1 if r["name"] in fresh):
-        lines.append(f"| {r['name']} | {r['worker_time [s]']:.2f} | {fresh[r['name']]:.2f} | {r['worker_time [s]'] / fresh[r['name']]:.2f} |")
+        lines.append(
+            f"| {r['name']} | {r['worker_time [s]']:.2f} | {fresh[r['name']]:.2f} | {r['worker_time [s]'] / fresh[r['name']]:.2f} |"
+        )
     total, warm = sum(fresh.values()), sum(r["worker_time [s]"] for r in rows1 if r["name"] in fresh)
-    lines += ["", f"Total of these: warm {warm:.1f} s against fresh {total:.1f} s ({total - warm:.1f} s of imports and first-use costs saved, ratio {warm / total:.2f})."]
+    lines += [
+        "",
+        f"Total of these: warm {warm:.1f} s against fresh {total:.1f} s ({total - warm:.1f} s of imports and first-use costs saved, ratio {warm / total:.2f}).",
+    ]
     return "\n".join(lines) + "\n"
 
 

@@ -60,8 +60,17 @@ def solve(case: tuple[str, str, dict]) -> dict:
 
 def _cases() -> list[tuple[str, str, dict]]:
     cases = [(o, k, {}) for o in OBJECTS for k in KINDS]
-    cases += [(o, k, {"objective": "lexicographic", "primary_fraction": f}) for o in OBJECTS for k in KINDS for f in (1.0, FRACTION)]
-    cases += [("gear1", "com", {"objective": "lexicographic", "primary_fraction": f}) for f in FRONT if f not in (1.0, FRACTION)]
+    cases += [
+        (o, k, {"objective": "lexicographic", "primary_fraction": f})
+        for o in OBJECTS
+        for k in KINDS
+        for f in (1.0, FRACTION)
+    ]
+    cases += [
+        ("gear1", "com", {"objective": "lexicographic", "primary_fraction": f})
+        for f in FRONT
+        if f not in (1.0, FRACTION)
+    ]
     cases += [(o, "mass", {"uncertainty": u}) for o in OBJECTS for u in ("mass+com", "mass+friction")]
     return cases
 
@@ -89,9 +98,13 @@ def lexicographic_table(rows) -> tuple[list[str], list[str]]:
             ok1 = one[plus] >= w[plus] - TOL[kind] and one[minus] >= w[minus] - TOL[kind]
             ok2 = half[plus] >= FRACTION * w[plus] - TOL[kind]
             name = f"{obj}-bilevel-{kind}"
-            failures += [f"{name}: F = 1 gives up a margin"] * (not ok1) + [f"{name}: F = {FRACTION} primary below F x weighted"] * (not ok2)
+            failures += [f"{name}: F = 1 gives up a margin"] * (not ok1) + [
+                f"{name}: F = {FRACTION} primary below F x weighted"
+            ] * (not ok2)
             cells = [f"{_fmt(d[plus], factor)} / {_fmt(d[minus], factor)}" for d in (w, one, half)]
-            out.append(f"| {name} | {' | '.join(cells)} | {unit} | {'yes' if ok1 else 'NO'} | {'yes' if ok2 else 'NO'} |")
+            out.append(
+                f"| {name} | {' | '.join(cells)} | {unit} | {'yes' if ok1 else 'NO'} | {'yes' if ok2 else 'NO'} |"
+            )
     return out, failures
 
 
@@ -110,7 +123,10 @@ def joint_table(rows) -> list[str]:
     out = ["| object | box | eps half-width [N] | z half-width | 1-D margins of the same plan: eps+* / eps-* [N], r+* / r-* [mm], delta+* / delta-* |",
            "| --- | --- | --- | --- | --- |"]  # fmt: skip
     for obj in OBJECTS:
-        for u, (e, z, zf, zu) in (("mass+com", ("box_mc_eps", "box_mc_r", 1e3, "mm")), ("mass+friction", ("box_mf_eps", "box_mf_delta", 1.0, "-"))):
+        for u, (e, z, zf, zu) in (
+            ("mass+com", ("box_mc_eps", "box_mc_r", 1e3, "mm")),
+            ("mass+friction", ("box_mf_eps", "box_mf_delta", 1.0, "-")),
+        ):
             w = _find(rows, obj, "mass", uncertainty=u)["worst"]
             one = (f"{_fmt(w['eps_plus'], 1)} / {_fmt(w['eps_minus'], 1)}, {_fmt(w['r_plus'], 1e3)} / {_fmt(w['r_minus'], 1e3)}, "
                    f"{_fmt(w['delta_plus'], 1)} / {_fmt(w['delta_minus'], 1)}")  # fmt: skip
@@ -124,7 +140,13 @@ def front_figure(points, path: Path) -> None:
 
     with paper_style():
         fig, ax = figure(3.4, 2.6)
-        ax.plot([p[1] for p in points], [p[2] for p in points], color="black", marker="o", label="lexicographic, F as marked")
+        ax.plot(
+            [p[1] for p in points],
+            [p[2] for p in points],
+            color="black",
+            marker="o",
+            label="lexicographic, F as marked",
+        )
         for f, rp, rm in points:
             ax.annotate(f"F = {f:g}", (rp, rm), textcoords="offset points", xytext=(4, 4), fontsize=6)
         ax.plot(*PAPER_COM, color="#d55e00", marker="s", linestyle="none", label="the paper's plan")
@@ -137,7 +159,9 @@ def front_figure(points, path: Path) -> None:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--write", action="store_true", help="write docs/beyond-results.md and docs/figures/gear1-com-front.png")
+    parser.add_argument(
+        "--write", action="store_true", help="write docs/beyond-results.md and docs/figures/gear1-com-front.png"
+    )
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     start = time.perf_counter()

@@ -39,8 +39,12 @@ from pivotspec.replay.profiles import PROFILES
 from pivotspec.spec import load_spec
 from pivotspec.study.massmismatch import plan_all
 
-PLANS = [f"{family}{obj}-{form}.yaml" for family in ("", "exec/") for obj in ("gear2", "peg2")
-         for form in ("benchmark", "bilevel-mass")]
+PLANS = [
+    f"{family}{obj}-{form}.yaml"
+    for family in ("", "exec/")
+    for obj in ("gear2", "peg2")
+    for form in ("benchmark", "bilevel-mass")
+]
 FINGERS = fingers()  # every registered finger
 STIFFNESS = (15.0, 30.0, 60.0)  # N/m
 LEAD_KNOTS = (0.5, 1.0, 2.0, 4.0)
@@ -55,8 +59,11 @@ def overrides(stiffness: dict[str, float], shared: tuple, factor: float = 1.0) -
     level `factor` (`Finger.calibration_fields`) and the shared (lead [knots], cone fraction,
     fingertip radius [m])."""
     lead, cone, radius = shared
-    return {"fingertip_radius": radius, "schedule": {"lead_knots": lead, "cone_fraction": cone},
-            **{f: finger(f).calibration_fields(k, factor) for f, k in stiffness.items()}}
+    return {
+        "fingertip_radius": radius,
+        "schedule": {"lead_knots": lead, "cone_fraction": cone},
+        **{f: finger(f).calibration_fields(k, factor) for f, k in stiffness.items()},
+    }
 
 
 def profile_for(stiffness: float, *shared, names: tuple[str, ...] = FINGERS) -> ReplayProfile:
@@ -80,7 +87,9 @@ def score(results: list[dict]) -> tuple:
     return (sum(r["as_planned"] for r in results), sum(r["pivoted"] for r in results), -round(drive, 4))
 
 
-def run_candidates(runs, workers: int, names: tuple[str, ...] = FINGERS, options: tuple = SHARED) -> dict[tuple, list[dict]]:
+def run_candidates(
+    runs, workers: int, names: tuple[str, ...] = FINGERS, options: tuple = SHARED
+) -> dict[tuple, list[dict]]:
     """Every (finger, stiffness, lead, cone, radius) candidate's trials on every calibration plan."""
     batch, owners = [], []
     for name, k, *shared in itertools.product(names, STIFFNESS, *options):
@@ -96,7 +105,9 @@ def run_candidates(runs, workers: int, names: tuple[str, ...] = FINGERS, options
     return grouped
 
 
-def choose(grouped: dict[tuple, list[dict]], names: tuple[str, ...] = FINGERS, options: tuple = SHARED) -> tuple[tuple, dict[str, float], dict]:
+def choose(
+    grouped: dict[tuple, list[dict]], names: tuple[str, ...] = FINGERS, options: tuple = SHARED
+) -> tuple[tuple, dict[str, float], dict]:
     """((lead, cone, radius), stiffness per finger, the per-finger scores) by the module's criterion,
     over the fingers `names` and the shared constants' `options`."""
     best = None
@@ -111,23 +122,35 @@ def choose(grouped: dict[tuple, list[dict]], names: tuple[str, ...] = FINGERS, o
 
 
 def print_table(grouped: dict[tuple, list[dict]], n_plans: int) -> None:
-    print(f"{'finger':9} {'K N/m':>6} {'lead':>5} {'cone':>5} {'r mm':>5} {'as planned':>11} {'pivoted':>8} {'drive N':>8}  failures / misses")
+    print(
+        f"{'finger':9} {'K N/m':>6} {'lead':>5} {'cone':>5} {'r mm':>5} {'as planned':>11} {'pivoted':>8} {'drive N':>8}  failures / misses"
+    )
     for (name, k, lead, cone, radius), res in sorted(grouped.items()):
         planned, pivoted, drive = score(res)
-        why = ", ".join(sorted(f"{r['plan_name']}: {r['reason'] or '+'.join(r['misses'])}" for r in res
-                               if not r["as_planned"]))
-        print(f"{name:9} {k:6g} {lead:5g} {cone:5g} {1e3 * radius:5g} {planned:>5}/{n_plans:<5} {pivoted:>4}/{n_plans:<3} {-drive:8.3f}  {why}")
+        why = ", ".join(
+            sorted(f"{r['plan_name']}: {r['reason'] or '+'.join(r['misses'])}" for r in res if not r["as_planned"])
+        )
+        print(
+            f"{name:9} {k:6g} {lead:5g} {cone:5g} {1e3 * radius:5g} {planned:>5}/{n_plans:<5} {pivoted:>4}/{n_plans:<3} {-drive:8.3f}  {why}"
+        )
 
 
 def write_profiles(shared: tuple, stiffness: dict[str, float], why: str) -> None:
     """The shipped profiles: the choice at three stiffness levels (an arm's damping raised when stiff)."""
     for name, factor in LEVELS.items():
         fields = overrides(stiffness, shared, factor)
-        description = (f"{name} impedance ({factor:g} x calibrated: "
-                       + ", ".join(f"{f} {factor * k:g} N/m" for f, k in stiffness.items()) + f"), drive lead {shared[0]:g} knots")
-        text = yaml.safe_dump({"description": description, **fields}, sort_keys=False, default_flow_style=None, width=120)
-        header = (f"# Written by benchmarks/calibrate_replay.py (docs/replay.md, \"Calibration\"): {why}\n"
-                  f"# This level: {factor:g} x the calibrated stiffness. Edit the calibration, not this file.\n")
+        description = (
+            f"{name} impedance ({factor:g} x calibrated: "
+            + ", ".join(f"{f} {factor * k:g} N/m" for f, k in stiffness.items())
+            + f"), drive lead {shared[0]:g} knots"
+        )
+        text = yaml.safe_dump(
+            {"description": description, **fields}, sort_keys=False, default_flow_style=None, width=120
+        )
+        header = (
+            f'# Written by benchmarks/calibrate_replay.py (docs/replay.md, "Calibration"): {why}\n'
+            f"# This level: {factor:g} x the calibrated stiffness. Edit the calibration, not this file.\n"
+        )
         (PROFILES / f"{name}.yaml").write_text(header + text)
         print(f"wrote {PROFILES / f'{name}.yaml'}")
 
@@ -137,16 +160,25 @@ def shipped_stiffness() -> dict[str, float]:
     its `calibration_fields` sets first), for the fingers the profile has a section for."""
     prof = load_replay_profile("default")
     given = prof.model_extra or {}
-    return {f: float(getattr(prof.section(f), next(iter(finger(f).calibration_fields(1.0, 1.0))))) for f in FINGERS if f in given}
+    return {
+        f: float(getattr(prof.section(f), next(iter(finger(f).calibration_fields(1.0, 1.0)))))
+        for f in FINGERS
+        if f in given
+    }
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=ROOT / "runs" / "calibration", help="run directories of the calibration plans")
+    ap.add_argument(
+        "--out", type=Path, default=ROOT / "runs" / "calibration", help="run directories of the calibration plans"
+    )
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--dry-run", action="store_true", help="print the choice without writing the profiles")
-    ap.add_argument("--fingers", help="comma-separated: calibrate only these fingers' stiffness, with the shipped shared "
-                    "constants and the other fingers' shipped stiffness kept (a finger added after the calibration)")
+    ap.add_argument(
+        "--fingers",
+        help="comma-separated: calibrate only these fingers' stiffness, with the shipped shared "
+        "constants and the other fingers' shipped stiffness kept (a finger added after the calibration)",
+    )
     args = ap.parse_args()
     names = FINGERS if args.fingers is None else tuple(f.strip() for f in args.fingers.split(","))
     for name in names:
@@ -165,9 +197,12 @@ def main() -> None:
     print_table(grouped, len(runs))
     shared, stiffness, scores = choose(grouped, names, options)
     lead, cone, radius = shared
-    why = (f"lead {lead:g} knots, cone fraction {cone:g}, fingertip radius {1e3 * radius:g} mm, stiffness "
-           + ", ".join(f"{f} {k:g} N/m" for f, k in stiffness.items()) + f"; as planned / pivoted of {len(runs)}: "
-           + ", ".join(f"{f} {s[0]}/{s[1]} (drive {-s[2]:.3f} N)" for f, s in scores.items()))
+    why = (
+        f"lead {lead:g} knots, cone fraction {cone:g}, fingertip radius {1e3 * radius:g} mm, stiffness "
+        + ", ".join(f"{f} {k:g} N/m" for f, k in stiffness.items())
+        + f"; as planned / pivoted of {len(runs)}: "
+        + ", ".join(f"{f} {s[0]}/{s[1]} (drive {-s[2]:.3f} N)" for f, s in scores.items())
+    )
     if args.fingers is not None:  # the earlier calibration's line stays, this one is added
         earlier = (PROFILES / "default.yaml").read_text().splitlines()[0].split(": ", 1)[1]
         why = f"{earlier}; then {why} (the shared constants kept)"

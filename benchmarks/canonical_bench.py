@@ -74,12 +74,20 @@ def row(path: Path, threads: bool) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("specs", nargs="*", help="spec files (default: specs/*.yaml and specs/exec/*-*.yaml)")
-    parser.add_argument("--threads", action="store_true", help="also compare OPENBLAS_NUM_THREADS 1 and 2 (two more processes per spec)")
+    parser.add_argument(
+        "--threads", action="store_true", help="also compare OPENBLAS_NUM_THREADS 1 and 2 (two more processes per spec)"
+    )
     parser.add_argument("--write", action="store_true", help=f"write the table into {DOC.relative_to(ROOT)}")
     args = parser.parse_args()
-    specs = [Path(p).resolve() for p in args.specs] or sorted(ROOT.glob("specs/*.yaml")) + sorted(ROOT.glob("specs/exec/*-*.yaml"))
-    print("compared against: each spec's own plan, solved in the same run (1e-9 heavier mass; 1 against 2 BLAS threads)")
-    header = "| spec | status | 1e-9 mass: largest change / bound | where | verdict |" + (" 1 vs 2 BLAS threads | verdict |" if args.threads else "")
+    specs = [Path(p).resolve() for p in args.specs] or sorted(ROOT.glob("specs/*.yaml")) + sorted(
+        ROOT.glob("specs/exec/*-*.yaml")
+    )
+    print(
+        "compared against: each spec's own plan, solved in the same run (1e-9 heavier mass; 1 against 2 BLAS threads)"
+    )
+    header = "| spec | status | 1e-9 mass: largest change / bound | where | verdict |" + (
+        " 1 vs 2 BLAS threads | verdict |" if args.threads else ""
+    )
     lines = [header, "|" + " --- |" * (header.count("|") - 1)]
     print("\n".join(lines))
     for path in specs:

@@ -36,7 +36,9 @@ CASES = [  # (label, replay options)
 
 
 def run_dir(spec: Path, out: Path) -> Path:
-    subprocess.run(CLI + ["compile-solve", str(spec), "--out", str(out), "--no-figures"], check=True, capture_output=True, cwd=ROOT)
+    subprocess.run(
+        CLI + ["compile-solve", str(spec), "--out", str(out), "--no-figures"], check=True, capture_output=True, cwd=ROOT
+    )
     return next(d for d in out.iterdir() if d.is_dir())
 
 
@@ -65,12 +67,18 @@ def main() -> None:
     ap.add_argument("--trials", type=int, default=4)
     ap.add_argument("--spec", type=Path, default=ROOT / "specs" / "exec" / "gear1-bilevel-mass.yaml")
     args = ap.parse_args()
-    print(f"spec: {args.spec}; {args.trials} trials a case, seeds 0..{args.trials - 1}, floating finger, default profile")
-    print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} before; Python {sys.version.split()[0]}")
+    print(
+        f"spec: {args.spec}; {args.trials} trials a case, seeds 0..{args.trials - 1}, floating finger, default profile"
+    )
+    print(
+        f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} before; Python {sys.version.split()[0]}"
+    )
     print("targets: re-solve median <= dt (0.1 s), p95 <= 2 dt (0.2 s); failed or overrun < 1 %; baseline: open loop")
     with tempfile.TemporaryDirectory(prefix="mpc-bench-") as tmp:
         run = run_dir(args.spec, Path(tmp))
-        print("\n| case | pivoted | as planned | replay wall | re-plans | failed | overrun | solve time median / p95 / max [s] |")
+        print(
+            "\n| case | pivoted | as planned | replay wall | re-plans | failed | overrun | solve time median / p95 / max [s] |"
+        )
         print("|---|---|---|---|---|---|---|---|")
         for label, options in CASES:
             print(row(label, replay(run, args.trials, options)), flush=True)

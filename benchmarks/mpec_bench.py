@@ -33,14 +33,22 @@ TRANSLATOR_MAX_KNOTS = 60
 def _cell(result, reference=None) -> str:
     """'status it / compile+solve s' and a mark when the objective misses the reference."""
     miss = ""
-    if reference is not None and result.status == "optimal" and abs(result.objective - reference) > 1e-6 * max(1.0, abs(reference)):
+    if (
+        reference is not None
+        and result.status == "optimal"
+        and abs(result.objective - reference) > 1e-6 * max(1.0, abs(reference))
+    ):
         miss = f" (f={result.objective:.4g})"
     status = "ok" if result.status == "optimal" else result.status
     return f"{status}{miss} {result.iterations} it {result.compile_time:.3f}+{result.solve_time:.3f}s"
 
 
 def problem_table() -> list[str]:
-    head = "| problem | f* (literature) | " + " | ".join(f"{b} {'homotopy' if p == 'default' else 'direct'}" for b, p in RUNS) + " |"
+    head = (
+        "| problem | f* (literature) | "
+        + " | ".join(f"{b} {'homotopy' if p == 'default' else 'direct'}" for b, p in RUNS)
+        + " |"
+    )
     lines = [head, "|" + " --- |" * (2 + len(RUNS))]
     for problem in MPECS + BILEVELS:
         cells = []
@@ -75,8 +83,10 @@ def report() -> str:
     header = [
         "# MPEC engine benchmark",
         "",
-        (f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
-        f"Pyomo {pyomo.version.version}, CasADi {casadi.__version__} (bundled IPOPT, MUMPS)."),
+        (
+            f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+            f"Pyomo {pyomo.version.version}, CasADi {casadi.__version__} (bundled IPOPT, MUMPS)."
+        ),
         "",
         "Each cell: status (`ok` = certified optimal), total IPOPT iterations, compile + solve time.",
         "`homotopy` = profile `default` (eps 1e-1 -> 1e-10 by x0.1, then a polish stage at 0,",

@@ -77,9 +77,7 @@ def scholtes2() -> Instance:
     m.y = pe.Var([1, 2], initialize=1.0)
     m.obj = pe.Objective(expr=(m.x + 1) ** 2 + m.y[1] ** 2 + 10 * (m.y[2] + 1) ** 2)
     m.lin_cs = pe.Constraint(expr=m.y[2] >= 0)
-    m.nln_cs = Complementarity(
-        expr=complements(0 <= -pe.exp(m.x) + m.y[1] - pe.exp(m.y[2]), m.x >= 0)
-    )
+    m.nln_cs = Complementarity(expr=complements(0 <= -pe.exp(m.x) + m.y[1] - pe.exp(m.y[2]), m.x >= 0))
     return Instance(m)
 
 
@@ -168,7 +166,7 @@ def bard3() -> Instance:
     m.x = pe.Var(m.N, within=pe.NonNegativeReals)
     m.y = pe.Var(m.N, within=pe.NonNegativeReals)
     m.l = pe.Var(m.N, within=pe.NonNegativeReals)
-    m.obj = pe.Objective(expr=-m.x[1] ** 2 - 3 * m.x[2] - 4 * m.y[1] + m.y[2] ** 2)
+    m.obj = pe.Objective(expr=-(m.x[1] ** 2) - 3 * m.x[2] - 4 * m.y[1] + m.y[2] ** 2)
     m.nlncs = pe.Constraint(expr=m.x[1] ** 2 + 2 * m.x[2] <= 4)
     m.kkt1 = pe.Constraint(expr=2 * m.y[1] + 2 * m.l[1] - 3 * m.l[2] == 0)
     m.kkt2 = pe.Constraint(expr=-5 - m.l[1] + 4 * m.l[2] == 0)
@@ -230,18 +228,23 @@ def _bilevel(x_vars, y_vars, upper, lower_c, lower_sense, rows, upper_cons=(), s
 def yezza96() -> Instance:
     """Floudas 9.3.9 (MacMPEC ex9.2.8): bilinear lower objective max (1-4x) y, 0 <= y <= 1."""
     return _bilevel(
-        {"x": {"bounds": (0, 1)}}, {"y": {"bounds": (0, 1)}},
+        {"x": {"bounds": (0, 1)}},
+        {"y": {"bounds": (0, 1)}},
         upper=lambda m: -4 * m.x * m.y + 3 * m.y + 2 * m.x + 1,
-        lower_c=lambda m: [1 - 4 * m.x], lower_sense="max", rows=lambda m: [],
+        lower_c=lambda m: [1 - 4 * m.x],
+        lower_sense="max",
+        rows=lambda m: [],
     )
 
 
 def bard91() -> Instance:
     """Floudas 9.3.10 (MacMPEC ex9.2.9): lower min 2 y1 + x y2 s.t. y1 + y2 >= x + 4."""
     return _bilevel(
-        {"x": {"bounds": (2, 4)}}, {"y1": NN, "y2": NN},
+        {"x": {"bounds": (2, 4)}},
+        {"y1": NN, "y2": NN},
         upper=lambda m: m.x + m.y2,
-        lower_c=lambda m: [2, m.x], lower_sense="min",
+        lower_c=lambda m: [2, m.x],
+        lower_sense="min",
         rows=lambda m: [([-1, -1], -4 - m.x)],
     )
 
@@ -249,9 +252,11 @@ def bard91() -> Instance:
 def liu_hart94() -> Instance:
     """Liu & Hart 1994 (Floudas 9.2.3, MacMPEC ex9.1.2): global optimum (4, 4)."""
     return _bilevel(
-        {"x": NN}, {"y": NN},
+        {"x": NN},
+        {"y": NN},
         upper=lambda m: -m.x - 3 * m.y,
-        lower_c=lambda m: [1], lower_sense="min",
+        lower_c=lambda m: [1],
+        lower_sense="min",
         rows=lambda m: [([1], 3 + m.x), ([2], 12 - m.x), ([-1], 12 - 4 * m.x)],
         start={"x": 3.5, "y": 2.0},
     )
@@ -260,9 +265,11 @@ def liu_hart94() -> Instance:
 def bard98() -> Instance:
     """Bard, Practical Bilevel Optimization (1998), the book's running linear example."""
     return _bilevel(
-        {"x": NN}, {"y": NN},
+        {"x": NN},
+        {"y": NN},
         upper=lambda m: m.x - 4 * m.y,
-        lower_c=lambda m: [1], lower_sense="min",
+        lower_c=lambda m: [1],
+        lower_sense="min",
         rows=lambda m: [([-1], -3 + m.x), ([1], 2 * m.x), ([1], 12 - 2 * m.x), ([-2], 4 - 3 * m.x)],
     )
 
@@ -270,10 +277,12 @@ def bard98() -> Instance:
 def mersha_dempe06() -> Instance:
     """Mersha & Dempe 2006 (Optimization 55), example with upper constraints on y."""
     return _bilevel(
-        {"x": NN}, {"y": NN},
+        {"x": NN},
+        {"y": NN},
         upper=lambda m: -m.x - 2 * m.y,
         upper_cons=lambda m: [2 * m.x - 3 * m.y >= -12, m.x + m.y <= 14],
-        lower_c=lambda m: [1], lower_sense="max",
+        lower_c=lambda m: [1],
+        lower_sense="max",
         rows=lambda m: [([1], -3 + 3 * m.x), ([1], 30 - 3 * m.x)],
         start={"x": 7.0, "y": 5.0},  # from (0, 0) the homotopy ends at the local optimum (3, 6)
     )
@@ -282,9 +291,11 @@ def mersha_dempe06() -> Instance:
 def bard_falk82() -> Instance:
     """Bard & Falk 1982 (Floudas 9.2.4, MacMPEC ex9.1.3): two leaders' and three followers' variables."""
     return _bilevel(
-        {"x1": NN, "x2": NN}, {"y1": NN, "y2": NN, "y3": NN},
+        {"x1": NN, "x2": NN},
+        {"y1": NN, "y2": NN, "y3": NN},
         upper=lambda m: -8 * m.x1 - 4 * m.x2 + 4 * m.y1 - 40 * m.y2 - 4 * m.y3,
-        lower_c=lambda m: [1, 1, 2], lower_sense="min",
+        lower_c=lambda m: [1, 1, 2],
+        lower_sense="min",
         rows=lambda m: [
             ([-1, 1, 1], 1),
             ([-1, 2, -0.5], 1 - 2 * m.x1),
@@ -296,9 +307,11 @@ def bard_falk82() -> Instance:
 def clark_westerberg90() -> Instance:
     """Clark & Westerberg 1990 (Floudas 9.2.2, MacMPEC ex9.1.1 with its kt2 typo corrected)."""
     return _bilevel(
-        {"x": NN}, {"y1": {"bounds": (0, 4)}, "y2": {}},
+        {"x": NN},
+        {"y1": {"bounds": (0, 4)}, "y2": {}},
         upper=lambda m: -m.x - 3 * m.y1 + 2 * m.y2,
-        lower_c=lambda m: [1, 0], lower_sense="max",
+        lower_c=lambda m: [1, 0],
+        lower_sense="max",
         rows=lambda m: [
             ([1, 4], 16 + 2 * m.x),
             ([3, -2], 48 - 8 * m.x),
@@ -310,12 +323,17 @@ def clark_westerberg90() -> Instance:
 def anandalingam_white90() -> Instance:
     """Anandalingam & White 1990, from Bialas & Karwan 1982 (Floudas 9.2.7, MacMPEC ex9.1.6)."""
     return _bilevel(
-        {"x": NN}, {"y": NN},
+        {"x": NN},
+        {"y": NN},
         upper=lambda m: -m.x - 3 * m.y,
-        lower_c=lambda m: [1], lower_sense="min",
+        lower_c=lambda m: [1],
+        lower_sense="min",
         rows=lambda m: [
-            ([-2], -10 + m.x), ([-2], 6 - m.x), ([-1], 21 - 2 * m.x),
-            ([2], 38 - m.x), ([2], 18 + m.x),
+            ([-2], -10 + m.x),
+            ([-2], 6 - m.x),
+            ([-1], 21 - 2 * m.x),
+            ([2], 38 - m.x),
+            ([2], 18 + m.x),
         ],
         start={"x": 15.0, "y": 10.0},
     )
@@ -324,11 +342,16 @@ def anandalingam_white90() -> Instance:
 def bard83() -> Instance:
     """Bard 1983 (Floudas 9.2.10, MacMPEC ex9.1.9)."""
     return _bilevel(
-        {"x": NN}, {"y": NN},
+        {"x": NN},
+        {"y": NN},
         upper=lambda m: m.x + m.y,
-        lower_c=lambda m: [1], lower_sense="max",
+        lower_c=lambda m: [1],
+        lower_sense="max",
         rows=lambda m: [
-            ([-0.5], -2 + m.x), ([1], 2 + 0.25 * m.x), ([0.5], 8 - m.x), ([-2], 2 - m.x),
+            ([-0.5], -2 + m.x),
+            ([1], 2 + 0.25 * m.x),
+            ([0.5], 8 - m.x),
+            ([-2], 2 - m.x),
         ],
     )
 
@@ -336,9 +359,11 @@ def bard83() -> Instance:
 def clark_westerberg88() -> Instance:
     """Clark & Westerberg 1988 (Floudas 9.2.5, MacMPEC ex9.1.4)."""
     return _bilevel(
-        {"x": NN}, {"y": NN},
+        {"x": NN},
+        {"y": NN},
         upper=lambda m: m.x - 4 * m.y,
-        lower_c=lambda m: [1], lower_sense="min",
+        lower_c=lambda m: [1],
+        lower_sense="min",
         rows=lambda m: [([1], 2 * m.x), ([5], 108 - 2 * m.x), ([-3], -4 - 2 * m.x)],
     )
 
@@ -350,10 +375,12 @@ def infeasible_bilevel() -> Instance:
     bilevel program: the MPEC must come back ``infeasible``.
     """
     return _bilevel(
-        {"x": {"bounds": (0, 1)}}, {"y": NN},
+        {"x": {"bounds": (0, 1)}},
+        {"y": NN},
         upper=lambda m: m.x,
         upper_cons=lambda m: [m.y >= 2],
-        lower_c=lambda m: [1], lower_sense="min",
+        lower_c=lambda m: [1],
+        lower_sense="min",
         rows=lambda m: [([-1], -m.x)],
     )
 
@@ -365,15 +392,31 @@ BILEVELS: list[Problem] = [
     Problem("liu_hart94", liu_hart94, -16.0, {"x": 4, "y": 4}, "Liu & Hart 1994; Floudas 9.2.3"),
     Problem("bard98", bard98, -12.0, {"x": 4, "y": 4}, "Bard 1998, Practical Bilevel Optimization"),
     Problem("mersha_dempe06", mersha_dempe06, -20.0, {"x": 8, "y": 6}, "Mersha & Dempe 2006"),
-    Problem("bard_falk82", bard_falk82, -29.2,
-            {"x1": 0, "x2": 0.9, "y1": 0, "y2": 0.6, "y3": 0.4}, f"Bard & Falk 1982; {_FL}, 9.2.4"),
-    Problem("clark_westerberg90", clark_westerberg90, -13.0, {"x": 5, "y1": 4, "y2": 2},
-            f"Clark & Westerberg 1990; {_FL}, 9.2.2"),
-    Problem("anandalingam_white90", anandalingam_white90, -49.0, {"x": 16, "y": 11},
-            f"Anandalingam & White 1990; {_FL}, 9.2.7"),
+    Problem(
+        "bard_falk82",
+        bard_falk82,
+        -29.2,
+        {"x1": 0, "x2": 0.9, "y1": 0, "y2": 0.6, "y3": 0.4},
+        f"Bard & Falk 1982; {_FL}, 9.2.4",
+    ),
+    Problem(
+        "clark_westerberg90",
+        clark_westerberg90,
+        -13.0,
+        {"x": 5, "y1": 4, "y2": 2},
+        f"Clark & Westerberg 1990; {_FL}, 9.2.2",
+    ),
+    Problem(
+        "anandalingam_white90",
+        anandalingam_white90,
+        -49.0,
+        {"x": 16, "y": 11},
+        f"Anandalingam & White 1990; {_FL}, 9.2.7",
+    ),
     Problem("bard83", bard83, 28 / 9, {"x": 8 / 9, "y": 20 / 9}, f"Bard 1983; {_FL}, 9.2.10"),
-    Problem("clark_westerberg88", clark_westerberg88, -37.0, {"x": 19, "y": 14},
-            f"Clark & Westerberg 1988; {_FL}, 9.2.5"),
+    Problem(
+        "clark_westerberg88", clark_westerberg88, -37.0, {"x": 19, "y": 14}, f"Clark & Westerberg 1988; {_FL}, 9.2.5"
+    ),
 ]
 INFEASIBLE_BILEVEL = Problem("infeasible_bilevel", infeasible_bilevel, None, {}, "constructed", feasible=False)
 
@@ -413,8 +456,12 @@ def contact_mpec(n: int = 60, horizon: float = 3.0) -> pe.ConcreteModel:
 
     m.dyn_v = pe.Constraint(m.boxes, m.S, rule=lambda m, b, k: m.v[b, k] == m.v[b, k - 1] + dt * force(m, b, k))
     m.dyn_p = pe.Constraint(m.boxes, m.S, rule=lambda m, b, k: m.p[b, k] == m.p[b, k - 1] + dt * m.v[b, k])
-    m.c_bp = Complementarity(m.boxes, m.S, rule=lambda m, b, k: complements(m.bp[b, k] >= 0, m.gam[b, k] + m.v[b, k] >= 0))
-    m.c_bm = Complementarity(m.boxes, m.S, rule=lambda m, b, k: complements(m.bm[b, k] >= 0, m.gam[b, k] - m.v[b, k] >= 0))
+    m.c_bp = Complementarity(
+        m.boxes, m.S, rule=lambda m, b, k: complements(m.bp[b, k] >= 0, m.gam[b, k] + m.v[b, k] >= 0)
+    )
+    m.c_bm = Complementarity(
+        m.boxes, m.S, rule=lambda m, b, k: complements(m.bm[b, k] >= 0, m.gam[b, k] - m.v[b, k] >= 0)
+    )
     m.c_gam = Complementarity(
         m.boxes, m.S, rule=lambda m, b, k: complements(m.gam[b, k] >= 0, mu_n - m.bp[b, k] - m.bm[b, k] >= 0)
     )

@@ -32,9 +32,14 @@ def specs(pairing: str):
     from pivotspec.spec import load_spec, load_specs
 
     shipped = [load_spec(p) for p in sorted((ROOT / "specs").glob("*-bilevel-*.yaml"))]
-    sweep = [s for s in load_specs(ROOT / "specs/sweeps/gear1-mass-mismatch.yaml")
-             if s.robustness.uncertainty == "mass" and abs(s.object.mass - 0.14) > 1e-9]
-    return [s.model_copy(update={"task": s.task.model_copy(update={"finger_pairing": pairing})}) for s in shipped + sweep]
+    sweep = [
+        s
+        for s in load_specs(ROOT / "specs/sweeps/gear1-mass-mismatch.yaml")
+        if s.robustness.uncertainty == "mass" and abs(s.object.mass - 0.14) > 1e-9
+    ]
+    return [
+        s.model_copy(update={"task": s.task.model_copy(update={"finger_pairing": pairing})}) for s in shipped + sweep
+    ]
 
 
 def one(spec) -> dict:
@@ -42,8 +47,13 @@ def one(spec) -> dict:
 
     begin = time.perf_counter()
     plan = solve_spec(spec, "multistart").plan
-    return {"uncertainty": spec.robustness.uncertainty, "pairing": spec.task.finger_pairing, "status": plan.status, "wall": time.perf_counter() - begin,
-            "starts": [s.model_dump(mode="json") for s in plan.starts]}
+    return {
+        "uncertainty": spec.robustness.uncertainty,
+        "pairing": spec.task.finger_pairing,
+        "status": plan.status,
+        "wall": time.perf_counter() - begin,
+        "starts": [s.model_dump(mode="json") for s in plan.starts],
+    }
 
 
 def render(done: dict) -> str:
@@ -55,17 +65,33 @@ def render(done: dict) -> str:
         plus, minus, scale, unit = FIELDS[r["uncertainty"]]
         first, kept = r["starts"][0], next(s for s in r["starts"] if s["kept"])
         certified = [s for s in r["starts"] if s["score"] is not None]
-        better = [s["start"] for s in certified if first["score"] is not None and s["score"] > first["score"] * (1 + 1e-6)]
+        better = [
+            s["start"] for s in certified if first["score"] is not None and s["score"] > first["score"] * (1 + 1e-6)
+        ]
 
         def pm(s, plus=plus, minus=minus, scale=scale, unit=unit):  # this row's fields, bound now
-            return f"{s['margins'][plus] * scale:.4g} / {s['margins'][minus] * scale:.4g} {unit}" if s["score"] is not None else s["status"]
+            return (
+                f"{s['margins'][plus] * scale:.4g} / {s['margins'][minus] * scale:.4g} {unit}"
+                if s["score"] is not None
+                else s["status"]
+            )
 
-        gain = "-" if first["score"] is None or kept["score"] is None else f"{(kept['margins'][plus] - first['margins'][plus]) * scale:+.3g} {unit}"
-        lines.append(f"| {name} | {pm(first)} | {kept['start']} | {pm(kept)} | {gain} | {len(certified)}/{len(r['starts'])} | "
-                     f"{', '.join(better) or 'none'} | {r['wall']:.0f} |")
-    lines += ["", "Per start (score = t+ + alpha t- from the closed-form margins, SI; `-`: not certified):", "",
-              "| spec | " + " | ".join(s["start"] for s in next(iter(done.values()))["starts"]) + " |",
-              "|" + " --- |" * (1 + len(next(iter(done.values()))["starts"]))]
+        gain = (
+            "-"
+            if first["score"] is None or kept["score"] is None
+            else f"{(kept['margins'][plus] - first['margins'][plus]) * scale:+.3g} {unit}"
+        )
+        lines.append(
+            f"| {name} | {pm(first)} | {kept['start']} | {pm(kept)} | {gain} | {len(certified)}/{len(r['starts'])} | "
+            f"{', '.join(better) or 'none'} | {r['wall']:.0f} |"
+        )
+    lines += [
+        "",
+        "Per start (score = t+ + alpha t- from the closed-form margins, SI; `-`: not certified):",
+        "",
+        "| spec | " + " | ".join(s["start"] for s in next(iter(done.values()))["starts"]) + " |",
+        "|" + " --- |" * (1 + len(next(iter(done.values()))["starts"])),
+    ]
     for name, r in done.items():
         cells = [("-" if s["score"] is None else f"{s['score']:.6g}") + ("*" if s["kept"] else "") for s in r["starts"]]
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
@@ -74,7 +100,12 @@ def render(done: dict) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--pairing", choices=PAIRINGS, default="implicit", help="task.finger_pairing of every spec (default: implicit, the spec default)")
+    ap.add_argument(
+        "--pairing",
+        choices=PAIRINGS,
+        default="implicit",
+        help="task.finger_pairing of every spec (default: implicit, the spec default)",
+    )
     ap.add_argument("--write", action="store_true", help="replace the measured table in docs/multistart.md")
     ap.add_argument("--only", nargs="*", help="spec names to solve (default: all)")
     args = ap.parse_args(argv)

@@ -60,9 +60,9 @@ import sys
 import time
 
 #: relaxation of the finger's complementarity, stage by stage (pivotspec's pivoting profile)
-SCHEDULE = tuple(10.0 ** -e for e in range(1, 11))  # 1e-1 .. 1e-10
+SCHEDULE = tuple(10.0**-e for e in range(1, 11))  # 1e-1 .. 1e-10
 #: the selection stage's (pivotspec's `selection.eps_start` 1e-4, down to the same eps_end)
-SELECTION_SCHEDULE = tuple(10.0 ** -e for e in range(4, 11))  # 1e-4 .. 1e-10
+SELECTION_SCHEDULE = tuple(10.0**-e for e in range(4, 11))  # 1e-4 .. 1e-10
 #: the primary optimum is held at (1 - SLACK) t* (docs/selection.md)
 SLACK = 1e-7
 #: pivotspec's pivoting profile (pivotspec/solvers/pivoting.yaml)
@@ -231,7 +231,9 @@ def _homotopy(opti, eps, schedule, tol: float, simple_bounds: bool = False) -> t
     return sol, {"iterations": iterations, "ipopt_time": ipopt_time, "status": status}
 
 
-def solve(p: dict, primary_tol: float = PRIMARY_TOL, rule: str | None = None, simple_bounds: str = "") -> tuple[dict, dict]:
+def solve(
+    p: dict, primary_tol: float = PRIMARY_TOL, rule: str | None = None, simple_bounds: str = ""
+) -> tuple[dict, dict]:
     """Build and solve both stages from the sweep; (the printed record, the solution arrays).
     `rule`: the selection rule (default: the spec's, `p["selection"]`, else margins); `simple_bounds`:
     the stages with nlpsol's detect_simple_bounds ("", "selection" or "both")."""

@@ -76,12 +76,18 @@ def solve_case(obj: str, kind: str, N: int, pairing: str, time_limit: float | No
     verdict = certify_plan(plan).verdict if plan.status == "optimal" else None
     worst = plan.margins.worst
     return {
-        "object": obj, "kind": kind, "N": N, "pairing": pairing, "dt": spec.task.dt,
+        "object": obj,
+        "kind": kind,
+        "N": N,
+        "pairing": pairing,
+        "dt": spec.task.dt,
         "first_knot": spec.robustness.margin_knots.first,
-        "status": plan.status, "verdict": verdict,
+        "status": plan.status,
+        "verdict": verdict,
         "worst": {f: worst[f].value for f in FIELDS[kind][0]},
         "worst_knot": {f: worst[f].knot for f in FIELDS[kind][0]},
-        "iterations": plan.solver["iterations"], "wall": wall,
+        "iterations": plan.solver["iterations"],
+        "wall": wall,
     }
 
 
@@ -102,7 +108,9 @@ def window_check() -> list[str]:
             finally:
                 Path(fh.name).unlink()
             w = plan.margins.worst
-            lines.append(f"| {obj} | mass | {pairing} | {plan.status} | {w['eps_plus'].value:.4g} | {w['eps_minus'].value:.4g} |")
+            lines.append(
+                f"| {obj} | mass | {pairing} | {plan.status} | {w['eps_plus'].value:.4g} | {w['eps_minus'].value:.4g} |"
+            )
             print(lines[-1], flush=True)
     return lines
 
@@ -154,7 +162,10 @@ def summarise(done: dict, obj: str, kind: str, paper_N: int) -> dict:
     rows = [(N, {p: done.get(key(obj, kind, N, p)) for p in PAIRINGS}) for N in HORIZONS]
     out = {"rows": rows, "fields": {}}
     for i, f in enumerate(fields):
-        series = {p: {N: (r[p]["worst"][f] if r[p] and r[p]["verdict"] == "certified" else None) for N, r in rows} for p in PAIRINGS}
+        series = {
+            p: {N: (r[p]["worst"][f] if r[p] and r[p]["verdict"] == "certified" else None) for N, r in rows}
+            for p in PAIRINGS
+        }
         solved = [N for N in HORIZONS if all(series[p][N] is not None for p in PAIRINGS)]
         finest = solved[-1] if solved else None
         lim = None if finest is None else 0.5 * (series["implicit"][finest] + series["explicit"][finest])
@@ -163,8 +174,9 @@ def summarise(done: dict, obj: str, kind: str, paper_N: int) -> dict:
             d["gaps"][N] = None if N not in solved else series["explicit"][N] - series["implicit"][N]
         for p in PAIRINGS:
             # errors only where the margin window is the paper's (t >= 0.1 s): at coarser N it starts later
-            errs = {N: series[p][N] - lim for N in HORIZONS
-                    if lim is not None and series[p][N] is not None and N >= paper_N}
+            errs = {
+                N: series[p][N] - lim for N in HORIZONS if lim is not None and series[p][N] is not None and N >= paper_N
+            }
             d["errors"][p] = errs
             big = [N for N, e in errs.items() if abs(e) > SAME[i] * max(abs(lim), 1e-12)]
             d["from_N"][p] = next((N for N in sorted(errs) if all(M < N for M in big)), None)
@@ -192,8 +204,12 @@ def render(done: dict) -> str:
                 d = s["fields"][f]
                 at = {p: _fmt(d["series"][p].get(P), scale) for p in PAIRINGS}
                 lim = "-" if d["limit"] is None else f"{_fmt(d['limit'], scale)} ({d['finest']})"
-                conv = {p: "-" if d["from_N"][p] is None else str(d["from_N"][p]) + _order(d["order"][p]) for p in PAIRINGS}
-                lines.append(f"| {obj} | {kind} | {f} [{unit}] | {P} | {at['implicit']} | {at['explicit']} | {lim} | {conv['implicit']} | {conv['explicit']} |")
+                conv = {
+                    p: "-" if d["from_N"][p] is None else str(d["from_N"][p]) + _order(d["order"][p]) for p in PAIRINGS
+                }
+                lines.append(
+                    f"| {obj} | {kind} | {f} [{unit}] | {P} | {at['implicit']} | {at['explicit']} | {lim} | {conv['implicit']} | {conv['explicit']} |"
+                )
             details += [f"### {obj} {kind} (paper: N = {P}, dt = {paper.task.dt:g} s)", ""]
             head = ["N", "dt [s]", "margins from t [s]"]
             for f in fields:
@@ -235,7 +251,11 @@ def main(argv=None) -> int:
     ap.add_argument("--write", action="store_true", help="write docs/pairing-convergence.md")
     ap.add_argument("--time-limit", type=float, default=600.0, help="wall-time limit of each case's solves [s]")
     ap.add_argument("--render-only", action="store_true", help="render the cache without solving")
-    ap.add_argument("--window-check", action="store_true", help="only the 4 solves of `window_check` (gears, margins from 0.4 s, N = 60)")
+    ap.add_argument(
+        "--window-check",
+        action="store_true",
+        help="only the 4 solves of `window_check` (gears, margins from 0.4 s, N = 60)",
+    )
     args = ap.parse_args(argv)
     args.cache.parent.mkdir(parents=True, exist_ok=True)
     if args.window_check:

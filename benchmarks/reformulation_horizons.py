@@ -35,7 +35,13 @@ def solve(path: Path, horizon: int, reformulation: str, schedule: str) -> dict:
     """One solve in a child process (`--child`); its record, or the crash."""
     variant = spec_variant(path, horizon=horizon, reformulation=reformulation)
     try:
-        proc = subprocess.run([sys.executable, __file__, "--child", str(variant), schedule], check=False, capture_output=True, text=True, cwd=ROOT)
+        proc = subprocess.run(
+            [sys.executable, __file__, "--child", str(variant), schedule],
+            check=False,
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+        )
     finally:
         variant.unlink()
     if proc.returncode != 0:
@@ -64,18 +70,31 @@ def main(horizons: list[int], jobs: int, schedule: str) -> int:
     cells = [(path, n, reform) for n in horizons for path in SPECS for reform in ("aligned", "kkt")]
     with ThreadPoolExecutor(jobs) as pool:
         results = dict(zip(cells, pool.map(lambda c: solve(*c, schedule), cells)))
-    print(f"aligned against kkt (the default), same profile, schedule overrides {schedule}; {jobs} solve(s) at a time on {os.cpu_count()} cores; times in s\n")
-    print("| spec | N | aligned | it | s | bilevel stages | kkt | it | s | bilevel stages | objective, aligned vs kkt (relative) |")
+    print(
+        f"aligned against kkt (the default), same profile, schedule overrides {schedule}; {jobs} solve(s) at a time on {os.cpu_count()} cores; times in s\n"
+    )
+    print(
+        "| spec | N | aligned | it | s | bilevel stages | kkt | it | s | bilevel stages | objective, aligned vs kkt (relative) |"
+    )
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     failed = 0
     for n in horizons:
         for path in SPECS:
             a, k = results[(path, n, "aligned")], results[(path, n, "kkt")]
             failed += sum(r["status"] != "optimal" for r in (a, k))
-            rel = (a["objective"] - k["objective"]) / abs(k["objective"]) if "objective" in a and "objective" in k else float("nan")
+            rel = (
+                (a["objective"] - k["objective"]) / abs(k["objective"])
+                if "objective" in a and "objective" in k
+                else float("nan")
+            )
             cols = [path.stem, str(n)]
             for r in (a, k):
-                cols += [r["status"], str(r.get("iterations", "-")), f"{r.get('wall', float('nan')):.1f}", " ".join(map(str, r.get("stages", [])))]
+                cols += [
+                    r["status"],
+                    str(r.get("iterations", "-")),
+                    f"{r.get('wall', float('nan')):.1f}",
+                    " ".join(map(str, r.get("stages", []))),
+                ]
             print("| " + " | ".join(cols + [f"{rel:+.1e}"]) + " |", flush=True)
     print(f"\n{failed} of {len(cells)} solves not optimal")
     return 1 if failed else 0

@@ -21,7 +21,11 @@ from replay_bench import _run_dir
 
 from pivotspec.replay import Perturbation, load_replay_profile, load_run, run_trial, trial_specs
 
-WAYS = (("no series, no frames", {}), ("series", {"series": True}), ("series + 6 frames", {"series": True, "frames": 6}))
+WAYS = (
+    ("no series, no frames", {}),
+    ("series", {"series": True}),
+    ("series + 6 frames", {"series": True, "frames": 6}),
+)
 
 
 def main() -> None:
@@ -46,7 +50,9 @@ def main() -> None:
         base = min(cpu[WAYS[0][0]])
         for label, values in cpu.items():
             best = min(values)
-            print(f"{finger:9} {label:22} {sim:6.2f} {best:12.3f} {statistics.median(values):7.3f} {sim / best:8.2f} {100 * (best / base - 1):+6.1f} %")
+            print(
+                f"{finger:9} {label:22} {sim:6.2f} {best:12.3f} {statistics.median(values):7.3f} {sim / best:8.2f} {100 * (best / base - 1):+6.1f} %"
+            )
 
 
 if __name__ == "__main__":

@@ -56,7 +56,11 @@ def edited(spec, reformulation: str, selection: str | None = None):
 def paths(spec):
     """(label, spec, start) of every path."""
     out = [(f"{r}/{s}", edited(spec, r), Start(kind=s)) for s in ("sweep", "benchmark") for r in ("kkt", "aligned")]
-    out += [(f"kkt/{s.name}", edited(spec, "kkt"), s) for s in load_profile("multistart").starts if s.name not in ("benchmark", "sweep")]
+    out += [
+        (f"kkt/{s.name}", edited(spec, "kkt"), s)
+        for s in load_profile("multistart").starts
+        if s.name not in ("benchmark", "sweep")
+    ]
     out += [(f"{r}/sweep, no selection", edited(spec, r, "none"), Start(kind="sweep")) for r in ("kkt", "aligned")]
     return out
 
@@ -77,8 +81,10 @@ def rows_of(path: Path) -> list[str]:
         sc = score(plan)
         value = plan.selection.value if plan.selection else None
         dist = distance(plan, first)
-        rows.append(f"| {spec.name} | {label} | {plan.status} | {'' if sc is None else f'{sc:.9g}'} | {'' if value is None else f'{value:.10g}'} "
-                    f"| {plan.solver.get('iterations', 0)} | {wall:.2f} | {dist[0]:.2g} | {dist[1]:.2g} | {dist[2]:.2g} |")
+        rows.append(
+            f"| {spec.name} | {label} | {plan.status} | {'' if sc is None else f'{sc:.9g}'} | {'' if value is None else f'{value:.10g}'} "
+            f"| {plan.solver.get('iterations', 0)} | {wall:.2f} | {dist[0]:.2g} | {dist[1]:.2g} | {dist[2]:.2g} |"
+        )
         print(rows[-1], flush=True)
     return rows
 
@@ -88,7 +94,11 @@ def main() -> None:
     parser.add_argument("--write", action="store_true", help=f"write the table into {DOC.relative_to(ROOT)}")
     parser.add_argument("--specs", nargs="*", default=None, help="spec files (default: every shipped bilevel spec)")
     args = parser.parse_args()
-    specs = [Path(p) for p in args.specs] if args.specs else sorted(ROOT.glob("specs/*-bilevel-*.yaml")) + sorted(ROOT.glob("specs/exec/*-bilevel-*.yaml"))
+    specs = (
+        [Path(p) for p in args.specs]
+        if args.specs
+        else sorted(ROOT.glob("specs/*-bilevel-*.yaml")) + sorted(ROOT.glob("specs/exec/*-bilevel-*.yaml"))
+    )
     print("compared against: the first row of each spec (kkt/sweep with selection, the default pipeline)")
     header = ["| spec | path | status | score t+ + alpha t- | selection value | iterations | solve [s] | max dtheta [rad] | max dp_y [mm] | max df_nP [N] |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]  # fmt: skip

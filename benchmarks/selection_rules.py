@@ -56,7 +56,11 @@ def smoothness(plan: Plan, dt: float) -> tuple[float, float, float]:
     omega = np.asarray(plan.intervals.omega)
     force = max(np.max(np.abs(np.diff(f_nP))), np.max(np.abs(np.diff(f_tP)))) / dt
     turn = np.max(np.abs(np.diff(omega))) / dt
-    cost = float(np.sum(0.1 * (np.asarray(plan.knots.theta)[:-1] - np.pi / 2) ** 2 + 0.01 * f_nP[:-1] ** 2 + 0.01 * f_tP[:-1] ** 2))
+    cost = float(
+        np.sum(
+            0.1 * (np.asarray(plan.knots.theta)[:-1] - np.pi / 2) ** 2 + 0.01 * f_nP[:-1] ** 2 + 0.01 * f_tP[:-1] ** 2
+        )
+    )
     return float(force), float(turn), cost
 
 
@@ -67,8 +71,14 @@ def replayed(stem: str, rule: str, trials: int, finger: str, out: Path) -> str:
     data = spec.model_dump(mode="json")
     data["name"] = f"{stem}-{rule}"
     path.write_text(json.dumps(data))  # YAML is a superset of JSON
-    subprocess.run([*PIVOTSPEC, "compile-solve", str(path), "--out", str(out), "--no-figures"], check=True, capture_output=True)
-    (run,) = [p for p in out.iterdir() if p.is_dir() and p.name.startswith(f"{stem}-{rule}-") and not p.name.endswith("uncertified")]
+    subprocess.run(
+        [*PIVOTSPEC, "compile-solve", str(path), "--out", str(out), "--no-figures"], check=True, capture_output=True
+    )
+    (run,) = [
+        p
+        for p in out.iterdir()
+        if p.is_dir() and p.name.startswith(f"{stem}-{rule}-") and not p.name.endswith("uncertified")
+    ]
     subprocess.run([*PIVOTSPEC, "replay", str(run), "--trials", str(trials), "--finger", finger, "--frames", "0", "--force",
                     "--mu-noise", "0.1", "--force-noise", "0.05N"], check=True, capture_output=True)  # fmt: skip
     summary = json.loads((run / "trials.json").read_text())["summary"]

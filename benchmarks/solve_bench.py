@@ -95,7 +95,9 @@ def _stage_split(stage: dict) -> dict:
 def baseline_process(numbers: Path) -> dict:
     """The hand-written Opti model in a fresh process (it imports only casadi and numpy)."""
     start = time.perf_counter()
-    proc = subprocess.run([sys.executable, str(BASELINE), str(numbers)], check=False, capture_output=True, text=True, cwd=ROOT)
+    proc = subprocess.run(
+        [sys.executable, str(BASELINE), str(numbers)], check=False, capture_output=True, text=True, cwd=ROOT
+    )
     wall = time.perf_counter() - start
     if proc.returncode != 0:
         return {"status": f"crashed: {proc.stderr.strip()[-200:]}", "wall": wall}
@@ -106,9 +108,22 @@ def baseline_plan(spec: Path, numbers: Path, out: Path) -> dict:
     """Un-timed: the baseline's selected plan as a plan.json (its --out and --plan steps), checked by
     `pivotspec check` in its own process; the plan and the check's verdict."""
     solution, plan = out / "baseline-solution.json", out / "baseline-plan.json"
-    subprocess.run([sys.executable, str(BASELINE), str(numbers), "--out", str(solution)], capture_output=True, check=True, cwd=ROOT)
-    subprocess.run([sys.executable, str(BASELINE), "--plan", str(spec), str(solution), str(plan)], capture_output=True, check=True, cwd=ROOT)
-    proc = subprocess.run([PIVOTSPEC, "check", str(plan), "-o", str(out / "baseline-certificate.json")], check=False, capture_output=True, text=True, cwd=ROOT)
+    subprocess.run(
+        [sys.executable, str(BASELINE), str(numbers), "--out", str(solution)], capture_output=True, check=True, cwd=ROOT
+    )
+    subprocess.run(
+        [sys.executable, str(BASELINE), "--plan", str(spec), str(solution), str(plan)],
+        capture_output=True,
+        check=True,
+        cwd=ROOT,
+    )
+    proc = subprocess.run(
+        [PIVOTSPEC, "check", str(plan), "-o", str(out / "baseline-certificate.json")],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     verdict = (proc.stdout.strip().splitlines() or ["?"])[-2 if "wrote" in proc.stdout else -1]
     return {"plan": json.loads(plan.read_text()), "check_exit": proc.returncode, "check": verdict}
 
@@ -128,7 +143,13 @@ def fmt_distance(d: dict) -> str:
 
 def child(path: Path, repeats: int) -> dict:
     """`in_process(path, repeats)` in a fresh interpreter; its JSON."""
-    proc = subprocess.run([sys.executable, __file__, "--child", str(path), str(repeats)], check=False, capture_output=True, text=True, cwd=ROOT)
+    proc = subprocess.run(
+        [sys.executable, __file__, "--child", str(path), str(repeats)],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     if proc.returncode != 0:
         return {"status": f"crashed: {proc.stderr.strip().splitlines()[-1:]}"}
     return json.loads(proc.stdout.strip().splitlines()[-1])
@@ -186,8 +207,17 @@ def targets_child() -> dict:
 
 def reference_worst(revision: str = "a21b64a") -> dict:
     """The worst margins of the reference plans at `revision` (tests/data/reference-margins.json)."""
-    text = subprocess.run(["git", "show", f"{revision}:tests/data/reference-margins.json"], capture_output=True, text=True, check=True, cwd=ROOT).stdout
-    return {stem: {**{k: v["value"] for k, v in ref["margins"]["worst"].items()}, "score": ref["score"]} for stem, ref in json.loads(text).items()}
+    text = subprocess.run(
+        ["git", "show", f"{revision}:tests/data/reference-margins.json"],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+    ).stdout
+    return {
+        stem: {**{k: v["value"] for k, v in ref["margins"]["worst"].items()}, "score": ref["score"]}
+        for stem, ref in json.loads(text).items()
+    }
 
 
 def _median(rows: list[dict], key: str) -> float | None:
@@ -254,7 +284,20 @@ def margins_vs_baseline(detail: dict) -> list[str]:
             rows.append([stem, f"{ours['eps_plus']:.9f}", f"{b['t_plus']:.9f}", f"{abs(ours['eps_plus'] - b['t_plus']):.1e}",
                          f"{ours['eps_minus']:.9f}", f"{b['t_minus']:.9f}", f"{abs(ours['eps_minus'] - b['t_minus']):.1e}",
                          fmt(b["iterations"]), fmt(b["ipopt_time"])])  # fmt: skip
-    return table(["spec", "pivotspec eps+*", "baseline t+", "|diff|", "pivotspec eps-*", "baseline t-", "|diff|", "baseline it", "baseline IPOPT s"], rows)
+    return table(
+        [
+            "spec",
+            "pivotspec eps+*",
+            "baseline t+",
+            "|diff|",
+            "pivotspec eps-*",
+            "baseline t-",
+            "|diff|",
+            "baseline it",
+            "baseline IPOPT s",
+        ],
+        rows,
+    )
 
 
 def reformulations(specs: list[Path]) -> list[str]:
@@ -272,7 +315,22 @@ def reformulations(specs: list[Path]) -> list[str]:
                       ", ".join(f"{worst.get(n, float('nan')):.9g}" for n in primary)]  # fmt: skip
         rows.append(cells)
         print(" | ".join(cells), flush=True)
-    return table(["spec", "kkt", "it", "solve_spec s", "IPOPT s", "worst (+, -)", "aligned", "it", "solve_spec s", "IPOPT s", "worst (+, -)"], rows)
+    return table(
+        [
+            "spec",
+            "kkt",
+            "it",
+            "solve_spec s",
+            "IPOPT s",
+            "worst (+, -)",
+            "aligned",
+            "it",
+            "solve_spec s",
+            "IPOPT s",
+            "worst (+, -)",
+        ],
+        rows,
+    )
 
 
 def horizons(ns: tuple[int, ...]) -> list[str]:
@@ -285,10 +343,19 @@ def horizons(ns: tuple[int, ...]) -> list[str]:
             variant = spec_variant(path, horizon=n, reformulation=reform)
             r = child(variant, 1).get("runs", [{}])[0]
             variant.unlink()
-            cells += [r.get("status", "crashed"), fmt(r.get("iterations")), fmt(r.get("compile")), fmt(r.get("ipopt")), fmt(r.get("wall"))]
+            cells += [
+                r.get("status", "crashed"),
+                fmt(r.get("iterations")),
+                fmt(r.get("compile")),
+                fmt(r.get("ipopt")),
+                fmt(r.get("wall")),
+            ]
         rows.append(cells)
         print(" | ".join(map(str, cells)), flush=True)
-    return table(["N", "default", "it", "compile", "IPOPT", "solve_spec", "aligned", "it", "compile", "IPOPT", "solve_spec"], rows)
+    return table(
+        ["N", "default", "it", "compile", "IPOPT", "solve_spec", "aligned", "it", "compile", "IPOPT", "solve_spec"],
+        rows,
+    )
 
 
 def warm(repeats: int) -> list[str]:
@@ -300,9 +367,30 @@ def warm(repeats: int) -> list[str]:
         variant.unlink()
         cs = _median([{"v": r["compile"] + r["solve"]} for r in runs], "v")
         ipopt, wall = _median(runs, "ipopt"), _median(runs, "wall")
-        rows.append([reform or "default (kkt)", runs[-1]["status"] if runs else "crashed", fmt(cs), fmt(wall), fmt(ipopt), fmt(cs / ipopt), fmt(wall / ipopt)])
+        rows.append(
+            [
+                reform or "default (kkt)",
+                runs[-1]["status"] if runs else "crashed",
+                fmt(cs),
+                fmt(wall),
+                fmt(ipopt),
+                fmt(cs / ipopt),
+                fmt(wall / ipopt),
+            ]
+        )
         print(" | ".join(rows[-1]), flush=True)
-    return table(["gear1-bilevel-mass", "status", "compile+solve", "solve_spec wall", "inside IPOPT", "compile+solve / IPOPT", "wall / IPOPT"], rows)
+    return table(
+        [
+            "gear1-bilevel-mass",
+            "status",
+            "compile+solve",
+            "solve_spec wall",
+            "inside IPOPT",
+            "compile+solve / IPOPT",
+            "wall / IPOPT",
+        ],
+        rows,
+    )
 
 
 #: the targets' "before" column: main at a21b64a (issue 25)
@@ -349,8 +437,12 @@ def targets(runs: int) -> list[str]:
     to_baseline_inner = knot_distance(mine["knots"], bplan["plan"]["knots"], last=-1)
     values = (mine["selection"]["value"], bplan["plan"]["selection"]["value"])
     rules = (mine["selection"]["rule"], bplan["plan"]["selection"]["rule"])
-    assert rules == (rule, rule), f"pivotspec selected by {rules[0]}, the baseline by {rules[1]}, the spec asks for {rule}"
-    proc = subprocess.run([sys.executable, __file__, "--child-targets"], check=False, capture_output=True, text=True, cwd=ROOT)
+    assert rules == (rule, rule), (
+        f"pivotspec selected by {rules[0]}, the baseline by {rules[1]}, the spec asks for {rule}"
+    )
+    proc = subprocess.run(
+        [sys.executable, __file__, "--child-targets"], check=False, capture_output=True, text=True, cwd=ROOT
+    )
     t = json.loads(proc.stdout.strip().splitlines()[-1])
     mass_field = max(t["mass"]["moved"], key=t["mass"]["moved"].get)
     al_field = max(t["aligned"]["moved"], key=t["aligned"]["moved"].get)
@@ -378,7 +470,11 @@ def targets(runs: int) -> list[str]:
     for stem in sorted(worst):
         new, old, kind = worst[stem]["worst"], ref.get(stem, {}), worst[stem]["uncertainty"]
         names = PLANNED.get(kind, ("eps_plus", "eps_minus", "r_plus", "r_minus", "delta_plus", "delta_minus"))
-        rel = {n: (new[n] - old[n]) / max(abs(old[n]), 1e-300) for n in names if new.get(n) is not None and old.get(n) is not None}
+        rel = {
+            n: (new[n] - old[n]) / max(abs(old[n]), 1e-300)
+            for n in names
+            if new.get(n) is not None and old.get(n) is not None
+        }
         largest = max(rel.values(), key=abs)
         if abs(largest) <= 1e-6:
             verdict = "equal to 1e-6"
@@ -390,6 +486,7 @@ def targets(runs: int) -> list[str]:
         s_rel = "-" if s_old is None or s_new is None else f"{(s_new - s_old) / abs(s_old):.1e}"
         mrows.append([stem, kind, ", ".join(f"{old[n]:.9g}" for n in names[:2]), ", ".join(f"{new[n]:.9g}" for n in names[:2]),
                       f"{largest:.1e}", s_rel, verdict])  # fmt: skip
+
     # where the time goes (medians over the rounds)
     def med(rows, f):
         return statistics.median(f(r) for r in rows)
@@ -420,8 +517,23 @@ def targets(runs: int) -> list[str]:
               "there) against `solve_spec` now (the planned pair; a benchmark spec plans none: all six compared, eps shown); "
               "largest relative change (new - old) / old of those margins, and of the objective the starts are ranked by "
               "(t+ + alpha t-; for a benchmark -(13a)):"), ""]  # fmt: skip
-    lines += table(["spec", "planned", "a21b64a worst (+, -)", "now worst (+, -)", "largest rel. change", "objective rel. change", "verdict"], mrows)
-    lines += ["", f"Where the time goes, gear1-bilevel-mass --no-check against the baseline (s, medians of the {runs} rounds):", ""]
+    lines += table(
+        [
+            "spec",
+            "planned",
+            "a21b64a worst (+, -)",
+            "now worst (+, -)",
+            "largest rel. change",
+            "objective rel. change",
+            "verdict",
+        ],
+        mrows,
+    )
+    lines += [
+        "",
+        f"Where the time goes, gear1-bilevel-mass --no-check against the baseline (s, medians of the {runs} rounds):",
+        "",
+    ]
     lines += table(["part", "pivotspec", "baseline"], split)
     print("\n".join(lines), flush=True)
     return lines
@@ -474,8 +586,12 @@ def main(write: bool, quick: bool, runs: int, only_targets: bool = False) -> Non
     body, detail = shipped(specs, runs)
     lines += body
     lines += ["", "### Worst-case margins [N]: pivotspec's plan vs the baseline's t", ""] + margins_vs_baseline(detail)
-    lines += ["", "## Warm process (batch worker): compile + solve vs the time inside IPOPT", ""] + warm(4 if quick else 6)
-    lines += ["", "## Horizon scaling, gear1-bilevel-mass (K = 1..N), one solve per cell", ""] + horizons((15, 60, 240) if quick else HORIZONS)
+    lines += ["", "## Warm process (batch worker): compile + solve vs the time inside IPOPT", ""] + warm(
+        4 if quick else 6
+    )
+    lines += ["", "## Horizon scaling, gear1-bilevel-mass (K = 1..N), one solve per cell", ""] + horizons(
+        (15, 60, 240) if quick else HORIZONS
+    )
     if not quick:
         lines += ["", "## kkt vs aligned on the bilevel specs (one in-process solve each)", ""] + reformulations(SPECS)
     text = "\n".join(lines) + "\n"
@@ -487,13 +603,16 @@ def main(write: bool, quick: bool, runs: int, only_targets: bool = False) -> Non
 TARGETS_TITLE = "## Canonical plans: the targets (issue 25)"
 TARGETS_BEGIN, TARGETS_END = "<!-- targets: written by benchmarks/solve_bench.py -->", "<!-- /targets -->"
 #: the hand-written notes under the targets' tables: both writers keep them
-TARGET_NOTES_BEGIN, TARGET_NOTES_END = "<!-- targets notes: hand-written, kept by --write -->", "<!-- /targets notes -->"
+TARGET_NOTES_BEGIN, TARGET_NOTES_END = (
+    "<!-- targets notes: hand-written, kept by --write -->",
+    "<!-- /targets notes -->",
+)
 
 
 def _target_notes(old: str) -> str:
     if TARGET_NOTES_BEGIN not in old:
         return ""
-    return old[old.index(TARGET_NOTES_BEGIN):old.index(TARGET_NOTES_END) + len(TARGET_NOTES_END)] + "\n"
+    return old[old.index(TARGET_NOTES_BEGIN) : old.index(TARGET_NOTES_END) + len(TARGET_NOTES_END)] + "\n"
 
 
 def _write_targets(target: Path, section: str) -> None:
@@ -517,7 +636,7 @@ NOTES = "## What the numbers say"
 def _write(target: Path, tables: str) -> None:
     """Replace the tables of `target`, keep its hand-written notes, atomically."""
     old = target.read_text() if target.exists() else ""
-    notes = old[old.index(NOTES):] if NOTES in old else ""
+    notes = old[old.index(NOTES) :] if NOTES in old else ""
     if TARGETS_END in tables and (kept := _target_notes(old)):
         cut = tables.index(TARGETS_END) + len(TARGETS_END) + 1
         tables = tables[:cut] + "\n" + kept + tables[cut:]
@@ -531,7 +650,11 @@ def _args() -> argparse.Namespace:
     ap.add_argument("--write", action="store_true", help="also write docs/solve-benchmark.md")
     ap.add_argument("--quick", action="store_true", help="gear1-bilevel-mass only, N = 15, 60, 240")
     ap.add_argument("--runs", type=int, default=3, help="alternating rounds of the target spec (median)")
-    ap.add_argument("--targets", action="store_true", help="only the targets section (issue 25); --write replaces it in docs/solve-benchmark.md")
+    ap.add_argument(
+        "--targets",
+        action="store_true",
+        help="only the targets section (issue 25); --write replaces it in docs/solve-benchmark.md",
+    )
     return ap.parse_args()
 
 

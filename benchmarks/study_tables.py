@@ -39,11 +39,18 @@ def mass_tables(record: dict) -> list[str]:
             rows[plan["object"]][key][(plan["family"], c["finger"], c["profile"])] = c
     lines = []
     for obj, by_row in rows.items():
-        lines += [f"**{obj}**, friction error {cfg['mu_noise']:g}: pivoted/n (as planned)", "",
-                  "| planned g | formulation | " + " | ".join(f"{fam} {f} {p}" for fam, f, p in columns) + " |",
-                  "|---" * (len(columns) + 2) + "|"]
+        lines += [
+            f"**{obj}**, friction error {cfg['mu_noise']:g}: pivoted/n (as planned)",
+            "",
+            "| planned g | formulation | " + " | ".join(f"{fam} {f} {p}" for fam, f, p in columns) + " |",
+            "|---" * (len(columns) + 2) + "|",
+        ]
         for (mass, form), cells in sorted(by_row.items()):
-            lines.append(f"| {mass} | {form} | " + " | ".join(_cell(cells[col]) if col in cells else "-" for col in columns) + " |")
+            lines.append(
+                f"| {mass} | {form} | "
+                + " | ".join(_cell(cells[col]) if col in cells else "-" for col in columns)
+                + " |"
+            )
         lines.append("")
     return lines
 
@@ -56,11 +63,21 @@ def friction_table(record: dict) -> list[str]:
     for c in record["cells"]:
         plan = plans[c["plan"]]
         if plan["for_true_mass"]:
-            by_row[(plan["object"], plan["family"], plan["formulation"])][(c["finger"], c["profile"], c["mu_noise"])] = c
-    lines = ["**Friction sweep** (plans for the true mass): pivoted/n (as planned) per finger, profile and friction error", "",
-             "| part | family | formulation | " + " | ".join(f"{f} {p} {m:g}" for f, p, m in cols) + " |", "|---" * (len(cols) + 3) + "|"]
+            by_row[(plan["object"], plan["family"], plan["formulation"])][
+                (c["finger"], c["profile"], c["mu_noise"])
+            ] = c
+    lines = [
+        "**Friction sweep** (plans for the true mass): pivoted/n (as planned) per finger, profile and friction error",
+        "",
+        "| part | family | formulation | " + " | ".join(f"{f} {p} {m:g}" for f, p, m in cols) + " |",
+        "|---" * (len(cols) + 3) + "|",
+    ]
     for (obj, fam, form), cells in sorted(by_row.items()):
-        lines.append(f"| {obj} | {fam} | {form} | " + " | ".join(_cell(cells[col]) if col in cells else "-" for col in cols) + " |")
+        lines.append(
+            f"| {obj} | {fam} | {form} | "
+            + " | ".join(_cell(cells[col]) if col in cells else "-" for col in cols)
+            + " |"
+        )
     return lines + [""]
 
 
@@ -73,21 +90,31 @@ def drive_table(record: dict) -> list[str]:
         plan = plans[c["plan"]]
         if c["mu_noise"] == cfg["mu_noise"]:
             groups[(plan["object"], plan["family"], c["finger"], c["profile"])].append(c)
-    lines = ["**The controller's drive** (mass cells; median over the cells of each cell's median RMS drive, and of drive / worst mass margin)", "",
-             "| part | family | finger | profile | drive N | drive / margin | pivoted, not as planned |", "|---|---|---|---|---|---|---|"]
+    lines = [
+        "**The controller's drive** (mass cells; median over the cells of each cell's median RMS drive, and of drive / worst mass margin)",
+        "",
+        "| part | family | finger | profile | drive N | drive / margin | pivoted, not as planned |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for (obj, fam, f, p), cells in sorted(groups.items()):
         ratios = [c["drive_per_margin"] for c in cells if c["drive_per_margin"] is not None]
-        lines.append(f"| {obj} | {fam} | {f} | {p} | {statistics.median(c['drive_rms_median'] for c in cells):.3g} | "
-                     f"{statistics.median(ratios):.3g} | {sum(c['controller_successes'] for c in cells)} |" if ratios else
-                     f"| {obj} | {fam} | {f} | {p} | {statistics.median(c['drive_rms_median'] for c in cells):.3g} | - | "
-                     f"{sum(c['controller_successes'] for c in cells)} |")
+        lines.append(
+            f"| {obj} | {fam} | {f} | {p} | {statistics.median(c['drive_rms_median'] for c in cells):.3g} | "
+            f"{statistics.median(ratios):.3g} | {sum(c['controller_successes'] for c in cells)} |"
+            if ratios
+            else f"| {obj} | {fam} | {f} | {p} | {statistics.median(c['drive_rms_median'] for c in cells):.3g} | - | "
+            f"{sum(c['controller_successes'] for c in cells)} |"
+        )
     return lines + [""]
 
 
 def verdicts(record: dict) -> list[str]:
     shown = [v["line"] for v in record["verdicts"] if "bilevel > benchmark at" in v["line"]]
-    return [f"Verdict lines that show a difference ({len(shown)} of {len(record['verdicts'])} configurations):", ""] + \
-        [f"    {v}" for v in shown] + [""]
+    return (
+        [f"Verdict lines that show a difference ({len(shown)} of {len(record['verdicts'])} configurations):", ""]
+        + [f"    {v}" for v in shown]
+        + [""]
+    )
 
 
 def main() -> None:

@@ -44,7 +44,9 @@ MASSES = [f"{120 + 2 * i} g" for i in range(20)]  # 120 .. 158 g around the part
 def sweep_file(folder: Path) -> Path:
     """The 20-variant mass sweep of gear1-bilevel-mass as a spec file in `folder`."""
     path = folder / "gear1-mass-resolve.yaml"
-    path.write_text(f"pivotspec: 1\nextends: {BASE}\nname: gear1-mass-resolve\nsweep:\n  object.mass: [{', '.join(MASSES)}]\n")
+    path.write_text(
+        f"pivotspec: 1\nextends: {BASE}\nname: gear1-mass-resolve\nsweep:\n  object.mass: [{', '.join(MASSES)}]\n"
+    )
     return path
 
 
@@ -76,7 +78,10 @@ def planner_sweep(variants, plans: list, warm: bool) -> dict:
         replan = planner.solve(spec=v.spec, warm=previous if warm else None)
         solved.append(replan)
         previous = replan if replan.ok else None
-    gaps = [max(moved(plan_arrays(r.plan), plan_arrays(p)).values()) if r.ok else float("nan") for r, p in zip(solved, plans)]
+    gaps = [
+        max(moved(plan_arrays(r.plan), plan_arrays(p)).values()) if r.ok else float("nan")
+        for r, p in zip(solved, plans)
+    ]
     return {"times": [r.solve_time for r in solved[1:]], "gaps": gaps[1:], "failed": sum(not r.ok for r in solved),
             "builds": planner.builds, "plans": [r.plan for r in solved]}  # fmt: skip
 
@@ -110,33 +115,51 @@ def main(runs: int) -> None:
         rows = measured["rows"]
         from pivotspec.api import solve_spec
 
-        today = [_timed(solve_spec, v.spec, v.profile) for v in variants]  # each variant's fresh compile-solve, in this process
+        today = [
+            _timed(solve_spec, v.spec, v.profile) for v in variants
+        ]  # each variant's fresh compile-solve, in this process
         plans = [solved.plan for solved, _ in today]
         cold, warm = planner_sweep(variants, plans, warm=False), planner_sweep(variants, plans, warm=True)
         bare, checked = fresh(one, runs, check=False), fresh(one, runs, check=True)
     fresh_bare, fresh_checked = statistics.median(bare), statistics.median(checked)
     batch_solve = statistics.median(r["resolve"] for r in rows[1:])
     whole = statistics.median(r["whole"] for r in rows[1:])
-    print(f"machine: {platform.machine()}, Python {platform.python_version()}; {len(variants)} variants of {BASE.name}, masses {MASSES[0]} .. {MASSES[-1]}")
-    print(f"batch path (pivotspec.batch.resolve): planner {', '.join(r['planner'] for r in rows)}; NLPs built {measured['builds']}")
+    print(
+        f"machine: {platform.machine()}, Python {platform.python_version()}; {len(variants)} variants of {BASE.name}, masses {MASSES[0]} .. {MASSES[-1]}"
+    )
+    print(
+        f"batch path (pivotspec.batch.resolve): planner {', '.join(r['planner'] for r in rows)}; NLPs built {measured['builds']}"
+    )
     reasons = [r["reason"] for r in rows if r["reason"]]
     print(f"  fallbacks: {len(reasons)}" + (f", e.g. {reasons[0]}" if reasons else ""))
     print(f"  solve per variant (variants 2..20): {_spread([r['resolve'] for r in rows[1:]])}")
     print(f"  whole variant in the worker (solve, check, write): median {whole:.3f} s")
     batch_gaps = [max(moved(plan_arrays(r["plan"]), plan_arrays(p)).values()) for r, p in zip(rows, plans)]
-    print(f"  move from each variant's fresh compile-solve: median {statistics.median(batch_gaps):.3g}, max {max(batch_gaps):.3g} x 1e-6 scale")
+    print(
+        f"  move from each variant's fresh compile-solve: median {statistics.median(batch_gaps):.3g}, max {max(batch_gaps):.3g} x 1e-6 scale"
+    )
     for name, sweep in (("cold", cold), ("warm", warm)):
         finite = [g for g in sweep["gaps"] if not math.isnan(g)]
         print(f"Planner re-solve, {name}, every variant on one Planner (variants 2..20): {_spread(sweep['times'])}; "
               f"{sweep['failed']} not optimal; NLPs built {sweep['builds']}; move from the fresh plan: median {statistics.median(finite):.3g}, "
               f"max {max(finite):.3g} x 1e-6 scale")  # fmt: skip
-    apart = [max(moved(plan_arrays(w), plan_arrays(c)).values()) for w, c in zip(warm["plans"][1:], cold["plans"][1:]) if w and c]
+    apart = [
+        max(moved(plan_arrays(w), plan_arrays(c)).values())
+        for w, c in zip(warm["plans"][1:], cold["plans"][1:])
+        if w and c
+    ]
     print(f"warm against cold plans: largest move {max(apart):.3g} x 1e-6 scale")
     in_process = statistics.median(t for _, t in today[1:])
-    print(f"today's path in this warm process (api.solve_spec per variant, variants 2..20): median {in_process:.3f} s; "
-          f"the batch's solve / it: {batch_solve / in_process:.3f}")
-    print(f"fresh `compile-solve --no-check` process: median {fresh_bare:.3f} s of {runs} ({min(bare):.3f} .. {max(bare):.3f})")
-    print(f"fresh `compile-solve` process (with the check): median {fresh_checked:.3f} s of {runs} ({min(checked):.3f} .. {max(checked):.3f})")
+    print(
+        f"today's path in this warm process (api.solve_spec per variant, variants 2..20): median {in_process:.3f} s; "
+        f"the batch's solve / it: {batch_solve / in_process:.3f}"
+    )
+    print(
+        f"fresh `compile-solve --no-check` process: median {fresh_bare:.3f} s of {runs} ({min(bare):.3f} .. {max(bare):.3f})"
+    )
+    print(
+        f"fresh `compile-solve` process (with the check): median {fresh_checked:.3f} s of {runs} ({min(checked):.3f} .. {max(checked):.3f})"
+    )
     print("ratios against the fresh --no-check process (target <= 0.3):")
     print(f"  batch path solve {batch_solve / fresh_bare:.3f}; Planner cold {statistics.median(cold['times']) / fresh_bare:.3f}; "
           f"Planner warm {statistics.median(warm['times']) / fresh_bare:.3f}")  # fmt: skip

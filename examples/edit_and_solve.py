@@ -19,7 +19,9 @@ SPEC = Path(__file__).resolve().parents[1] / "specs" / "peg1-bilevel-mass.yaml"
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", type=Path, default=None, help="parent folder of the run directory (default: a temp dir)")
+    parser.add_argument(
+        "--out", type=Path, default=None, help="parent folder of the run directory (default: a temp dir)"
+    )
     parser.add_argument("--spec", type=Path, default=SPEC, help="the spec file to start from")
     parser.add_argument("--mass", type=float, default=0.04, help="the part's mass to plan for [kg]")
     args = parser.parse_args()

@@ -52,14 +52,19 @@ def sweep(spec: ps.Spec, masses: list[float], out: Path) -> list[Row]:
             continue
         eps_plus, eps_minus = run.margins["eps_plus"], run.margins["eps_minus"]
         rows.append(Row(mass, eps_plus, eps_minus, run.certified))
-        print(f"mass {1e3 * mass:g} g: eps+* {eps_plus!r} N, eps-* {eps_minus!r} N, certified {run.certified}, {run.path}")
+        print(
+            f"mass {1e3 * mass:g} g: eps+* {eps_plus!r} N, eps-* {eps_minus!r} N, certified {run.certified}, {run.path}"
+        )
     return rows
 
 
 def plot(rows: list[Row], path: Path) -> None:
     """eps+* and eps-* [N] against the mass [g], one marker per mass with a plan."""
     fig, ax = plt.subplots(figsize=(3.5, 2.6), layout="constrained")
-    for label, marker, margins in (("eps+*", "o", [r.eps_plus for r in rows]), ("eps-*", "s", [r.eps_minus for r in rows])):
+    for label, marker, margins in (
+        ("eps+*", "o", [r.eps_plus for r in rows]),
+        ("eps-*", "s", [r.eps_minus for r in rows]),
+    ):
         points = [(1e3 * r.mass, eps) for r, eps in zip(rows, margins) if eps is not None]
         ax.plot([g for g, _ in points], [eps for _, eps in points], marker=marker, label=label)
     ax.set_xlabel("mass [g]")
@@ -71,7 +76,9 @@ def plot(rows: list[Row], path: Path) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", type=Path, default=None, help="folder for the figure, the table and the runs (default: a temp dir)")
+    parser.add_argument(
+        "--out", type=Path, default=None, help="folder for the figure, the table and the runs (default: a temp dir)"
+    )
     parser.add_argument("--spec", type=Path, default=SPEC, help="a mass-robust spec file")
     parser.add_argument("--masses", default="0.035,0.0375,0.04", help="comma-separated masses [kg]")
     args = parser.parse_args()

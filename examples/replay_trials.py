@@ -21,7 +21,9 @@ SPEC = Path(__file__).resolve().parents[1] / "specs" / "exec" / "gear2-bilevel-m
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", type=Path, default=None, help="parent folder of the run directory (default: a temp dir)")
+    parser.add_argument(
+        "--out", type=Path, default=None, help="parent folder of the run directory (default: a temp dir)"
+    )
     parser.add_argument("--run", type=Path, default=None, help="replay this run directory instead of solving the spec")
     parser.add_argument("--trials", type=int, default=2, help="number of seeded trials")
     parser.add_argument("--heavier", type=float, default=1.05, help="true mass / planned mass")
@@ -34,8 +36,10 @@ def main() -> None:
     replay = ps.replay(run, trials=args.trials, true_mass=args.heavier * planned, mu_noise=0.05, frames=0)
     for trial in replay.trials:
         when = "" if trial.time_of_failure is None else f" at {trial.time_of_failure:.2f} s"
-        print(f"seed {trial.seed}: pivoted {trial.pivoted}, as planned {trial.as_planned} (misses: {', '.join(trial.misses) or 'none'}), "
-              f"reason {trial.reason}{when}; finger force rms error {100 * trial.record['finger_force']['rms_relative']:.1f} %")
+        print(
+            f"seed {trial.seed}: pivoted {trial.pivoted}, as planned {trial.as_planned} (misses: {', '.join(trial.misses) or 'none'}), "
+            f"reason {trial.reason}{when}; finger force rms error {100 * trial.record['finger_force']['rms_relative']:.1f} %"
+        )
     print(f"{replay.pivoted}/{len(replay.trials)} pivoted, {replay.as_planned} as planned; trials: {replay.path}")
 
 

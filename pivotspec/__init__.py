@@ -27,7 +27,9 @@ __version__ = "0.1.0"
 _LAZY = {
     **dict.fromkeys(("load_spec", "Spec", "SpecError"), "pivotspec.spec"),
     **dict.fromkeys(("Plan", "Certificate", "PlanInputError"), "pivotspec.model"),
-    **dict.fromkeys(("solve", "check", "replay", "batch", "report", "Run", "SolveFailed", "Replay", "Trial"), "pivotspec.api"),
+    **dict.fromkeys(
+        ("solve", "check", "replay", "batch", "report", "Run", "SolveFailed", "Replay", "Trial"), "pivotspec.api"
+    ),
     **dict.fromkeys(("MpcSettings", "ReplayInputError"), "pivotspec.replay"),
     **dict.fromkeys(("BatchResult", "BatchInputError", "BatchInterrupted"), "pivotspec.batch"),
     **dict.fromkeys(("Report", "ReportInputError"), "pivotspec.report"),

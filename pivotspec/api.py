@@ -51,7 +51,9 @@ class SolveFailed(RuntimeError):
     def __init__(self, run: Run) -> None:
         self.run, self.status, self.message = run, run.solve_status, run.plan.message
         where = "" if run.path is None else f" (written to {run.path})"
-        super().__init__(f"{run.plan.spec.get('name', 'spec')}: solve failed: status {self.status}: {self.message}{where}")
+        super().__init__(
+            f"{run.plan.spec.get('name', 'spec')}: solve failed: status {self.status}: {self.message}{where}"
+        )
 
 
 def solve(spec: Spec | StrPath, profile: str | None = None, *, out: StrPath | None = None, write: bool = True,
@@ -180,7 +182,9 @@ def replay(target: Run | Plan | StrPath, trials: int = 1, *, seed: int = 0, fing
     )
 
     prof = profile if isinstance(profile, ReplayProfile) else load_replay_profile(profile)
-    pert = Perturbation(mass=true_mass, com=true_com, mu=dict(true_mu or {}), mu_noise=mu_noise, force_noise=force_noise)
+    pert = Perturbation(
+        mass=true_mass, com=true_com, mu=dict(true_mu or {}), mu_noise=mu_noise, force_noise=force_noise
+    )
     run_plan, prob, write = _replayed_run(target)
     if mpc is not None:
         mpc.check(prob)

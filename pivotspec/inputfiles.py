@@ -87,7 +87,9 @@ def parse_json(text: str) -> Any:
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:
-        raise InputFileError(f"not valid JSON (truncated or hand-edited?): {exc.msg} at line {exc.lineno} column {exc.colno}") from None
+        raise InputFileError(
+            f"not valid JSON (truncated or hand-edited?): {exc.msg} at line {exc.lineno} column {exc.colno}"
+        ) from None
     except RecursionError:  # arrays or objects nested thousands deep: no file pivotspec writes
         raise InputFileError("not valid JSON for pivotspec: nested too deeply to read") from None
 

@@ -26,6 +26,7 @@ from typing import TypedDict
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
+
 class _State(TypedDict):
     installed: bool  # our handler is installed (`handling`)
     borrowed: bool  # `deferred` installed it for its block

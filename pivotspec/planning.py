@@ -82,7 +82,9 @@ def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: 
         certificate = certify_plan(solved.plan, prof)  # the profile solved with: a user's file is not in solvers/
     result = Run(None, solved, certificate)
     if write:
-        result.path = write_solved(run_path(spec, profile, out), spec, profile, solved.plan, certificate, solved.wall_time)
+        result.path = write_solved(
+            run_path(spec, profile, out), spec, profile, solved.plan, certificate, solved.wall_time
+        )
     return result
 
 

@@ -52,7 +52,9 @@ def _scheduler_answers(scheduler: str) -> None:
         answer = asyncio.run(identity())
     except Exception as exc:  # noqa: BLE001 - whatever the peer did, it is no scheduler
         why = str(exc) or f"no answer within {CONNECT_TIMEOUT:g} s"
-        raise BatchInputError([f"--scheduler {scheduler}: no Dask scheduler answers there ({type(exc).__name__}: {why})"]) from None
+        raise BatchInputError(
+            [f"--scheduler {scheduler}: no Dask scheduler answers there ({type(exc).__name__}: {why})"]
+        ) from None
     if not isinstance(answer, dict) or answer.get("type") != "Scheduler":
         raise BatchInputError([f"--scheduler {scheduler}: what answers there is no Dask scheduler"])
 
@@ -73,7 +75,11 @@ def batch_client(workers: int | None = None, scheduler: str | None = None, dashb
             client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
         except TimeoutError:
             client.close()
-            raise BatchInputError([f"--scheduler {scheduler}: the scheduler has no workers (start some with `dask worker {scheduler} --nthreads 1`)"]) from None
+            raise BatchInputError(
+                [
+                    f"--scheduler {scheduler}: the scheduler has no workers (start some with `dask worker {scheduler} --nthreads 1`)"
+                ]
+            ) from None
         try:
             yield client
         finally:

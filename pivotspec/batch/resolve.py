@@ -73,7 +73,9 @@ class Kept:
         """The warm start for a variant with these data: the last solve, if no datum moved by more than WARM_STEP."""
         if self.last is None or data.keys() != self.data.keys():
             return None
-        step = max((abs(v - self.data[k]) / max(abs(v), abs(self.data[k]), 1e-12) for k, v in data.items()), default=0.0)
+        step = max(
+            (abs(v - self.data[k]) / max(abs(v), abs(self.data[k]), 1e-12) for k, v in data.items()), default=0.0
+        )
         return self.last if step <= WARM_STEP else None
 
 
@@ -132,7 +134,9 @@ def solve_variant(spec: Spec, profile: SolverProfile, time_limit: float | None =
         return _fallback(spec, profile, time_limit, begin, f"the Planner raised {type(exc).__name__}: {exc}")
     kept.last, kept.data = (replan, data) if replan.ok else (None, {})
     if not replan.ok:  # today's path writes the failed solve's last iterate, which a Replan does not hold
-        return _fallback(spec, profile, time_limit, begin, f"the Planner's solve ended {replan.status}: {replan.message}")
+        return _fallback(
+            spec, profile, time_limit, begin, f"the Planner's solve ended {replan.status}: {replan.message}"
+        )
     assert replan.plan is not None  # an ok Replan holds its plan
     return Solution(replan.plan, time.perf_counter() - begin, COMPILED if kept.planner.builds > builds else REUSED)
 

@@ -107,15 +107,25 @@ def _progress(console: Console) -> Progress:
     )  # fmt: skip
 
 
-def _run(client, variants: list[Variant], out: Path, time_limit: float | None, results: dict, on_progress: Callable) -> None:
+def _run(
+    client, variants: list[Variant], out: Path, time_limit: float | None, results: dict, on_progress: Callable
+) -> None:
     """Submit every variant (longest first) and put each result into `results` as it finishes."""
     from distributed import as_completed
 
     futures = {}
     for v in variants:
         # only a sweep's variants can share a compiled Planner (pivotspec.batch.resolve)
-        request = {"spec": v.spec.model_dump(mode="json"), "profile": v.profile, "out": str(out), "key": v.key, "sweep": bool(v.swept)}
-        futures[client.submit(run_variant, request, time_limit, key=f"pivotspec-{v.key}", priority=v.cost(), pure=False)] = v
+        request = {
+            "spec": v.spec.model_dump(mode="json"),
+            "profile": v.profile,
+            "out": str(out),
+            "key": v.key,
+            "sweep": bool(v.swept),
+        }
+        futures[
+            client.submit(run_variant, request, time_limit, key=f"pivotspec-{v.key}", priority=v.cost(), pure=False)
+        ] = v
     finished = as_completed(futures, loop=client.loop)
     try:
         while not finished.is_empty():
@@ -174,7 +184,9 @@ def run_batch(
 
             def on_progress(running: int) -> None:
                 good = sum(_certified(r) for r in results.values())
-                progress.update(task, completed=len(results), certified=good, failed=len(results) - good, running=running)
+                progress.update(
+                    task, completed=len(results), certified=good, failed=len(results) - good, running=running
+                )
 
             on_progress(0)
             for v in variants:
@@ -185,8 +197,13 @@ def run_batch(
             except (KeyboardInterrupt, Interrupted):  # Interrupted: the `pivotspec` script's own SIGINT handler
                 interrupted = True
     if interrupted:  # a run may have finished on disk after the last result was collected
-        results |= {k: {**r, "reused": False} for k, r in _reused([v for v in variants if v.key not in results], out).items()}
-    rows = [variant_row(v, results.get(v.key) or failure(NOT_RUN, "batch interrupted before it finished"), Path.cwd()) for v in variants]
+        results |= {
+            k: {**r, "reused": False} for k, r in _reused([v for v in variants if v.key not in results], out).items()
+        }
+    rows = [
+        variant_row(v, results.get(v.key) or failure(NOT_RUN, "batch interrupted before it finished"), Path.cwd())
+        for v in variants
+    ]
     cols = columns(variants)
     write_summary(out, rows, cols)
     result = BatchResult(out, rows, cols, interrupted)

@@ -81,7 +81,8 @@ def run_result(run: RunFiles) -> dict:
     solved = run.plan.status == "optimal"
     worst = run.plan.margins.worst
     margins = {
-        c.name: (value * c.factor if solved and (value := worst[c.field].value) is not None else None) for c in margin_columns()
+        c.name: (value * c.factor if solved and (value := worst[c.field].value) is not None else None)
+        for c in margin_columns()
     }
     # a margin the LP's cap sets is a bound, not a measurement: name those (issue 9)
     capped = [c.label for c in margin_columns() if solved and worst[c.field].capped]

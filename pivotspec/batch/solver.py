@@ -40,7 +40,11 @@ def handle(request: dict) -> dict:
     spec = Spec.model_validate(request["spec"])
     path = run_path(spec, request["profile"], Path(request["out"]))
     if path.name != request["key"]:
-        return {"status": "error", "verdict": None, "reason": f"run key {path.name} differs from the driver's {request['key']}"}
+        return {
+            "status": "error",
+            "verdict": None,
+            "reason": f"run key {path.name} differs from the driver's {request['key']}",
+        }
     start = time.perf_counter()
     try:
         run_variant(spec, request["profile"], Path(request["out"]), request["time_limit"], sweep=request["sweep"])

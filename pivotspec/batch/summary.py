@@ -63,7 +63,16 @@ EFFORT_COLUMNS = ("solve_time [s]", "iterations", "backend", PLANNER, "worker_ti
 def columns(variants: list[Variant]) -> list[str]:
     """The summary's columns: name, source, every swept field of the batch, status, margins, effort."""
     swept = list(dict.fromkeys(k for v in variants for k in v.swept))
-    return ["name", "source", *swept, PAIRING, *RUN_COLUMNS, *(c.name for c in margin_columns()), CAPPED, *EFFORT_COLUMNS]
+    return [
+        "name",
+        "source",
+        *swept,
+        PAIRING,
+        *RUN_COLUMNS,
+        *(c.name for c in margin_columns()),
+        CAPPED,
+        *EFFORT_COLUMNS,
+    ]
 
 
 def variant_row(variant: Variant, result: dict, root: Path) -> dict:
@@ -72,7 +81,14 @@ def variant_row(variant: Variant, result: dict, root: Path) -> dict:
         source = str(variant.source.relative_to(root))
     except ValueError:
         source = str(variant.source)
-    return {"name": variant.name, "source": source, **variant.swept, PAIRING: variant.spec.task.finger_pairing, "run": variant.key, **result}
+    return {
+        "name": variant.name,
+        "source": source,
+        **variant.swept,
+        PAIRING: variant.spec.task.finger_pairing,
+        "run": variant.key,
+        **result,
+    }
 
 
 def failure(status: str, reason: str) -> dict:
@@ -93,7 +109,9 @@ def write_summary(folder: Path, rows: list[dict], cols: list[str]) -> tuple[Path
     writer.writeheader()
     writer.writerows({c: "" if v is None else v for c, v in row.items()} for row in full)
     write_text_atomic(folder / CSV_FILE, buf.getvalue())
-    write_text_atomic(folder / JSON_FILE, json.dumps({"format": SUMMARY_FORMAT, "columns": cols, "rows": full}, indent=1))
+    write_text_atomic(
+        folder / JSON_FILE, json.dumps({"format": SUMMARY_FORMAT, "columns": cols, "rows": full}, indent=1)
+    )
     return folder / CSV_FILE, folder / JSON_FILE
 
 
@@ -108,13 +126,41 @@ def _cell(value) -> str:
 def summary_table(rows: list[dict], title: str) -> Table:
     """The summary for a terminal: name, status, verdict, the worst-case margins, solve time, iterations, planner, reused."""
     margins = margin_columns()
-    shown = ["name", PAIRING, "status", "verdict", *(c.name for c in margins), CAPPED, "solve_time [s]", "iterations", PLANNER, "reused"]
-    headers = ["name", "pairing", "status", "verdict", *(c.header for c in margins), CAPPED, "solve [s]", "it", "planner", "reused"]
+    shown = [
+        "name",
+        PAIRING,
+        "status",
+        "verdict",
+        *(c.name for c in margins),
+        CAPPED,
+        "solve_time [s]",
+        "iterations",
+        PLANNER,
+        "reused",
+    ]
+    headers = [
+        "name",
+        "pairing",
+        "status",
+        "verdict",
+        *(c.header for c in margins),
+        CAPPED,
+        "solve [s]",
+        "it",
+        "planner",
+        "reused",
+    ]
     table = Table(title=title, title_justify="left")
     for col in headers:
-        name = col == "name"  # a row is looked up by its name: never wrapped or folded, at any width (the others give way)
-        table.add_column(escape(col), no_wrap=name, overflow="ignore" if name else "fold",
-                         justify="left" if col in ("name", "pairing", "status", "verdict") else "right")  # "[mm]" is no markup
+        name = (
+            col == "name"
+        )  # a row is looked up by its name: never wrapped or folded, at any width (the others give way)
+        table.add_column(
+            escape(col),
+            no_wrap=name,
+            overflow="ignore" if name else "fold",
+            justify="left" if col in ("name", "pairing", "status", "verdict") else "right",
+        )  # "[mm]" is no markup
     for row in rows:
         style = None if row.get("verdict") == "certified" else "red"
         table.add_row(*(escape(_cell(row.get(c))) for c in shown), style=style)

@@ -57,7 +57,9 @@ def spec_files(paths: list[Path]) -> tuple[list[Path], list[str]]:
         try:
             path.stat()
         except OSError as exc:  # missing, or a name no file system takes (too long, a link loop)
-            problems.append(f"{path}: {'no such file or folder' if isinstance(exc, FileNotFoundError) else exc.strerror or exc}")
+            problems.append(
+                f"{path}: {'no such file or folder' if isinstance(exc, FileNotFoundError) else exc.strerror or exc}"
+            )
             continue
         except ValueError:  # a NUL byte
             problems.append(f"{path}: not a file name (it holds a NUL byte)")
@@ -65,7 +67,9 @@ def spec_files(paths: list[Path]) -> tuple[list[Path], list[str]]:
         if path.is_dir():
             found = sorted(p for p in path.iterdir() if p.suffix in SPEC_SUFFIXES and p.is_file())
             if not found:
-                problems.append(f"{path}: no spec files (*.yaml) in this folder (subfolders, such as bases, are not searched)")
+                problems.append(
+                    f"{path}: no spec files (*.yaml) in this folder (subfolders, such as bases, are not searched)"
+                )
             files.extend(found)
         elif path.is_file():
             files.append(path)

@@ -61,14 +61,20 @@ class SolverProcess:
     def __init__(self):
         cmd = [sys.executable, "-m", "pivotspec.batch.solver", str(os.getpid())]
         env = {**os.environ, **THREAD_LIMITS}
-        self.proc = _SPAWNER.submit(subprocess.Popen, cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env).result()
+        self.proc = _SPAWNER.submit(
+            subprocess.Popen, cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env
+        ).result()
         self._buffer = b""
         self._ready = False
 
     def _wait_ready(self) -> None:
         """Wait for the new process's imports (its first line) at most READY_LIMIT seconds."""
         try:
-            self._read_line(time.monotonic() + READY_LIMIT, f"solver process not ready after {READY_LIMIT:g} s; killed", "while starting")
+            self._read_line(
+                time.monotonic() + READY_LIMIT,
+                f"solver process not ready after {READY_LIMIT:g} s; killed",
+                "while starting",
+            )
         except SolverGone:
             self.kill()
             raise

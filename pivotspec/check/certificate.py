@@ -21,7 +21,9 @@ from .tolerances import residual_tolerances
 log = logging.getLogger(__name__)
 
 
-def certify_plan(plan: Plan, profile: str | Path | SolverProfile | None = None, solvers: Sequence[str] = lp.SOLVERS) -> Certificate:
+def certify_plan(
+    plan: Plan, profile: str | Path | SolverProfile | None = None, solvers: Sequence[str] = lp.SOLVERS
+) -> Certificate:
     """Check ``plan`` independently of the solver that made it.
 
     Tolerances come from the solver profile ``profile``, a name in ``solvers/``, a YAML path or a profile
@@ -48,7 +50,11 @@ def certify_plan(plan: Plan, profile: str | Path | SolverProfile | None = None, 
     executable = executability_checks(plan, prob, plan_arrays(plan), tol)
     failures = [c.line() for c in checks + executable if c.verdict == "fail"]
     # the status is recorded, not trusted; a plan its solver did not call optimal deserves a word
-    status_warning = [] if plan.status == "optimal" else [f"plan status is {plan.status!r}, not 'optimal': the solver did not claim this plan"]
+    status_warning = (
+        []
+        if plan.status == "optimal"
+        else [f"plan status is {plan.status!r}, not 'optimal': the solver did not claim this plan"]
+    )
     return Certificate(
         verdict="failed" if failures else "certified",
         plan=prob.name,

@@ -39,7 +39,11 @@ def _check(name: str, values: np.ndarray, index, limit: float | None, tol: Toler
     value = float(values[i])
     bound, verdict_if_beyond = (limit, "fail") if limit is not None else (WARN[name.split(".")[1]], "warn")
     beyond = value > bound + tol.value if upper else value < bound - tol.value
-    source = f"task.execution limit, held to {tol.source}" if limit is not None else f"warning threshold ({SOURCE}); the spec sets no limit"
+    source = (
+        f"task.execution limit, held to {tol.source}"
+        if limit is not None
+        else f"warning threshold ({SOURCE}); the spec sets no limit"
+    )
     side = "at most" if upper else "at least"
     return Check(name=name, value=value, tolerance=bound, unit=unit, verdict=verdict_if_beyond if beyond else "pass",
                  knot=int(np.asarray(index)[i]), at=at, source=source, detail=f"{what}; {side} {bound:g} {unit}")  # fmt: skip
@@ -76,14 +80,24 @@ def executability_checks(plan: Plan, prob: Problem, x: dict[str, np.ndarray], to
 
 def _stored_finger_margin(plan: Plan, prob: Problem, x: dict[str, np.ndarray], tol: Tolerance) -> Check:
     """plan.margins.finger_margin against its recomputation (E6); plans written before it existed have none."""
-    base = {"name": "margins.finger_margin.plan", "unit": "-", "tolerance": tol.value, "source": tol.source, "at": "knot"}
+    base = {
+        "name": "margins.finger_margin.plan",
+        "unit": "-",
+        "tolerance": tol.value,
+        "source": tol.source,
+        "at": "knot",
+    }
     K = list(prob.margin_knots)
     stored = plan.margins.finger_margin
     if not stored:
-        return Check(**base, value=None, verdict="pass", knot=None, detail="the plan stores no finger margin (older plan format)")
+        return Check(
+            **base, value=None, verdict="pass", knot=None, detail="the plan stores no finger margin (older plan format)"
+        )
     exact = np.atleast_1d(mechanics.finger_margin(x["f_nP"][K], x["f_tP"][K], prob.mu_P))
     if len(stored) != len(K):
-        return Check(**base, value=None, verdict="fail", knot=None, detail=f"{len(stored)} values for {len(K)} margin knots")
+        return Check(
+            **base, value=None, verdict="fail", knot=None, detail=f"{len(stored)} values for {len(K)} margin knots"
+        )
     got = np.array([np.nan if v is None else v for v in stored])
     diff = np.where(np.isnan(exact) & np.isnan(got), 0.0, np.abs(got - exact))
     i = int(np.argmax(np.where(np.isnan(diff), np.inf, diff)))

@@ -50,7 +50,9 @@ def _solve_linear(residual, unknowns: int):
     return np.linalg.solve(J, -r0[..., None])[..., 0]
 
 
-def contact_forces(prob: Problem, kind: str, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, z: Any) -> dict[str, np.ndarray]:
+def contact_forces(
+    prob: Problem, kind: str, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, z: Any
+) -> dict[str, np.ndarray]:
     """The normal forces [N] and the lever -D' [m] of f_nA at the point (eps, z) of the box `kind`."""
     mg, mu_A, shifted, com_split = joint_set(kind).perturb(prob, pos, eps, z)
 

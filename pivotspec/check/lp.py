@@ -150,7 +150,9 @@ def solve_lp(rows: Sequence[mechanics.Row], solver: str) -> LPSolve:
         return LPSolve(status="solver_error", value=None)
     stats = problem.solver_stats
     value = float(y.value) if problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) and y.value is not None else None
-    return LPSolve(status=str(problem.status), value=value, iterations=_iterations(stats), polished=_polished(solver, stats))
+    return LPSolve(
+        status=str(problem.status), value=value, iterations=_iterations(stats), polished=_polished(solver, stats)
+    )
 
 
 def solve_lps(lps: Sequence[Sequence[mechanics.Row]], solver: str) -> list[LPSolve]:

@@ -187,7 +187,9 @@ def claim_check(name: str, claims: Sequence[tuple[int | None, float | None, LPSo
         return Check(**base, value=max(over, 0.0), verdict="pass", knot=k_over, detail=what)
     value, k = max((over, k_over), (-under, k_under), key=lambda vk: vk[0])
     if value > tol.value:
-        return Check(**base, value=value, verdict="warn", knot=k, detail=f"{what}: MPEC below the LP optimum (conservative gap)")
+        return Check(
+            **base, value=value, verdict="warn", knot=k, detail=f"{what}: MPEC below the LP optimum (conservative gap)"
+        )
     return Check(**base, value=value, verdict="pass", knot=k, detail=what)
 
 

@@ -76,7 +76,15 @@ def bound_checks(x: dict, prob: Problem, tol: dict[str, Tolerance]) -> list[Chec
 def boundary_checks(x: dict, prob: Problem, tol: dict[str, Tolerance]) -> list[Check]:
     """Fixed states x_s = (theta_0, p_y,0) and theta_N = theta_goal (model.md 2.3)."""
     return [
-        worst_check(f.name, [abs(x[f.var][f.knot] - f.value)], tol["boundary"], f.unit, at="knot", index=[f.knot], detail=f.detail)
+        worst_check(
+            f.name,
+            [abs(x[f.var][f.knot] - f.value)],
+            tol["boundary"],
+            f.unit,
+            at="knot",
+            index=[f.knot],
+            detail=f.detail,
+        )
         for f in eq13.boundary(prob)
     ]
 
@@ -89,7 +97,9 @@ def consistency_checks(x: dict, prob: Problem, tol: dict[str, Tolerance]) -> lis
     for point in ("A", "B", "C", "P"):
         fk_x, fk_y = (np.broadcast_to(v, x["theta"].shape) for v in getattr(world, point))
         dev = np.maximum(np.abs(x[point][:, 0] - fk_x), np.abs(x[point][:, 1] - fk_y))
-        checks.append(worst_check(f"consistency.world_{point}", dev, c, "m", at="knot", detail="world position = FK(theta, p_y)"))
+        checks.append(
+            worst_check(f"consistency.world_{point}", dev, c, "m", at="knot", detail="world position = FK(theta, p_y)")
+        )
     return checks
 
 

@@ -38,7 +38,9 @@ MAX_SLACK = 1e-6
 #: a row, bound or complementarity side this close to its bound (SI, relative to 1 + |bound|) counts
 #: as active: the final relaxation eps = 1e-10 leaves degenerate pairs about sqrt(eps) = 1e-5 open
 ACTIVE = 1e-5
-KKT = Tolerance(1e-6, "docs/selection.md: stationarity of the selection problem, relative to the criterion's largest gradient entry")
+KKT = Tolerance(
+    1e-6, "docs/selection.md: stationarity of the selection problem, relative to the criterion's largest gradient entry"
+)
 VALUE = Tolerance(1e-9, "docs/selection.md: the recorded selection value, relative")
 
 
@@ -50,7 +52,9 @@ def selection_checks(plan: Plan, prob: Problem) -> list[Check]:
         return []
     sel = plan.selection
     if sel is None or sel.status != "optimal":
-        why = "the plan records no selection" if sel is None else f"its selection solve ended {sel.status}: {sel.message}"
+        why = (
+            "the plan records no selection" if sel is None else f"its selection solve ended {sel.status}: {sel.message}"
+        )
         return [Check(name="selection.solved", value=None, tolerance=0.0, verdict="warn", source="docs/selection.md", unit="-",
                       knot=None, at=None, detail=f"robustness.selection is {prob.selection!r} but {why}: not the canonical plan")]  # fmt: skip
     try:
@@ -204,7 +208,11 @@ def _stationarity(m) -> Check:
             rows.add(body, -1.0, free=False)  # upper >= body
     for pair in complementarity_pairs(m):
         gaps = [(side, _gap(side)) for side in (pair.first, pair.second)]
-        active = [side for side, gap in gaps if gap is not None and _near(gap, side.lower if side.lower is not None else side.upper)]
+        active = [
+            side
+            for side, gap in gaps
+            if gap is not None and _near(gap, side.lower if side.lower is not None else side.upper)
+        ]
         for side in active:  # one side at zero: an equality there; both: weak stationarity (free multipliers)
             rows.add(side.body, 1.0, free=True)
     for i, v in enumerate(free):

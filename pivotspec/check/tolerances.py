@@ -28,6 +28,7 @@ PROFILE_FIELD = {
     "constraint": "constraint_violation",  # a measured quantity against a limit of the spec
 }
 
+
 @dataclass(frozen=True)
 class Tolerance:
     """A tolerance (in the unit of the check it applies to) and a sentence saying where it comes from."""

@@ -66,9 +66,15 @@ def _refuse_unwritable(path: Path, plan_file: Path | None = None) -> None:
 
 
 def check_command(
-    target: Annotated[Path, typer.Argument(help="a run directory holding plan.json, or a plan JSON file", show_default=False)],
-    profile: Annotated[str | None, typer.Option("--profile", help="solver profile whose tolerances apply (default: the plan's)")] = None,
-    output: Annotated[Path | None, typer.Option("-o", "--output", help="certificate file (default: next to the plan)")] = None,
+    target: Annotated[
+        Path, typer.Argument(help="a run directory holding plan.json, or a plan JSON file", show_default=False)
+    ],
+    profile: Annotated[
+        str | None, typer.Option("--profile", help="solver profile whose tolerances apply (default: the plan's)")
+    ] = None,
+    output: Annotated[
+        Path | None, typer.Option("-o", "--output", help="certificate file (default: next to the plan)")
+    ] = None,
     write: Annotated[bool, typer.Option("--write/--no-write", help="write the certificate file")] = True,
 ) -> None:
     """Independently certify a plan: LP re-solves of every margin and residuals of every constraint."""
@@ -113,7 +119,9 @@ def _write(cert, path: Path, plan_file: Path) -> None:
             if record_verdict(plan_file.parent, cert.verdict):
                 err.print(f"updated {escape(str(run_file))}: verdict {cert.verdict}")
             elif run_file.exists():  # unreadable: it keeps its old verdict, and the user should know
-                err.print(f"[yellow]warning[/] {escape(str(run_file))} is not a readable run record: its verdict was not updated")
+                err.print(
+                    f"[yellow]warning[/] {escape(str(run_file))} is not a readable run record: its verdict was not updated"
+                )
     except OSError as exc:
         err.print(f"[bold red]error[/] cannot write {escape(str(path))}: {escape(exc.strerror or str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None

@@ -60,5 +60,7 @@ def writable_folder(folder: Path, option: str) -> None:
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        err.print(f"[bold red]error[/] {option} {escape(str(folder))}: cannot create it ({escape(exc.strerror or str(exc))})")
+        err.print(
+            f"[bold red]error[/] {option} {escape(str(folder))}: cannot create it ({escape(exc.strerror or str(exc))})"
+        )
         raise typer.Exit(EXIT_BAD_INPUT) from None

@@ -13,7 +13,10 @@ from .console import EXIT_BAD_INPUT, EXIT_FAILED, err, out, print_spec_error, wr
 from .report import draw_margin_figure
 
 SpecPath = Annotated[Path, typer.Argument(help="a spec file (YAML)", show_default=False)]
-ProfileOption = Annotated[str | None, typer.Option("--profile", "-p", help="solver profile in solvers/ (default: the spec's)")]
+ProfileOption = Annotated[
+    str | None, typer.Option("--profile", "-p", help="solver profile in solvers/ (default: the spec's)")
+]
+
 
 def _load(path: Path):
     """The spec at `path` (exit 2 on a spec error or a sweep)."""
@@ -25,7 +28,9 @@ def _load(path: Path):
         print_spec_error(exc)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     if spec.sweep:
-        err.print(f"[red]error[/] {escape(str(path))}: has a sweep of several specs; run it with `pivotspec batch`, or pick one with `pivotspec show`")
+        err.print(
+            f"[red]error[/] {escape(str(path))}: has a sweep of several specs; run it with `pivotspec batch`, or pick one with `pivotspec show`"
+        )
         raise typer.Exit(EXIT_BAD_INPUT)
     return spec
 
@@ -39,14 +44,18 @@ def _profile(name: str):
     try:
         prof = load_profile(name)
     except (FileNotFoundError, ValueError) as exc:
-        err.print(f"[red]error[/] solver profile: {escape(str(positioned(name, exc) if isinstance(exc, ValidationError) else exc))}")
+        err.print(
+            f"[red]error[/] solver profile: {escape(str(positioned(name, exc) if isinstance(exc, ValidationError) else exc))}"
+        )
         raise typer.Exit(EXIT_BAD_INPUT) from None
     if prof.backend == "ampl":  # found out before the model is built, not as the solve's traceback
         from pivotspec.solve.backends import find_ampl_ipopt
 
         if find_ampl_ipopt() is None:
-            err.print(f"[red]error[/] solver profile {escape(name)}: backend: 'ampl' needs an AMPL ipopt executable "
-                      "(PIVOTSPEC_IPOPT, or an ASL-linked ipopt on PATH), and none was found; use backend 'nl' or 'auto'")
+            err.print(
+                f"[red]error[/] solver profile {escape(name)}: backend: 'ampl' needs an AMPL ipopt executable "
+                "(PIVOTSPEC_IPOPT, or an ASL-linked ipopt on PATH), and none was found; use backend 'nl' or 'auto'"
+            )
             raise typer.Exit(EXIT_BAD_INPUT)
     return prof
 
@@ -58,8 +67,12 @@ def margins_table(plan) -> Table:
     from pivotspec.model.constraints import plan_pairing
 
     K = plan.margins.knots
-    table = Table(title=f"{plan.spec['name']}: worst cases over K = {K[0]}..{K[-1]}", title_justify="left",
-                  caption=plan_pairing(plan.spec), caption_justify="left")
+    table = Table(
+        title=f"{plan.spec['name']}: worst cases over K = {K[0]}..{K[-1]}",
+        title_justify="left",
+        caption=plan_pairing(plan.spec),
+        caption_justify="left",
+    )
     for col in ("margin", "value", "unit", "knot", "note"):
         table.add_column(col, justify="right" if col in ("value", "knot") else "left")
     for u in margin_sets(plan.spec["robustness"]["uncertainty"]):  # and a joint box planned for
@@ -71,7 +84,9 @@ def margins_table(plan) -> Table:
     finger = plan.margins.worst.get("finger_margin")  # docs/execution.md E6; absent in older plans
     if finger is not None:
         value = "undefined" if finger.value is None else f"{finger.value:.6g}"
-        table.add_row("finger margin*", value, "-", "-" if finger.knot is None else str(finger.knot), "1 - |f_tP|/(mu_P f_nP)")
+        table.add_row(
+            "finger margin*", value, "-", "-" if finger.knot is None else str(finger.knot), "1 - |f_tP|/(mu_P f_nP)"
+        )
     return table
 
 
@@ -82,7 +97,16 @@ def solver_table(plan) -> Table:
         table.add_column(col)
     for st in plan.solver["stages"]:
         eps = "-" if st.get("final_relaxation") is None else f"{st['final_relaxation']:g}"
-        table.add_row(st["stage"], st["status"], eps, st["backend"], st["profile"], str(st["iterations"]), f"{st['compile_time']:.2f}", f"{st['solve_time']:.2f}")
+        table.add_row(
+            st["stage"],
+            st["status"],
+            eps,
+            st["backend"],
+            st["profile"],
+            str(st["iterations"]),
+            f"{st['compile_time']:.2f}",
+            f"{st['solve_time']:.2f}",
+        )
     return table
 
 
@@ -92,21 +116,45 @@ def starts_table(plan) -> Table:
 
     kind = plan.spec["robustness"]["uncertainty"]
     margins = [] if kind == "none" else uncertainty_set(kind).margins
-    table = Table(title=f"starts ({sum(s.score is not None for s in plan.starts)} of {len(plan.starts)} certified)", title_justify="left")
-    for col in ("start", "status", "score", *(f"{m.label} [{m.unit}]" for m in margins), "iterations", "time [s]", "kept"):
+    table = Table(
+        title=f"starts ({sum(s.score is not None for s in plan.starts)} of {len(plan.starts)} certified)",
+        title_justify="left",
+    )
+    for col in (
+        "start",
+        "status",
+        "score",
+        *(f"{m.label} [{m.unit}]" for m in margins),
+        "iterations",
+        "time [s]",
+        "kept",
+    ):
         table.add_column(escape(col))
     for st in plan.starts:
         values = ["-" if st.margins.get(m.field) is None else f"{st.margins[m.field] * m.factor:.6g}" for m in margins]
-        table.add_row(escape(st.start), st.status, "-" if st.score is None else f"{st.score:.8g}", *values, str(st.iterations), f"{st.time:.1f}", "*" if st.kept else "")
+        table.add_row(
+            escape(st.start),
+            st.status,
+            "-" if st.score is None else f"{st.score:.8g}",
+            *values,
+            str(st.iterations),
+            f"{st.time:.1f}",
+            "*" if st.kept else "",
+        )
     return table
 
 
 def compile_solve_command(
     spec: SpecPath,
-    out_dir: Annotated[Path | None, typer.Option("--out", "-o", help="parent folder of the run directory (default: the spec's output.dir)")] = None,
+    out_dir: Annotated[
+        Path | None,
+        typer.Option("--out", "-o", help="parent folder of the run directory (default: the spec's output.dir)"),
+    ] = None,
     profile: ProfileOption = None,
     check: Annotated[bool, typer.Option(help="certify the plan independently (CVXPY LP re-solves, residuals)")] = True,
-    figures: Annotated[bool, typer.Option(help="draw the margin figure into the run directory (report-margins.png)")] = True,
+    figures: Annotated[
+        bool, typer.Option(help="draw the margin figure into the run directory (report-margins.png)")
+    ] = True,
 ) -> None:
     """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""
     from pivotspec.api import run
@@ -131,7 +179,9 @@ def compile_solve_command(
     cert = result.certificate
     if cert is not None:
         style = "green" if cert.verdict == "certified" else "bold red"
-        out.print(f"check: [{style}]{cert.verdict}[/] ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves with {', '.join(cert.solver_options)})")
+        out.print(
+            f"check: [{style}]{cert.verdict}[/] ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves with {', '.join(cert.solver_options)})"
+        )
         for line in cert.failures:
             err.print(f"[bold red]FAILED[/] {escape(line)}")
         for line in cert.warnings:
@@ -143,14 +193,18 @@ def compile_solve_command(
     out.print(f"run directory: {escape(str(path))}")
     if path.name.endswith(UNCERTIFIED):
         kept = path.with_name(path.name.removesuffix(UNCERTIFIED))
-        err.print(f"[yellow]kept[/] the certified run {escape(str(kept))}: this run ({result.status}) is not certified and was written beside it")
+        err.print(
+            f"[yellow]kept[/] the certified run {escape(str(kept))}: this run ({result.status}) is not certified and was written beside it"
+        )
     if result.status != "optimal":
         raise typer.Exit(EXIT_FAILED)
 
 
 def compile_command(
     spec: SpecPath,
-    nl: Annotated[Path | None, typer.Option("--nl", help="also write the relaxed NLP (mpec.simple_nonlinear) as an AMPL NL file")] = None,
+    nl: Annotated[
+        Path | None, typer.Option("--nl", help="also write the relaxed NLP (mpec.simple_nonlinear) as an AMPL NL file")
+    ] = None,
 ) -> None:
     """Compile a spec and print the size of its MPEC: variables, constraints, complementarity pairs."""
     import pyomo.environ as pyo
@@ -166,7 +220,11 @@ def compile_command(
     table = Table(title=f"{model.name}: compiled MPEC", title_justify="left")
     table.add_column("what")
     table.add_column("count", justify="right")
-    for what, count in (("free variables", n_vars), ("constraints (without pairs)", n_cons), ("complementarity pairs", pairs)):
+    for what, count in (
+        ("free variables", n_vars),
+        ("constraints (without pairs)", n_cons),
+        ("complementarity pairs", pairs),
+    ):
         table.add_row(what, str(count))
     out.print(table)
     if nl is not None:

@@ -85,30 +85,52 @@ def parse_com(text: str | None) -> tuple[float, float]:
 
 def _table(payload: dict) -> Table:
     s = payload["summary"]
-    table = Table(title=f"replay of {payload['plan']} ({payload['config']['finger']} finger, profile "
-                        f"{payload['config']['profile']['name']}): {s['pivoted']}/{s['trials']} pivoted, {s['as_planned']} as planned",
-                  title_justify="left")
-    for col in ("seed", "pivoted", "as planned", "reason / misses", "at [s]", "theta max [deg]", "finger force rms / peak err",
-                "mu wall/floor/finger"):
+    table = Table(
+        title=f"replay of {payload['plan']} ({payload['config']['finger']} finger, profile "
+        f"{payload['config']['profile']['name']}): {s['pivoted']}/{s['trials']} pivoted, {s['as_planned']} as planned",
+        title_justify="left",
+    )
+    for col in (
+        "seed",
+        "pivoted",
+        "as planned",
+        "reason / misses",
+        "at [s]",
+        "theta max [deg]",
+        "finger force rms / peak err",
+        "mu wall/floor/finger",
+    ):
         table.add_column(col, overflow="fold")
     for r in payload["trials"]:
         tp, ff = r["true_params"], r["finger_force"]
         pivoted = "[green]yes[/]" if r["pivoted"] else "[bold red]no[/]"
         planned = "[green]yes[/]" if r["as_planned"] else "no"
         at = "" if r["time_of_failure"] is None else f"{r['time_of_failure']:.2f}"
-        table.add_row(str(r["seed"]), pivoted, planned, r["reason"] or ", ".join(r["misses"]), at, f"{r['theta_max_deg']:.1f}",
-                      f"{100 * ff['rms_relative']:.1f} % / {ff['peak_error']:.2f} N",
-                      f"{tp['mu_wall']:.3f}/{tp['mu_floor']:.3f}/{tp['mu_finger']:.3f}")
+        table.add_row(
+            str(r["seed"]),
+            pivoted,
+            planned,
+            r["reason"] or ", ".join(r["misses"]),
+            at,
+            f"{r['theta_max_deg']:.1f}",
+            f"{100 * ff['rms_relative']:.1f} % / {ff['peak_error']:.2f} N",
+            f"{tp['mu_wall']:.3f}/{tp['mu_floor']:.3f}/{tp['mu_finger']:.3f}",
+        )
     return table
 
 
 def _mpc_line(summary: dict, settings: dict) -> str:
     """The re-solve times of an MPC replay (`settings`: a trial's, with its period [s]), for after the trials table."""
     m = summary["mpc"]
-    times = ("no re-plan ran" if not m["count"] else
-             f"solve time median {m['solve_time_median']:.3f} s, p95 {m['solve_time_p95']:.3f} s, max {m['solve_time_max']:.3f} s")
-    return (f"MPC: {m['count']} re-plans ({m['applied']} applied; {m['failed']} failed and {m['overrun']} overrun kept the "
-            f"previous plan); {times} (period {settings['period']:g} s, latency {settings['latency']})")
+    times = (
+        "no re-plan ran"
+        if not m["count"]
+        else f"solve time median {m['solve_time_median']:.3f} s, p95 {m['solve_time_p95']:.3f} s, max {m['solve_time_max']:.3f} s"
+    )
+    return (
+        f"MPC: {m['count']} re-plans ({m['applied']} applied; {m['failed']} failed and {m['overrun']} overrun kept the "
+        f"previous plan); {times} (period {settings['period']:g} s, latency {settings['latency']})"
+    )
 
 
 def _control(control: str, period: float | None, latency: str | None):
@@ -126,23 +148,56 @@ def _control(control: str, period: float | None, latency: str | None):
 
 
 def replay_command(
-    run_dir: Annotated[Path, typer.Argument(help="a run directory holding plan.json and certificate.json", show_default=False)],
+    run_dir: Annotated[
+        Path, typer.Argument(help="a run directory holding plan.json and certificate.json", show_default=False)
+    ],
     trials: Annotated[int, typer.Option("--trials", "-n", min=1, help="number of seeded trials")] = 1,
     seed: Annotated[int, typer.Option("--seed", min=0, help="trial i uses seed S + i")] = 0,
-    true_mass: Annotated[str | None, typer.Option("--true-mass", help="simulated mass, e.g. 140g (default: the plan's)")] = None,
-    true_com: Annotated[str | None, typer.Option("--true-com", help="CoM shift dx,dy in the body frame, e.g. 2mm,0")] = None,
-    true_mu: Annotated[str | None, typer.Option("--true-mu", help="simulated frictions, e.g. wall=0.3,floor=0.3,finger=0.8")] = None,
-    mu_noise: Annotated[float, typer.Option("--mu-noise", min=0, help="relative friction error (std) per pair and trial")] = 0.0,
-    force_noise: Annotated[str, typer.Option("--force-noise", help="finger-force noise per axis (std), e.g. 0.05N")] = "0",
-    record: Annotated[Path | None, typer.Option("--record", help="MCAP recording (FILE-<seed>.mcap for several trials)")] = None,
-    workers: Annotated[int | None, typer.Option("--workers", "-j", min=1, help="parallel processes (default: CPU count)")] = None,
+    true_mass: Annotated[
+        str | None, typer.Option("--true-mass", help="simulated mass, e.g. 140g (default: the plan's)")
+    ] = None,
+    true_com: Annotated[
+        str | None, typer.Option("--true-com", help="CoM shift dx,dy in the body frame, e.g. 2mm,0")
+    ] = None,
+    true_mu: Annotated[
+        str | None, typer.Option("--true-mu", help="simulated frictions, e.g. wall=0.3,floor=0.3,finger=0.8")
+    ] = None,
+    mu_noise: Annotated[
+        float, typer.Option("--mu-noise", min=0, help="relative friction error (std) per pair and trial")
+    ] = 0.0,
+    force_noise: Annotated[
+        str, typer.Option("--force-noise", help="finger-force noise per axis (std), e.g. 0.05N")
+    ] = "0",
+    record: Annotated[
+        Path | None, typer.Option("--record", help="MCAP recording (FILE-<seed>.mcap for several trials)")
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option("--workers", "-j", min=1, help="parallel processes (default: CPU count)")
+    ] = None,
     finger: Annotated[str, typer.Option("--finger", help="a registered finger: {fingers}")] = "floating",
-    profile: Annotated[str, typer.Option("--profile", help="replay profile (pivotspec/replay/profiles) or a YAML file")] = "default",
+    profile: Annotated[
+        str, typer.Option("--profile", help="replay profile (pivotspec/replay/profiles) or a YAML file")
+    ] = "default",
     force: Annotated[bool, typer.Option("--force", help="replay a plan that is not certified")] = False,
-    frames: Annotated[int, typer.Option("--frames", min=0, max=60, help="rendered frames per trial, in RUN_DIR/replay/ (0: none)")] = 6,  # = replay.trials.FRAMES, MAX_FRAMES (not imported for --help)
-    control: Annotated[str, typer.Option("--control", help="open (follow the plan) or mpc (re-plan from the measured state every period)")] = "open",
-    mpc_period: Annotated[float | None, typer.Option("--mpc-period", help="MPC control period [s] (default: the plan's dt)", show_default=False)] = None,
-    mpc_latency: Annotated[str | None, typer.Option("--mpc-latency", help="measured (a re-plan takes effect after its solve time) or 0 (the simulation waits) (default: measured)", show_default=False)] = None,
+    frames: Annotated[
+        int, typer.Option("--frames", min=0, max=60, help="rendered frames per trial, in RUN_DIR/replay/ (0: none)")
+    ] = 6,  # = replay.trials.FRAMES, MAX_FRAMES (not imported for --help)
+    control: Annotated[
+        str,
+        typer.Option("--control", help="open (follow the plan) or mpc (re-plan from the measured state every period)"),
+    ] = "open",
+    mpc_period: Annotated[
+        float | None,
+        typer.Option("--mpc-period", help="MPC control period [s] (default: the plan's dt)", show_default=False),
+    ] = None,
+    mpc_latency: Annotated[
+        str | None,
+        typer.Option(
+            "--mpc-latency",
+            help="measured (a re-plan takes effect after its solve time) or 0 (the simulation waits) (default: measured)",
+            show_default=False,
+        ),
+    ] = None,
 ) -> None:
     """Replay a plan in PyBullet on a part whose true parameters may differ from the planned ones."""
     from pivotspec.api import replay
@@ -180,9 +235,11 @@ def replay_command(
     s = payload["summary"]
     reasons = ", ".join(f"{k} {v}" for k, v in s["reasons"].items()) or "none"
     misses = ", ".join(f"{k} {v}" for k, v in s["misses"].items()) or "none"
-    out.print(f"{s['pivoted']}/{s['trials']} pivoted, {s['as_planned']}/{s['trials']} as planned; failures: {reasons}; "
-              f"misses: {misses}; "
-              f"{s['sim_seconds_per_wall_second_per_core']:.2f} simulated s per wall s per core")
+    out.print(
+        f"{s['pivoted']}/{s['trials']} pivoted, {s['as_planned']}/{s['trials']} as planned; failures: {reasons}; "
+        f"misses: {misses}; "
+        f"{s['sim_seconds_per_wall_second_per_core']:.2f} simulated s per wall s per core"
+    )
     if "mpc" in s:
         out.print(_mpc_line(s, payload["trials"][0]["mpc"]["settings"]))
     err.print(f"wrote {escape(str(run_dir / 'trials.json'))}")

@@ -12,9 +12,20 @@ from .console import EXIT_BAD_INPUT, err, out
 
 
 def report_command(
-    folder: Annotated[Path, typer.Argument(help="a run directory (holds plan.json) or a batch folder (summary.json or run directories)", show_default=False)],
+    folder: Annotated[
+        Path,
+        typer.Argument(
+            help="a run directory (holds plan.json) or a batch folder (summary.json or run directories)",
+            show_default=False,
+        ),
+    ],
     fmt: Annotated[str, typer.Option("--format", "-f", help="figure format: png, svg or pdf")] = "png",
-    trial: Annotated[int | None, typer.Option("--trial", help="seed of the replay trial to draw (default: the first as planned, else the first pivoted)")] = None,
+    trial: Annotated[
+        int | None,
+        typer.Option(
+            "--trial", help="seed of the replay trial to draw (default: the first as planned, else the first pivoted)"
+        ),
+    ] = None,
 ) -> None:
     """Draw a run or a batch from its files alone (no re-solve): figures, report.md, self-contained report.html (exit 0, 2 unreadable input)."""
     from pivotspec.report import ReportInputError, write_report  # matplotlib loads here, not for --help
@@ -46,4 +57,6 @@ def draw_margin_figure(run_dir: Path) -> None:
     except ReportInputError as exc:
         err.print(f"note: no margin figure: {escape(exc.where)}: {escape('; '.join(exc.problems)[:300])}")
     except OSError as exc:
-        err.print(f"note: no margin figure: cannot write into {escape(str(run_dir))}: {escape(exc.strerror or str(exc))}")
+        err.print(
+            f"note: no margin figure: cannot write into {escape(str(run_dir))}: {escape(exc.strerror or str(exc))}"
+        )

@@ -61,23 +61,91 @@ def _print(record: dict, speed: dict | None) -> None:
 
 @study_app.command("mass-mismatch", cls=FingerHelp)
 def mass_mismatch_command(
-    specs: Annotated[list[Path] | None, typer.Argument(help="spec files (sweeps expanded), one target each; default: gear 1 and peg 1, paper and exec sweeps (package data)", show_default=False)] = None,
-    out_dir: Annotated[Path, typer.Option("--out", help="folder of the run directories and mass-mismatch.json")] = Path("runs"),
-    true_mass: Annotated[str | None, typer.Option("--true-mass", help="the simulated part's mass, for given spec files (default: 140g)", show_default=False)] = None,
-    quick: Annotated[bool, typer.Option("--quick", help="a smoke run: every plan, floating finger, default profile, 2 trials, no friction sweep")] = False,
-    trials: Annotated[int | None, typer.Option("--trials", "-n", min=1, help="trials per mass cell: gear 1's (Table IV), or every given file's (default: 50)", show_default=False)] = None,
-    peg_trials: Annotated[int | None, typer.Option("--peg-trials", min=1, help="trials per mass cell of peg 1 (default: 20)", show_default=False)] = None,
-    friction_trials: Annotated[int | None, typer.Option("--friction-trials", min=1, help="trials per friction-sweep cell (default: 20)", show_default=False)] = None,
+    specs: Annotated[
+        list[Path] | None,
+        typer.Argument(
+            help="spec files (sweeps expanded), one target each; default: gear 1 and peg 1, paper and exec sweeps (package data)",
+            show_default=False,
+        ),
+    ] = None,
+    out_dir: Annotated[Path, typer.Option("--out", help="folder of the run directories and mass-mismatch.json")] = Path(
+        "runs"
+    ),
+    true_mass: Annotated[
+        str | None,
+        typer.Option(
+            "--true-mass", help="the simulated part's mass, for given spec files (default: 140g)", show_default=False
+        ),
+    ] = None,
+    quick: Annotated[
+        bool,
+        typer.Option(
+            "--quick", help="a smoke run: every plan, floating finger, default profile, 2 trials, no friction sweep"
+        ),
+    ] = False,
+    trials: Annotated[
+        int | None,
+        typer.Option(
+            "--trials",
+            "-n",
+            min=1,
+            help="trials per mass cell: gear 1's (Table IV), or every given file's (default: 50)",
+            show_default=False,
+        ),
+    ] = None,
+    peg_trials: Annotated[
+        int | None,
+        typer.Option("--peg-trials", min=1, help="trials per mass cell of peg 1 (default: 20)", show_default=False),
+    ] = None,
+    friction_trials: Annotated[
+        int | None,
+        typer.Option(
+            "--friction-trials", min=1, help="trials per friction-sweep cell (default: 20)", show_default=False
+        ),
+    ] = None,
     seed: Annotated[int, typer.Option("--seed", min=0, help="trial i uses seed S + i")] = 0,
-    fingers: Annotated[str | None, typer.Option("--fingers", help="comma-separated registered fingers: {fingers} (default: all)", show_default=False)] = None,
-    profiles: Annotated[str | None, typer.Option("--profiles", help="comma-separated replay profiles (stiffness levels) (default: default,stiff)", show_default=False)] = None,
-    mu_noise: Annotated[float, typer.Option("--mu-noise", min=0, help="relative friction error (std) of the mass cells")] = 0.1,
-    friction_levels: Annotated[str | None, typer.Option("--friction-levels", help="friction errors of the sweep on the plans for the true mass ('' for none) (default: 0,0.1,0.2,0.3)", show_default=False)] = None,
+    fingers: Annotated[
+        str | None,
+        typer.Option(
+            "--fingers", help="comma-separated registered fingers: {fingers} (default: all)", show_default=False
+        ),
+    ] = None,
+    profiles: Annotated[
+        str | None,
+        typer.Option(
+            "--profiles",
+            help="comma-separated replay profiles (stiffness levels) (default: default,stiff)",
+            show_default=False,
+        ),
+    ] = None,
+    mu_noise: Annotated[
+        float, typer.Option("--mu-noise", min=0, help="relative friction error (std) of the mass cells")
+    ] = 0.1,
+    friction_levels: Annotated[
+        str | None,
+        typer.Option(
+            "--friction-levels",
+            help="friction errors of the sweep on the plans for the true mass ('' for none) (default: 0,0.1,0.2,0.3)",
+            show_default=False,
+        ),
+    ] = None,
     force_noise: Annotated[str, typer.Option("--force-noise", help="finger-force noise per axis (std)")] = "0.05N",
-    workers: Annotated[int | None, typer.Option("--workers", "-j", min=1, help="processes (default: CPU count)")] = None,
-    control: Annotated[str, typer.Option("--control", help="comma-separated controllers that replay the same trials: open, mpc")] = "open",
-    mpc_period: Annotated[float | None, typer.Option("--mpc-period", help="MPC control period [s] (default: each plan's dt)", show_default=False)] = None,
-    mpc_latency: Annotated[str, typer.Option("--mpc-latency", help="0 (the simulation waits for each solve: a reproducible record) or measured")] = "0",
+    workers: Annotated[
+        int | None, typer.Option("--workers", "-j", min=1, help="processes (default: CPU count)")
+    ] = None,
+    control: Annotated[
+        str, typer.Option("--control", help="comma-separated controllers that replay the same trials: open, mpc")
+    ] = "open",
+    mpc_period: Annotated[
+        float | None,
+        typer.Option("--mpc-period", help="MPC control period [s] (default: each plan's dt)", show_default=False),
+    ] = None,
+    mpc_latency: Annotated[
+        str,
+        typer.Option(
+            "--mpc-latency", help="0 (the simulation waits for each solve: a reproducible record) or measured"
+        ),
+    ] = "0",
 ) -> None:
     """Plan every spec, replay each certified plan on the true part, print the counts with their
     intervals, the tests of bilevel > benchmark and one verdict per configuration."""
@@ -92,25 +160,37 @@ def mass_mismatch_command(
 
     base = QUICK if quick else FULL
     try:
-        scope = Scope(trials=trials or base.trials, peg_trials=peg_trials or base.peg_trials,
-                      friction_trials=friction_trials or base.friction_trials,
-                      fingers=base.fingers if fingers is None else _split(fingers),
-                      profiles=base.profiles if profiles is None else _split(profiles),
-                      friction_levels=base.friction_levels if friction_levels is None else _levels(friction_levels))
+        scope = Scope(
+            trials=trials or base.trials,
+            peg_trials=peg_trials or base.peg_trials,
+            friction_trials=friction_trials or base.friction_trials,
+            fingers=base.fingers if fingers is None else _split(fingers),
+            profiles=base.profiles if profiles is None else _split(profiles),
+            friction_levels=base.friction_levels if friction_levels is None else _levels(friction_levels),
+        )
         if specs:
             mass = parse_quantity(true_mass or "140g", "mass", "--true-mass")
             targets = _file_targets(specs, mass, scope.trials)
         elif true_mass is not None:
-            raise ValueError("--true-mass is for given spec files: the default study's parts have their own (140 g, 45 g)")
+            raise ValueError(
+                "--true-mass is for given spec files: the default study's parts have their own (140 g, 45 g)"
+            )
         else:
             targets = default_targets(scope)
         controls = _split(control)
         if not controls or any(c not in CONTROLS for c in controls) or len(set(controls)) < len(controls):
             raise ValueError(f"--control: expected distinct ones of {', '.join(CONTROLS)}, got {control!r}")
-        cfg = StudyConfig(seed=seed, fingers=scope.fingers, profiles=scope.profiles, mu_noise=mu_noise,
-                          friction_levels=scope.friction_levels, friction_trials=scope.friction_trials,
-                          force_noise=parse_quantity(force_noise, "force", "--force-noise"), controls=controls,
-                          mpc=MpcSettings(period=mpc_period, latency=mpc_latency))
+        cfg = StudyConfig(
+            seed=seed,
+            fingers=scope.fingers,
+            profiles=scope.profiles,
+            mu_noise=mu_noise,
+            friction_levels=scope.friction_levels,
+            friction_trials=scope.friction_trials,
+            force_noise=parse_quantity(force_noise, "force", "--force-noise"),
+            controls=controls,
+            mpc=MpcSettings(period=mpc_period, latency=mpc_latency),
+        )
         for t in targets:  # built once here for its checks: a bad mass or noise is found before anything is planned
             for mu in (cfg.mu_noise, *cfg.friction_levels):
                 cfg.perturbation(t.true_mass, mu)

@@ -34,17 +34,29 @@ def finite_caps(prob: Problem) -> dict[str, float]:
 
 def data_values(prob: Problem) -> dict[str, float]:
     """Every data variable's value for `prob`, by its index in `m.data`."""
-    return {**{name: float(getattr(prob, name)) for name in SCALARS}, **{f"cap_{k}": v for k, v in finite_caps(prob).items()}}
+    return {
+        **{name: float(getattr(prob, name)) for name in SCALARS},
+        **{f"cap_{k}": v for k, v in finite_caps(prob).items()},
+    }
 
 
 def structure(prob: Problem) -> tuple:
     """What a compiled model of `prob` cannot change by data: the Problem with its data blanked.
     Two problems with equal structures share one compiled NLP."""
     blank: dict[str, Any] = {name: 0.0 for name in SCALARS + BOUND_FIELDS}  # Problem fields, the values replace() sets
-    caps: dict[str, Any] = {k: ("data" if k in finite_caps(prob) else v) for k, v in prob.caps.items()}  # a data cap: a marker
+    caps: dict[str, Any] = {
+        k: ("data" if k in finite_caps(prob) else v) for k, v in prob.caps.items()
+    }  # a data cap: a marker
     if prob.uncertainty == "none" or uncertainty_set(prob.uncertainty).lower_level == "lp":
         blank["ratios"] = {}  # the joint boxes' proportions (defaults from mg): no LP kind reads them
-    return tuple(sorted((f.name, repr(v)) for f, v in zip(dataclasses.fields(prob), dataclasses.astuple(dataclasses.replace(prob, name="", caps=caps, **blank)))))
+    return tuple(
+        sorted(
+            (f.name, repr(v))
+            for f, v in zip(
+                dataclasses.fields(prob), dataclasses.astuple(dataclasses.replace(prob, name="", caps=caps, **blank))
+            )
+        )
+    )
 
 
 class DataView:
@@ -59,7 +71,9 @@ class DataView:
     def add_data(self, extra: dict[str, float]) -> None:
         """Data beyond the Problem's (a stage's own, e.g. the selection's t_held), before compiling."""
         values = {**data_values(self.problem), **extra}
-        self.data = pyo.Var(list(values), initialize=values, doc="data held by bounds: mg [N], frictions [-], caps, a stage's own")
+        self.data = pyo.Var(
+            list(values), initialize=values, doc="data held by bounds: mg [N], frictions [-], caps, a stage's own"
+        )
         self.data.construct()  # its entries are read before build_trajectory attaches it
         self.caps = {k: (self.data[f"cap_{k}"] if f"cap_{k}" in values else v) for k, v in self.problem.caps.items()}
 

@@ -50,7 +50,9 @@ def quasi_static_sweep(prob: Problem, p_y: float | None = None, schedule: str = 
     """
     theta = np.linspace(prob.theta_start, prob.theta_goal, prob.N + 1)
     if schedule != "linear":  # the linear sweep stays linspace's, bit for bit (the default start)
-        theta = prob.theta_start + (prob.theta_goal - prob.theta_start) * SCHEDULES[schedule](np.linspace(0.0, 1.0, prob.N + 1))
+        theta = prob.theta_start + (prob.theta_goal - prob.theta_start) * SCHEDULES[schedule](
+            np.linspace(0.0, 1.0, prob.N + 1)
+        )
     d = prob.edge_distance or 0.0  # finger positions the plan may use (docs/execution.md E2)
     candidates = np.linspace(d, prob.geom.w_F - d, 41)
     p_y_knots = np.empty_like(theta)

@@ -22,7 +22,10 @@ def add_joint_objective(m: pyo.ConcreteModel, prob: Problem) -> RobustComponents
     u = joint_set(prob.uncertainty)
     m.t = pyo.Var(list(SIGNS), bounds=(0.0, None), doc="the joint box's half-widths: t+ eps [N], t- z [m or -]")
     m.joint_ratio = pyo.Constraint(expr=m.t["plus"] == u.ratio(prob) * m.t["minus"])
-    rows = {k: u.vertex_conditions(prob, positions(m, prob, k), *finger_force(m, k), m.t["minus"]) for k in prob.margin_knots}
+    rows = {
+        k: u.vertex_conditions(prob, positions(m, prob, k), *finger_force(m, k), m.t["minus"])
+        for k in prob.margin_knots
+    }
     n_rows = len(next(iter(rows.values())))
     m.joint_vertices = pyo.Constraint(list(rows), range(n_rows), rule=lambda m, k, j: rows[k][j][1] >= 0)
     m.objective = pyo.Objective(expr=m.t["minus"], sense=pyo.maximize)

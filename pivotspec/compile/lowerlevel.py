@@ -108,9 +108,7 @@ class LowerLevelLP:
         blk.w = pe.Var(J, within=pe.NonNegativeReals, initialize=0.0)
         blk.mu = pe.Var(K, initialize=0.0)
         blk.slack = pe.Expression(J, rule=lambda b, j: self.rows[j][1] - _dot(self.rows[j][0], y))
-        blk.primal_eq = pe.Constraint(
-            K, rule=lambda b, k: _dot(self.eq_rows[k][0], y) == self.eq_rows[k][1]
-        )
+        blk.primal_eq = pe.Constraint(K, rule=lambda b, k: _dot(self.eq_rows[k][0], y) == self.eq_rows[k][1])
         sign = 1.0 if self.sense == "max" else -1.0
 
         def stationarity(b, i):
@@ -136,6 +134,7 @@ class LowerLevelLP:
 
         For re-solving the lower level with an independent LP solver.
         """
+
         def val(expr):
             return float(pe.value(expr))
 

@@ -110,7 +110,11 @@ def plan_from_model(c: CompiledMPEC, *, status: str, message: str, spec: dict, s
         message=message,
         spec=spec,
         knots=knots,
-        intervals=Intervals(omega=values["omega"].tolist(), p_dot_plus=values["p_dot_plus"].tolist(), p_dot_minus=values["p_dot_minus"].tolist()),
+        intervals=Intervals(
+            omega=values["omega"].tolist(),
+            p_dot_plus=values["p_dot_plus"].tolist(),
+            p_dot_minus=values["p_dot_minus"].tolist(),
+        ),
         margins=closed_form_margins(prob, knots),
         mpec=mpec,
         solver=solver,

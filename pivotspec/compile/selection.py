@@ -76,7 +76,10 @@ def _nontrivial(expr):
 def selection_data(prob: Problem, held: dict[str, float]) -> dict[str, float]:
     """The selection problem's own data by name: t_held (`held_<side>`) and the `margins` targets
     (`target_<side>`), the kind's SI unit."""
-    return {**{f"held_{side}": t for side, t in held.items()}, **{f"target_{side}": c for side, c in margin_targets(prob, held).items()}}
+    return {
+        **{f"held_{side}": t for side, t in held.items()},
+        **{f"target_{side}": c for side, c in margin_targets(prob, held).items()},
+    }
 
 
 def selection_claims(prob: Problem, held: dict[str, float]) -> dict:
@@ -144,7 +147,9 @@ def _margin_variables(m: pyo.ConcreteModel, prob: Problem, held: dict[str, float
     return m.margin
 
 
-def build_selection(prob: Problem | DataView, start: dict[str, np.ndarray], held: dict[str, float]) -> pyo.ConcreteModel:
+def build_selection(
+    prob: Problem | DataView, start: dict[str, np.ndarray], held: dict[str, float]
+) -> pyo.ConcreteModel:
     """The selection problem of `prob` at the held margins, started from `start` (trajectory arrays);
     of a `DataView` (compile.data), with t_held and the targets as its data `held_<side>`, `target_<side>`."""
     if isinstance(prob, DataView):
@@ -154,7 +159,9 @@ def build_selection(prob: Problem | DataView, start: dict[str, np.ndarray], held
     if prob.uncertainty != "none":
         margin = _margin_variables(m, view, held) if prob.selection == "margins" else None
         t_held = (lambda side: prob.data[f"held_{side}"]) if isinstance(prob, DataView) else held.__getitem__
-        m.held_margins = _lower_level_rows(m, view, (lambda side, k: margin[side, k]) if margin is not None else (lambda side, k: t_held(side)))
+        m.held_margins = _lower_level_rows(
+            m, view, (lambda side, k: margin[side, k]) if margin is not None else (lambda side, k: t_held(side))
+        )
         # the rows are in the margins' units (CoM: O(1e-3) m): scaled as the robust objective's
         m.scaling_factor = pyo.Suffix(direction=pyo.Suffix.EXPORT)
         for data in [*m.held_margins.values(), *(margin.values() if margin is not None else ())]:

@@ -75,7 +75,9 @@ def _constraints(m: pyo.ConcreteModel, prob: Problem) -> None:
         if len(rows) == 1:
             m.add_component(group.component, kind(index, rule=_rule(rows[0], v, prob)))
         else:
-            m.add_component(group.component, kind(index, range(len(rows)), rule=_by_row([_rule(r, v, prob) for r in rows])))
+            m.add_component(
+                group.component, kind(index, range(len(rows)), rule=_by_row([_rule(r, v, prob) for r in rows]))
+            )
 
 
 def _by_row(rules):
@@ -96,7 +98,10 @@ def tracking_cost(m: pyo.ConcreteModel, prob: Problem):
     """The benchmark cost (13a): sum_k (x_k - x_g)' Q (x_k - x_g) + u_k' R u_k, k = 0..N-1 (SI)."""
     q_theta, q_p = prob.Q
     r_n, r_t = prob.R
-    cost = sum(q_theta * (m.theta[k] - prob.theta_goal) ** 2 + r_n * m.f_nP[k] ** 2 + r_t * m.f_tP[k] ** 2 for k in prob.intervals)
+    cost = sum(
+        q_theta * (m.theta[k] - prob.theta_goal) ** 2 + r_n * m.f_nP[k] ** 2 + r_t * m.f_tP[k] ** 2
+        for k in prob.intervals
+    )
     if prob.p_y_goal is not None:  # the paper has no p_y goal (Q_22 = 0, model.md 6 #9); ours is optional
         cost += sum(q_p * (m.p_y[k] - prob.p_y_goal) ** 2 for k in prob.intervals)
     return cost

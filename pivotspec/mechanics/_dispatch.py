@@ -51,8 +51,7 @@ def as_array(*xs: Any) -> list[np.ndarray]:
     """Broadcast numeric inputs to float arrays (closed forms are numpy/float only)."""
     for x in xs:
         if is_pyomo(x):
-            raise TypeError("closed-form margins are float/numpy only; use the *_rows functions "
-                            "for Pyomo expressions")
+            raise TypeError("closed-form margins are float/numpy only; use the *_rows functions for Pyomo expressions")
     return list(np.broadcast_arrays(*[np.asarray(x, dtype=float) for x in xs]))
 
 

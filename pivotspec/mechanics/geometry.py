@@ -87,15 +87,20 @@ class Geometry:
             raise ValueError(
                 "far face must lie within the wall-end width (model.md 1.4 validity): "
                 f"need 0 <= y_F and y_F + w_F <= w_wall, got y_F={self.y_F}, w_F={self.w_F}, "
-                f"w_wall={self.w_wall}")
+                f"w_wall={self.w_wall}"
+            )
         if self.depth is not None and not self.depth > 0:
             raise ValueError(f"depth must be > 0 or None, got {self.depth}")
 
     @property
     def extent(self) -> tuple[float, float, float, float]:
         """(x_min, x_max, y_min, y_max) of the box that holds the rectangles, body frame [m]."""
-        return (min(r.x for r in self.rects), max(r.x + r.length for r in self.rects),
-                min(r.y for r in self.rects), max(r.y + r.width for r in self.rects))
+        return (
+            min(r.x for r in self.rects),
+            max(r.x + r.length for r in self.rects),
+            min(r.y for r in self.rects),
+            max(r.y + r.width for r in self.rects),
+        )
 
     @property
     def length(self) -> float:
@@ -118,12 +123,12 @@ def box_geometry(length: float, width: float, depth: float | None = None) -> Geo
     ``length`` l and ``width`` w in m (for the gears: l = diameter, w = thickness).
     """
     l, w = float(length), float(width)
-    return Geometry(w_wall=w, L=l, y_F=0.0, w_F=w, c_x=l / 2, c_y=w / 2, depth=depth,
-                    rects=(Rect(0.0, 0.0, l, w),))
+    return Geometry(w_wall=w, L=l, y_F=0.0, w_F=w, c_x=l / 2, c_y=w / 2, depth=depth, rects=(Rect(0.0, 0.0, l, w),))
 
 
-def rects_geometry(rects: Sequence[Rect], far: int = -1, weights: Sequence[float] | None = None,
-                   depth: float | None = None) -> Geometry:
+def rects_geometry(
+    rects: Sequence[Rect], far: int = -1, weights: Sequence[float] | None = None, depth: float | None = None
+) -> Geometry:
     """The geometry of a part made of `rects` (body frame, m; the shapes' common constructor).
 
     A = (0, w_wall) is the top of the rectangles on the wall face x_B = 0; the finger face is the
@@ -143,10 +148,13 @@ def rects_geometry(rects: Sequence[Rect], far: int = -1, weights: Sequence[float
         sy += weight * cy
     face, L = rects[far], max(r.x + r.length for r in rects)
     if face.x + face.length != L:
-        raise ValueError(f"the finger face, the far end of rectangle {far}, must be the part's far end x_B = L = {L:g} m, "
-                         f"got {face.x + face.length:g} m")
-    return Geometry(w_wall=max(on_wall), L=L, y_F=face.y, w_F=face.width, c_x=sx / sw, c_y=sy / sw, depth=depth,
-                    rects=tuple(rects))
+        raise ValueError(
+            f"the finger face, the far end of rectangle {far}, must be the part's far end x_B = L = {L:g} m, "
+            f"got {face.x + face.length:g} m"
+        )
+    return Geometry(
+        w_wall=max(on_wall), L=L, y_F=face.y, w_F=face.width, c_x=sx / sw, c_y=sy / sw, depth=depth, rects=tuple(rects)
+    )
 
 
 def _check_rects(rects: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:
@@ -190,8 +198,12 @@ def peg_is_valid(rects: Iterable[tuple[float, float]], align: str = "coaxial") -
     return all(y >= -tol and y + w <= w_wall + tol for y, (_, w) in zip(ys, rs))
 
 
-def peg_geometry(rects: Iterable[tuple[float, float]], align: str = "coaxial",
-                 com_weighting: str = "area", depth: float | None = None) -> Geometry:
+def peg_geometry(
+    rects: Iterable[tuple[float, float]],
+    align: str = "coaxial",
+    com_weighting: str = "area",
+    depth: float | None = None,
+) -> Geometry:
     """Geometry of a stack of rectangles along x_B (model.md 1.4), SI units (m).
 
     ``rects``: (length, width) pairs from the wall end to the far (finger) end.  The finger face is
@@ -206,7 +218,8 @@ def peg_geometry(rects: Iterable[tuple[float, float]], align: str = "coaxial",
     if not peg_is_valid(rs, align):
         raise ValueError(
             f"invalid peg {rs} with align={align!r}: every rectangle must satisfy 0 <= y_i and "
-            "y_i + w_i <= w_wall (the wall-end rectangle must be the widest, model.md 1.4)")
+            "y_i + w_i <= w_wall (the wall-end rectangle must be the widest, model.md 1.4)"
+        )
     X = 0.0
     boxes = []
     for (l, w), y in zip(rs, ys):

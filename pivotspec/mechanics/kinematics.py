@@ -88,8 +88,9 @@ def world_positions(geom: Geometry, theta: Any, p_y: Any) -> WorldPositions:
     """World coordinates (m) of A, B, C, P for drawing and replay (model.md 1.3: B_W = (w_wall s, 0))."""
     pos = fk(geom, theta, p_y)
     bx = pos.B_Wx
-    return WorldPositions(A=(bx + pos.A_x, pos.A_y), B=(bx, 0.0 * bx),
-                          C=(bx + pos.C_x, pos.C_y), P=(bx + pos.P_x, pos.P_y))
+    return WorldPositions(
+        A=(bx + pos.A_x, pos.A_y), B=(bx, 0.0 * bx), C=(bx + pos.C_x, pos.C_y), P=(bx + pos.P_x, pos.P_y)
+    )
 
 
 fk_world = world_positions

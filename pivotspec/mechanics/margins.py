@@ -112,6 +112,7 @@ def _default_cap(mg: Any) -> Any:
 # Mass uncertainty, paper eqs. (6)-(10), model.md 3.1, 3.3, 3.4, 3.6 item 1
 # --------------------------------------------------------------------------------------------
 
+
 def mass_b(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any) -> tuple[Any, Any]:
     """Right-hand sides (N) of the mass-uncertainty rows (model.md 3.1, eqs. (9), (10)).
 
@@ -124,8 +125,7 @@ def mass_b(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any) -> tuple[Any,
     return b1, b2
 
 
-def mass_rows(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any,
-              eps_max: Any = None) -> MarginLP:
+def mass_rows(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any, eps_max: Any = None) -> MarginLP:
     """Lower-level LP rows for mass uncertainty eps (N) (model.md 3.3 table, 3.4 explicit rows).
 
     "+" (lighter): -C_x eps <= b1, eps <= b2, eps <= eps_max, -eps <= 0.
@@ -142,8 +142,7 @@ def mass_rows(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any,
     return MarginLP("mass", plus, minus, {"b1": b1, "b2": b2})
 
 
-def mass_margins(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any,
-                 eps_max: Any = None) -> tuple[Any, Any]:
+def mass_margins(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any, eps_max: Any = None) -> tuple[Any, Any]:
     """Closed-form mass margins (eps_plus, eps_minus) in N (model.md 3.3, with the cap of 3.6 item 1).
 
     eps_plus  = min(b2, b1/|C_x| if C_x < 0, eps_max)   tolerable *lightening*
@@ -164,8 +163,8 @@ def mass_margins(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any,
 # CoM uncertainty, paper eqs. (11)-(12), model.md 3.2, 3.3, 3.4
 # --------------------------------------------------------------------------------------------
 
-def com_R(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any,
-          variant: str = "sum") -> tuple[Any, Any]:
+
+def com_R(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any, variant: str = "sum") -> tuple[Any, Any]:
     """Bounds (R_A, R_B) in m on the world-x CoM shift r that keep both contacts (model.md 3.2).
 
     R_A = (P_y f_x - P_x f_y)/mg - C_x                                       (12a)  r <= R_A
@@ -193,8 +192,9 @@ def _check_mu_B(mu_B: Any, variant: str) -> None:
         raise ValueError("CoM margin (12b) needs mu_B < 1 (model.md 3.6 item 4); use variant='11b'")
 
 
-def com_rows(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mu_B: Any, mg: Any,
-             variant: str = "sum", r_max: Any = None) -> MarginLP:
+def com_rows(
+    pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mu_B: Any, mg: Any, variant: str = "sum", r_max: Any = None
+) -> MarginLP:
     """Lower-level LP rows for CoM uncertainty r (m) (model.md 3.3 table, 3.4 CoM rows).
 
     "+" (CoM away from the wall): r <= R_A, -r <= -R_B, -r <= 0.
@@ -210,8 +210,9 @@ def com_rows(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mu_B: Any, mg: Any,
     return MarginLP("com", plus, minus, {"R_A": R_A, "R_B": R_B})
 
 
-def com_margins(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mu_B: Any, mg: Any,
-                variant: str = "sum", r_max: Any = None) -> tuple[Any, Any]:
+def com_margins(
+    pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mu_B: Any, mg: Any, variant: str = "sum", r_max: Any = None
+) -> tuple[Any, Any]:
     """Closed-form CoM margins (r_plus, r_minus) in m (model.md 3.3): r+ = R_A, r- = -R_B.
 
     At a nominal equilibrium r+ = |D| f_nA/|mg| and r- = (1-mu_B)|D| f_nB/((1+mu_A)|mg|).
@@ -221,13 +222,13 @@ def com_margins(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mu_B: Any, mg: An
     R_A, R_B = com_R(pos, f_x, f_y, mu_A, mg, variant)
     cap = math.inf if r_max is None else r_max
     R_A, R_B, cap = as_array(R_A, R_B, cap)
-    return (_mask_infeasible(np.minimum(R_A, cap), lp.plus),
-            _mask_infeasible(np.minimum(-R_B, cap), lp.minus))
+    return (_mask_infeasible(np.minimum(R_A, cap), lp.plus), _mask_infeasible(np.minimum(-R_B, cap), lp.minus))
 
 
 # --------------------------------------------------------------------------------------------
 # Friction-coefficient uncertainty: pivotspec's own extension, NOT in the paper (model.md 4)
 # --------------------------------------------------------------------------------------------
+
 
 def friction_b(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any) -> tuple[Any, Any]:
     """(|D|, b2): right-hand sides of the wall-friction rows (pivotspec extension, model.md 4).
@@ -239,8 +240,7 @@ def friction_b(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any) -> tuple[
     return -D(pos, mu_A), b2
 
 
-def friction_rows(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any,
-                  delta_max: Any = None) -> MarginLP:
+def friction_rows(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any, delta_max: Any = None) -> MarginLP:
     """LP rows for wall-friction uncertainty mu_A -> mu_A + delta_A (dimensionless).
 
     pivotspec's own extension (model.md 4), not from the paper.
@@ -257,8 +257,7 @@ def friction_rows(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any,
     return MarginLP("friction", plus, minus, {"absD": absD, "b2": b2})
 
 
-def friction_margins(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any,
-                     delta_max: Any = None) -> tuple[Any, Any]:
+def friction_margins(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any, delta_max: Any = None) -> tuple[Any, Any]:
     """Closed-form wall-friction margins (delta_plus, delta_minus), dimensionless.
 
     pivotspec's own extension (model.md 4).  delta_plus = min(b2/|f_x| if f_x < 0,
@@ -283,6 +282,7 @@ def friction_margins(pos: Positions, f_x: Any, f_y: Any, mu_A: Any, mg: Any,
 # The finger's own friction margin (pivotspec's execution extension, docs/execution.md E6)
 # --------------------------------------------------------------------------------------------
 
+
 def finger_margin(f_nP: Any, f_tP: Any, mu_P: Any) -> Any:
     """Tolerable relative decrease of the finger friction, 1 - |f_tP| / (mu_P f_nP) [-].
 
@@ -305,6 +305,7 @@ def planned_finger_mu(mu_P: Any, m_P: float | None) -> Any:
 # --------------------------------------------------------------------------------------------
 # Dispatch and generic one-dimensional LP tools (float/numpy)
 # --------------------------------------------------------------------------------------------
+
 
 def _bounds(rows: Sequence[Row]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     arrs = as_array(*[r.a for r in rows], *[r.b for r in rows])

@@ -52,8 +52,9 @@ class ExplicitEquilibriumResiduals(NamedTuple):
     slip_B: Any
 
 
-def newton_euler_residuals(pos: Positions, f_nA: Any, f_tA: Any, f_nB: Any, f_tB: Any,
-                           f_x: Any, f_y: Any, mg: Any) -> EquilibriumResiduals:
+def newton_euler_residuals(
+    pos: Positions, f_nA: Any, f_tA: Any, f_nB: Any, f_tB: Any, f_x: Any, f_y: Any, mg: Any
+) -> EquilibriumResiduals:
     """Static balance of the part, eq. (1a)-(1c) (model.md 1.6 item 1), before substituting (4).
 
     Net force x (N), net force y (N) and net CCW moment about B (N m) of: (f_nA, f_tA) at A,
@@ -72,8 +73,9 @@ def slip_residuals(f_nA: Any, f_tA: Any, f_nB: Any, f_tB: Any, mu_A: Any, mu_B: 
     return f_tA - mu_A * f_nA, f_tB + mu_B * f_nB
 
 
-def equilibrium_residuals_pos(pos: Positions, f_nA: Any, f_nB: Any, f_x: Any, f_y: Any,
-                              mu_A: Any, mu_B: Any, mg: Any) -> EquilibriumResiduals:
+def equilibrium_residuals_pos(
+    pos: Positions, f_nA: Any, f_nB: Any, f_x: Any, f_y: Any, mu_A: Any, mu_B: Any, mg: Any
+) -> EquilibriumResiduals:
     """Eq. (1) with the slipping law (4) substituted, from positions and world finger force (model.md 2.3).
 
         f_nA - mu_B f_nB + f_x = 0
@@ -85,8 +87,9 @@ def equilibrium_residuals_pos(pos: Positions, f_nA: Any, f_nB: Any, f_x: Any, f_
     return newton_euler_residuals(pos, f_nA, mu_A * f_nA, f_nB, -mu_B * f_nB, f_x, f_y, mg)
 
 
-def equilibrium_residuals(geom: Geometry, theta: Any, p_y: Any, f_nA: Any, f_nB: Any, f_nP: Any,
-                          f_tP: Any, mu_A: Any, mu_B: Any, mg: Any) -> EquilibriumResiduals:
+def equilibrium_residuals(
+    geom: Geometry, theta: Any, p_y: Any, f_nA: Any, f_nB: Any, f_nP: Any, f_tP: Any, mu_A: Any, mu_B: Any, mg: Any
+) -> EquilibriumResiduals:
     """The three equilibrium residuals of eq. (1) with (4) substituted, at state (theta, p_y) (model.md 2.3).
 
     theta in rad, p_y in m, forces in N, mg signed (N, < 0).  Returns (force_x N, force_y N, moment_B N m).
@@ -95,9 +98,20 @@ def equilibrium_residuals(geom: Geometry, theta: Any, p_y: Any, f_nA: Any, f_nB:
     return equilibrium_residuals_pos(fk(geom, theta, p_y), f_nA, f_nB, f_x, f_y, mu_A, mu_B, mg)
 
 
-def equilibrium_residuals_explicit(geom: Geometry, theta: Any, p_y: Any, f_nA: Any, f_tA: Any,
-                                   f_nB: Any, f_tB: Any, f_nP: Any, f_tP: Any, mu_A: Any, mu_B: Any,
-                                   mg: Any) -> ExplicitEquilibriumResiduals:
+def equilibrium_residuals_explicit(
+    geom: Geometry,
+    theta: Any,
+    p_y: Any,
+    f_nA: Any,
+    f_tA: Any,
+    f_nB: Any,
+    f_tB: Any,
+    f_nP: Any,
+    f_tP: Any,
+    mu_A: Any,
+    mu_B: Any,
+    mg: Any,
+) -> ExplicitEquilibriumResiduals:
     """Eq. (1) with f_tA, f_tB explicit, plus eq. (4) as two separate residuals (for checking plans).
 
     Returns (force_x N, force_y N, moment_B N m, slip_A N, slip_B N).
@@ -107,8 +121,9 @@ def equilibrium_residuals_explicit(geom: Geometry, theta: Any, p_y: Any, f_nA: A
     return ExplicitEquilibriumResiduals(*ne, *slip_residuals(f_nA, f_tA, f_nB, f_tB, mu_A, mu_B))
 
 
-def static_forces_at(geom: Geometry, theta: Any, p_y: Any, f_nB: Any, mu_A: Any, mu_B: Any,
-                     mg: Any) -> tuple[Any, Any, Any]:
+def static_forces_at(
+    geom: Geometry, theta: Any, p_y: Any, f_nB: Any, mu_A: Any, mu_B: Any, mg: Any
+) -> tuple[Any, Any, Any]:
     """The unique (f_nA, f_nP, f_tP) in N that, with the given f_nB (N), satisfy eq. (1)+(4).
 
     Floats or numpy arrays.  Derivation (model.md 2.3): (1a), (1b) give f_x = mu_B f_nB - f_nA and
@@ -137,18 +152,21 @@ def static_forces_at(geom: Geometry, theta: Any, p_y: Any, f_nB: Any, mu_A: Any,
     return f_nA, f_nP, f_tP
 
 
-def static_force_family(geom: Geometry, theta: float, p_y: float, mu_A: float, mu_B: float,
-                        mg: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def static_force_family(
+    geom: Geometry, theta: float, p_y: float, mu_A: float, mu_B: float, mg: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Linear data of the equilibrium set in z = (f_nA, f_nB, f_nP, f_tP) (N): M z = r, M is 3x4.
 
     Built by evaluating ``equilibrium_residuals`` (affine in z) at z = 0 and the unit vectors, so the
     physics is not restated.  Returns (M, r, null) with ``null`` an orthonormal basis (4 x k) of
     ker M (k = 1 except on a measure-zero set of states, model.md 2.3).
     """
+
     def res(z):
         f_nA, f_nB, f_nP, f_tP = z
-        return np.array(equilibrium_residuals(geom, float(theta), float(p_y), f_nA, f_nB, f_nP, f_tP, mu_A, mu_B, mg),
-                        dtype=float)
+        return np.array(
+            equilibrium_residuals(geom, float(theta), float(p_y), f_nA, f_nB, f_nP, f_tP, mu_A, mu_B, mg), dtype=float
+        )
 
     r0 = res(np.zeros(4))
     M = np.column_stack([res(e) - r0 for e in np.eye(4)])
@@ -160,13 +178,21 @@ def static_force_family(geom: Geometry, theta: float, p_y: float, mu_A: float, m
 
 def _force_bounds(mu_P: float, f_u: float, f_P_max: float) -> tuple[np.ndarray, np.ndarray]:
     """Rows G z <= h of the bounds and finger cone in z = (f_nA, f_nB, f_nP, f_tP) (model.md 2.3)."""
-    G = np.array([
-        [-1, 0, 0, 0], [1, 0, 0, 0],          # 0 <= f_nA <= f_u
-        [0, -1, 0, 0], [0, 1, 0, 0],          # 0 <= f_nB <= f_u
-        [0, 0, -1, 0], [0, 0, 1, 0],          # 0 <= f_nP <= f_P_max
-        [0, 0, 0, 1], [0, 0, 0, -1],          # |f_tP| <= f_P_max
-        [0, 0, -mu_P, 1], [0, 0, -mu_P, -1],  # |f_tP| <= mu_P f_nP (finger cone, eq. 5)
-    ], dtype=float)
+    G = np.array(
+        [
+            [-1, 0, 0, 0],
+            [1, 0, 0, 0],  # 0 <= f_nA <= f_u
+            [0, -1, 0, 0],
+            [0, 1, 0, 0],  # 0 <= f_nB <= f_u
+            [0, 0, -1, 0],
+            [0, 0, 1, 0],  # 0 <= f_nP <= f_P_max
+            [0, 0, 0, 1],
+            [0, 0, 0, -1],  # |f_tP| <= f_P_max
+            [0, 0, -mu_P, 1],
+            [0, 0, -mu_P, -1],  # |f_tP| <= mu_P f_nP (finger cone, eq. 5)
+        ],
+        dtype=float,
+    )
     h = np.array([0, f_u, 0, f_u, 0, f_P_max, f_P_max, f_P_max, 0, 0], dtype=float)
     return G, h
 
@@ -176,17 +202,26 @@ def _interval_linprog(M, r, G, h):
 
     out = []
     for sign in (1.0, -1.0):
-        res = linprog(np.array([0, sign, 0, 0]), A_ub=G, b_ub=h, A_eq=M, b_eq=r,
-                      bounds=[(None, None)] * 4, method="highs")
+        res = linprog(
+            np.array([0, sign, 0, 0]), A_ub=G, b_ub=h, A_eq=M, b_eq=r, bounds=[(None, None)] * 4, method="highs"
+        )
         if res.status != 0 or res.x is None:  # status 0: solved, with a point
             return None
         out.append(res.x[1])
     return float(out[0]), float(out[1])
 
 
-def static_force_interval(geom: Geometry, theta: float, p_y: float, mu_A: float, mu_B: float,
-                          mu_P: float, mg: float, f_u: float | None = None,
-                          f_P_max: float | None = None) -> tuple[float, float] | None:
+def static_force_interval(
+    geom: Geometry,
+    theta: float,
+    p_y: float,
+    mu_A: float,
+    mu_B: float,
+    mu_P: float,
+    mg: float,
+    f_u: float | None = None,
+    f_P_max: float | None = None,
+) -> tuple[float, float] | None:
     """Exact range [f_nB,min, f_nB,max] (N) of the floor normal force over all static equilibria.
 
     At the state (theta rad, p_y m) the three equations (1)+(4) in z = (f_nA, f_nB, f_nP, f_tP) leave

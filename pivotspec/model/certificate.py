@@ -19,7 +19,9 @@ class Check(_Strict):
     """One check: the worst value over the plan, its tolerance, the verdict and where it occurs."""
 
     name: str
-    value: float | None = Field(description="worst residual or disagreement, in `unit`; null: not comparable (see detail)")
+    value: float | None = Field(
+        description="worst residual or disagreement, in `unit`; null: not comparable (see detail)"
+    )
     tolerance: float
     unit: str
     verdict: Verdict
@@ -72,13 +74,17 @@ class Certificate(_Strict):
     verdict: Literal["certified", "failed"]
     plan: str = Field(description="the plan's spec name")
     plan_status: str = Field(description="status the solver gave the plan (recorded, not trusted)")
-    plan_digest: str | None = Field(None, description="Plan.digest() of the plan checked: replay trusts the verdict only for that plan")
+    plan_digest: str | None = Field(
+        None, description="Plan.digest() of the plan checked: replay trusts the verdict only for that plan"
+    )
     uncertainty: str
     profile: str = Field(description="solver profile whose tolerances apply")
     failures: list[str] = Field(description="one line per failed check")
     warnings: list[str] = Field(description="one line per warning (does not fail the certificate)")
     checks: list[Check]
-    executability: list[Check] = Field(default_factory=list, description="can a real finger execute the plan (docs/execution.md)")
+    executability: list[Check] = Field(
+        default_factory=list, description="can a real finger execute the plan (docs/execution.md)"
+    )
     lp: list[LPRecord]
     solver_options: dict[str, dict]
     versions: dict[str, str]

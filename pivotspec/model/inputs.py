@@ -76,7 +76,9 @@ def read_model(path: Path, model: type[M]) -> M:
         raise PlanInputError(str(path), [f"expected a JSON object, got {type(data).__name__}"])
     expected = model.model_fields["format"].default if "format" in model.model_fields else None
     if expected and data.get("format", expected) != expected:  # another format's fields may mean other things
-        raise PlanInputError(str(path), [f"format {data['format']!r} is not {expected!r}, the only format of this file pivotspec reads"])
+        raise PlanInputError(
+            str(path), [f"format {data['format']!r} is not {expected!r}, the only format of this file pivotspec reads"]
+        )
     try:
         return model.model_validate_json(text, strict=True)
     except ValidationError as exc:
@@ -160,7 +162,9 @@ def plan_task(plan: Plan, where: str = "plan") -> tuple[Spec, Problem]:
     except ValidationError as exc:
         raise PlanInputError(where, _validation_lines(exc, "spec.")) from None
     if issues:
-        raise PlanInputError(where, [f"spec.{'.'.join(map(str, path))}: expected {what} (got {got})" for path, what, got in issues])
+        raise PlanInputError(
+            where, [f"spec.{'.'.join(map(str, path))}: expected {what} (got {got})" for path, what, got in issues]
+        )
     prob = problem_from_spec(spec)
     problems = _length_problems(plan, prob) + _finite_problems(plan) + _mpec_problems(plan, prob)
     if problems:

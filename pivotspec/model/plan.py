@@ -101,10 +101,16 @@ class Margins(BaseModel):
 _COMMON: dict[str, Any] = {
     "finger_margin": (
         list[float | None],
-        Field(default_factory=list, description="1 - |f_tP| / (mu_P f_nP): tolerable relative decrease of the finger friction [-]"),
+        Field(
+            default_factory=list,
+            description="1 - |f_tP| / (mu_P f_nP): tolerable relative decrease of the finger friction [-]",
+        ),
     ),
     "eps_cap_active": (list[bool], Field(description="the eps_max row sets eps+ or eps- (model.md 3.6 item 1)")),
-    "capped": (dict[str, list[bool]], Field(default_factory=dict, description="margin field -> the cap row sets it, per knot")),
+    "capped": (
+        dict[str, list[bool]],
+        Field(default_factory=dict, description="margin field -> the cap row sets it, per knot"),
+    ),
     "worst": (dict[str, Worst], ...),
 }
 
@@ -175,8 +181,13 @@ class Plan(_Strict):
     mpec: dict = Field(default_factory=dict, description="the MPEC's own t+, t-, lower-level values")
     solver: dict = Field(default_factory=dict)
     versions: dict = Field(default_factory=dict)
-    starts: list[StartOutcome] | None = Field(None, description="every start's outcome of a multi-start solve; absent otherwise")
-    selection: Selection | None = Field(None, description="the selection among the optimal plans (docs/selection.md); absent for a plan made without one")
+    starts: list[StartOutcome] | None = Field(
+        None, description="every start's outcome of a multi-start solve; absent otherwise"
+    )
+    selection: Selection | None = Field(
+        None,
+        description="the selection among the optimal plans (docs/selection.md); absent for a plan made without one",
+    )
 
     @field_validator("margins", mode="before")
     @classmethod
@@ -227,7 +238,9 @@ def closed_form_margins(prob: Problem, knots: Knots) -> Margins:
     finger = _clean(np.atleast_1d(mechanics.finger_margin(state.f_nP, state.f_tP, prob.mu_P)))
     worst["finger_margin"] = _worst(finger, K, [False] * len(K))
     cap = np.array(capped["eps_plus"]) | np.array(capped["eps_minus"])
-    return margins_model(prob.uncertainty)(knots=K, **values, finger_margin=finger, eps_cap_active=[bool(c) for c in cap], capped=capped, worst=worst)
+    return margins_model(prob.uncertainty)(
+        knots=K, **values, finger_margin=finger, eps_cap_active=[bool(c) for c in cap], capped=capped, worst=worst
+    )
 
 
 def knots_from_arrays(prob: Problem, values: dict[str, np.ndarray]) -> Knots:
@@ -236,7 +249,10 @@ def knots_from_arrays(prob: Problem, values: dict[str, np.ndarray]) -> Knots:
     world = mechanics.world_positions(prob.geom, theta, p_y)
 
     def points(xy):
-        return [(float(x), float(y)) for x, y in zip(np.broadcast_to(xy[0], theta.shape), np.broadcast_to(xy[1], theta.shape))]
+        return [
+            (float(x), float(y))
+            for x, y in zip(np.broadcast_to(xy[0], theta.shape), np.broadcast_to(xy[1], theta.shape))
+        ]
 
     return Knots(
         t=[k * prob.dt for k in prob.knots],

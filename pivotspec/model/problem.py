@@ -42,7 +42,9 @@ class Problem:
     alpha: float  # weight of the "-" margin
     margin_knots: tuple[int, ...]  # K
     reformulation: str  # kkt | aligned
-    caps: dict[str, float | None]  # LP kind -> cap of its LPs, in its si_unit (eps_max N, delta_max -; None: no cap row)
+    caps: dict[
+        str, float | None
+    ]  # LP kind -> cap of its LPs, in its si_unit (eps_max N, delta_max -; None: no cap row)
     com_variant: str  # "sum" (12b as printed) or "11b"
     # execution limits (docs/execution.md); None: off
     finger_margin: float | None = None  # m_P: the finger law (5) is planned with (1 - m_P) mu_P [-]
@@ -91,7 +93,12 @@ def problem_from_spec(spec: Spec) -> Problem:
     knots = rob.margin_knots
     limits = task.limits
     # with_defaults filled them
-    assert task.start.p_y is not None and limits.omega_max is not None and limits.f_P_max is not None and limits.f_u is not None
+    assert (
+        task.start.p_y is not None
+        and limits.omega_max is not None
+        and limits.f_P_max is not None
+        and limits.f_u is not None
+    )
     assert knots.last is not None
     return Problem(
         name=spec.name,

@@ -33,7 +33,6 @@ from pivotspec.spec import Spec
 WORKERS_ENV = "PIVOTSPEC_START_WORKERS"
 
 
-
 def start_workers(profile: SolverProfile) -> int:
     """Processes for the profile's starts: the environment's, else the profile's, else one per
     start up to the cores this process may run on."""
@@ -70,7 +69,12 @@ def _best(scores: list[float | None], values: list[float | None]) -> int:
     for i, s in enumerate(scores):
         if s is None:
             continue
-        if best is None or s > top + IMPROVEMENT * abs(top) or s >= top - IMPROVEMENT * abs(top) and _lower(values[i], values[best]):
+        if (
+            best is None
+            or s > top + IMPROVEMENT * abs(top)
+            or s >= top - IMPROVEMENT * abs(top)
+            and _lower(values[i], values[best])
+        ):
             best, top = i, s
     return 0 if best is None else best
 
@@ -124,8 +128,9 @@ def solve_starts(spec: Spec, prof: SolverProfile, time_limit: float | None) -> P
 def _in_processes(args: list[tuple], workers: int) -> list[tuple[Plan, float]]:
     """Every start in a pool of fresh (spawned) processes, results in the starts' order; on any
     interruption the pool's processes are stopped before it propagates."""
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=interrupt.fork_by_default)
+    pool = ProcessPoolExecutor(
+        max_workers=workers, mp_context=multiprocessing.get_context("spawn"), initializer=interrupt.fork_by_default
+    )
     try:
         futures = [pool.submit(_timed, *a) for a in args]
         results = [f.result() for f in futures]

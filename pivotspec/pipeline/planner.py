@@ -85,7 +85,10 @@ class _Compiled:
         self.nlp = nlp
         self.column = {id(v): i for i, v in enumerate(nlp.variables)}
         self.row = {id(c): i for i, c in enumerate(nlp.constraints)}
-        self.lbg, self.ubg = nlp.lbg.copy(), nlp.ubg.copy()  # as compiled: the rows a start knot frees come back from here
+        self.lbg, self.ubg = (
+            nlp.lbg.copy(),
+            nlp.ubg.copy(),
+        )  # as compiled: the rows a start knot frees come back from here
         # every variable's value as compiled: a cold solve starts where a fresh compile starts
         self.initial = [(v, v.value) for v in compiled.model.component_data_objects(pyo.Var, descend_into=True)]
 
@@ -104,10 +107,15 @@ class _Compiled:
             compiled = (-math.inf if var.lb is None else var.lb, math.inf if var.ub is None else var.ub)
             if not used or compiled == (lo, hi):
                 return
-            raise RuntimeError(f"{var.name}: the NL presolve eliminated it, so its bounds {compiled} cannot become {(lo, hi)}")
+            raise RuntimeError(
+                f"{var.name}: the NL presolve eliminated it, so its bounds {compiled} cannot become {(lo, hi)}"
+            )
         s = self.nlp.var_scale[i]
         self.nlp.lbx[i], self.nlp.ubx[i] = lo * s, hi * s
-        var.setlb(None if lo == -math.inf else lo), var.setub(None if hi == math.inf else hi)  # the certificate checks the model's own
+        (
+            var.setlb(None if lo == -math.inf else lo),
+            var.setub(None if hi == math.inf else hi),
+        )  # the certificate checks the model's own
 
     def rescale(self, unit: float | None) -> None:
         """Put the NLP in the margins' scale `unit` (margin_unit) as a fresh compile at these data
@@ -155,9 +163,13 @@ class Planner:
         self.selection = selection and self.problem.uncertainty != "none" and self.problem.selection != "none"
         self.structure = (structure(self.problem), self.profile.model_dump_json(), self.selection)
         if self.problem.uncertainty != "none" and uncertainty_set(self.problem.uncertainty).lower_level != "lp":
-            raise ValueError(f"the Planner re-solves LP uncertainty kinds and the benchmark; {self.problem.uncertainty!r} is a joint box")
+            raise ValueError(
+                f"the Planner re-solves LP uncertainty kinds and the benchmark; {self.problem.uncertainty!r} is a joint box"
+            )
         if self.problem.objective == "lexicographic":
-            raise ValueError("the Planner re-solves the weighted objective (17); a lexicographic spec changes its model between stages")
+            raise ValueError(
+                "the Planner re-solves the weighted objective (17); a lexicographic spec changes its model between stages"
+            )
         if self.profile.start.kind != "sweep" or len(self.profile.starts) > 1:
             raise ValueError(f"the Planner solves from one sweep start; profile {self.profile.name!r} starts from "
                              f"{'several starts' if len(self.profile.starts) > 1 else 'the benchmark plan'}")  # fmt: skip
@@ -181,7 +193,9 @@ class Planner:
         re-plans took 31 IPOPT iterations (median) where kkt took 88 and failed 24 of 58."""
         spec, _ = plan_task(plan)
         if spec.robustness.uncertainty != "none":
-            spec = spec.model_copy(update={"robustness": spec.robustness.model_copy(update={"reformulation": "aligned"})})
+            spec = spec.model_copy(
+                update={"robustness": spec.robustness.model_copy(update={"reformulation": "aligned"})}
+            )
         return cls(spec, "mpc", selection=False)
 
     def solve(self, state: PlanState | None = None, *, warm: Replan | Plan | None = None, spec: Spec | None = None,
@@ -217,14 +231,18 @@ class Planner:
     def _set_spec(self, spec: Spec) -> None:
         prob = problem_from_spec(spec)
         if (structure(prob), self.structure[1], self.structure[2]) != self.structure:
-            raise ValueError(f"spec {spec.name!r} differs from the compiled one beyond its data (mass, frictions, caps, start state)")
+            raise ValueError(
+                f"spec {spec.name!r} differs from the compiled one beyond its data (mass, frictions, caps, start state)"
+            )
         self.spec, self.problem = spec, prob
 
     def _compiled(self, stage: Stage, chain: Chain) -> _Compiled:
         """The stage's compiled model and engine, built once (of a DataView: its data are variables)."""
         if stage.name not in self._stages:
             compiled = stage.build(DataView(chain.problem), chain)
-            prepared = PreparedMPEC(compiled.model, self.profile, in_place=True, rescalable=True, **stage.options(chain, compiled))
+            prepared = PreparedMPEC(
+                compiled.model, self.profile, in_place=True, rescalable=True, **stage.options(chain, compiled)
+            )
             self._stages[stage.name] = _Compiled(compiled, prepared, margin_unit(chain.problem))
             self.builds += 1
         return self._stages[stage.name]
@@ -237,7 +255,9 @@ class Planner:
             return trajectory_from_plan(warm)
         prob = self.problem
         j = state.knot
-        rest = initial_start(dataclasses.replace(prob, N=prob.N - j, theta_start=state.theta, p_y_start=state.p_y), self.profile.start)
+        rest = initial_start(
+            dataclasses.replace(prob, N=prob.N - j, theta_start=state.theta, p_y_start=state.p_y), self.profile.start
+        )
         assert rest is not None  # a Planner's profile starts from a sweep (__init__)
         return {name: np.concatenate([np.repeat(v[:1], j), v]) if len(v) == prob.N - j + 1 else np.concatenate([np.zeros(j), v])
                 for name, v in rest.items()}  # fmt: skip
@@ -274,7 +294,14 @@ class Planner:
             comp = m.component(name)
             if comp is not None:
                 stage.free_rows(comp.values(), False)
-                stage.free_rows([c for idx, c in comp.items() if (_index_knot(idx) < j if name == "omega_rate" else _index_knot(idx) in out)], True)
+                stage.free_rows(
+                    [
+                        c
+                        for idx, c in comp.items()
+                        if (_index_knot(idx) < j if name == "omega_rate" else _index_knot(idx) in out)
+                    ],
+                    True,
+                )
 
     def _run(self, stage: _Compiled, state: PlanState, start: dict[str, np.ndarray], chain: Chain, warm, name: str,
              extra: dict[str, float] | None) -> MPECResult:  # fmt: skip
@@ -306,11 +333,17 @@ class Planner:
         iterations = sum(r.result.iterations for r in results)
         if not results[0].result.ok:
             first = results[0].result
-            return Replan(first.status, first.message, state, None, time.perf_counter() - begin, iterations, points=points)
+            return Replan(
+                first.status, first.message, state, None, time.perf_counter() - begin, iterations, points=points
+            )
         plan = chain_plan(chain, with_defaults(self.spec).model_dump(mode="json"), self.problem)
         robust = results[0].compiled.robust
-        t_plus, t_minus = (float(robust.t["plus"].value), float(robust.t["minus"].value)) if robust is not None else (None, None)
-        return Replan(plan.status, plan.message, state, plan, time.perf_counter() - begin, iterations, t_plus, t_minus, points)
+        t_plus, t_minus = (
+            (float(robust.t["plus"].value), float(robust.t["minus"].value)) if robust is not None else (None, None)
+        )
+        return Replan(
+            plan.status, plan.message, state, plan, time.perf_counter() - begin, iterations, t_plus, t_minus, points
+        )
 
 
 def _clipped(state: PlanState, prob: Problem) -> PlanState:

@@ -8,7 +8,19 @@ import platform
 from pivotspec.solve.mpec import MPECResult
 from pivotspec.versions import package_versions
 
-VERSIONED = ("pivotspec", "pyomo", "casadi", "numpy", "scipy", "cvxpy", "osqp", "clarabel", "highspy", "pydantic", "pybullet")
+VERSIONED = (
+    "pivotspec",
+    "pyomo",
+    "casadi",
+    "numpy",
+    "scipy",
+    "cvxpy",
+    "osqp",
+    "clarabel",
+    "highspy",
+    "pydantic",
+    "pybullet",
+)
 
 
 def versions() -> dict[str, str]:

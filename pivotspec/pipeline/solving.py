@@ -26,7 +26,9 @@ class Solved:
     wall_time: float
 
 
-def solve_spec(spec: Spec, profile: str | SolverProfile | None = None, time_limit: float | None = None, start: Start | None = None) -> Solved:
+def solve_spec(
+    spec: Spec, profile: str | SolverProfile | None = None, time_limit: float | None = None, start: Start | None = None
+) -> Solved:
     """Compile and solve a resolved spec into a Plan; a failed solve is a Plan with its status.
 
     The stages (pivotspec.pipeline.stages) run in a chain: [benchmark] -> bilevel -> [lexicographic]
@@ -45,7 +47,9 @@ def solve_spec(spec: Spec, profile: str | SolverProfile | None = None, time_limi
         return Solved(solve_starts(spec, prof, time_limit), prob, [], time.perf_counter() - begin)
     chain = solve_chain(prob, prof, start or prof.start, None if time_limit is None else begin + time_limit)
     plan = chain_plan(chain, with_defaults(spec).model_dump(mode="json"))
-    return Solved(plan, prob, [(r.name, r.compiled.problem, r.result) for r in chain.results], time.perf_counter() - begin)
+    return Solved(
+        plan, prob, [(r.name, r.compiled.problem, r.result) for r in chain.results], time.perf_counter() - begin
+    )
 
 
 def solve_start(spec: Spec, profile: SolverProfile, start: Start, time_limit: float | None) -> Plan:

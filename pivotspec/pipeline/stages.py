@@ -96,7 +96,9 @@ class Benchmark(Stage):
     def build(self, prob, chain):
         start = chain.start
         chain.start = None  # the bilevel stage starts from this plan when it certifies (`Bilevel.build`)
-        return compile_problem(dataclasses.replace(prob, uncertainty="none") if isinstance(prob, Problem) else prob, start=start)
+        return compile_problem(
+            dataclasses.replace(prob, uncertainty="none") if isinstance(prob, Problem) else prob, start=start
+        )
 
 
 class Bilevel(Stage):
@@ -144,7 +146,9 @@ class Select(Stage):
 
     def applies(self, chain):
         prob = chain.problem
-        return prob.selection != "none" and prob.uncertainty != "none" and chain.last is not None and chain.last.result.ok
+        return (
+            prob.selection != "none" and prob.uncertainty != "none" and chain.last is not None and chain.last.result.ok
+        )
 
     def primary(self, chain) -> dict[str, float]:
         """t+*, t-* of the primary solve, the kind's SI unit."""
@@ -187,7 +191,13 @@ def solve_chain(prob: Problem, profile: SolverProfile, start: Start, deadline: f
         if stage.applies(chain):
             compiled = stage.build(prob, chain)
             held = stage.held(chain)
-            result = PreparedMPEC(compiled.model, profile, in_place=stage.in_place, **stage.options(chain, compiled), **chain.ipopt_limit()).solve()
+            result = PreparedMPEC(
+                compiled.model,
+                profile,
+                in_place=stage.in_place,
+                **stage.options(chain, compiled),
+                **chain.ipopt_limit(),
+            ).solve()
             chain.results.append(StageResult(stage.name, compiled, result, held))
     return chain
 
@@ -201,10 +211,19 @@ def chain_plan(chain: Chain, spec: dict, problem: Problem | None = None) -> Plan
     final = results[-2] if selection is not None and not selection.result.ok else results[-1]
     solver = plan_solver_record([(r.name, r.result) for r in results], final.result)
     for r in results:
-        if "primary_hold" in r.held:  # what the lexicographic stage held: t+ >= fraction x first_optimum (docs/beyond.md)
+        if (
+            "primary_hold" in r.held
+        ):  # what the lexicographic stage held: t+ >= fraction x first_optimum (docs/beyond.md)
             solver["stages"][results.index(r)]["primary_hold"] = r.held["primary_hold"]
     compiled = final.compiled if problem is None else dataclasses.replace(final.compiled, problem=problem)
-    plan = plan_from_model(compiled, status=final.result.status, message=final.result.message, spec=spec, solver=solver, versions=versions())
+    plan = plan_from_model(
+        compiled,
+        status=final.result.status,
+        message=final.result.message,
+        spec=spec,
+        solver=solver,
+        versions=versions(),
+    )
     if selection is None:
         return plan
     prob, held = compiled.problem, selection.held

@@ -95,8 +95,16 @@ class FingerController:
         the knot `now.s` at the measured angle."""
         return min(max(self.schedule.knot_at_time(t), now.s - self.lead), now.s + self.lead)
 
-    def command(self, t: float, theta: float, tip_pos: np.ndarray, tip_vel: np.ndarray, measured_xy: np.ndarray,
-                in_contact: bool, noise_xy: np.ndarray) -> tuple[np.ndarray, PlanPoint, np.ndarray]:
+    def command(
+        self,
+        t: float,
+        theta: float,
+        tip_pos: np.ndarray,
+        tip_vel: np.ndarray,
+        measured_xy: np.ndarray,
+        in_contact: bool,
+        noise_xy: np.ndarray,
+    ) -> tuple[np.ndarray, PlanPoint, np.ndarray]:
         """(force on the fingertip, the plan point used for feed-forward, the impedance target) at time t [s]."""
         now = self.schedule.at(theta)
         goal = self.schedule.at_knot(self.target_knot(t, now))

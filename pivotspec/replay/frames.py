@@ -57,8 +57,16 @@ def side_camera(scene: Scene, geom: Geometry, size: tuple[int, int] = FRAME_SIZE
 def render(scene: Scene, camera: Camera, size: tuple[int, int] = FRAME_SIZE) -> np.ndarray:
     """The scene as an RGB image (height x width x 3, uint8)."""
     width, height = size
-    img = scene.bc.getCameraImage(width, height, camera.view, camera.projection, renderer=p.ER_TINY_RENDERER,
-                                  flags=p.ER_NO_SEGMENTATION_MASK, lightDirection=[-1.0, -2.0, 3.0], shadow=0)
+    img = scene.bc.getCameraImage(
+        width,
+        height,
+        camera.view,
+        camera.projection,
+        renderer=p.ER_TINY_RENDERER,
+        flags=p.ER_NO_SEGMENTATION_MASK,
+        lightDirection=[-1.0, -2.0, 3.0],
+        shadow=0,
+    )
     return np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
 
 
@@ -82,8 +90,14 @@ class FrameCapture:
         self.last_t = 0.0
 
     def _take(self, t: float, theta: float) -> None:
-        self.frames.append({"t": round(t, 4), "theta_deg": round(math.degrees(theta), 3), "extent": [round(v, 6) for v in self.camera.extent],
-                            "png": png_bytes(render(self.scene, self.camera))})
+        self.frames.append(
+            {
+                "t": round(t, 4),
+                "theta_deg": round(math.degrees(theta), 3),
+                "extent": [round(v, 6) for v in self.camera.extent],
+                "png": png_bytes(render(self.scene, self.camera)),
+            }
+        )
 
     def log(self, t: float, part: PartState, contacts, planned, target, judge: ReplayJudge) -> None:
         """Called every step (before it is simulated): a frame when theta reaches the next angle."""

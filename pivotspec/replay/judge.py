@@ -63,7 +63,9 @@ class Tracking:
     position p_y [m]), of the planned finger force's norm [N] and of the drive's norm [N]."""
 
     n: int = 0
-    sq: dict = field(default_factory=lambda: {k: 0.0 for k in ("finger", "wall", "floor", "planned_finger", "p_y", "drive")})
+    sq: dict = field(
+        default_factory=lambda: {k: 0.0 for k in ("finger", "wall", "floor", "planned_finger", "p_y", "drive")}
+    )
     peak: dict = field(default_factory=lambda: {k: 0.0 for k in ("finger", "wall", "floor", "p_y", "drive")})
 
     def add(self, name: str, err: float) -> None:
@@ -82,8 +84,9 @@ class ReplayJudge:
     dt: step [s]; edge_margin: the controller's edge offset of p_y [m] (profile.schedule.edge_margin).
     """
 
-    def __init__(self, cfg: JudgeCfg, geom: Geometry, schedule: PlanSchedule, t_max: float, dt: float,
-                 edge_margin: float):
+    def __init__(
+        self, cfg: JudgeCfg, geom: Geometry, schedule: PlanSchedule, t_max: float, dt: float, edge_margin: float
+    ):
         self.cfg, self.geom, self.schedule, self.dt = cfg, geom, schedule, dt
         self.theta_goal, self.t_max = schedule.theta_goal, t_max
         self.goal = self.theta_goal - math.radians(cfg.goal_tolerance_deg)  # the band's lower edge [rad]
@@ -127,8 +130,9 @@ class ReplayJudge:
         start = self.bad_since.setdefault(key, t)
         return t - start >= self.cfg.min_loss
 
-    def update(self, t: float, part: PartState, contacts: dict[str, ContactSum], planned: PlanPoint,
-               drive: np.ndarray) -> None:
+    def update(
+        self, t: float, part: PartState, contacts: dict[str, ContactSum], planned: PlanPoint, drive: np.ndarray
+    ) -> None:
         """One step at time t [s]: the measured part and contacts, the plan point the controller
         used, and the controller's drive (in-plane, plan world (x, y) [N])."""
         cfg, th = self.cfg, part.theta
@@ -167,11 +171,18 @@ class ReplayJudge:
         cfg, step = self.cfg, math.radians(self.cfg.stall_deg)
         if self.stall_deadline is None or self.theta_max > self.progress + step:
             self.progress = self.theta_max
-            plan_takes = self.schedule.time_window(self.progress + step)[0] - self.schedule.time_window(self.progress)[0]
+            plan_takes = (
+                self.schedule.time_window(self.progress + step)[0] - self.schedule.time_window(self.progress)[0]
+            )
             self.stall_deadline = t + plan_takes + cfg.stall_time
         elif t > self.stall_deadline and self.failure is None:
-            self._event("stalled", t, th, f"less than {cfg.stall_deg} deg gained from {math.degrees(self.progress):.1f} deg "
-                                          f"by t={self.stall_deadline:.3f} s")
+            self._event(
+                "stalled",
+                t,
+                th,
+                f"less than {cfg.stall_deg} deg gained from {math.degrees(self.progress):.1f} deg "
+                f"by t={self.stall_deadline:.3f} s",
+            )
 
     def p_y_reference(self, planned: PlanPoint) -> tuple[float, float]:
         """The controller's p_y [m] at the measured angle: the plan's (a span where the plan slides
@@ -203,8 +214,12 @@ class ReplayJudge:
             if self._sustained(f"slip_{way}", bad, t):
                 lo, hi = self.p_y_reference(planned)
                 span = f"{lo * 1e3:.1f} mm" if hi - lo < 5e-5 else f"{lo * 1e3:.1f}-{hi * 1e3:.1f} mm"
-                self._event("finger_slipped", t, part.theta, f"{way}: p_y {p_y * 1e3:.1f} mm, reference {span} "
-                                                             f"(plan {planned.p_y * 1e3:.1f} mm)")
+                self._event(
+                    "finger_slipped",
+                    t,
+                    part.theta,
+                    f"{way}: p_y {p_y * 1e3:.1f} mm, reference {span} (plan {planned.p_y * 1e3:.1f} mm)",
+                )
         return p_y
 
     def _filter(self, contacts: dict[str, ContactSum]) -> None:
@@ -242,8 +257,11 @@ class ReplayJudge:
         pivoted = fail is None and self.settled_at is not None
         rms_planned = tr.rms("planned_finger")
         rel = tr.rms("finger") / rms_planned if rms_planned > 0 else float("nan")
-        kept = {"force_rms": rel <= cfg.force_rms_tolerance, "force_peak": tr.peak["finger"] <= cfg.force_peak_tolerance,
-                "timeline": self.lag <= cfg.timeline_tolerance and self.lead <= cfg.timeline_tolerance}
+        kept = {
+            "force_rms": rel <= cfg.force_rms_tolerance,
+            "force_peak": tr.peak["finger"] <= cfg.force_peak_tolerance,
+            "timeline": self.lag <= cfg.timeline_tolerance and self.lead <= cfg.timeline_tolerance,
+        }
         misses = [m for m in MISSES if not kept[m]] if pivoted else []
         return {
             "pivoted": pivoted,
@@ -256,16 +274,25 @@ class ReplayJudge:
             "settled_at": self.settled_at,
             "events": [e.as_dict() for e in self.events],
             "finger_force": {
-                "rms_error": tr.rms("finger"), "rms_relative": rel, "peak_error": tr.peak["finger"],
-                "rms_tolerance": cfg.force_rms_tolerance, "peak_tolerance": cfg.force_peak_tolerance,
+                "rms_error": tr.rms("finger"),
+                "rms_relative": rel,
+                "peak_error": tr.peak["finger"],
+                "rms_tolerance": cfg.force_rms_tolerance,
+                "peak_tolerance": cfg.force_peak_tolerance,
                 "within_tolerance": bool(kept["force_rms"] and kept["force_peak"]),
             },
-            "timeline": {"max_lag": self.lag, "max_lead": self.lead, "tolerance": cfg.timeline_tolerance,
-                         "within_tolerance": bool(kept["timeline"])},
+            "timeline": {
+                "max_lag": self.lag,
+                "max_lead": self.lead,
+                "tolerance": cfg.timeline_tolerance,
+                "within_tolerance": bool(kept["timeline"]),
+            },
             "drive": {"rms": tr.rms("drive"), "peak": tr.peak["drive"]},
             "contact_forces": {
-                "wall_normal_rms_error": tr.rms("wall"), "wall_normal_peak_error": tr.peak["wall"],
-                "floor_normal_rms_error": tr.rms("floor"), "floor_normal_peak_error": tr.peak["floor"],
+                "wall_normal_rms_error": tr.rms("wall"),
+                "wall_normal_peak_error": tr.peak["wall"],
+                "floor_normal_rms_error": tr.rms("floor"),
+                "floor_normal_peak_error": tr.peak["floor"],
             },
             "p_y": {"rms_error": math.sqrt(tr.sq["p_y"] / tr.n) if tr.n else None, "peak_error": tr.peak["p_y"]},
         }

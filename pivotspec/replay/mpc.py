@@ -184,7 +184,9 @@ class MpcController:
         replan = self._solve(PlanState(theta, p_y, knot))
         state = replan.state
         measured = self.settings.latency == "measured"
-        outcome = "failed" if not replan.ok else "overrun" if measured and replan.solve_time > self.period else "applied"
+        outcome = (
+            "failed" if not replan.ok else "overrun" if measured and replan.solve_time > self.period else "applied"
+        )
         effective = None
         if replan.ok:
             self.warm = replan
@@ -197,19 +199,30 @@ class MpcController:
             else:
                 self.ctrl.schedule = schedule
         entry = {
-            "t": round(t, 4), "theta_measured": _rounded(theta), "p_y_measured": _rounded(p_y),
-            "knot_at_angle": at_angle, "state": {"theta": _rounded(state.theta), "p_y": _rounded(state.p_y), "knot": state.knot},
-            "status": replan.status, "message": replan.message, "solve_time": _rounded(replan.solve_time),
-            "iterations": replan.iterations, "t_plus": _rounded(replan.t_plus), "t_minus": _rounded(replan.t_minus),
-            "outcome": outcome, "effective_at": _rounded(effective, 4),
+            "t": round(t, 4),
+            "theta_measured": _rounded(theta),
+            "p_y_measured": _rounded(p_y),
+            "knot_at_angle": at_angle,
+            "state": {"theta": _rounded(state.theta), "p_y": _rounded(state.p_y), "knot": state.knot},
+            "status": replan.status,
+            "message": replan.message,
+            "solve_time": _rounded(replan.solve_time),
+            "iterations": replan.iterations,
+            "t_plus": _rounded(replan.t_plus),
+            "t_minus": _rounded(replan.t_minus),
+            "outcome": outcome,
+            "effective_at": _rounded(effective, 4),
         }
         self.replans.append(entry)
         return entry
 
     def record(self) -> dict:
         """The trial record's `mpc`: the settings, every re-plan, and their summary."""
-        return {"settings": asdict(self.settings) | {"period": self.period}, "replans": self.replans,
-                "summary": replan_summary(self.replans)}
+        return {
+            "settings": asdict(self.settings) | {"period": self.period},
+            "replans": self.replans,
+            "summary": replan_summary(self.replans),
+        }
 
 
 def replan_summary(replans: list[dict]) -> dict:
@@ -221,6 +234,9 @@ def replan_summary(replans: list[dict]) -> dict:
     count["clipped"] = sum(r["state"]["knot"] < r["knot_at_angle"] for r in replans)
     stats: dict[str, float | None] = {"solve_time_median": None, "solve_time_p95": None, "solve_time_max": None}
     if times:
-        stats = {"solve_time_median": statistics.median(times), "solve_time_p95": float(np.percentile(times, 95)),
-                 "solve_time_max": max(times)}
+        stats = {
+            "solve_time_median": statistics.median(times),
+            "solve_time_p95": float(np.percentile(times, 95)),
+            "solve_time_max": max(times),
+        }
     return {"count": len(replans), **count, **stats}

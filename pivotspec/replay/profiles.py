@@ -39,9 +39,22 @@ class Engine(_Strict):
 class Schedule(_Strict):
     """How the plan is followed: feed-forward at the measured angle, impedance target on the plan's timeline."""
 
-    lead_knots: float = Field(1.0, ge=0, description="the impedance target is the plan at the present time, kept within this many knots of the knot at the measured angle [-]")
-    cone_fraction: float = Field(0.7, gt=0, le=1, description="the feed-forward's tangential part is kept within this fraction of the plan's friction cone mu_P f_nP")
-    edge_margin: float = Field(0.003, ge=0, description="the target contact point stays this far inside the far face's edges [m]; a sphere aimed at an edge rolls over it")
+    lead_knots: float = Field(
+        1.0,
+        ge=0,
+        description="the impedance target is the plan at the present time, kept within this many knots of the knot at the measured angle [-]",
+    )
+    cone_fraction: float = Field(
+        0.7,
+        gt=0,
+        le=1,
+        description="the feed-forward's tangential part is kept within this fraction of the plan's friction cone mu_P f_nP",
+    )
+    edge_margin: float = Field(
+        0.003,
+        ge=0,
+        description="the target contact point stays this far inside the far face's edges [m]; a sphere aimed at an edge rolls over it",
+    )
 
 
 class ForceLoop(_Strict):
@@ -58,20 +71,40 @@ class Judge(_Strict):
     """The verdicts' thresholds: pivoted, as planned, and the reasons of failure (docs/replay.md)."""
 
     goal_tolerance_deg: float = Field(3.0, gt=0, description="the goal band: theta >= goal - this [deg]")
-    hold_time: float = Field(0.5, gt=0, description="pivoted: in the goal band, wall and floor contacts kept, this long [s] (settled)")
+    hold_time: float = Field(
+        0.5, gt=0, description="pivoted: in the goal band, wall and floor contacts kept, this long [s] (settled)"
+    )
     contact_distance: float = Field(0.0005, gt=0, description="a contact point counts when closer than this [m]")
     min_loss: float = Field(0.02, gt=0, description="a contact is lost after this long absent [s]")
     filter_tau: float = Field(0.01, gt=0, description="time constant of the contact-force low-pass [s]")
     fall_deg: float = Field(5.0, gt=0, description="fell back: theta this far below its maximum [deg]")
-    tumble_deg: float = Field(10.0, gt=0, description="tumbled: the pivot axis tilted this far, or theta past goal + this [deg]")
-    slip_tolerance: float = Field(0.004, gt=0, description="finger slipped: p_y this far above or below the controller's reference (the plan's p_y at the measured angle, edge_margin inside the face) [m]")
-    stall_time: float = Field(1.5, gt=0, description="stalled: theta gained less than stall_deg in this long more than the plan's own timeline takes to gain it [s]")
+    tumble_deg: float = Field(
+        10.0, gt=0, description="tumbled: the pivot axis tilted this far, or theta past goal + this [deg]"
+    )
+    slip_tolerance: float = Field(
+        0.004,
+        gt=0,
+        description="finger slipped: p_y this far above or below the controller's reference (the plan's p_y at the measured angle, edge_margin inside the face) [m]",
+    )
+    stall_time: float = Field(
+        1.5,
+        gt=0,
+        description="stalled: theta gained less than stall_deg in this long more than the plan's own timeline takes to gain it [s]",
+    )
     stall_deg: float = Field(0.5, gt=0, description="[deg]")
-    dropped_window: float = Field(0.3, gt=0, description="a fall this soon after the finger is lost counts as dropped [s]")
+    dropped_window: float = Field(
+        0.3, gt=0, description="a fall this soon after the finger is lost counts as dropped [s]"
+    )
     time_factor: float = Field(4.0, gt=0, description="time limit = this x the plan's duration + 2 s")
-    force_rms_tolerance: float = Field(0.15, gt=0, description="finger-force tracking: RMS error / RMS planned force [-]")
+    force_rms_tolerance: float = Field(
+        0.15, gt=0, description="finger-force tracking: RMS error / RMS planned force [-]"
+    )
     force_peak_tolerance: float = Field(1.5, gt=0, description="finger-force tracking: peak error [N]")
-    timeline_tolerance: float = Field(0.5, gt=0, description="as planned: the measured angle at most this far behind or ahead of the plan's own timeline [s]")
+    timeline_tolerance: float = Field(
+        0.5,
+        gt=0,
+        description="as planned: the measured angle at most this far behind or ahead of the plan's own timeline [s]",
+    )
 
 
 class ReplayProfile(_Strict):
@@ -101,11 +134,17 @@ class ReplayProfile(_Strict):
             if key in cls.model_fields:
                 continue
             if key not in fingers():
-                errors.append({"type": PydanticCustomError("unknown_section", "unknown field '{key}'; expected a setting "
-                                                           "({settings}) or a registered finger ({names})",
-                                                           {"key": key, "settings": ", ".join(cls.model_fields),
-                                                            "names": ", ".join(fingers())}),
-                               "loc": (key,), "input": value})
+                errors.append(
+                    {
+                        "type": PydanticCustomError(
+                            "unknown_section",
+                            "unknown field '{key}'; expected a setting ({settings}) or a registered finger ({names})",
+                            {"key": key, "settings": ", ".join(cls.model_fields), "names": ", ".join(fingers())},
+                        ),
+                        "loc": (key,),
+                        "input": value,
+                    }
+                )
                 continue
             try:
                 sections[key] = finger(key).Section.model_validate(value)
@@ -144,7 +183,11 @@ def load_replay_profile(name: str | Path = "default") -> ReplayProfile:
         if not path.exists():
             raise ValueError(f"no replay profile {str(name)!r} (shipped: {', '.join(profile_names())})")
     # read as a spec is (bounded, no alias bombs): every problem is a SpecError with its line and field
-    doc = read_yaml(path, "replay profile", f"a mapping of replay settings (engine, schedule, force_loop, judge, ..., and a section per finger: {', '.join(fingers())})")
+    doc = read_yaml(
+        path,
+        "replay profile",
+        f"a mapping of replay settings (engine, schedule, force_loop, judge, ..., and a section per finger: {', '.join(fingers())})",
+    )
     doc.data.setdefault("name", path.stem)
     try:
         return ReplayProfile.model_validate(doc.data)

@@ -61,21 +61,32 @@ FORCES_SCHEMA = {
     "description": "Contact forces on the part, plan world frame (x from the wall, y up) [N]",
     "properties": {
         "t": {"type": "number"},
-        "planned": {"type": "object", "properties": {"finger": _pair(), "f_nA": {"type": "number"}, "f_nB": {"type": "number"}}},
+        "planned": {
+            "type": "object",
+            "properties": {"finger": _pair(), "f_nA": {"type": "number"}, "f_nB": {"type": "number"}},
+        },
         "measured": {"type": "object", "properties": {"finger": _pair(), "wall": _pair(), "floor": _pair()}},
     },
 }
 KNOT_SCHEMA = {
     "title": "pivotspec.Knot",
     "type": "object",
-    "properties": {"t": {"type": "number"}, "knot": {"type": "number"}, "theta_deg": {"type": "number"},
-                   "p_y_plan_mm": {"type": "number"}},
+    "properties": {
+        "t": {"type": "number"},
+        "knot": {"type": "number"},
+        "theta_deg": {"type": "number"},
+        "p_y_plan_mm": {"type": "number"},
+    },
 }
 JUDGE_SCHEMA = {
     "title": "pivotspec.JudgeEvent",
     "type": "object",
-    "properties": {"kind": {"type": "string"}, "t": {"type": "number"}, "theta_deg": {"type": "number"},
-                   "detail": {"type": "string"}},
+    "properties": {
+        "kind": {"type": "string"},
+        "t": {"type": "number"},
+        "theta_deg": {"type": "number"},
+        "detail": {"type": "string"},
+    },
 }
 
 _NUMBER = {"type": ["number", "null"]}
@@ -84,10 +95,20 @@ MPC_SCHEMA = {
     "type": "object",
     "description": "One MPC re-plan: the measured and the re-planned-from state, the solve, and what became of it",
     "properties": {
-        "t": {"type": "number"}, "theta_deg": {"type": "number"}, "p_y_mm": {"type": "number"},
-        "p_y_measured_mm": {"type": "number"}, "knot": {"type": "integer"}, "status": {"type": "string"},
-        "solve_time": {"type": "number"}, "iterations": {"type": "integer"}, "t_plus": _NUMBER, "t_minus": _NUMBER,
-        "outcome": {"type": "string", "description": "applied, failed or overrun (the last two keep the previous plan)"},
+        "t": {"type": "number"},
+        "theta_deg": {"type": "number"},
+        "p_y_mm": {"type": "number"},
+        "p_y_measured_mm": {"type": "number"},
+        "knot": {"type": "integer"},
+        "status": {"type": "string"},
+        "solve_time": {"type": "number"},
+        "iterations": {"type": "integer"},
+        "t_plus": _NUMBER,
+        "t_minus": _NUMBER,
+        "outcome": {
+            "type": "string",
+            "description": "applied, failed or overrun (the last two keep the previous plan)",
+        },
         "effective_at": _NUMBER,
     },
 }
@@ -137,22 +158,45 @@ class Recorder:
     def _log_static(self) -> None:
         grey, brown = Color(r=0.6, g=0.6, b=0.6, a=1.0), Color(r=0.75, g=0.55, b=0.3, a=1.0)
         g, depth = self.prob.geom, self.scene.depth
-        floor = CubePrimitive(pose=Pose(position=_vec3(0.5, 0, -SLAB), orientation=Quaternion(w=1.0)), size=_vec3(2, 2, 2 * SLAB), color=grey)
-        wall = CubePrimitive(pose=Pose(position=_vec3(-SLAB, 0, 0.5), orientation=Quaternion(w=1.0)), size=_vec3(2 * SLAB, 2, 1), color=grey)
-        part = [CubePrimitive(pose=Pose(position=_vec3(r.centre[0], 0, r.centre[1]), orientation=Quaternion(w=1.0)),
-                              size=_vec3(r.length, depth, r.width), color=brown) for r in g.rects]
+        floor = CubePrimitive(
+            pose=Pose(position=_vec3(0.5, 0, -SLAB), orientation=Quaternion(w=1.0)),
+            size=_vec3(2, 2, 2 * SLAB),
+            color=grey,
+        )
+        wall = CubePrimitive(
+            pose=Pose(position=_vec3(-SLAB, 0, 0.5), orientation=Quaternion(w=1.0)),
+            size=_vec3(2 * SLAB, 2, 1),
+            color=grey,
+        )
+        part = [
+            CubePrimitive(
+                pose=Pose(position=_vec3(r.centre[0], 0, r.centre[1]), orientation=Quaternion(w=1.0)),
+                size=_vec3(r.length, depth, r.width),
+                color=brown,
+            )
+            for r in g.rects
+        ]
         r = self.finger.radius
-        tip = SpherePrimitive(pose=Pose(position=_vec3(0, 0, 0), orientation=Quaternion(w=1.0)), size=_vec3(2 * r, 2 * r, 2 * r),
-                              color=Color(r=0.2, g=0.4, b=0.9, a=1.0))
-        entities = [self._entity(0.0, "world", "floor", cubes=[floor]), self._entity(0.0, "world", "wall", cubes=[wall]),
-                    self._entity(0.0, "part", "part", cubes=part), self._entity(0.0, "fingertip", "fingertip", spheres=[tip])]
+        tip = SpherePrimitive(
+            pose=Pose(position=_vec3(0, 0, 0), orientation=Quaternion(w=1.0)),
+            size=_vec3(2 * r, 2 * r, 2 * r),
+            color=Color(r=0.2, g=0.4, b=0.9, a=1.0),
+        )
+        entities = [
+            self._entity(0.0, "world", "floor", cubes=[floor]),
+            self._entity(0.0, "world", "wall", cubes=[wall]),
+            self._entity(0.0, "part", "part", cubes=part),
+            self._entity(0.0, "fingertip", "fingertip", spheres=[tip]),
+        ]
         self.scene_ch.log(SceneUpdate(entities=entities), log_time=0)
 
-    def log(self, t: float, part: PartState, contacts: dict[str, ContactSum], planned: PlanPoint, target, judge: ReplayJudge) -> None:
+    def log(
+        self, t: float, part: PartState, contacts: dict[str, ContactSum], planned: PlanPoint, target, judge: ReplayJudge
+    ) -> None:
         """Called every step; writes at the recording rate, and judge events as they occur."""
         ns = _ns(t)
         self.last_t = t
-        for ev in judge.events[self.logged_events:]:
+        for ev in judge.events[self.logged_events :]:
             self.judge_ch.log(ev.as_dict(), log_time=ns)
         self.logged_events = len(judge.events)
         if t + 1e-12 < self.next_t:
@@ -161,32 +205,74 @@ class Recorder:
         stamp = self._stamp(t)
         frames = {"part": (part.origin.tolist(), self.scene.bc.getBasePositionAndOrientation(self.scene.part)[1])}
         frames.update(self.finger.frames())
-        self.tf.log(FrameTransforms(transforms=[
-            FrameTransform(timestamp=stamp, parent_frame_id="world", child_frame_id=name, translation=_vec3(*pos),
-                           rotation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3])) for name, (pos, q) in frames.items()]), log_time=ns)
+        self.tf.log(
+            FrameTransforms(
+                transforms=[
+                    FrameTransform(
+                        timestamp=stamp,
+                        parent_frame_id="world",
+                        child_frame_id=name,
+                        translation=_vec3(*pos),
+                        rotation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3]),
+                    )
+                    for name, (pos, q) in frames.items()
+                ]
+            ),
+            log_time=ns,
+        )
         self.scene_ch.log(SceneUpdate(entities=[self._arrows(t, contacts, planned, target)]), log_time=ns)
         f, w, fl = contacts["finger"].force, contacts["wall"].force, contacts["floor"].force
-        self.forces.log({
-            "t": t,
-            "planned": {"finger": {"x": planned.f_P[0], "y": planned.f_P[1]}, "f_nA": planned.f_nA, "f_nB": planned.f_nB},
-            "measured": {"finger": {"x": f[0], "y": f[1]}, "wall": {"x": w[0], "y": w[1]}, "floor": {"x": fl[0], "y": fl[1]}},
-        }, log_time=ns)
-        self.knot.log({"t": t, "knot": planned.s, "theta_deg": math.degrees(part.theta), "p_y_plan_mm": planned.p_y * 1e3}, log_time=ns)
+        self.forces.log(
+            {
+                "t": t,
+                "planned": {
+                    "finger": {"x": planned.f_P[0], "y": planned.f_P[1]},
+                    "f_nA": planned.f_nA,
+                    "f_nB": planned.f_nB,
+                },
+                "measured": {
+                    "finger": {"x": f[0], "y": f[1]},
+                    "wall": {"x": w[0], "y": w[1]},
+                    "floor": {"x": fl[0], "y": fl[1]},
+                },
+            },
+            log_time=ns,
+        )
+        self.knot.log(
+            {"t": t, "knot": planned.s, "theta_deg": math.degrees(part.theta), "p_y_plan_mm": planned.p_y * 1e3},
+            log_time=ns,
+        )
 
     def replan(self, entry: dict) -> None:
         """One MPC re-plan's record (mpc.py), logged at its measurement time."""
         state = entry["state"]
         assert self.mpc is not None  # re-plans come to the recorder of an MPC trial (mpc=True)
-        self.mpc.log({"t": entry["t"], "theta_deg": math.degrees(state["theta"]), "p_y_mm": 1e3 * state["p_y"],
-                      "p_y_measured_mm": 1e3 * entry["p_y_measured"], "knot": state["knot"], "status": entry["status"],
-                      "solve_time": entry["solve_time"], "iterations": entry["iterations"], "t_plus": entry["t_plus"],
-                      "t_minus": entry["t_minus"], "outcome": entry["outcome"], "effective_at": entry["effective_at"]},
-                     log_time=_ns(entry["t"]))
+        self.mpc.log(
+            {
+                "t": entry["t"],
+                "theta_deg": math.degrees(state["theta"]),
+                "p_y_mm": 1e3 * state["p_y"],
+                "p_y_measured_mm": 1e3 * entry["p_y_measured"],
+                "knot": state["knot"],
+                "status": entry["status"],
+                "solve_time": entry["solve_time"],
+                "iterations": entry["iterations"],
+                "t_plus": entry["t_plus"],
+                "t_minus": entry["t_minus"],
+                "outcome": entry["outcome"],
+                "effective_at": entry["effective_at"],
+            },
+            log_time=_ns(entry["t"]),
+        )
 
     def _arrows(self, t: float, contacts: dict[str, ContactSum], planned: PlanPoint, target) -> SceneEntity:
         """Force arrows at the contacts (measured, and the planned finger force) and the impedance target."""
-        colours = {"finger": Color(r=0.1, g=0.8, b=0.1, a=1.0), "wall": Color(r=0.9, g=0.2, b=0.2, a=1.0),
-                   "floor": Color(r=0.9, g=0.6, b=0.1, a=1.0), "planned": Color(r=1.0, g=1.0, b=1.0, a=0.6)}
+        colours = {
+            "finger": Color(r=0.1, g=0.8, b=0.1, a=1.0),
+            "wall": Color(r=0.9, g=0.2, b=0.2, a=1.0),
+            "floor": Color(r=0.9, g=0.6, b=0.1, a=1.0),
+            "planned": Color(r=1.0, g=1.0, b=1.0, a=0.6),
+        }
         arrows = []
         items = [(name, c.points, c.force) for name, c in contacts.items() if c.count]
         if contacts["finger"].count:
@@ -196,11 +282,22 @@ class Recorder:
             if length < 1e-6:
                 continue
             at = [sum(q[i] for q in points) / len(points) for i in range(3)]
-            arrows.append(ArrowPrimitive(pose=Pose(position=_vec3(*at), orientation=_yaw_quat(fx, fz)), shaft_length=0.8 * length,
-                                         shaft_diameter=0.002, head_length=0.2 * length, head_diameter=0.005, color=colours[name]))
+            arrows.append(
+                ArrowPrimitive(
+                    pose=Pose(position=_vec3(*at), orientation=_yaw_quat(fx, fz)),
+                    shaft_length=0.8 * length,
+                    shaft_diameter=0.002,
+                    head_length=0.2 * length,
+                    head_diameter=0.005,
+                    color=colours[name],
+                )
+            )
         d = 0.003
-        mark = SpherePrimitive(pose=Pose(position=_vec3(*target), orientation=Quaternion(w=1.0)), size=_vec3(d, d, d),
-                               color=colours["planned"])
+        mark = SpherePrimitive(
+            pose=Pose(position=_vec3(*target), orientation=Quaternion(w=1.0)),
+            size=_vec3(d, d, d),
+            color=colours["planned"],
+        )
         return SceneEntity(timestamp=self._stamp(t), frame_id="world", id="forces", arrows=arrows, spheres=[mark])
 
     def close(self, judge: ReplayJudge) -> None:
@@ -210,8 +307,10 @@ class Recorder:
             kind = "as_planned" if v["as_planned"] else "pivoted:" + ",".join(v["misses"])
         else:
             kind = f"failure:{v['reason']}"
-        self.judge_ch.log({"kind": kind, "t": self.last_t, "theta_deg": v["theta_max_deg"], "detail": "verdict"},
-                          log_time=_ns(self.last_t))
+        self.judge_ch.log(
+            {"kind": kind, "t": self.last_t, "theta_deg": v["theta_max_deg"], "detail": "verdict"},
+            log_time=_ns(self.last_t),
+        )
         self.writer.close()
         try:
             os.chmod(self.tmp, umask_mode(directory=False))

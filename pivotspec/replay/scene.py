@@ -27,7 +27,12 @@ if TYPE_CHECKING:  # the profile imports the fingers, which build themselves in 
 SLAB = 0.05  # half thickness of the floor and wall slabs [m]
 VISUAL_HALF_DEPTH = 0.15  # the slabs are drawn this deep (each side of y = 0) for rendered frames [m]
 # colours of the rendered frames (frames.py); they differ in brightness too, for grayscale prints
-COLOURS = {"floor": [0.82, 0.82, 0.82, 1], "wall": [0.7, 0.7, 0.7, 1], "part": [0.72, 0.45, 0.2, 1], "finger": [0.15, 0.3, 0.85, 1]}
+COLOURS = {
+    "floor": [0.82, 0.82, 0.82, 1],
+    "wall": [0.7, 0.7, 0.7, 1],
+    "part": [0.72, 0.45, 0.2, 1],
+    "finger": [0.15, 0.3, 0.85, 1],
+}
 
 
 @dataclass(frozen=True)
@@ -92,9 +97,18 @@ def make_client(engine: Engine) -> BulletClient:
 
 def set_contact_dynamics(bc: BulletClient, body: int, mu: float, link: int = -1) -> None:
     """Pair friction on one body (the part carries 1.0), no rolling/spinning friction, no bounce."""
-    bc.changeDynamics(body, link, lateralFriction=mu, rollingFriction=0.0, spinningFriction=0.0,
-                      restitution=0.0, anisotropicFriction=[1, 1, 1], linearDamping=0.0, angularDamping=0.0,
-                      jointDamping=0.0)
+    bc.changeDynamics(
+        body,
+        link,
+        lateralFriction=mu,
+        rollingFriction=0.0,
+        spinningFriction=0.0,
+        restitution=0.0,
+        anisotropicFriction=[1, 1, 1],
+        linearDamping=0.0,
+        angularDamping=0.0,
+        jointDamping=0.0,
+    )
 
 
 def _static_box(bc: BulletClient, half, pos, mu: float, colour: list[float]) -> int:
@@ -114,15 +128,24 @@ def part_inertia(geom: Geometry, depth: float, mass: float, com: tuple[float, fl
     for r in geom.rects:
         m, l, w = mass * r.area / total, r.length, r.width
         cx, cz = r.centre[0] - com[0], r.centre[1] - com[1]
-        I += m * np.array([(depth**2 + w**2) / 12 + cz**2, (l**2 + w**2) / 12 + cx**2 + cz**2, (l**2 + depth**2) / 12 + cx**2])
+        I += m * np.array(
+            [(depth**2 + w**2) / 12 + cz**2, (l**2 + w**2) / 12 + cx**2 + cz**2, (l**2 + depth**2) / 12 + cx**2]
+        )
     return I.tolist()
 
 
 class Scene:
     """Floor, wall and part; fingers add their own bodies (`fingers.py`)."""
 
-    def __init__(self, bc: BulletClient, geom: Geometry, depth: float, true: TrueParams, theta0: float = 0.0,
-                 fixed_part: bool = False):
+    def __init__(
+        self,
+        bc: BulletClient,
+        geom: Geometry,
+        depth: float,
+        true: TrueParams,
+        theta0: float = 0.0,
+        fixed_part: bool = False,
+    ):
         self.bc, self.geom, self.depth, self.true = bc, geom, depth, true
         self.floor = _static_box(bc, [1.0, 1.0, SLAB], [0.5, 0, -SLAB], true.mu_floor, COLOURS["floor"])
         self.wall = _static_box(bc, [SLAB, 1.0, 0.5], [-SLAB, 0, 0.5], true.mu_wall, COLOURS["wall"])
@@ -134,17 +157,28 @@ class Scene:
         bc, g = self.bc, self.geom
         halves = [[r.length / 2, self.depth / 2, r.width / 2] for r in g.rects]
         centres = [[r.centre[0], 0.0, r.centre[1]] for r in g.rects]
-        shape = bc.createCollisionShapeArray([p.GEOM_BOX] * len(halves), halfExtents=halves, collisionFramePositions=centres)
+        shape = bc.createCollisionShapeArray(
+            [p.GEOM_BOX] * len(halves), halfExtents=halves, collisionFramePositions=centres
+        )
         B = (g.w_wall * math.sin(theta0), 0.0)  # model.md 1.3: B_W = (w s, 0)
         q = _unit_quaternion_theta(theta0)
-        body = bc.createMultiBody(baseMass=0 if fixed else self.true.mass, baseCollisionShapeIndex=shape,
-                                  basePosition=[B[0], 0, B[1]], baseOrientation=q,
-                                  baseInertialFramePosition=[self.com[0], 0, self.com[1]])
+        body = bc.createMultiBody(
+            baseMass=0 if fixed else self.true.mass,
+            baseCollisionShapeIndex=shape,
+            basePosition=[B[0], 0, B[1]],
+            baseOrientation=q,
+            baseInertialFramePosition=[self.com[0], 0, self.com[1]],
+        )
         set_contact_dynamics(bc, body, 1.0)
         bc.changeVisualShape(body, -1, rgbaColor=COLOURS["part"])  # the visual the renderer derives from the shape
         if not fixed:
             # createMultiBody derives the inertia from the shape about the link frame; set the rectangles' own
-            bc.changeDynamics(body, -1, mass=self.true.mass, localInertiaDiagonal=part_inertia(g, self.depth, self.true.mass, self.com))
+            bc.changeDynamics(
+                body,
+                -1,
+                mass=self.true.mass,
+                localInertiaDiagonal=part_inertia(g, self.depth, self.true.mass, self.com),
+            )
         return body
 
     def part_state(self) -> PartState:
@@ -156,8 +190,9 @@ class Scene:
         theta = math.atan2(R[2, 0], R[0, 0])
         tilt = math.acos(min(1.0, abs(R[1, 1])))  # the body depth axis against world y
         _, ang = bc.getBaseVelocity(self.part)
-        return PartState(theta=theta, B=(float(origin[0]), float(origin[2])), tilt=tilt, R=R, origin=origin,
-                         omega=-float(ang[1]))
+        return PartState(
+            theta=theta, B=(float(origin[0]), float(origin[2])), tilt=tilt, R=R, origin=origin, omega=-float(ang[1])
+        )
 
     def contacts(self, others: dict[str, int], max_distance: float) -> dict[str, ContactSum]:
         """Contacts of the part with each named body closer than `max_distance`, with the force on the part.
@@ -169,7 +204,9 @@ class Scene:
         storage order changes from scene to scene; tests/replay checks the force balance.
         """
         names = {body: name for name, body in others.items()}
-        acc: dict[str, list[Any]] = {name: [0, 0.0, 0.0, 0.0, []] for name in others}  # count, normal, f_x, f_y [N], points
+        acc: dict[str, list[Any]] = {
+            name: [0, 0.0, 0.0, 0.0, []] for name in others
+        }  # count, normal, f_x, f_y [N], points
         for c in self.bc.getContactPoints():
             if c[8] >= max_distance:
                 continue
@@ -186,7 +223,9 @@ class Scene:
             a[2] += sign * (c[9] * n[0] + c[10] * d1[0] + c[12] * d2[0])
             a[3] += sign * (c[9] * n[2] + c[10] * d1[2] + c[12] * d2[2])
             a[4].append(tuple(on_part))
-        return {name: ContactSum(count=a[0], normal=a[1], force=(a[2], a[3]), points=tuple(a[4])) for name, a in acc.items()}
+        return {
+            name: ContactSum(count=a[0], normal=a[1], force=(a[2], a[3]), points=tuple(a[4])) for name, a in acc.items()
+        }
 
     def step(self) -> None:
         self.bc.stepSimulation()

@@ -52,7 +52,9 @@ class PlanSchedule:
         self._x = self.theta + np.arange(n) * 1e-9
         self._index = np.arange(first, first + n, dtype=float)
         # one row per knot, interpolated as a whole (this runs every simulation step)
-        self._table = np.column_stack([self.theta] + [np.asarray(getattr(k, name)[first:], dtype=float) for name in COLUMNS])
+        self._table = np.column_stack(
+            [self.theta] + [np.asarray(getattr(k, name)[first:], dtype=float) for name in COLUMNS]
+        )
         self.times = np.asarray(k.t[first:], dtype=float)
         self.duration = float(self.times[-1])
 
@@ -84,8 +86,14 @@ class PlanSchedule:
         f_x, f_y = mechanics.finger_force(theta, v["f_nP"], v["f_tP"])
         g = self.prob.geom
         P = mechanics.body_to_world(g, theta, g.L, g.y_F + v["p_y"])
-        return PlanPoint(s=s, theta=theta, f_P=(float(f_x), float(f_y)), P=(float(P[0]), float(P[1])),
-                         p_y_span=(v["p_y"], v["p_y"]), **v)
+        return PlanPoint(
+            s=s,
+            theta=theta,
+            f_P=(float(f_x), float(f_y)),
+            P=(float(P[0]), float(P[1])),
+            p_y_span=(v["p_y"], v["p_y"]),
+            **v,
+        )
 
     def at(self, theta: float) -> PlanPoint:
         """The plan at a measured angle theta [rad], with the span of p_y it has at that angle."""
@@ -105,7 +113,7 @@ class PlanSchedule:
         interval, the span of a slide where the plan holds theta (a plateau of knots)."""
         first, last = self.first_knot_at(theta), self.knot_at(theta)
         p_y = self._table[:, 1 + COLUMNS.index("p_y")]
-        rows = p_y[math.ceil(first) - self.first:math.floor(last) - self.first + 1]
+        rows = p_y[math.ceil(first) - self.first : math.floor(last) - self.first + 1]
         values = np.concatenate([np.interp([first, last], self._index, p_y), rows])
         return float(values.min()), float(values.max())
 

@@ -19,8 +19,13 @@ SERIES_FORMAT = "pivotspec-trial-series/1"
 SERIES_HZ = 50.0  # samples per simulated second
 PLANNED = ("f_nP", "f_tP", "f_nA", "f_nB")
 MEASURED = ("finger", "wall", "floor")
-UNITS = {"t": "s", "theta": "rad", "knot": "-", **{f"planned_{k}": "N" for k in PLANNED},
-         **{f"measured_{k}_{a}": "N" for k in MEASURED for a in "xy"}}
+UNITS = {
+    "t": "s",
+    "theta": "rad",
+    "knot": "-",
+    **{f"planned_{k}": "N" for k in PLANNED},
+    **{f"measured_{k}_{a}": "N" for k in MEASURED for a in "xy"},
+}
 
 
 class SeriesLog:

@@ -1,11 +1,11 @@
 """The per-trial files of a replay, in `replay/` beside trials.json (what the report reads).
 
-    RUN_DIR/trials.json                      the trials (pivotspec-trials/1); each record names its files:
-        "series": "replay/trial-<seed>.json"     the measured-against-planned time series (series.py)
-        "frames": [{"file": "replay/trial-<seed>-frame-<i>.png", "t": s, "theta_deg": deg,
-                    "extent": [x_min, x_max, y_min, y_max] (m, the plan-world window the frame shows)}, ...]
-    RUN_DIR/replay/                          written whole into a temporary folder, then renamed into
-                                             place (a replay replaces the previous replay's files)
+RUN_DIR/trials.json                      the trials (pivotspec-trials/1); each record names its files:
+    "series": "replay/trial-<seed>.json"     the measured-against-planned time series (series.py)
+    "frames": [{"file": "replay/trial-<seed>-frame-<i>.png", "t": s, "theta_deg": deg,
+                "extent": [x_min, x_max, y_min, y_max] (m, the plan-world window the frame shows)}, ...]
+RUN_DIR/replay/                          written whole into a temporary folder, then renamed into
+                                         place (a replay replaces the previous replay's files)
 """
 
 from __future__ import annotations
@@ -43,7 +43,9 @@ def write_trial_files(run_dir: Path, results: list[dict]) -> None:
     files: dict[str, bytes] = {}
     for result in results:
         files |= _files_of(result)
-    target, tmp, old = (run_dir / f"{prefix}{REPLAY_DIR}" for prefix in ("", f".{os.getpid()}.new-", f".{os.getpid()}.old-"))
+    target, tmp, old = (
+        run_dir / f"{prefix}{REPLAY_DIR}" for prefix in ("", f".{os.getpid()}.new-", f".{os.getpid()}.old-")
+    )
     for scratch in (tmp, old):
         shutil.rmtree(scratch, ignore_errors=True)  # left by an interrupted replay of this process id
     try:

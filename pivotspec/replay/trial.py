@@ -46,9 +46,15 @@ class Perturbation:
     def __post_init__(self):
         """ValueError for what no part or noise can be (trials.json would hold NaN, or the
         inertia overflow): every value finite, the mass > 0, frictions and noises >= 0."""
-        values = {"true mass": self.mass, "true CoM shift dx": self.com[0], "true CoM shift dy": self.com[1],
-                  "friction noise": self.mu_noise, "force noise": self.force_noise, "push": self.push_mm,
-                  **{f"true mu {k}": v for k, v in self.mu.items()}}
+        values = {
+            "true mass": self.mass,
+            "true CoM shift dx": self.com[0],
+            "true CoM shift dy": self.com[1],
+            "friction noise": self.mu_noise,
+            "force noise": self.force_noise,
+            "push": self.push_mm,
+            **{f"true mu {k}": v for k, v in self.mu.items()},
+        }
         for name, value in values.items():
             if value is not None and not math.isfinite(value):
                 raise ValueError(f"{name}: expected a finite number, got {value}")
@@ -66,8 +72,10 @@ class Perturbation:
         x, y = geom.c_x + self.com[0], geom.c_y + self.com[1]
         if lo_x <= x <= hi_x and lo_y <= y <= hi_y:
             return None
-        return (f"the shifted CoM ({1e3 * x:g}, {1e3 * y:g}) mm lies outside the part "
-                f"({1e3 * lo_x:g}..{1e3 * hi_x:g} mm along x_B, {1e3 * lo_y:g}..{1e3 * hi_y:g} mm along y_B)")
+        return (
+            f"the shifted CoM ({1e3 * x:g}, {1e3 * y:g}) mm lies outside the part "
+            f"({1e3 * lo_x:g}..{1e3 * hi_x:g} mm along x_B, {1e3 * lo_y:g}..{1e3 * hi_y:g} mm along y_B)"
+        )
 
 
 @dataclass(frozen=True)
@@ -93,8 +101,14 @@ def true_params(plan_spec: Spec, pert: Perturbation, rng: np.random.Generator) -
     factors = 1.0 + pert.mu_noise * rng.standard_normal(3) if pert.mu_noise > 0 else np.ones(3)
     mu = {k: float(max(0.01, v * f)) for (k, v), f in zip(sorted(nominal.items()), factors)}
     mass = pert.mass if pert.mass is not None else plan_spec.object.mass
-    return TrueParams(mass=float(mass), com_dx=pert.com[0], com_dy=pert.com[1],
-                      mu_wall=mu["wall"], mu_floor=mu["floor"], mu_finger=mu["finger"])
+    return TrueParams(
+        mass=float(mass),
+        com_dx=pert.com[0],
+        com_dy=pert.com[1],
+        mu_wall=mu["wall"],
+        mu_floor=mu["floor"],
+        mu_finger=mu["finger"],
+    )
 
 
 def make_finger(kind: str, scene: Scene, profile: ReplayProfile, start: np.ndarray) -> Finger:
@@ -115,7 +129,9 @@ def run_trial(ts: TrialSpec) -> dict:
     bc = make_client(eng)
     try:
         scene = Scene(bc, prob.geom, spec.object.depth, true, theta0=prob.theta_start)
-        start = tip_target(prob.geom, prob.theta_start, prob.p_y_start, ts.profile.fingertip_radius, ts.profile.schedule.edge_margin)
+        start = tip_target(
+            prob.geom, prob.theta_start, prob.p_y_start, ts.profile.fingertip_radius, ts.profile.schedule.edge_margin
+        )
         finger = make_finger(ts.finger, scene, ts.profile, start)
         ctrl = FingerController(sched, ts.profile, ts.finger)
         mpc = None if ts.control is None else MpcController(ts.plan_json, plan, prob, ts.control, ctrl)
@@ -173,7 +189,9 @@ def _observers(ts: TrialSpec, scene: Scene, finger, prob, judge: ReplayJudge, dt
     if ts.frames > 0:
         from .frames import FrameCapture
 
-        observers["frames"] = FrameCapture(scene, prob.geom, prob.theta_start, judge.goal, ts.frames, dt)  # judge.goal: the goal band's edge
+        observers["frames"] = FrameCapture(
+            scene, prob.geom, prob.theta_start, judge.goal, ts.frames, dt
+        )  # judge.goal: the goal band's edge
     return observers
 
 
@@ -182,8 +200,17 @@ def _push(finger, theta: float, push: float) -> None:
     finger.displace(to_world3((-push * math.sin(theta), push * math.cos(theta))))
 
 
-def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, mpc: MpcController | None, judge: ReplayJudge,
-              rng: np.random.Generator, observers, dt: float) -> int:
+def _simulate(
+    ts: TrialSpec,
+    scene: Scene,
+    finger,
+    ctrl: FingerController,
+    mpc: MpcController | None,
+    judge: ReplayJudge,
+    rng: np.random.Generator,
+    observers,
+    dt: float,
+) -> int:
     """The control loop at the engine's step; returns the number of steps simulated."""
     dist = ts.profile.judge.contact_distance
     sigma = ts.perturbation.force_noise
@@ -205,7 +232,9 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, mpc: 
             for obs in observers:
                 if hasattr(obs, "replan"):
                     obs.replan(entry)
-        force, planned, target = ctrl.command(t, part.theta, tip.pos, tip.vel, measured, contacts["finger"].count > 0, noise)
+        force, planned, target = ctrl.command(
+            t, part.theta, tip.pos, tip.vel, measured, contacts["finger"].count > 0, noise
+        )
         if withdraw is not None and (released is not None or part.theta >= withdraw):
             released = tip.pos + np.array([0.03, 0.0, 0.0]) if released is None else released
             target = released
@@ -220,4 +249,3 @@ def _simulate(ts: TrialSpec, scene: Scene, finger, ctrl: FingerController, mpc: 
         scene.step()
         step += 1
     return step
-

@@ -97,12 +97,29 @@ def record_path(record: Path | None, seed: int, n: int) -> str | None:
     return str(record if n == 1 else record.with_name(f"{record.stem}-{seed}{record.suffix or '.mcap'}"))
 
 
-def trial_specs(run: RunPlan, trials: int, seed: int, finger: str, profile: ReplayProfile, pert: Perturbation,
-                record: Path | None = None, series: bool = False, frames: int = 0,
-                control: MpcSettings | None = None) -> list[TrialSpec]:
+def trial_specs(
+    run: RunPlan,
+    trials: int,
+    seed: int,
+    finger: str,
+    profile: ReplayProfile,
+    pert: Perturbation,
+    record: Path | None = None,
+    series: bool = False,
+    frames: int = 0,
+    control: MpcSettings | None = None,
+) -> list[TrialSpec]:
     """The trials of one plan: seeds seed..seed+trials-1; `control` None is open loop, else MPC."""
-    base = TrialSpec(plan_json=run.plan_json, seed=seed, finger=finger, profile=profile, perturbation=pert,
-                     series=series, frames=frames, control=control)
+    base = TrialSpec(
+        plan_json=run.plan_json,
+        seed=seed,
+        finger=finger,
+        profile=profile,
+        perturbation=pert,
+        series=series,
+        frames=frames,
+        control=control,
+    )
     return [replace(base, seed=seed + i, record=record_path(record, seed + i, trials)) for i in range(trials)]
 
 
@@ -170,24 +187,42 @@ def write_trials(run_dir: Path, payload: dict) -> Path:
     return write_text_atomic(run_dir / TRIALS_FILE, json.dumps(payload, indent=1))
 
 
-def replay_run(run: RunPlan, trials: int, seed: int, finger: str, profile: ReplayProfile, pert: Perturbation,
-               record: Path | None = None, workers: int = 1, write: bool = True, frames: int = FRAMES,
-               control: MpcSettings | None = None) -> dict:
+def replay_run(
+    run: RunPlan,
+    trials: int,
+    seed: int,
+    finger: str,
+    profile: ReplayProfile,
+    pert: Perturbation,
+    record: Path | None = None,
+    workers: int = 1,
+    write: bool = True,
+    frames: int = FRAMES,
+    control: MpcSettings | None = None,
+) -> dict:
     """Run the trials of one plan (open loop, or MPC with `control`) and (optionally) write
     trials.json with every trial's series and `frames` rendered frames in replay/ beside it
     (store.py); returns the trials.json content."""
     if not 0 <= frames <= MAX_FRAMES:
         raise ValueError(f"frames: expected 0 to {MAX_FRAMES} rendered frames per trial, got {frames}")
-    specs = trial_specs(run, trials, seed, finger, profile, pert, record, series=write, frames=frames if write else 0,
-                        control=control)
+    specs = trial_specs(
+        run, trials, seed, finger, profile, pert, record, series=write, frames=frames if write else 0, control=control
+    )
     results, wall = run_specs(specs, workers)
     payload = {
         "format": TRIALS_FORMAT,
         "plan": run.plan.spec.get("name"),
         "certificate": run.verdict,
-        "config": {"trials": trials, "seed": seed, "finger": finger, "frames": frames, "profile": profile.model_dump(),
-                   "perturbation": asdict(pert), "record": None if record is None else str(record),
-                   "control": control_config(control)},
+        "config": {
+            "trials": trials,
+            "seed": seed,
+            "finger": finger,
+            "frames": frames,
+            "profile": profile.model_dump(),
+            "perturbation": asdict(pert),
+            "record": None if record is None else str(record),
+            "control": control_config(control),
+        },
         "trials": results,
         "summary": summarize(results, wall, workers),
     }

@@ -62,19 +62,33 @@ def sweep_figure(batch: BatchData, parameter: str):
         for form in formulations:
             idx = [i for i, r in enumerate(batch.rows) if r.formulation == form]
             order = sorted(idx, key=lambda i: x_all[i])
-            y = np.array([np.nan if batch.rows[i].margins.get(m.field) is None else batch.rows[i].margins[m.field] for i in order])
+            y = np.array(
+                [
+                    np.nan if batch.rows[i].margins.get(m.field) is None else batch.rows[i].margins[m.field]
+                    for i in order
+                ]
+            )
             line = ax.plot(x_all[order], y, label=form)[0]
             failed = [i for i in order if batch.rows[i].status != "optimal"]
             if failed:
-                ax.plot(x_all[failed], np.zeros(len(failed)), linestyle="none", marker="x", markersize=5, color=line.get_color())
+                ax.plot(
+                    x_all[failed],
+                    np.zeros(len(failed)),
+                    linestyle="none",
+                    marker="x",
+                    markersize=5,
+                    color=line.get_color(),
+                )
         ax.set_ylabel(f"worst {m.label} [{m.unit}]")
         if labels is not None:
             ax.set_xticks(range(len(labels)), labels)
     for ax in axes[-1]:
         ax.set_xlabel(f"{parameter} [{field_unit(parameter)}]")
-    for ax in axes.flat[len(margins):]:
+    for ax in axes.flat[len(margins) :]:
         ax.set_visible(False)
     handles, names = axes.flat[0].get_legend_handles_labels()
     fig.legend(handles, [f"formulation {n}" for n in names], loc="outside lower center", ncol=len(names))
-    fig.suptitle(f"{batch.path.name}: worst-case margins against {parameter} (x on the axis: variant not solved)", fontsize=8)
+    fig.suptitle(
+        f"{batch.path.name}: worst-case margins against {parameter} (x on the axis: variant not solved)", fontsize=8
+    )
     return fig

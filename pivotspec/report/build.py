@@ -68,17 +68,35 @@ def _trial_section(doc: Document, run: RunData, folder: Path, fmt: str, seed: in
     doc.p(f"{run.name}: {data.label}. Choose another with `pivotspec report {folder.name} --trial SEED`.")
     doc.items(data.notes)
     if data.series is not None:
-        doc.figure(_draw(trialfigures.tracking_figure(run, data), folder, "report-replay-trial", fmt,
-                         f"Replay {data.label}: theta, the finger force and the wall and floor normal forces, measured (solid) "
-                         "against planned (dashed: the plan at the measured angle; theta: the plan's own theta(t))."))
+        doc.figure(
+            _draw(
+                trialfigures.tracking_figure(run, data),
+                folder,
+                "report-replay-trial",
+                fmt,
+                f"Replay {data.label}: theta, the finger force and the wall and floor normal forces, measured (solid) "
+                "against planned (dashed: the plan at the measured angle; theta: the plan's own theta(t)).",
+            )
+        )
     if trialfigures.replans(data.record):
-        doc.figure(_draw(trialfigures.mpc_figure(run, data), folder, "report-replay-mpc", fmt,
-                         f"Replay {data.label}: every MPC re-plan's worst margins and solve time (the whole call) against "
-                         "the control period; dotted: failed or overran, the previous plan kept."))
+        doc.figure(
+            _draw(
+                trialfigures.mpc_figure(run, data),
+                folder,
+                "report-replay-mpc",
+                fmt,
+                f"Replay {data.label}: every MPC re-plan's worst margins and solve time (the whole call) against "
+                "the control period; dotted: failed or overran, the previous plan kept.",
+            )
+        )
     if data.frames:
         caption = f"Replay {data.label}: the simulated scene (PyBullet tiny renderer) at {len(data.frames)} instants"
-        doc.figure(_draw(trialfigures.filmstrip_figure(run, data), folder, "report-replay-filmstrip", fmt, caption + "."))
-        doc.figure(_write_drawn(folder, "report-replay.gif", trialfigures.gif_bytes(run, data), caption + ", animated.", "gif"))
+        doc.figure(
+            _draw(trialfigures.filmstrip_figure(run, data), folder, "report-replay-filmstrip", fmt, caption + ".")
+        )
+        doc.figure(
+            _write_drawn(folder, "report-replay.gif", trialfigures.gif_bytes(run, data), caption + ", animated.", "gif")
+        )
     return data.notes
 
 
@@ -108,7 +126,9 @@ def _margins_rows(run: RunData) -> list[list[str]]:
     finger = run.plan.margins.worst.get("finger_margin")  # docs/execution.md E6; absent in older plans
     if finger is not None:
         value = "undefined" if finger.value is None else f"{finger.value:.6g}"
-        rows.append(["finger margin*", value, "-", "-" if finger.knot is None else str(finger.knot), "1 - |f_tP|/(mu_P f_nP)"])
+        rows.append(
+            ["finger margin*", value, "-", "-" if finger.knot is None else str(finger.knot), "1 - |f_tP|/(mu_P f_nP)"]
+        )
     return rows
 
 
@@ -133,29 +153,57 @@ def _run_document(run: RunData, fmt: str, seed: int | None = None) -> tuple[Docu
     doc.p(head)
     doc.items(lines)
     doc.h(1, "Worst-case margins" + ("" if run.solved else " (of the last iterate, not a plan)"))
-    doc.p(f"Over the margin knots K = {run.plan.margins.knots[0]}..{run.plan.margins.knots[-1]}, planned for uncertainty "
-          f"{run.prob.uncertainty} ({run.formulation}), {pairing(run.prob)}.")
+    doc.p(
+        f"Over the margin knots K = {run.plan.margins.knots[0]}..{run.plan.margins.knots[-1]}, planned for uncertainty "
+        f"{run.prob.uncertainty} ({run.formulation}), {pairing(run.prob)}."
+    )
     doc.table(["margin", "value", "unit", "knot", "note"], _margins_rows(run))
     doc.h(1, "Figures")
     with paper_style():
         figures = (
-            (runfigures.margin_figure, MARGINS, "Margins over time with the bounds of contacts A and B; worst case starred, capped knots in gray."),
-            (runfigures.force_figure, "report-forces", "Finger force in its friction cone; normal forces at the wall (A) and the floor (B)."),
-            (runfigures.motion_figure, "report-motion", "The part's angle theta and the finger position p_y on the far face."),
-            (filmstrip.filmstrip_figure, "report-filmstrip", "The pivot at evenly spread knots; forces on the part as arrows on one scale."),
+            (
+                runfigures.margin_figure,
+                MARGINS,
+                "Margins over time with the bounds of contacts A and B; worst case starred, capped knots in gray.",
+            ),
+            (
+                runfigures.force_figure,
+                "report-forces",
+                "Finger force in its friction cone; normal forces at the wall (A) and the floor (B).",
+            ),
+            (
+                runfigures.motion_figure,
+                "report-motion",
+                "The part's angle theta and the finger position p_y on the far face.",
+            ),
+            (
+                filmstrip.filmstrip_figure,
+                "report-filmstrip",
+                "The pivot at evenly spread knots; forces on the part as arrows on one scale.",
+            ),
         )
         for draw, name, caption in figures:
             doc.figure(_draw(draw(run), run.path, name, fmt, caption))
         doc.h(1, "Replay")
         if run.trials is None:
             if seed is not None:
-                raise ReportInputError(str(run.path), [f"--trial {seed}: no {TRIALS_FILE} (`pivotspec replay` writes it)"])
+                raise ReportInputError(
+                    str(run.path), [f"--trial {seed}: no {TRIALS_FILE} (`pivotspec replay` writes it)"]
+                )
             note = f"No replay: this run directory has no {TRIALS_FILE} (`pivotspec replay` writes it)."
             notes.append(note)
             doc.p(note)
         else:
             doc.p(f"{len(run.trials['trials'])} trials in {TRIALS_FILE}.")
-            doc.figure(_draw(replayfigures.replay_figure(run), run.path, "report-replay", fmt, "Replay trials: as planned, pivoted, and reasons of failure."))
+            doc.figure(
+                _draw(
+                    replayfigures.replay_figure(run),
+                    run.path,
+                    "report-replay",
+                    fmt,
+                    "Replay trials: as planned, pivoted, and reasons of failure.",
+                )
+            )
             notes += _trial_section(doc, run, run.path, fmt, seed)
     doc.h(1, "Spec (resolved, SI units)")
     doc.code(yaml.safe_dump(run.plan.spec, sort_keys=False))
@@ -177,9 +225,27 @@ def _batch_document(batch: BatchData, fmt: str, seed: int | None = None) -> tupl
     doc.p(f"{len(batch.rows)} variants: {good} solved and certified, {len(batch.rows) - good} not.")
     doc.items(notes)
     swept = [p for p in dict.fromkeys(k for r in batch.rows for k in r.swept)]
-    headers = ["name", "formulation", *swept, "status", "verdict", *(f"{m.label} [{m.unit}]" for m in margins), "reason"]
-    rows = [[r.name, r.formulation, *(_cell(r.swept.get(p)) for p in swept), r.status, _cell(r.verdict),
-             *(_cell(r.margins.get(m.field)) for m in margins), r.reason[:120]] for r in batch.rows]
+    headers = [
+        "name",
+        "formulation",
+        *swept,
+        "status",
+        "verdict",
+        *(f"{m.label} [{m.unit}]" for m in margins),
+        "reason",
+    ]
+    rows = [
+        [
+            r.name,
+            r.formulation,
+            *(_cell(r.swept.get(p)) for p in swept),
+            r.status,
+            _cell(r.verdict),
+            *(_cell(r.margins.get(m.field)) for m in margins),
+            r.reason[:120],
+        ]
+        for r in batch.rows
+    ]
     doc.table(headers, rows)
     doc.h(1, "Figures")
     with paper_style():
@@ -188,19 +254,37 @@ def _batch_document(batch: BatchData, fmt: str, seed: int | None = None) -> tupl
             notes.append(note)
             doc.p(note)
         for p in batch.parameters:
-            doc.figure(_draw(batchfigures.sweep_figure(batch, p), batch.path, f"report-sweep-{p}", fmt, f"Worst-case margins against {p}, one line per formulation."))
+            doc.figure(
+                _draw(
+                    batchfigures.sweep_figure(batch, p),
+                    batch.path,
+                    f"report-sweep-{p}",
+                    fmt,
+                    f"Worst-case margins against {p}, one line per formulation.",
+                )
+            )
         replay = replayfigures.batch_replay_figure(batch)
         if replay is None:
             note = f"No replay: no run directory of this batch holds {TRIALS_FILE}."
             notes.append(note)
             doc.p(note)
         else:
-            doc.figure(_draw(replay, batch.path, "report-replay", fmt, "Replay trials pivoted and as planned per planning mass and formulation."))
+            doc.figure(
+                _draw(
+                    replay,
+                    batch.path,
+                    "report-replay",
+                    fmt,
+                    "Replay trials pivoted and as planned per planning mass and formulation.",
+                )
+            )
             first = next(load_run(r.run) for r in batch.rows if r.run is not None and (r.run / TRIALS_FILE).exists())
             doc.p(f"The trial drawn below is of the first replayed variant, {first.path.name}.")
             notes += _trial_section(doc, first, batch.path, fmt, seed)
         if replay is None and seed is not None:
-            raise ReportInputError(str(batch.path), [f"--trial {seed}: no run directory of this batch holds {TRIALS_FILE}"])
+            raise ReportInputError(
+                str(batch.path), [f"--trial {seed}: no run directory of this batch holds {TRIALS_FILE}"]
+            )
     return doc, notes
 
 
@@ -220,7 +304,12 @@ def write_report(folder: Path, fmt: str = "png", trial: int | None = None) -> Re
     elif not folder.is_dir():
         raise ReportInputError(str(folder), ["no such directory (expected a run directory or a batch folder)"])
     else:
-        raise ReportInputError(str(folder), [f"neither a run directory (no {PLAN_FILE}) nor a batch folder (no {SUMMARY_FILE}, no run directory inside)"])
+        raise ReportInputError(
+            str(folder),
+            [
+                f"neither a run directory (no {PLAN_FILE}) nor a batch folder (no {SUMMARY_FILE}, no run directory inside)"
+            ],
+        )
     md = write_bytes_atomic(folder / MD_FILE, markdown(doc).encode())
     page = write_bytes_atomic(folder / HTML_FILE, to_html(doc).encode())
     return Report(folder, kind, [folder / d.file for d in doc.figures()], md, page, notes, failed)

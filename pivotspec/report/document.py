@@ -96,8 +96,14 @@ def _inline(d: Drawn) -> str:
 def to_html(doc: Document) -> str:
     """The report as one HTML file: images inlined, styles inline, no link to anything outside."""
     e = html.escape
-    out = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">', f"<title>{e(doc.title)}</title>", f"<style>{_CSS}</style>",
-           "</head><body>", f"<h1>{e(doc.title)}</h1>"]
+    out = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
+        f"<title>{e(doc.title)}</title>",
+        f"<style>{_CSS}</style>",
+        "</head><body>",
+        f"<h1>{e(doc.title)}</h1>",
+    ]
     for kind, *rest in doc.blocks:
         if kind == "h":
             out.append(f"<h{rest[0] + 1}>{e(rest[1])}</h{rest[0] + 1}>")

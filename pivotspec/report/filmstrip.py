@@ -57,8 +57,12 @@ def _outline(run: RunData, theta: float) -> list[np.ndarray]:
 def _scene(ax, extent: float) -> None:
     """Wall (x < 0) and floor (y < 0), hatched, in mm."""
     pad = 0.12 * extent
-    ax.fill_between([-pad, 0.0], [-pad, -pad], [1.15 * extent] * 2, color="#f0f0f0", hatch="////", edgecolor="#a0a0a0", linewidth=0)
-    ax.fill_between([-pad, 1.15 * extent], [-pad, -pad], [0.0, 0.0], color="#f0f0f0", hatch="////", edgecolor="#a0a0a0", linewidth=0)
+    ax.fill_between(
+        [-pad, 0.0], [-pad, -pad], [1.15 * extent] * 2, color="#f0f0f0", hatch="////", edgecolor="#a0a0a0", linewidth=0
+    )
+    ax.fill_between(
+        [-pad, 1.15 * extent], [-pad, -pad], [0.0, 0.0], color="#f0f0f0", hatch="////", edgecolor="#a0a0a0", linewidth=0
+    )
     ax.plot([0, 0, 1.15 * extent], [1.15 * extent, 0, 0], color="black", linewidth=0.8, linestyle="-", marker="none")
     ax.set_xlim(-pad, 1.15 * extent)
     ax.set_ylim(-pad, 1.15 * extent)
@@ -82,8 +86,18 @@ def filmstrip_figure(run: RunData, panels: int = PANELS):
             x, y = 1e3 * np.asarray(point)
             color, _ = FORCE_STYLE[name]
             # a patch, not an annotation: an arrow longer than the panel is cut at its edge, not dropped
-            ax.add_patch(FancyArrowPatch((x, y), (x + scale * force[0], y + scale * force[1]), arrowstyle="-|>", color=color,
-                                         linewidth=1.0, shrinkA=0, shrinkB=0, mutation_scale=6))
+            ax.add_patch(
+                FancyArrowPatch(
+                    (x, y),
+                    (x + scale * force[0], y + scale * force[1]),
+                    arrowstyle="-|>",
+                    color=color,
+                    linewidth=1.0,
+                    shrinkA=0,
+                    shrinkB=0,
+                    mutation_scale=6,
+                )
+            )
         for label in ("A", "B", "P", "C"):
             x, y = 1e3 * np.asarray(getattr(kn, label)[k])
             ax.plot([x], [y], marker="+" if label == "C" else "o", color="black", markersize=3.5, linestyle="none")

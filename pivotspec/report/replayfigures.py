@@ -41,7 +41,9 @@ def replay_figure(run: RunData):
     ax.invert_yaxis()
     ax.set_xlabel("trials [count]")
     pivoted = counts.get(AS_PLANNED, 0) + counts.get(PIVOTED, 0)
-    ax.set_title(f"{run.name}: {pivoted}/{sum(counts.values())} pivoted, {counts.get(AS_PLANNED, 0)} as planned", loc="left")
+    ax.set_title(
+        f"{run.name}: {pivoted}/{sum(counts.values())} pivoted, {counts.get(AS_PLANNED, 0)} as planned", loc="left"
+    )
     ax.legend([bars[0]], ["trial outcome"], loc="lower right")
     return fig
 
@@ -68,11 +70,24 @@ def batch_replay_figure(batch: BatchData):
         x = np.arange(len(masses)) + (j - (len(forms) - 1) / 2) * width
         hatch = HATCHES[j % len(HATCHES)]
         ax.bar(x, total, width, color="white", edgecolor="black", linewidth=0.6, label="trials" if j == 0 else None)
-        ax.bar(x, pivoted, width, color="#c8c8c8", hatch=hatch, edgecolor="black", linewidth=0.6, label=f"pivoted, {form}")
-        ax.bar(x, planned, width, color="#707070", hatch=hatch, edgecolor="black", linewidth=0.6, label=f"as planned, {form}")
+        ax.bar(
+            x, pivoted, width, color="#c8c8c8", hatch=hatch, edgecolor="black", linewidth=0.6, label=f"pivoted, {form}"
+        )
+        ax.bar(
+            x,
+            planned,
+            width,
+            color="#707070",
+            hatch=hatch,
+            edgecolor="black",
+            linewidth=0.6,
+            label=f"as planned, {form}",
+        )
     ax.set_xticks(range(len(masses)), [f"{1e3 * m:g}" for m in masses])
     ax.set_xlabel("planning mass [g]")
     ax.set_ylabel("replay trials [count]")
-    ax.set_title(f"{batch.path.name}: replay trials pivoted and as planned per planning mass and formulation", loc="left")
+    ax.set_title(
+        f"{batch.path.name}: replay trials pivoted and as planned per planning mass and formulation", loc="left"
+    )
     ax.legend(loc="best")
     return fig

@@ -17,7 +17,10 @@ from .source import RunData
 from .style import DOUBLE, SINGLE, figure
 
 CONTACTS = ("A", "B")  # the rows that keep a contact: wall at A, floor at B
-CONTACT_STYLE = {"A": {"linestyle": "--", "marker": "^", "color": "#d55e00"}, "B": {"linestyle": ":", "marker": "s", "color": "#0072b2"}}
+CONTACT_STYLE = {
+    "A": {"linestyle": "--", "marker": "^", "color": "#d55e00"},
+    "B": {"linestyle": ":", "marker": "s", "color": "#0072b2"},
+}
 CAP_STYLE = {"linestyle": "-.", "color": "#808080", "linewidth": 0.8, "marker": "none"}
 CAPPED_LABEL = "capped knots (a bound, not a measurement)"
 MARGIN_STYLE = {"linestyle": "-", "marker": "o", "color": "black"}
@@ -73,18 +76,42 @@ def _margin_panel(ax, run: RunData, m: MarginInfo, bounds: dict[str, np.ndarray]
     y = _nan(run.plan.margins.of(m.field)) * m.factor
     capped = np.array(run.plan.margins.capped.get(m.field, [False] * len(y)), dtype=bool)
     if capped.any():
-        ax.plot(t, np.where(capped, y, np.nan), color="#b0b0b0", linewidth=5, solid_capstyle="butt", marker="none", label=CAPPED_LABEL)
+        ax.plot(
+            t,
+            np.where(capped, y, np.nan),
+            color="#b0b0b0",
+            linewidth=5,
+            solid_capstyle="butt",
+            marker="none",
+            label=CAPPED_LABEL,
+        )
     ax.plot(t, y, markevery=every, label="margin y*", linewidth=1.4, **MARGIN_STYLE)
     for name in CONTACTS:
         if name in bounds and np.isfinite(bounds[name]).any():
-            ax.plot(t, bounds[name] * m.factor, markevery=(every // 2, every), label=f"bound of contact {name}", **CONTACT_STYLE[name], linewidth=0.8)
+            ax.plot(
+                t,
+                bounds[name] * m.factor,
+                markevery=(every // 2, every),
+                label=f"bound of contact {name}",
+                **CONTACT_STYLE[name],
+                linewidth=0.8,
+            )
     cap = bounds.get("cap")
     if cap is not None:
         ax.plot(t, cap * m.factor, label="cap", **CAP_STYLE)
     worst = run.plan.margins.worst[m.field]
     if worst.value is not None and worst.knot is not None:  # a worst case has its knot
         k = run.plan.margins.knots.index(worst.knot)
-        ax.plot([t[k]], [y[k]], linestyle="none", marker="*", markersize=9, color="white", markeredgecolor="black", label="worst case")
+        ax.plot(
+            [t[k]],
+            [y[k]],
+            linestyle="none",
+            marker="*",
+            markersize=9,
+            color="white",
+            markeredgecolor="black",
+            label="worst case",
+        )
     _ylim(ax, y, None if cap is None else cap * m.factor)
     ax.set_title(f"{m.label}: {_worst_text(run, m)}", loc="left")
     ax.set_ylabel(f"{m.label} [{m.unit}]")
@@ -118,7 +145,9 @@ def margin_figure(run: RunData):
         bounds = contact_bounds(run.prob, run, u)
         for ax, m in zip(row, u.margins):
             if u.undefined(run.prob):
-                ax.text(0.5, 0.5, f"{u.name}: undefined for this task", ha="center", va="center", transform=ax.transAxes)
+                ax.text(
+                    0.5, 0.5, f"{u.name}: undefined for this task", ha="center", va="center", transform=ax.transAxes
+                )
                 ax.set_ylabel(f"{m.label} [{m.unit}]")
                 continue
             _margin_panel(ax, run, m, bounds[m.field], t, every)
@@ -145,8 +174,12 @@ def force_figure(run: RunData):
     top.set_ylabel("finger force [N]")
     top.set_title(failed_note(run), loc="left")
     top.legend(loc="best")
-    bottom.plot(t, k.f_nA, color="#d55e00", linestyle="--", marker="^", markevery=every, label="wall normal f_nA (at A)")
-    bottom.plot(t, k.f_nB, color="#0072b2", linestyle=":", marker="s", markevery=every, label="floor normal f_nB (at B)")
+    bottom.plot(
+        t, k.f_nA, color="#d55e00", linestyle="--", marker="^", markevery=every, label="wall normal f_nA (at A)"
+    )
+    bottom.plot(
+        t, k.f_nB, color="#0072b2", linestyle=":", marker="s", markevery=every, label="floor normal f_nB (at B)"
+    )
     if math.isfinite(run.prob.f_u):
         bottom.axhline(run.prob.f_u, label=f"bound f_u = {run.prob.f_u:.3g} N", **CAP_STYLE)
     bottom.set_ylabel("contact normal force [N]")
@@ -166,7 +199,9 @@ def motion_figure(run: RunData):
     top.set_ylabel("angle theta [deg]")
     top.set_title(failed_note(run), loc="left")
     top.legend(loc="best")
-    bottom.plot(t, 1e3 * np.asarray(k.p_y), color="black", marker="o", markevery=every, label="p_y (finger on the far face)")
+    bottom.plot(
+        t, 1e3 * np.asarray(k.p_y), color="black", marker="o", markevery=every, label="p_y (finger on the far face)"
+    )
     bottom.axhline(0.0, linestyle="--", color="#808080", linewidth=0.8, marker="none", label="face edges 0 and w_F")
     bottom.axhline(1e3 * run.prob.geom.w_F, linestyle="--", color="#808080", linewidth=0.8, marker="none")
     bottom.set_ylabel("finger position p_y [mm]")

@@ -32,7 +32,9 @@ from pivotspec.model import (
 from pivotspec.spec import Spec, with_defaults
 
 TRIALS_FILE = "trials.json"  # written by `pivotspec replay` into the run directory
-TRIALS_FORMAT = "pivotspec-trials/2"  # what the report reads (= pivotspec.replay.trials.TRIALS_FORMAT, not imported: no PyBullet)
+TRIALS_FORMAT = (
+    "pivotspec-trials/2"  # what the report reads (= pivotspec.replay.trials.TRIALS_FORMAT, not imported: no PyBullet)
+)
 SUMMARY_FILE = "summary.json"  # written by `pivotspec batch` into the batch folder
 FORMULATION_FIELDS = ("robustness.uncertainty", "robustness.reformulation")  # what tells formulations apart
 
@@ -79,7 +81,9 @@ def load_run(path: Path) -> RunData:
     if not path.is_dir():
         raise ReportInputError(str(path), ["not a directory (expected a run directory or a batch folder)"])
     if not is_run_dir(path):
-        raise ReportInputError(str(path), [f"no {PLAN_FILE}: not a run directory (a batch folder holds run directories or {SUMMARY_FILE})"])
+        raise ReportInputError(
+            str(path), [f"no {PLAN_FILE}: not a run directory (a batch folder holds run directories or {SUMMARY_FILE})"]
+        )
     try:
         plan, plan_file = load_plan(path)
         prob = plan_problem(plan, str(plan_file))
@@ -105,13 +109,29 @@ def _read_trials(path: Path) -> dict | None:
     data = _read_json(path)
     form = data.get("format") if isinstance(data, dict) else None
     if isinstance(data, dict) and form != TRIALS_FORMAT:
-        raise ReportInputError(str(path), [(f"format {form!r}: expected {TRIALS_FORMAT!r} (verdicts pivoted and as_planned; "
-                                            "`pivotspec replay` of this version writes it, run it again)")])
+        raise ReportInputError(
+            str(path),
+            [
+                (
+                    f"format {form!r}: expected {TRIALS_FORMAT!r} (verdicts pivoted and as_planned; "
+                    "`pivotspec replay` of this version writes it, run it again)"
+                )
+            ],
+        )
     trials = data.get("trials") if isinstance(data, dict) else None
-    if not isinstance(trials, list) or not all(isinstance(t, dict) and isinstance(t.get("pivoted"), bool)
-                                               and isinstance(t.get("as_planned"), bool) for t in trials):
-        raise ReportInputError(str(path), [(f'expected {{"format": "{TRIALS_FORMAT}", "trials": [{{"seed": ..., "pivoted": true|false, '
-                                            '"as_planned": true|false, "misses": [...], "reason": ...}, ...]}')])
+    if not isinstance(trials, list) or not all(
+        isinstance(t, dict) and isinstance(t.get("pivoted"), bool) and isinstance(t.get("as_planned"), bool)
+        for t in trials
+    ):
+        raise ReportInputError(
+            str(path),
+            [
+                (
+                    f'expected {{"format": "{TRIALS_FORMAT}", "trials": [{{"seed": ..., "pivoted": true|false, '
+                    '"as_planned": true|false, "misses": [...], "reason": ...}, ...]}'
+                )
+            ],
+        )
     return data
 
 
@@ -139,7 +159,9 @@ class BatchData:
 
 
 def is_batch_dir(path: Path) -> bool:
-    return path.is_dir() and ((path / SUMMARY_FILE).is_file() or any(is_run_dir(p) for p in path.iterdir() if p.is_dir()))
+    return path.is_dir() and (
+        (path / SUMMARY_FILE).is_file() or any(is_run_dir(p) for p in path.iterdir() if p.is_dir())
+    )
 
 
 def _run_dirs(path: Path) -> list[Path]:
@@ -177,7 +199,9 @@ def _flatten(tree, prefix: str = "") -> dict:
 def _differing(specs: list[dict]) -> list[str]:
     """The spec fields (dotted paths) whose values differ between runs and were set, not filled by
     `with_defaults` from other fields (f_u follows the mass): what the batch swept."""
-    flat = [_flatten({k: v for k, v in s.items() if k not in ("name", "description", "output", "sweep")}) for s in specs]
+    flat = [
+        _flatten({k: v for k, v in s.items() if k not in ("name", "description", "output", "sweep")}) for s in specs
+    ]
     paths = list(dict.fromkeys(p for f in flat for p in f))
     differ = [p for p in paths if len({json.dumps(f.get(p), sort_keys=True) for f in flat}) > 1]
     return [p for p in differ if not all(_is_default(s, p) for s in specs)]
@@ -204,9 +228,16 @@ def _summary_rows(path: Path, runs: dict[str, RunData]) -> tuple[list[BatchRow],
     data = _read_json(path)
     cols, rows = (data.get("columns"), data.get("rows")) if isinstance(data, dict) else (None, None)
     # a hand-edited file may hold anything: check every type the rows are read with
-    if not (isinstance(cols, list) and all(isinstance(c, str) for c in cols) and {"source", "status"} <= set(cols)
-            and isinstance(rows, list) and all(isinstance(r, dict) for r in rows)):
-        raise ReportInputError(str(path), ['expected {"columns": ["name", "source", <swept fields>, "status", ...], "rows": [{...}, ...]}'])
+    if not (
+        isinstance(cols, list)
+        and all(isinstance(c, str) for c in cols)
+        and {"source", "status"} <= set(cols)
+        and isinstance(rows, list)
+        and all(isinstance(r, dict) for r in rows)
+    ):
+        raise ReportInputError(
+            str(path), ['expected {"columns": ["name", "source", <swept fields>, "status", ...], "rows": [{...}, ...]}']
+        )
     swept_cols = cols[cols.index("source") + 1 : cols.index("status")]
     out = []
     for row in rows:
@@ -217,7 +248,18 @@ def _summary_rows(path: Path, runs: dict[str, RunData]) -> tuple[list[BatchRow],
             continue
         kind = swept.get("robustness.uncertainty")
         formulation = "benchmark" if kind == "none" else (kind or "?")
-        out.append(BatchRow(str(row.get("name")), swept, formulation, str(row.get("status")), row.get("verdict"), {}, None, str(row.get("reason") or "")))
+        out.append(
+            BatchRow(
+                str(row.get("name")),
+                swept,
+                formulation,
+                str(row.get("status")),
+                row.get("verdict"),
+                {},
+                None,
+                str(row.get("reason") or ""),
+            )
+        )
     return out, swept_cols
 
 
@@ -229,10 +271,17 @@ def load_batch(path: Path) -> BatchData:
     if (path / SUMMARY_FILE).is_file():
         rows, swept = _summary_rows(path / SUMMARY_FILE, runs)
     else:
-        notes.append(f"no {SUMMARY_FILE} (not written by `pivotspec batch`): the swept fields are the spec fields that differ between the run directories")
+        notes.append(
+            f"no {SUMMARY_FILE} (not written by `pivotspec batch`): the swept fields are the spec fields that differ between the run directories"
+        )
         swept = _differing([r.plan.spec for r in runs.values()])
         rows = [_row_of_run(r, {p: _flatten(r.plan.spec).get(p) for p in swept}) for r in runs.values()]
     if not rows:  # only a summary without rows: a folder without one is a batch only if it holds runs
-        raise ReportInputError(str(path), [f"{SUMMARY_FILE} has no rows: nothing to draw (its rows, not the run directories beside it, are the batch)"])
+        raise ReportInputError(
+            str(path),
+            [
+                f"{SUMMARY_FILE} has no rows: nothing to draw (its rows, not the run directories beside it, are the batch)"
+            ],
+        )
     parameters = [p for p in swept if p not in FORMULATION_FIELDS]
     return BatchData(path, rows, parameters, notes)

@@ -34,8 +34,18 @@ GIF_DPI = 100
 FILMSTRIP_COLUMNS = 6
 MEASURED = {"linestyle": "-", "linewidth": 1.1}
 PLANNED = {"linestyle": "--", "linewidth": 0.9}
-SERIES_COLUMNS = ("t", "theta", "planned_f_nP", "planned_f_tP", "planned_f_nA", "planned_f_nB", "measured_finger_x",
-                  "measured_finger_y", "measured_wall_x", "measured_floor_y")
+SERIES_COLUMNS = (
+    "t",
+    "theta",
+    "planned_f_nP",
+    "planned_f_tP",
+    "planned_f_nA",
+    "planned_f_nB",
+    "measured_finger_x",
+    "measured_finger_y",
+    "measured_wall_x",
+    "measured_floor_y",
+)
 
 
 @dataclass
@@ -53,7 +63,9 @@ class TrialData:
     def label(self) -> str:
         r = self.record
         if r["pivoted"]:
-            verdict = "as planned" if r["as_planned"] else f"pivoted, not as planned: {', '.join(r.get('misses') or [])}"
+            verdict = (
+                "as planned" if r["as_planned"] else f"pivoted, not as planned: {', '.join(r.get('misses') or [])}"
+            )
         else:
             verdict = f"failed: {r.get('reason')} at t = {r.get('time_of_failure')} s"
         return f"trial seed {r.get('seed')} ({self.why}; {verdict})"
@@ -68,9 +80,15 @@ def choose_trial(trials: dict, seed: int | None, where: str) -> tuple[dict, str]
     if seed is not None:
         chosen = next((r for r in records if r.get("seed") == seed), None)
         if chosen is None:
-            raise ReportInputError(where, [f"--trial {seed}: no trial with that seed (seeds: {', '.join(str(r.get('seed')) for r in records)})"])
+            raise ReportInputError(
+                where,
+                [f"--trial {seed}: no trial with that seed (seeds: {', '.join(str(r.get('seed')) for r in records)})"],
+            )
         return chosen, f"--trial {seed}"
-    for why, good in (("the first trial as planned", lambda r: r["as_planned"]), ("the first pivoted trial", lambda r: r["pivoted"])):
+    for why, good in (
+        ("the first trial as planned", lambda r: r["as_planned"]),
+        ("the first pivoted trial", lambda r: r["pivoted"]),
+    ):
         chosen = next((r for r in records if good(r)), None)
         if chosen is not None:
             return chosen, why
@@ -80,31 +98,43 @@ def choose_trial(trials: dict, seed: int | None, where: str) -> tuple[dict, str]
 def _series(run: RunData, record: dict, notes: list[str]) -> dict[str, np.ndarray] | None:
     name = record.get("series")
     if not name:
-        notes.append(f"trial seed {record.get('seed')} has no time series in {TRIALS_FILE} (a replay before series were stored): "
-                     "no measured-against-planned figure")
+        notes.append(
+            f"trial seed {record.get('seed')} has no time series in {TRIALS_FILE} (a replay before series were stored): "
+            "no measured-against-planned figure"
+        )
         return None
     path = run.path / str(name)
     try:
         columns = read_json_bounded(path, MAX_PLAN_BYTES, "trial series")["columns"]
         arrays = {c: np.asarray(columns[c], dtype=float) for c in SERIES_COLUMNS}
     except (ValueError, KeyError, TypeError) as exc:  # InputFileError is a ValueError
-        notes.append(f"{path}: cannot read the trial's time series ({type(exc).__name__}: {exc}): no measured-against-planned figure")
+        notes.append(
+            f"{path}: cannot read the trial's time series ({type(exc).__name__}: {exc}): no measured-against-planned figure"
+        )
         return None
     if len({a.shape for a in arrays.values()}) != 1 or arrays["t"].ndim != 1 or not arrays["t"].size:
-        notes.append(f"{path}: the series' columns are not one-dimensional lists of one length: no measured-against-planned figure")
+        notes.append(
+            f"{path}: the series' columns are not one-dimensional lists of one length: no measured-against-planned figure"
+        )
         return None
     return arrays
 
 
 def _frames(run: RunData, record: dict, notes: list[str]) -> list[tuple[dict, np.ndarray]]:
     frames = record.get("frames") or []
-    if not isinstance(frames, list) or not all(isinstance(f, dict) and {"file", "t", "theta_deg"} <= set(f) for f in frames):
-        notes.append(f"{run.path / TRIALS_FILE}: trial seed {record.get('seed')}: \"frames\" is not a list of "
-                     '{"file", "t", "theta_deg"}: no frame filmstrip or GIF')
+    if not isinstance(frames, list) or not all(
+        isinstance(f, dict) and {"file", "t", "theta_deg"} <= set(f) for f in frames
+    ):
+        notes.append(
+            f'{run.path / TRIALS_FILE}: trial seed {record.get("seed")}: "frames" is not a list of '
+            '{"file", "t", "theta_deg"}: no frame filmstrip or GIF'
+        )
         return []
     if not frames:
-        notes.append(f"trial seed {record.get('seed')} has no rendered frames (replayed with --frames 0, or before frames were stored): "
-                     "no frame filmstrip or GIF")
+        notes.append(
+            f"trial seed {record.get('seed')} has no rendered frames (replayed with --frames 0, or before frames were stored): "
+            "no frame filmstrip or GIF"
+        )
     out, bad = [], []
     for frame in frames:
         path = run.path / str(frame.get("file"))
@@ -114,8 +144,10 @@ def _frames(run: RunData, record: dict, notes: list[str]) -> list[tuple[dict, np
         except (OSError, ValueError) as exc:
             bad.append(f"{frame.get('file')} ({type(exc).__name__})")
     if bad:
-        notes.append(f"{run.path}: cannot read {len(bad)} of the {len(frames)} frames of trial seed {record.get('seed')}, "
-                     f"left out: {', '.join(bad)}")
+        notes.append(
+            f"{run.path}: cannot read {len(bad)} of the {len(frames)} frames of trial seed {record.get('seed')}, "
+            f"left out: {', '.join(bad)}"
+        )
     return out
 
 
@@ -138,8 +170,14 @@ def _finger_components(theta: np.ndarray, f_x: np.ndarray, f_y: np.ndarray) -> t
 
 def _failure_line(ax, record: dict) -> None:
     if not record["pivoted"] and record.get("time_of_failure") is not None:
-        ax.axvline(record["time_of_failure"], color="#d55e00", linestyle=(0, (1, 1)), linewidth=0.9, marker="none",
-                   label=f"failure: {record.get('reason')}")
+        ax.axvline(
+            record["time_of_failure"],
+            color="#d55e00",
+            linestyle=(0, (1, 1)),
+            linewidth=0.9,
+            marker="none",
+            label=f"failure: {record.get('reason')}",
+        )
 
 
 def tracking_figure(run: RunData, data: TrialData):
@@ -152,12 +190,27 @@ def tracking_figure(run: RunData, data: TrialData):
     fig, (ax_th, ax_f, ax_c) = figure(SINGLE, 4.9, nrows=3, sharex=True)
     kn = run.plan.knots
     ax_th.plot(t, np.degrees(s["theta"]), color="black", marker="none", label="theta measured", **MEASURED)
-    ax_th.plot(kn.t, np.degrees(kn.theta), color="#0072b2", marker="o", markevery=max(1, len(kn.t) // 10), label="theta planned, plan's time", **PLANNED)
+    ax_th.plot(
+        kn.t,
+        np.degrees(kn.theta),
+        color="#0072b2",
+        marker="o",
+        markevery=max(1, len(kn.t) // 10),
+        label="theta planned, plan's time",
+        **PLANNED,
+    )
     ax_th.axhline(math.degrees(run.prob.theta_goal), label="goal", **CAP_STYLE)
     if data.frames:
         times = [f["t"] for f, _ in data.frames]
-        ax_th.plot(times, np.interp(times, t, np.degrees(s["theta"])), linestyle="none", marker="v", markersize=4,
-                   color="#009e73", label="rendered frames")
+        ax_th.plot(
+            times,
+            np.interp(times, t, np.degrees(s["theta"])),
+            linestyle="none",
+            marker="v",
+            markersize=4,
+            color="#009e73",
+            label="rendered frames",
+        )
     _failure_line(ax_th, data.record)
     ax_th.set_ylabel("angle theta [deg]")
     ax_th.set_title(f"{failed_note(run)}: replay\n{data.label}", loc="left", fontsize=6.5)
@@ -166,16 +219,32 @@ def tracking_figure(run: RunData, data: TrialData):
     for name, measured, planned, colour, marker in (("normal f_nP", f_n, s["planned_f_nP"], "black", "o"),
                                                     ("tangential f_tP", f_t, s["planned_f_tP"], "#d55e00", "s")):  # fmt: skip
         ax_f.plot(t, measured, color=colour, marker=marker, markevery=every, label=f"{name} measured", **MEASURED)
-        ax_f.plot(t, planned, color=colour, marker=marker, markevery=(every // 2, every), markerfacecolor="white",
-                  label=f"{name} planned", **PLANNED)
+        ax_f.plot(
+            t,
+            planned,
+            color=colour,
+            marker=marker,
+            markevery=(every // 2, every),
+            markerfacecolor="white",
+            label=f"{name} planned",
+            **PLANNED,
+        )
     _failure_line(ax_f, data.record)
     ax_f.set_ylabel("finger force [N]")
     ax_f.legend(loc="best", fontsize=5.5, ncol=2)
     for name, measured, planned, colour, marker in (("wall f_nA", s["measured_wall_x"], s["planned_f_nA"], "#d55e00", "^"),
                                                     ("floor f_nB", s["measured_floor_y"], s["planned_f_nB"], "#0072b2", "s")):  # fmt: skip
         ax_c.plot(t, measured, color=colour, marker=marker, markevery=every, label=f"{name} measured", **MEASURED)
-        ax_c.plot(t, planned, color=colour, marker=marker, markevery=(every // 2, every), markerfacecolor="white",
-                  label=f"{name} planned", **PLANNED)
+        ax_c.plot(
+            t,
+            planned,
+            color=colour,
+            marker=marker,
+            markevery=(every // 2, every),
+            markerfacecolor="white",
+            label=f"{name} planned",
+            **PLANNED,
+        )
     _failure_line(ax_c, data.record)
     ax_c.set_ylabel("contact normal force [N]")
     ax_c.set_xlabel("time t [s]")
@@ -209,14 +278,24 @@ def mpc_figure(run: RunData, data: TrialData):
     ax_s.axhline(settings["period"], label=f"period {settings['period']:g} s", **CAP_STYLE)
     for ax in (ax_m, ax_s):
         for i, at in enumerate(t[kept]):
-            ax.axvline(at, color="#d55e00", linestyle=(0, (1, 1)), linewidth=0.7, marker="none",
-                       label="failed or overran: plan kept" if i == 0 else None)
+            ax.axvline(
+                at,
+                color="#d55e00",
+                linestyle=(0, (1, 1)),
+                linewidth=0.7,
+                marker="none",
+                label="failed or overran: plan kept" if i == 0 else None,
+            )
         ax.legend(loc="best", fontsize=5.5)
     ax_s.set_ylabel("solve time [s]")
     ax_s.set_xlabel("measurement time t [s]")
     s = data.record["mpc"]["summary"]
-    ax_m.set_title(f"{failed_note(run)}: MPC, latency {settings['latency']}\n{s['count']} re-plans, {s['failed']} failed, "
-                   f"{s['overrun']} overrun\n{data.label}", loc="left", fontsize=6.5)
+    ax_m.set_title(
+        f"{failed_note(run)}: MPC, latency {settings['latency']}\n{s['count']} re-plans, {s['failed']} failed, "
+        f"{s['overrun']} overrun\n{data.label}",
+        loc="left",
+        fontsize=6.5,
+    )
     return fig
 
 
@@ -257,9 +336,15 @@ def gif_bytes(run: RunData, data: TrialData) -> bytes:
         _frame_panel(ax, frame, rgb, xlabel=True, ylabel=True, fontsize=7)
         fig.suptitle(f"{run.name}, trial seed {data.record.get('seed')}", fontsize=7)
         fig.canvas.draw()
-        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[:, :, :3]).quantize(colors=128, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE))
+        images.append(
+            Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[:, :, :3]).quantize(
+                colors=128, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE
+            )
+        )
         plt.close(fig)
     buf = io.BytesIO()
     durations = [GIF_FRAME_MS] * (len(images) - 1) + [3 * GIF_FRAME_MS]
-    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=durations, loop=0, optimize=False)
+    images[0].save(
+        buf, format="GIF", save_all=True, append_images=images[1:], duration=durations, loop=0, optimize=False
+    )
     return buf.getvalue()

@@ -28,7 +28,9 @@ from .translator import compile_translator
 def _asl_ipopt(path: str) -> bool:
     """Does ``path -v`` print an AMPL/ASL banner (and not, say, a Python wrapper's)?"""
     try:
-        out = subprocess.run([path, "-v"], capture_output=True, text=True, timeout=10, check=False)  # any exit: the banner decides
+        out = subprocess.run(
+            [path, "-v"], capture_output=True, text=True, timeout=10, check=False
+        )  # any exit: the banner decides
     except (OSError, subprocess.SubprocessError):
         return False
     return "ASL" in out.stdout + out.stderr
@@ -55,7 +57,9 @@ def _casadi(nlp, profile: SolverProfile, rescalable: bool = False) -> CasadiEngi
     return CasadiEngine(nlp, profile.ipopt, profile.time_limit, nlp.start_point(profile.warm_start), rescalable)
 
 
-def build_engine(reform: MPECReformulation, profile: SolverProfile, eps0: float, rescalable: bool = False) -> BuiltEngine:
+def build_engine(
+    reform: MPECReformulation, profile: SolverProfile, eps0: float, rescalable: bool = False
+) -> BuiltEngine:
     """Compile the relaxed clone (product rows at ``eps0``) for the profile's backend; `rescalable`:
     a CasADi engine whose scale factors can change between solves (`CasadiEngine.rescale`)."""
     choice = profile.backend

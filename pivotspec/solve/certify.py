@@ -60,11 +60,19 @@ class PyomoValues:
 
     @staticmethod
     def row(con) -> tuple[float, float, float]:
-        return (_value(con.lower) if con.has_lb() else -math.inf, _value(con.body), _value(con.upper) if con.has_ub() else math.inf)
+        return (
+            _value(con.lower) if con.has_lb() else -math.inf,
+            _value(con.body),
+            _value(con.upper) if con.has_ub() else math.inf,
+        )
 
     @staticmethod
     def side(side: Side) -> tuple[float, float, float]:
-        return (-math.inf if side.lower is None else _value(side.lower), _value(side.body), math.inf if side.upper is None else _value(side.upper))
+        return (
+            -math.inf if side.lower is None else _value(side.lower),
+            _value(side.body),
+            math.inf if side.upper is None else _value(side.upper),
+        )
 
 
 class CompiledValues:
@@ -80,7 +88,9 @@ class CompiledValues:
         from .translator import _ToSX
 
         sides = [side for p in pairs for side in (p.first, p.second)]
-        exprs = [e for con in rows for e in (con.lower, con.body, con.upper)] + [e for side in sides for e in (side.lower, side.body, side.upper)]
+        exprs = [e for con in rows for e in (con.lower, con.body, con.upper)] + [
+            e for side in sides for e in (side.lower, side.body, side.upper)
+        ]
         seen: dict[int, Any] = {}
         for e in exprs:
             if e is not None and not isinstance(e, (int, float)):
@@ -104,13 +114,13 @@ class CompiledValues:
 
     def row(self, con) -> tuple[float, float, float]:
         i = self._at[id(con)]
-        lo, body, up = self._values[i:i + 3]
+        lo, body, up = self._values[i : i + 3]
         has_lb, has_ub = self._bounded[id(con)]
         return (float(lo) if has_lb else -math.inf, float(body), float(up) if has_ub else math.inf)
 
     def side(self, side: Side) -> tuple[float, float, float]:
         i = self._at[id(side)]
-        lo, body, up = (float(v) for v in self._values[i:i + 3])
+        lo, body, up = (float(v) for v in self._values[i : i + 3])
         return lo, body, up
 
 
@@ -164,7 +174,9 @@ def pair_residuals(pair: Pair, values=PyomoValues) -> tuple[float, float]:
     return max(-a, -b, 0.0), max(min(a, b), 0.0)
 
 
-def certify(model: pe.Block, pairs: list[Pair], tol: Tolerances, rows=None, variables=None, values=PyomoValues) -> Certificate:
+def certify(
+    model: pe.Block, pairs: list[Pair], tol: Tolerances, rows=None, variables=None, values=PyomoValues
+) -> Certificate:
     """Residuals of the model's current values against the profile tolerances.
 
     ``rows`` and ``variables`` restrict the checks to the user's own components of a model that

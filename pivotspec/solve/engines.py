@@ -109,7 +109,9 @@ class CasadiEngine:
     it actually uses them.
     """
 
-    def __init__(self, nlp: CasadiNLP, ipopt_options: dict[str, Any], time_limit: float, x0: np.ndarray, rescalable: bool = False):
+    def __init__(
+        self, nlp: CasadiNLP, ipopt_options: dict[str, Any], time_limit: float, x0: np.ndarray, rescalable: bool = False
+    ):
         self.nlp = nlp
         opts = {f"ipopt.{k}": v for k, v in ipopt_options.items()}
         opts.setdefault("ipopt.warm_start_init_point", "yes")
@@ -144,7 +146,7 @@ class CasadiEngine:
         x = type(nlp.x).sym("x", n)
         f, g = ca.substitute([nlp.f, nlp.g], [nlp.x], [x / p[:n]])
         self.p = np.ones(n + m + 1)
-        return {"x": x, "p": p, "f": p[n + m] * f, "g": p[n:n + m] * g}
+        return {"x": x, "p": p, "f": p[n + m] * f, "g": p[n : n + m] * g}
 
     def rescale(self, var_step: np.ndarray, row_step: np.ndarray, obj_step: float) -> None:
         """Multiply the scale factors of the variables, rows and objective by these steps (a
@@ -153,7 +155,7 @@ class CasadiEngine:
             raise RuntimeError("this engine was built without rescaling (CasadiEngine(rescalable=True))")
         n, m = len(var_step), len(row_step)
         self.p[:n] *= var_step
-        self.p[n:n + m] *= row_step
+        self.p[n : n + m] *= row_step
         self.p[n + m] *= obj_step
         self.nlp.rescale(var_step, row_step, obj_step)
         self.x, self.lam_x, self.lam_g = _rescaled(self.x, self.lam_x, self.lam_g, var_step, row_step, obj_step)
@@ -171,12 +173,22 @@ class CasadiEngine:
         try:
             with interrupt.deferred():  # a signal ends IPOPT through _StopCallback, then raises here
                 sol = self.solver(
-                    x0=self.x, lam_x0=self.lam_x, lam_g0=self.lam_g,
-                    lbx=self.nlp.lbx, ubx=self.nlp.ubx, lbg=lbg, ubg=ubg, **({} if self.p is None else {"p": self.p}),
+                    x0=self.x,
+                    lam_x0=self.lam_x,
+                    lam_g0=self.lam_g,
+                    lbx=self.nlp.lbx,
+                    ubx=self.nlp.ubx,
+                    lbg=lbg,
+                    ubg=ubg,
+                    **({} if self.p is None else {"p": self.p}),
                 )
         except (interrupt.Interrupted, KeyboardInterrupt):
             stats = self.solver.stats()
-            log.info("IPOPT stopped by the signal: %s after %s iterations", stats.get("return_status"), stats.get("iter_count"))
+            log.info(
+                "IPOPT stopped by the signal: %s after %s iterations",
+                stats.get("return_status"),
+                stats.get("iter_count"),
+            )
             raise
         elapsed = time.perf_counter() - start
         stats = self.solver.stats()
@@ -240,8 +252,7 @@ class AmplEngine:
 
     backend = "ampl"
 
-    def __init__(self, reform: MPECReformulation, executable: str, ipopt_options: dict[str, Any],
-                 time_limit: float):
+    def __init__(self, reform: MPECReformulation, executable: str, ipopt_options: dict[str, Any], time_limit: float):
         self.reform = reform
         import pyomo.environ  # noqa: F401  the plugins behind SolverFactory("ipopt") and its NL/SOL files
 
@@ -266,13 +277,11 @@ class AmplEngine:
         if self._warm:
             model.ipopt_zL_in.update(model.ipopt_zL_out)
             model.ipopt_zU_in.update(model.ipopt_zU_out)
-            options.update(warm_start_init_point="yes", warm_start_bound_push=1e-9,
-                           warm_start_mult_bound_push=1e-9)
+            options.update(warm_start_init_point="yes", warm_start_bound_push=1e-9, warm_start_mult_bound_push=1e-9)
         with tempfile.TemporaryDirectory(prefix="pivotspec-ampl-") as tmp:
             log = Path(tmp) / "ipopt.log"
             start = time.perf_counter()
-            results = self.solver.solve(model, options=options, logfile=str(log),
-                                        load_solutions=False)
+            results = self.solver.solve(model, options=options, logfile=str(log), load_solutions=False)
             elapsed = time.perf_counter() - start
             text = log.read_text(errors="replace") if log.exists() else ""
         term = results.solver.termination_condition

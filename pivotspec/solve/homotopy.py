@@ -20,8 +20,12 @@ Kept = list[tuple[StageRecord, object]]  # (successful stage, engine snapshot of
 
 
 def run_stages(
-    engine, stages: list[float], time_limit: float, polish: bool = False,
-    stage_iter_limit: int | None = None, polish_iter_limit: int | None = None,
+    engine,
+    stages: list[float],
+    time_limit: float,
+    polish: bool = False,
+    stage_iter_limit: int | None = None,
+    polish_iter_limit: int | None = None,
 ) -> tuple[list[StageRecord], Outcome, Kept]:
     """Run ``engine.run_stage`` for every eps; return the history, the final outcome and the
     snapshots of the successful stages.

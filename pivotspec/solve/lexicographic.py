@@ -17,7 +17,9 @@ def hold_primary(model: pyo.ConcreteModel, fraction: float, alpha: float) -> dic
     t+ >= fraction * t+_1 and make the objective t- + alpha t+. Returns what was held (the unit of t)."""
     first = float(model.t["plus"].value)
     held = fraction * first
-    model.hold_primary = pyo.Constraint(expr=model.t["plus"] >= held, doc="lexicographic: primary margin held [N, m or -]")
+    model.hold_primary = pyo.Constraint(
+        expr=model.t["plus"] >= held, doc="lexicographic: primary margin held [N, m or -]"
+    )
     model.objective.set_value(model.t["minus"] + alpha * model.t["plus"])
     # the row is in the margins' unit like t itself (compile.robust scales both)
     model.scaling_factor[model.hold_primary] = model.scaling_factor[model.t["plus"]]

@@ -1,7 +1,7 @@
 """``solve_mpec``: the public entry point of the MPEC engine.
 
-    model --MPECReformulation--> relaxed clone --backend--> CasADi/AMPL IPOPT engine
-          --stages (homotopy | direct)--> point --load back--> model --certify--> MPECResult
+model --MPECReformulation--> relaxed clone --backend--> CasADi/AMPL IPOPT engine
+      --stages (homotopy | direct)--> point --load back--> model --certify--> MPECResult
 """
 
 from __future__ import annotations
@@ -140,7 +140,9 @@ class PreparedMPEC:
         status, message = _decide(outcome, history, cert)
         final_relaxation = kept[-1][0].eps if status == "optimal" else None
         if outcome in ("success", "failed", "infeasible") and status != "optimal":
-            fallback = _last_certified(built.engine, reform, model, prof, kept[:-1] if outcome == "success" else kept, self.values)
+            fallback = _last_certified(
+                built.engine, reform, model, prof, kept[:-1] if outcome == "success" else kept, self.values
+            )
             if fallback is not None:
                 record, cert = fallback
                 status, final_relaxation = "optimal", record.eps
@@ -163,7 +165,9 @@ class PreparedMPEC:
         )
 
 
-def _load_and_certify(engine, reform: MPECReformulation, model: pe.Block, prof: SolverProfile, values=PyomoValues) -> Certificate:
+def _load_and_certify(
+    engine, reform: MPECReformulation, model: pe.Block, prof: SolverProfile, values=PyomoValues
+) -> Certificate:
     """The engine's current point -> the model's variables, and its certificate on the original model."""
     engine.load()
     reform.load_back()

@@ -24,9 +24,7 @@ def write_nl(model: pe.Block):
     """The model as NL text plus the writer's info (variables, rows, eliminations, scaling)."""
     refuse_untransformed(model)
     stream = io.StringIO()
-    info = NLWriter().write(
-        model, stream, symbolic_solver_labels=False, linear_presolve=True, scale_model=True
-    )
+    info = NLWriter().write(model, stream, symbolic_solver_labels=False, linear_presolve=True, scale_model=True)
     return stream.getvalue(), info
 
 

@@ -81,7 +81,11 @@ class CasadiNLP(Generic[Sym]):
 
     def rescale(self, var_step: np.ndarray, row_step: np.ndarray, obj_step: float) -> None:
         """Multiply the scale factors by these steps (positive): the bounds, in backend space, follow."""
-        self.var_scale, self.con_scale, self.obj_scale = self.var_scale * var_step, self.con_scale * row_step, self.obj_scale * obj_step
+        self.var_scale, self.con_scale, self.obj_scale = (
+            self.var_scale * var_step,
+            self.con_scale * row_step,
+            self.obj_scale * obj_step,
+        )
         self.lbx, self.ubx = self.lbx * var_step, self.ubx * var_step
         self.lbg, self.ubg = self.lbg * row_step, self.ubg * row_step
 

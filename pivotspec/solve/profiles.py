@@ -55,8 +55,10 @@ class Schedule(BaseModel):
             raise ValueError(f"eps_end ({self.eps_end}) must not exceed eps_start ({self.eps_start})")
         count = self.stage_count()
         if count > MAX_STAGES:
-            raise ValueError(f"eps_factor {self.eps_factor} takes {count} stages from eps_start {self.eps_start} to eps_end "
-                             f"{self.eps_end}; at most {MAX_STAGES} (a smaller eps_factor, or a nearer eps_end)")
+            raise ValueError(
+                f"eps_factor {self.eps_factor} takes {count} stages from eps_start {self.eps_start} to eps_end "
+                f"{self.eps_end}; at most {MAX_STAGES} (a smaller eps_factor, or a nearer eps_end)"
+            )
         return self
 
     def stage_count(self) -> int:
@@ -132,7 +134,9 @@ class Start(BaseModel):
         """A stable label: ``benchmark``, ``sweep``, ``sweep(p_y=0.75,smooth)``."""
         if self.kind == "benchmark":
             return "benchmark"
-        parts = ([f"p_y={self.p_y:g}"] if self.p_y is not None else []) + ([self.schedule] if self.schedule != "linear" else [])
+        parts = ([f"p_y={self.p_y:g}"] if self.p_y is not None else []) + (
+            [self.schedule] if self.schedule != "linear" else []
+        )
         return f"sweep({','.join(parts)})" if parts else "sweep"
 
 
@@ -245,7 +249,12 @@ def _ipopt_refuses(options: dict[str, Any]) -> str | None:
     said = io.StringIO()  # IPOPT explains a bad value on stdout; it belongs in the message
     try:
         with contextlib.redirect_stdout(said):
-            ca.nlpsol("pivotspec_options", "ipopt", {"x": x, "f": x**2}, {"print_time": False, **{f"ipopt.{k}": v for k, v in options.items()}})
+            ca.nlpsol(
+                "pivotspec_options",
+                "ipopt",
+                {"x": x, "f": x**2},
+                {"print_time": False, **{f"ipopt.{k}": v for k, v in options.items()}},
+            )
     except RuntimeError as exc:
         # IPOPT's own first line when it said something, else CasADi's last one without its source path
         told = said.getvalue().strip().splitlines()

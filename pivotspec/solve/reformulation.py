@@ -93,9 +93,7 @@ def complementarity_pairs(model: pe.Block) -> list[Pair]:
 
 
 def _complementarity_data(model: pe.Block) -> list:
-    return list(
-        model.component_data_objects(Complementarity, active=True, descend_into=True, sort=True)
-    )
+    return list(model.component_data_objects(Complementarity, active=True, descend_into=True, sort=True))
 
 
 def refuse_untransformed(model: pe.Block) -> None:
@@ -167,8 +165,8 @@ class MPECReformulation:
         side = split_side(orig_data._args[0])
         if side.is_free:  # Pyomo puts the bounded argument first in that case
             side = split_side(orig_data._args[1])
-        expr = side.body if side.is_ranged else (
-            side.body - side.lower if side.upper is None else side.upper - side.body
+        expr = (
+            side.body if side.is_ranged else (side.body - side.lower if side.upper is None else side.upper - side.body)
         )
         val = pe.value(expr, exception=False)
         if val is not None:

@@ -20,7 +20,26 @@ from .reformulation import MPECError, MPECReformulation, refuse_untransformed
 
 _UNARY = {
     name: getattr(ca, name)
-    for name in ["exp", "log", "log10", "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "asinh", "acosh", "atanh", "ceil", "floor"]
+    for name in [
+        "exp",
+        "log",
+        "log10",
+        "sqrt",
+        "sin",
+        "cos",
+        "tan",
+        "asin",
+        "acos",
+        "atan",
+        "sinh",
+        "cosh",
+        "tanh",
+        "asinh",
+        "acosh",
+        "atanh",
+        "ceil",
+        "floor",
+    ]
 }
 
 

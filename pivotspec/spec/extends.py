@@ -42,7 +42,9 @@ def _base_names(doc: Document) -> list[str]:
     value = doc.data.get(EXTENDS)
     names = value if isinstance(value, list) else [value]
     if not names or not all(isinstance(n, str) and n.strip() for n in names):
-        raise SpecError([SpecIssue(doc.position((EXTENDS,)), EXTENDS, "expected a file name or a list of file names", repr(value))])
+        raise SpecError(
+            [SpecIssue(doc.position((EXTENDS,)), EXTENDS, "expected a file name or a list of file names", repr(value))]
+        )
     return names
 
 
@@ -54,7 +56,9 @@ def _base_path(doc: Document, path: Path, name: str) -> Path:
         found = base.exists()
     except (OSError, RuntimeError, ValueError) as exc:  # RuntimeError: a symlink loop before Python 3.13
         why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-        raise SpecError([SpecIssue(doc.position((EXTENDS,)), EXTENDS, f"cannot open base spec {short_value(name)}: {why}")]) from None
+        raise SpecError(
+            [SpecIssue(doc.position((EXTENDS,)), EXTENDS, f"cannot open base spec {short_value(name)}: {why}")]
+        ) from None
     if not found:  # a base that is no regular file is refused by read_yaml
         raise SpecError([SpecIssue(doc.position((EXTENDS,)), EXTENDS, f"base spec {base} not found")])
     return base
@@ -65,7 +69,9 @@ def resolve_extends(path: Path | str, _chain: tuple[Path, ...] = ()) -> Document
     path = Path(path)
     doc = read_yaml(path)
     if VERSION not in doc.data:
-        raise SpecError([SpecIssue(doc.position(()), VERSION, "missing the version field; expected 'pivotspec: 1' first")])
+        raise SpecError(
+            [SpecIssue(doc.position(()), VERSION, "missing the version field; expected 'pivotspec: 1' first")]
+        )
     if EXTENDS not in doc.data:
         return doc
     chain = _chain + (path.resolve(),)

@@ -32,7 +32,13 @@ def _data_path(data, loc: tuple) -> tuple:
     """The path into the data that a pydantic `loc` names (union tags and validator names skipped)."""
     path: tuple = ()
     for part in loc:
-        if isinstance(data, dict) and part in data or isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data):
+        if (
+            isinstance(data, dict)
+            and part in data
+            or isinstance(data, list)
+            and isinstance(part, int)
+            and 0 <= part < len(data)
+        ):
             data = data[part]
         elif isinstance(data, dict) and (part == data.get("shape") or "[" in str(part)):
             continue  # a union tag or a validator's name, not a field
@@ -49,7 +55,9 @@ def _model_fields(annotation, value) -> dict | None:
     models = [a for a in _flatten(annotation) if isinstance(a, type) and issubclass(a, BaseModel)]
     for model in models:
         shape = model.model_fields.get("shape")
-        if len(models) == 1 or (shape and isinstance(value, dict) and value.get("shape") in typing.get_args(shape.annotation)):
+        if len(models) == 1 or (
+            shape and isinstance(value, dict) and value.get("shape") in typing.get_args(shape.annotation)
+        ):
             return model.model_fields
     return None
 
@@ -58,7 +66,9 @@ def _flatten(annotation) -> list:
     """All types inside an annotation (unions, Annotated, Optional)."""
     origin = typing.get_origin(annotation)
     if origin in (typing.Union, types.UnionType, typing.Annotated):
-        return [t for arg in typing.get_args(annotation)[: 1 if origin is typing.Annotated else None] for t in _flatten(arg)]
+        return [
+            t for arg in typing.get_args(annotation)[: 1 if origin is typing.Annotated else None] for t in _flatten(arg)
+        ]
     return [annotation]
 
 
@@ -174,7 +184,12 @@ def _physical_issue(doc: Document, path: tuple, msg: str, value) -> SpecIssue:
     issue then points at the user's file and says so (not at an unrelated line of a base)."""
     if path in doc.positions:
         return SpecIssue(doc.position(path), path_str(path), msg, str(value))
-    return SpecIssue(doc.positions[()], path_str(path), f"{msg}; {path_str(path)} is not set in the spec, so its default applies", str(value))
+    return SpecIssue(
+        doc.positions[()],
+        path_str(path),
+        f"{msg}; {path_str(path)} is not set in the spec, so its default applies",
+        str(value),
+    )
 
 
 def _order(issue: SpecIssue):
@@ -230,7 +245,13 @@ def sweep_variants(doc: Document) -> list[Spec]:
     for key, values in sweep.items():
         path = parse_path(key)
         if not field_exists(doc.data, path):
-            issues.append(SpecIssue(doc.position((SWEEP, key)), f"{SWEEP}.{key}", "sweep over a field that does not exist in the spec language"))
+            issues.append(
+                SpecIssue(
+                    doc.position((SWEEP, key)),
+                    f"{SWEEP}.{key}",
+                    "sweep over a field that does not exist in the spec language",
+                )
+            )
             continue
         try:
             vals = _sweep_values(values)
@@ -243,7 +264,13 @@ def sweep_variants(doc: Document) -> list[Spec]:
     count = math.prod(len(vals) for _, _, vals in axes)
     if count > MAX_VARIANTS:
         counts = " x ".join(str(len(vals)) for _, _, vals in axes)
-        issues.append(SpecIssue(doc.position((SWEEP,)), SWEEP, f"expands to {counts} = {count} variants; at most {MAX_VARIANTS} (split it into several sweep files)"))
+        issues.append(
+            SpecIssue(
+                doc.position((SWEEP,)),
+                SWEEP,
+                f"expands to {counts} = {count} variants; at most {MAX_VARIANTS} (split it into several sweep files)",
+            )
+        )
     if issues:
         raise SpecError(issues)
     variants = []

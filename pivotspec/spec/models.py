@@ -42,9 +42,9 @@ class Start(_Model):
     """Initial state x_s (model.md 2.3: theta_0 = 0, p_y,0 = w_F/4)."""
 
     theta: Annotated[float, *quantity("angle", "initial angle theta_0 from flat", ge=0, le=math.pi / 2)] = 0.0
-    p_y: Annotated[float, *quantity("length", "initial finger position on the far face, from the p_y origin")] | None = Field(
-        None, description="default w_F/4 from the p_y origin [m; unit strings accepted]"
-    )
+    p_y: (
+        Annotated[float, *quantity("length", "initial finger position on the far face, from the p_y origin")] | None
+    ) = Field(None, description="default w_F/4 from the p_y origin [m; unit strings accepted]")
 
 
 class Goal(_Model):
@@ -59,8 +59,12 @@ class Goal(_Model):
 class Cost(_Model):
     """Weights of the benchmark cost (13a) in SI (rad, N): J = sum (x-x_g)'Q(x-x_g) + u'Ru."""
 
-    Q: list[Annotated[float, Field(ge=0)]] = Field([0.1, 0.0], min_length=2, max_length=2, description="diag(Q) for (theta [rad^-2], p_y [m^-2])")
-    R: list[Annotated[float, Field(ge=0)]] = Field([0.01, 0.01], min_length=2, max_length=2, description="diag(R) for (f_nP, f_tP) [N^-2]")
+    Q: list[Annotated[float, Field(ge=0)]] = Field(
+        [0.1, 0.0], min_length=2, max_length=2, description="diag(Q) for (theta [rad^-2], p_y [m^-2])"
+    )
+    R: list[Annotated[float, Field(ge=0)]] = Field(
+        [0.01, 0.01], min_length=2, max_length=2, description="diag(R) for (f_nP, f_tP) [N^-2]"
+    )
 
 
 class Limits(_Model):
@@ -69,8 +73,12 @@ class Limits(_Model):
     omega_max: Annotated[float, *quantity("angular velocity", "rotation-rate bound", gt=0)] | None = Field(
         None, description="omega_max, default 3 (theta_goal - theta_0) / (N dt) [rad/s]"
     )
-    f_P_max: Annotated[float, *quantity("force", "finger force bound", gt=0)] | None = Field(None, description="f_P,max, default 10 |mg| [N]")
-    f_u: Annotated[float, *quantity("force", "external normal force bound", gt=0)] | None = Field(None, description="f_u bound on f_nA, f_nB, default 10 |mg| [N]")
+    f_P_max: Annotated[float, *quantity("force", "finger force bound", gt=0)] | None = Field(
+        None, description="f_P,max, default 10 |mg| [N]"
+    )
+    f_u: Annotated[float, *quantity("force", "external normal force bound", gt=0)] | None = Field(
+        None, description="f_u bound on f_nA, f_nB, default 10 |mg| [N]"
+    )
 
 
 class Execution(_Model):
@@ -80,16 +88,23 @@ class Execution(_Model):
     finger_margin: float | None = Field(
         None, ge=0, lt=1, description="m_P: plan the finger's slip law and cone (5) with (1 - m_P) mu_P [-]"
     )
-    edge_distance: Annotated[float, *quantity("length", "least distance of the finger contact from both edges of the far face", ge=0)] | None = Field(
-        None, description="d: d <= p_y <= w_F - d (e.g. the fingertip's radius) [m; unit strings accepted]"
-    )
-    slide_rate_max: Annotated[float, *quantity("velocity", "bound on the finger's slide rate along the face", gt=0)] | None = Field(
-        None, description="p_dot+, p_dot- <= this [m/s; unit strings accepted]"
-    )
-    force_rate_max: Annotated[float, *quantity("force rate", "bound on the change of each finger force component per second", gt=0)] | None = Field(
-        None, description="|f_nP,k+1 - f_nP,k|, |f_tP,k+1 - f_tP,k| <= dt * this [N/s; unit strings accepted]"
-    )
-    omega_rate_max: Annotated[float, *quantity("angular acceleration", "bound on the change of the rotation rate per second", gt=0)] | None = Field(
+    edge_distance: (
+        Annotated[
+            float, *quantity("length", "least distance of the finger contact from both edges of the far face", ge=0)
+        ]
+        | None
+    ) = Field(None, description="d: d <= p_y <= w_F - d (e.g. the fingertip's radius) [m; unit strings accepted]")
+    slide_rate_max: (
+        Annotated[float, *quantity("velocity", "bound on the finger's slide rate along the face", gt=0)] | None
+    ) = Field(None, description="p_dot+, p_dot- <= this [m/s; unit strings accepted]")
+    force_rate_max: (
+        Annotated[float, *quantity("force rate", "bound on the change of each finger force component per second", gt=0)]
+        | None
+    ) = Field(None, description="|f_nP,k+1 - f_nP,k|, |f_tP,k+1 - f_tP,k| <= dt * this [N/s; unit strings accepted]")
+    omega_rate_max: (
+        Annotated[float, *quantity("angular acceleration", "bound on the change of the rotation rate per second", gt=0)]
+        | None
+    ) = Field(
         None, description="|omega_k+1 - omega_k| <= dt * this: no jump onto the goal [rad/s^2; unit strings accepted]"
     )
 
@@ -101,7 +116,9 @@ class Task(_Model):
     dt: Annotated[float, *quantity("time", "time step", gt=0)] = 0.1
     start: Start = Start()
     goal: Goal = Goal()
-    p_y_origin: Literal["bottom", "top", "centre"] = Field("bottom", description="where p_y = 0 lies on the finger face (model.md 6 #4)")
+    p_y_origin: Literal["bottom", "top", "centre"] = Field(
+        "bottom", description="where p_y = 0 lies on the finger face (model.md 6 #4)"
+    )
     finger_pairing: Literal["implicit", "explicit"] = Field(
         "implicit", description="pair interval k's slip rates with the forces of knot k+1 (implicit) or k (explicit)"
     )
@@ -121,10 +138,14 @@ class Joint(_Model):
     """The proportions of a joint box (docs/joint-uncertainty.md): eps in [-k s, k s], z in [-s, s]."""
 
     eps_per_mm: float | None = Field(
-        None, gt=0, description="mass+com: the box's eps half-width per mm of its r half-width, default |mg| / c_x (equal fractions of weight and CoM lever arm) [N/mm]"
+        None,
+        gt=0,
+        description="mass+com: the box's eps half-width per mm of its r half-width, default |mg| / c_x (equal fractions of weight and CoM lever arm) [N/mm]",
     )
     eps_per_delta: float | None = Field(
-        None, gt=0, description="mass+friction: the box's eps half-width per unit of its delta_A half-width, default |mg| / mu_A (equal fractions of weight and wall friction) [N]"
+        None,
+        gt=0,
+        description="mass+friction: the box's eps half-width per unit of its delta_A half-width, default |mg| / mu_A (equal fractions of weight and wall friction) [N]",
     )
 
 
@@ -139,17 +160,28 @@ class Robustness(_Model):
     )
     alpha: float = Field(0.001, ge=0, le=1, description="weight of the '-' margin in t+ + alpha t- [-]")
     margin_knots: MarginKnots = MarginKnots()
-    eps_max: Annotated[float, *quantity("force", "cap of the mass LPs", gt=0)] | None = Field(None, description="eps_max, default |mg| (model.md 3.6) [N]")
-    delta_max: float | None = Field(None, gt=0, description="cap of the friction LPs on delta_A, default mu_A (model.md 4) [-]")
-    reformulation: Literal["kkt", "aligned"] = Field("kkt", description="kkt: each LP by its KKT conditions (16); aligned: feasibility rows only")
+    eps_max: Annotated[float, *quantity("force", "cap of the mass LPs", gt=0)] | None = Field(
+        None, description="eps_max, default |mg| (model.md 3.6) [N]"
+    )
+    delta_max: float | None = Field(
+        None, gt=0, description="cap of the friction LPs on delta_A, default mu_A (model.md 4) [-]"
+    )
+    reformulation: Literal["kkt", "aligned"] = Field(
+        "kkt", description="kkt: each LP by its KKT conditions (16); aligned: feasibility rows only"
+    )
     com_bound: Literal["sum", "11b"] = Field(
-        "sum", description="(12b) from the sum (11a)+(11b) as printed (needs mu_B < 1), or f_nB from (11b) alone (docs/mechanics.md)"
+        "sum",
+        description="(12b) from the sum (11a)+(11b) as printed (needs mu_B < 1), or f_nB from (11b) alone (docs/mechanics.md)",
     )
     objective: Literal["weighted", "lexicographic"] = Field(
-        "weighted", description="weighted: max t+ + alpha t- (the paper's); lexicographic: then max t- with t+ >= primary_fraction x its optimum (docs/beyond.md)"
+        "weighted",
+        description="weighted: max t+ + alpha t- (the paper's); lexicographic: then max t- with t+ >= primary_fraction x its optimum (docs/beyond.md)",
     )
     primary_fraction: float = Field(
-        1.0, gt=0, le=1, description="F: the lexicographic second solve holds the '+' margin at >= F x the first solve's [-]"
+        1.0,
+        gt=0,
+        le=1,
+        description="F: the lexicographic second solve holds the '+' margin at >= F x the first solve's [-]",
     )
     joint: Joint = Joint()
     selection: Literal["margins", "effort", "smooth", "none"] = Field(
@@ -174,7 +206,12 @@ class Robustness(_Model):
         if value not in uncertainty_names() + joint_names():
             names = uncertainty_names()
             boxes = ", ".join(f"[{n.replace('+', ', ')}]" for n in joint_names())
-            raise ValueError("expected " + ", ".join(f"'{n}'" for n in names[:-1]) + f" or '{names[-1]}'" + (f" (or a joint box: {boxes})" if boxes else ""))
+            raise ValueError(
+                "expected "
+                + ", ".join(f"'{n}'" for n in names[:-1])
+                + f" or '{names[-1]}'"
+                + (f" (or a joint box: {boxes})" if boxes else "")
+            )
         return value
 
 
@@ -201,7 +238,10 @@ def _uncertainty_schema(schema: dict) -> None:
     names, boxes = uncertainty_names() + joint_names(), joint_names()
     schema.pop("type", None)
     parts = {p for n in boxes for p in n.split("+")}
-    schema["anyOf"] = [{"type": "string", "enum": names}, {"type": "array", "items": {"type": "string", "enum": sorted(parts)}, "minItems": 2, "maxItems": 2}]
+    schema["anyOf"] = [
+        {"type": "string", "enum": names},
+        {"type": "array", "items": {"type": "string", "enum": sorted(parts)}, "minItems": 2, "maxItems": 2},
+    ]
 
 
 class Output(_Model):
@@ -231,7 +271,9 @@ class Spec(_Model):
     """A pivoting problem: object, contacts, task, robustness, solver profile, output."""
 
     pivotspec: Literal[1] = Field(description="spec language version; must be 1")
-    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.=-]*$", max_length=120, description="run name (letters, digits, _ . = -)")
+    name: str = Field(
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.=-]*$", max_length=120, description="run name (letters, digits, _ . = -)"
+    )
     description: str = Field("", description="free text")
     object: ShapeModel = Field(discriminator="shape", description="the part")
     contacts: Contacts = Contacts()
@@ -253,7 +295,9 @@ class Spec(_Model):
 def _rebuild_object() -> None:
     """Make `Spec.object` the union of the shapes registered now (a shape registered after this
     module loaded, e.g. outside the package, becomes a valid `object:`)."""
-    Spec.model_fields["object"] = FieldInfo.merge_field_infos(Spec.model_fields["object"], annotation=shapes.shape_union())
+    Spec.model_fields["object"] = FieldInfo.merge_field_infos(
+        Spec.model_fields["object"], annotation=shapes.shape_union()
+    )
     Spec.model_rebuild(force=True)
 
 

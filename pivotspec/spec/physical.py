@@ -37,7 +37,9 @@ def with_defaults(spec: Spec) -> Spec:
     weight = abs(spec.mg)
     task, limits, rob = spec.task, spec.task.limits, spec.robustness
     n = task.horizon
-    start = task.start.model_copy(update={"p_y": _p_y_default(task.p_y_origin, geom.w_F) if task.start.p_y is None else task.start.p_y})
+    start = task.start.model_copy(
+        update={"p_y": _p_y_default(task.p_y_origin, geom.w_F) if task.start.p_y is None else task.start.p_y}
+    )
     limits = limits.model_copy(
         update={
             # 3x the average rate needed: without a bound (13a) makes theta jump in one step (model.md 2.3)
@@ -48,8 +50,14 @@ def with_defaults(spec: Spec) -> Spec:
     )
     knots = rob.margin_knots.model_copy(update={"last": n if rob.margin_knots.last is None else rob.margin_knots.last})
     # each kind's cap and each joint box's proportion k default by the kind (its `default_cap`, `default_ratio`)
-    caps = {u.cap_field: u.default_cap(spec) for u in uncertainty_sets() if u.cap_field and getattr(rob, u.cap_field) is None}
-    ratios = {u.ratio_field: u.default_ratio(spec, geom) for u in joint_sets() if getattr(rob.joint, u.ratio_field) is None}
+    caps = {
+        u.cap_field: u.default_cap(spec)
+        for u in uncertainty_sets()
+        if u.cap_field and getattr(rob, u.cap_field) is None
+    }
+    ratios = {
+        u.ratio_field: u.default_ratio(spec, geom) for u in joint_sets() if getattr(rob.joint, u.ratio_field) is None
+    }
     rob = rob.model_copy(update={"margin_knots": knots, **caps, "joint": rob.joint.model_copy(update=ratios)})
     task = task.model_copy(update={"start": start, "limits": limits})
     return spec.model_copy(update={"task": task, "robustness": rob})
@@ -115,34 +123,59 @@ def _state_issues(spec: Spec, written: Written) -> list[Issue]:
     # with_defaults filled these (the caller passes its copy)
     assert task.start.p_y is not None and task.limits.omega_max is not None
     if rob.objective == "lexicographic" and rob.uncertainty not in [u.name for u in uncertainty_sets()]:
-        issues.append((("robustness", "objective"), "weighted, or an uncertainty kind with a '+' and a '-' margin for lexicographic (docs/beyond.md)", rob.uncertainty))
+        issues.append(
+            (
+                ("robustness", "objective"),
+                "weighted, or an uncertainty kind with a '+' and a '-' margin for lexicographic (docs/beyond.md)",
+                rob.uncertainty,
+            )
+        )
     if rob.uncertainty != "none":  # `none` (the benchmark) is no kind: the registry refuses the name
         issues += uncertainty_set(rob.uncertainty).spec_issues(spec)
     goal_above_start = task.start.theta < task.goal.theta
     if not goal_above_start:
-        issues.append((("task", "goal", "theta"), f"a goal angle above the start angle {task.start.theta:.4g} rad", f"{task.goal.theta:.4g} rad"))
-    off_face = _on_face_issue(("task", "start", "p_y"), task.start.p_y, task.p_y_origin, geom.w_F, task.execution.edge_distance)
+        issues.append(
+            (
+                ("task", "goal", "theta"),
+                f"a goal angle above the start angle {task.start.theta:.4g} rad",
+                f"{task.goal.theta:.4g} rad",
+            )
+        )
+    off_face = _on_face_issue(
+        ("task", "start", "p_y"), task.start.p_y, task.p_y_origin, geom.w_F, task.execution.edge_distance
+    )
     if off_face:
         issues.append(off_face)
     else:
         _check_start_equilibrium(spec, geom, issues, written)
     if task.cost.Q[1] > 0 and task.goal.p_y is None:
         issues.append((("task", "cost", "Q"), "Q[1] > 0 weighs p_y: also set task.goal.p_y, its target", task.cost.Q))
-    if task.goal.p_y is not None and (off_face := _on_face_issue(("task", "goal", "p_y"), task.goal.p_y, task.p_y_origin, geom.w_F)):
+    if task.goal.p_y is not None and (
+        off_face := _on_face_issue(("task", "goal", "p_y"), task.goal.p_y, task.p_y_origin, geom.w_F)
+    ):
         issues.append(off_face)
     reach = task.limits.omega_max * task.dt * task.horizon
     if goal_above_start and reach < task.goal.theta - task.start.theta - 1e-12:  # else a follow-on of the goal's error
         issues.append(
-            (("task", "limits", "omega_max"), f"omega_max * dt * N >= {task.goal.theta - task.start.theta:.4g} rad so that the goal is reachable", f"{reach:.4g} rad")
+            (
+                ("task", "limits", "omega_max"),
+                f"omega_max * dt * N >= {task.goal.theta - task.start.theta:.4g} rad so that the goal is reachable",
+                f"{reach:.4g} rad",
+            )
         )
     if shipped_profile(spec.solver) is None:
         issues.append((("solver",), f"the name of a solver profile in solvers/ ({known_profiles()})", spec.solver))
     knots = rob.margin_knots
     assert knots.last is not None  # with_defaults filled it
     if not knots.first <= knots.last <= task.horizon:
-        issues.append((("robustness", "margin_knots"), f"0 <= first <= last <= N = {task.horizon}", f"first={knots.first}, last={knots.last}"))
+        issues.append(
+            (
+                ("robustness", "margin_knots"),
+                f"0 <= first <= last <= N = {task.horizon}",
+                f"first={knots.first}, last={knots.last}",
+            )
+        )
     return issues
-
 
 
 def _on_face_issue(path: tuple, p_y: float, origin: str, w_F: float, edge: float | None = None) -> Issue | None:
@@ -165,20 +198,35 @@ def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list,
     limits; or the frictions, when no finger position on the far face would do; or p_y itself.
     """
     task, contacts = spec.task, spec.contacts
-    mu_A, mu_B, mu_P = contacts.wall.mu, contacts.floor.mu, mechanics.planned_finger_mu(contacts.finger.mu, task.execution.finger_margin)
+    mu_A, mu_B, mu_P = (
+        contacts.wall.mu,
+        contacts.floor.mu,
+        mechanics.planned_finger_mu(contacts.finger.mu, task.execution.finger_margin),
+    )
     weight = abs(spec.mg)
-    assert task.start.p_y is not None and task.limits.f_u is not None and task.limits.f_P_max is not None  # with_defaults filled them
+    assert (
+        task.start.p_y is not None and task.limits.f_u is not None and task.limits.f_P_max is not None
+    )  # with_defaults filled them
     p_y = mechanics.p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
 
     def equilibrium(at: float, f_u: float, f_P_max: float) -> bool:
-        return mechanics.static_force_interval(geom, task.start.theta, at, mu_A, mu_B, mu_P, -1.0, f_u, f_P_max) is not None
+        return (
+            mechanics.static_force_interval(geom, task.start.theta, at, mu_A, mu_B, mu_P, -1.0, f_u, f_P_max)
+            is not None
+        )
 
     if equilibrium(p_y, task.limits.f_u / weight, task.limits.f_P_max / weight):
         return
     unlimited = 1e6  # "no force limit", in weights; inf would turn the interval arithmetic into nan
     if equilibrium(p_y, unlimited, unlimited):  # the geometry allows it: the force limits are what forbids it
         limits = f"f_u = {task.limits.f_u:.4g} N, f_P_max = {task.limits.f_P_max:.4g} N"
-        issues.append((("task", "limits"), "force limits that admit a static equilibrium at the start state (model.md 2.3)", limits))
+        issues.append(
+            (
+                ("task", "limits"),
+                "force limits that admit a static equilibrium at the start state (model.md 2.3)",
+                limits,
+            )
+        )
         return
     h_min = mechanics.h_min(geom, mu_A, mu_P)
     at_zero = task.start.theta == 0
@@ -186,15 +234,21 @@ def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list,
     if not any(equilibrium(y, unlimited, unlimited) for y in face):  # no p_y helps: the frictions are the cause
         frictions = f"mu_A = {mu_A:g}, mu_P = {mu_P:g}"
         need = f"at theta = 0 the finger must be at least {h_min * 1e3:.3g} mm above B, " if at_zero else ""
-        why = (f"frictions that admit a static equilibrium at the start state for some finger position: {need}"
-               f"the far face spans {geom.y_F * 1e3:.3g} to {(geom.y_F + geom.w_F) * 1e3:.3g} mm above B; "
-               "raise the finger's mu_P or lower the wall's mu_A (model.md 2.3)")
+        why = (
+            f"frictions that admit a static equilibrium at the start state for some finger position: {need}"
+            f"the far face spans {geom.y_F * 1e3:.3g} to {(geom.y_F + geom.w_F) * 1e3:.3g} mm above B; "
+            "raise the finger's mu_P or lower the wall's mu_A (model.md 2.3)"
+        )
         cause = next((p for p in _FRICTIONS if written(p)), _FRICTIONS[0])
         issues.append((cause, why, frictions))
         return
     hint = f"; at theta = 0 the finger must be at least {h_min * 1e3:.3g} mm above B" if at_zero else ""
     issues.append(
-        (("task", "start", "p_y"), f"an initial state with a static equilibrium{hint} (model.md 2.3)", f"{(geom.y_F + p_y) * 1e3:.3g} mm above B")
+        (
+            ("task", "start", "p_y"),
+            f"an initial state with a static equilibrium{hint} (model.md 2.3)",
+            f"{(geom.y_F + p_y) * 1e3:.3g} mm above B",
+        )
     )
 
 

@@ -129,7 +129,11 @@ def to_si(value: object, dimension: str | None = None) -> float:
     dimension is checked later by the field they set). Raises ValueError saying what was expected.
     """
     _, si, example = DIMENSIONS[dimension] if dimension else ("", None, "140 g")
-    expected = f"a {dimension}: a number in {si} or a number with a unit such as '{example}'" if dimension else "a number or a quantity such as '140 g'"
+    expected = (
+        f"a {dimension}: a number in {si} or a number with a unit such as '{example}'"
+        if dimension
+        else "a number or a quantity such as '140 g'"
+    )
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise ValueError(f"expected {expected}")  # noqa: TRY004 - pydantic's validators report a ValueError as the field's error
     if isinstance(value, str):
@@ -137,7 +141,9 @@ def to_si(value: object, dimension: str | None = None) -> float:
             magnitude = _parse(value, si)
         except Exception:  # noqa: BLE001 - pint raises many types (undefined unit, dimensionality, syntax)
             hint = number_as_text_hint(value)  # a number YAML read as text: say so, not "cannot read"
-            raise ValueError(f"expected {expected}{hint}" if hint else f"cannot read {value!r}; expected {expected}") from None
+            raise ValueError(
+                f"expected {expected}{hint}" if hint else f"cannot read {value!r}; expected {expected}"
+            ) from None
     else:
         magnitude = _float(value)
     if not math.isfinite(magnitude):
@@ -153,7 +159,9 @@ def range_si(start: object, stop: object) -> tuple[float, float, str | None]:
     ends = [(value, _quantity(value)) for value in (start, stop)]
     units = {str(q.units) for _, q in ends if q is not None}
     if len(units) > 1:
-        raise ValueError(f"start {start!r} and stop {stop!r} are quantities of different kinds; expected two of one kind")
+        raise ValueError(
+            f"start {start!r} and stop {stop!r} are quantities of different kinds; expected two of one kind"
+        )
     magnitudes = [to_si(value) if q is None else float(q.magnitude) for value, q in ends]
     return magnitudes[0], magnitudes[1], units.pop() if units else None
 
@@ -202,7 +210,6 @@ def quantity(dimension: str, description: str, **constraints: float) -> tuple[Be
     )
 
 
-
 #: bound name -> (holds, words) for the messages of `_bounded`
 _BOUND_WORDS = {
     "gt": (lambda v, b: v > b, "greater than"),
@@ -221,6 +228,8 @@ def _bounded(value: object, dimension: str, constraints: dict) -> float:
         if holds is None or holds(si_value, bound):
             continue
         if dimension == "angle" and isinstance(value, (int, float)) and name in ("lt", "le"):
-            raise ValueError(f"expected at most {bound:.4g} rad ({math.degrees(bound):g} deg); bare numbers are radians: write {value:g} deg")
+            raise ValueError(
+                f"expected at most {bound:.4g} rad ({math.degrees(bound):g} deg); bare numbers are radians: write {value:g} deg"
+            )
         raise ValueError(f"expected a value {words} {bound:.6g} {si}")
     return si_value

@@ -73,7 +73,9 @@ def _prescan(name: str, text: str) -> None:
         if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > MAX_DEPTH:
-                raise _issue(_mark_position(name, event.start_mark), f"nesting deeper than {MAX_DEPTH} levels; a spec is shallow")
+                raise _issue(
+                    _mark_position(name, event.start_mark), f"nesting deeper than {MAX_DEPTH} levels; a spec is shallow"
+                )
         elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
             depth -= 1
         if count > MAX_NODES:
@@ -109,16 +111,28 @@ class _Converter:
     def convert(self, node, path: Path_) -> Any:
         self.budget -= 1
         if self.budget < 0:  # blame the top-level entry whose aliases blew up
-            raise _issue(self.positions.get(path[:1], self.pos(node)), "YAML aliases expand to too many nodes (alias bomb?); write the data out", path[:1])
+            raise _issue(
+                self.positions.get(path[:1], self.pos(node)),
+                "YAML aliases expand to too many nodes (alias bomb?); write the data out",
+                path[:1],
+            )
         if isinstance(node, yaml.ScalarNode):
             return self.construct(node, path)
         if node.tag not in _PLAIN_TAGS:
             raise _issue(self.pos(node), f"unsupported YAML tag {node.tag!r}; a spec holds plain data", path)
         # the prescan bounded the text's nesting; aliases can still nest deeper, or in a circle
         if id(node) in self.open:
-            raise _issue(self.positions.get(path, self.pos(node)), "a YAML alias refers to a node that contains it (a cycle); write the data out", path)
+            raise _issue(
+                self.positions.get(path, self.pos(node)),
+                "a YAML alias refers to a node that contains it (a cycle); write the data out",
+                path,
+            )
         if len(path) >= MAX_DEPTH:  # blamed on the top-level entry, as the alias bomb is
-            raise _issue(self.positions.get(path[:1], self.pos(node)), f"nesting deeper than {MAX_DEPTH} levels through YAML aliases; a spec is shallow", path[:1])
+            raise _issue(
+                self.positions.get(path[:1], self.pos(node)),
+                f"nesting deeper than {MAX_DEPTH} levels through YAML aliases; a spec is shallow",
+                path[:1],
+            )
         self.open.add(id(node))
         try:
             return self._mapping(node, path) if isinstance(node, yaml.MappingNode) else self._sequence(node, path)
@@ -144,7 +158,9 @@ class _Converter:
                 key = str(key)
             if key in out:
                 first = self.positions[path + (key,)]
-                raise _issue(self.pos(key_node), f"duplicate key '{key}' (first defined at line {first.line})", path + (key,))
+                raise _issue(
+                    self.pos(key_node), f"duplicate key '{key}' (first defined at line {first.line})", path + (key,)
+                )
             self.positions[path + (key,)] = self.pos(key_node)
             out[key] = self.convert(value_node, path + (key,))
         return out
@@ -192,7 +208,9 @@ def read_yaml(path: Path | str, what: str = "spec", expected: str = SPEC_MAPPING
         raise _issue(pos, f"YAML syntax error: {problem}") from None
     except yaml.reader.ReaderError as exc:
         line = text[: exc.position].count("\n") + 1
-        raise _issue(file_position(name, line), f"unprintable character {exc.character!r}; expected YAML text") from None
+        raise _issue(
+            file_position(name, line), f"unprintable character {exc.character!r}; expected YAML text"
+        ) from None
     except yaml.YAMLError as exc:  # any other parser complaint, still reported with the file
         raise _issue(file_position(name), f"YAML error: {exc}") from None
     if not isinstance(data, dict):

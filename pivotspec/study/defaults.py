@@ -48,18 +48,28 @@ class Scope:
     friction_levels: tuple[float, ...]
 
 
-FULL = Scope(trials=50, peg_trials=20, friction_trials=20, fingers=finger_names(),  # every registered finger
-             profiles=("default", "stiff"), friction_levels=(0.0, 0.1, 0.2, 0.3))
+FULL = Scope(
+    trials=50,
+    peg_trials=20,
+    friction_trials=20,
+    fingers=finger_names(),  # every registered finger
+    profiles=("default", "stiff"),
+    friction_levels=(0.0, 0.1, 0.2, 0.3),
+)
 #: every plan, one finger and profile, two trials a cell and no friction sweep: a smoke run that
 #: fits in 5 minutes on 2 cores from nothing (docs/replay.md)
-QUICK = Scope(trials=2, peg_trials=2, friction_trials=2, fingers=("floating",), profiles=("default",), friction_levels=())
+QUICK = Scope(
+    trials=2, peg_trials=2, friction_trials=2, fingers=("floating",), profiles=("default",), friction_levels=()
+)
 
 
 def default_targets(scope: Scope) -> list[Target]:
     """The default study's targets: every part's sweeps, expanded, with the scope's trial counts."""
     trials = {"gear1": scope.trials, "peg1": scope.peg_trials}
-    return [Target(p.name, p.true_mass, tuple(s for name in p.sweeps for s in load_specs(SWEEP_DIR / name)), trials[p.name])
-            for p in PARTS]
+    return [
+        Target(p.name, p.true_mass, tuple(s for name in p.sweeps for s in load_specs(SWEEP_DIR / name)), trials[p.name])
+        for p in PARTS
+    ]
 
 
 __all__ = ["FULL", "PARTS", "QUICK", "SWEEP_DIR", "Part", "Scope", "default_targets"]

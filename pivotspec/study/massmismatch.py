@@ -78,7 +78,9 @@ class StudyConfig:
     friction_trials: int = 10  # per friction-sweep cell
     force_noise: float = 0.05  # N per axis (std)
     controls: tuple[str, ...] = ("open",)  # the controllers that replay every cell's trials (replay.mpc.CONTROLS)
-    mpc: MpcSettings = field(default_factory=lambda: MpcSettings(latency="0"))  # how the mpc control re-plans (latency 0: a reproducible record)
+    mpc: MpcSettings = field(
+        default_factory=lambda: MpcSettings(latency="0")
+    )  # how the mpc control re-plans (latency 0: a reproducible record)
 
     def control(self, name: str) -> MpcSettings | None:
         """The replay's control settings for the controller `name` (None: open loop)."""
@@ -180,8 +182,14 @@ def plan_row(run, target: Target) -> dict:
 
 def outcome(trial: dict) -> dict:
     """The part of a trial record the study keeps: its seed and verdicts (no wall time)."""
-    return {"seed": trial["seed"], "pivoted": trial["pivoted"], "as_planned": trial["as_planned"],
-            "misses": list(trial["misses"]), "reason": trial["reason"], "drive_rms": rounded(trial["drive"]["rms"])}
+    return {
+        "seed": trial["seed"],
+        "pivoted": trial["pivoted"],
+        "as_planned": trial["as_planned"],
+        "misses": list(trial["misses"]),
+        "reason": trial["reason"],
+        "drive_rms": rounded(trial["drive"]["rms"]),
+    }
 
 
 def summarize_cell(trials: list[dict], margin: float | None) -> dict:
@@ -189,7 +197,12 @@ def summarize_cell(trials: list[dict], margin: float | None) -> dict:
     planned), reasons and misses, and the drive: median of the trials' drive.rms [N] and that over
     the plan's mass margin `margin` [N] (None without a margin)."""
     counts = verdict_counts(trials)
-    n, pivoted, as_planned, drive = counts["trials"], counts["pivoted"], counts["as_planned"], counts["drive_rms_median"]
+    n, pivoted, as_planned, drive = (
+        counts["trials"],
+        counts["pivoted"],
+        counts["as_planned"],
+        counts["drive_rms_median"],
+    )
     return {
         **counts,
         "pivoted_ci": [rounded(x) for x in wilson(pivoted, n)],
@@ -205,7 +218,10 @@ def replan_counts(trials: list[dict]) -> dict:
     """An MPC cell's re-plans: how many ran, failed and overran, over its trials (no solve time:
     the record holds no wall time)."""
     entries = [e for t in trials for e in t["mpc"]["replans"]]
-    return {"replans": len(entries), **{f"replans_{k}": sum(e["outcome"] == k for e in entries) for k in ("failed", "overrun")}}
+    return {
+        "replans": len(entries),
+        **{f"replans_{k}": sum(e["outcome"] == k for e in entries) for k in ("failed", "overrun")},
+    }
 
 
 def cell_plan(plans: list[dict], owners: list[Target], cfg: StudyConfig) -> list[tuple[int, str, str, float, int]]:
@@ -223,14 +239,18 @@ def cell_plan(plans: list[dict], owners: list[Target], cfg: StudyConfig) -> list
     return cells
 
 
-def replay_cells(cells, runs, owners: list[Target], cfg: StudyConfig, workers: int) -> tuple[list[list[dict]], dict | None]:
+def replay_cells(
+    cells, runs, owners: list[Target], cfg: StudyConfig, workers: int
+) -> tuple[list[list[dict]], dict | None]:
     """The trial records of every cell (plan index, finger, profile, friction error, trials,
     controller; one pool for all; `runs[i]`, `owners[i]` plan i's run and target) and the replay
     speed (summarize's figures, with the MPC solve times)."""
     batch, cell_of = [], []
     for c, (i, finger, profile, mu, n, control) in enumerate(cells):
         pert = cfg.perturbation(owners[i].true_mass, mu)
-        specs = trial_specs(runs[i], n, cfg.seed, finger, load_replay_profile(profile), pert, control=cfg.control(control))
+        specs = trial_specs(
+            runs[i], n, cfg.seed, finger, load_replay_profile(profile), pert, control=cfg.control(control)
+        )
         batch += specs
         cell_of += [c] * len(specs)
     results, wall = run_specs(batch, workers) if batch else ([], 0.0)
@@ -254,17 +274,39 @@ def comparisons(plans: list[dict], cells: list[dict]) -> list[dict]:
     by_config: dict[tuple, dict[tuple, dict[str, dict]]] = defaultdict(lambda: defaultdict(dict))
     for cell in cells:
         row = plans[cell["plan"]]
-        config = (row["object"], row["family"], cell["finger"], cell["profile"], cell["mu_noise"], tuple(_control(cell).items()))
+        config = (
+            row["object"],
+            row["family"],
+            cell["finger"],
+            cell["profile"],
+            cell["mu_noise"],
+            tuple(_control(cell).items()),
+        )
         by_config[config][(row["pairing"], row["planned_mass"])][row["uncertainty"]] = cell
     tests = []
     for (obj, fam, finger, profile, mu, control), pairs in by_config.items():
         for (_, mass), arms in pairs.items():
-            test = {"object": obj, "family": fam, "finger": finger, "profile": profile, "mu_noise": mu, **dict(control),
-                    "planned_mass": mass}
+            test = {
+                "object": obj,
+                "family": fam,
+                "finger": finger,
+                "profile": profile,
+                "mu_noise": mu,
+                **dict(control),
+                "planned_mass": mass,
+            }
             if BILEVEL in arms and BENCHMARK in arms:
-                counts = {name: (arms[u]["pivoted"], arms[u]["trials"]) for name, u in (("bilevel", BILEVEL), ("benchmark", BENCHMARK))}
+                counts = {
+                    name: (arms[u]["pivoted"], arms[u]["trials"])
+                    for name, u in (("bilevel", BILEVEL), ("benchmark", BENCHMARK))
+                }
                 c = compare(mass, counts["bilevel"], counts["benchmark"])
-                test |= {"bilevel": list(c.bilevel), "benchmark": list(c.benchmark), "p_value": c.p_value, "significant": c.significant}
+                test |= {
+                    "bilevel": list(c.bilevel),
+                    "benchmark": list(c.benchmark),
+                    "p_value": c.p_value,
+                    "significant": c.significant,
+                }
             else:
                 missing = "benchmark" if BENCHMARK not in arms else "bilevel-mass"
                 test |= {"untested": f"no replayed {missing} plan"}
@@ -276,24 +318,47 @@ def verdicts(tests: list[dict]) -> list[dict]:
     """One verdict line per configuration, in the order of its first test, from its tests at ALPHA."""
     by_config: dict[tuple, list[dict]] = defaultdict(list)
     for t in tests:
-        by_config[(t["object"], t["family"], t["finger"], t["profile"], t["mu_noise"], tuple(_control(t).items()))].append(t)
+        by_config[
+            (t["object"], t["family"], t["finger"], t["profile"], t["mu_noise"], tuple(_control(t).items()))
+        ].append(t)
     lines = []
     for (obj, fam, finger, profile, mu, control), group in by_config.items():
         done = [compare(t["planned_mass"], tuple(t["bilevel"]), tuple(t["benchmark"])) for t in group if "p_value" in t]
         untested = [f"{1e3 * t['planned_mass']:g} g ({t['untested']})" for t in group if "untested" in t]
         label = " ".join([obj, fam, finger, profile, *dict(control).values(), f"mu error {mu:g}"])
-        lines.append({"object": obj, "family": fam, "finger": finger, "profile": profile, "mu_noise": mu, **dict(control),
-                      "line": verdict(label, done, untested)})
+        lines.append(
+            {
+                "object": obj,
+                "family": fam,
+                "finger": finger,
+                "profile": profile,
+                "mu_noise": mu,
+                **dict(control),
+                "line": verdict(label, done, untested),
+            }
+        )
     return lines
 
 
 def build_record(plans: list[dict], cells: list[dict], cfg: StudyConfig, targets: list[Target]) -> dict:
     """The study record: configuration, plans, cells, tests and verdicts (no wall time, no paths)."""
     tests = comparisons(plans, cells)
-    config = asdict(cfg) | {"alpha": ALPHA, "confidence": CONFIDENCE,
-                            "targets": [{"name": t.name, "true_mass": t.true_mass, "trials": t.trials,
-                                         "plans": [s.name for s in t.specs]} for t in targets]}
-    return {"format": FORMAT, "config": config, "plans": plans, "cells": cells, "tests": tests, "verdicts": verdicts(tests)}
+    config = asdict(cfg) | {
+        "alpha": ALPHA,
+        "confidence": CONFIDENCE,
+        "targets": [
+            {"name": t.name, "true_mass": t.true_mass, "trials": t.trials, "plans": [s.name for s in t.specs]}
+            for t in targets
+        ],
+    }
+    return {
+        "format": FORMAT,
+        "config": config,
+        "plans": plans,
+        "cells": cells,
+        "tests": tests,
+        "verdicts": verdicts(tests),
+    }
 
 
 def record_text(record: dict) -> str:
@@ -310,14 +375,40 @@ def run_study(targets: list[Target], out: Path, cfg: StudyConfig, workers: int) 
     plans = [plan_row(run, target) for run, target in zip(runs, owners)]
     todo = [(*cell, control) for cell in cell_plan(plans, owners, cfg) for control in cfg.controls]
     trials, speed = replay_cells(todo, runs, owners, cfg, workers)
-    cells = [{"plan": i, "finger": f, "profile": p, "mu_noise": mu, "control": control} | summarize_cell(res, plans[i]["mass_margin"])
-             | (replan_counts(res) if control == "mpc" else {}) for (i, f, p, mu, _, control), res in zip(todo, trials)]
+    cells = [
+        {"plan": i, "finger": f, "profile": p, "mu_noise": mu, "control": control}
+        | summarize_cell(res, plans[i]["mass_margin"])
+        | (replan_counts(res) if control == "mpc" else {})
+        for (i, f, p, mu, _, control), res in zip(todo, trials)
+    ]
     record = build_record(plans, cells, cfg, targets)
     out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(out / STUDY_FILE, record_text(record))
     return record, speed
 
 
-__all__ = ["BENCHMARK", "BILEVEL", "DIGITS", "FORMAT", "STUDY_FILE", "StudyConfig", "Target", "build_record",
-           "cell_plan", "comparisons", "cone_usage", "family", "mass_margin", "outcome", "pairing_key", "plan_all",
-           "plan_row", "record_text", "replan_counts", "rounded", "run_study", "summarize_cell", "verdicts"]
+__all__ = [
+    "BENCHMARK",
+    "BILEVEL",
+    "DIGITS",
+    "FORMAT",
+    "STUDY_FILE",
+    "StudyConfig",
+    "Target",
+    "build_record",
+    "cell_plan",
+    "comparisons",
+    "cone_usage",
+    "family",
+    "mass_margin",
+    "outcome",
+    "pairing_key",
+    "plan_all",
+    "plan_row",
+    "record_text",
+    "replan_counts",
+    "rounded",
+    "run_study",
+    "summarize_cell",
+    "verdicts",
+]

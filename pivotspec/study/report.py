@@ -15,7 +15,17 @@ from dataclasses import dataclass
 
 from .massmismatch import BENCHMARK
 
-PLAN_HEADER = ("finger", "profile", "mu err", "planned g", "formulation", "cone use", "eps+* N", "eps-* N", "needs eps N")
+PLAN_HEADER = (
+    "finger",
+    "profile",
+    "mu err",
+    "planned g",
+    "formulation",
+    "cone use",
+    "eps+* N",
+    "eps-* N",
+    "needs eps N",
+)
 TRIAL_HEADER = ("pivoted [95% CI]", "as planned [95% CI]", "controller", "drive N", "drive/margin", "not pivoted")
 HEADER = PLAN_HEADER + TRIAL_HEADER  # the header of an open-loop study
 #: the columns that hold names: never wrapped
@@ -36,7 +46,10 @@ def header(controls: list[str]) -> tuple[str, ...]:
     once per controller (named by it), MPC's with its failed re-plans."""
     if controls == ["open"]:
         return HEADER
-    per = [tuple(f"{c}: {col}" for col in TRIAL_HEADER) + ((f"{c}: re-plans failed",) if c == "mpc" else ()) for c in controls]
+    per = [
+        tuple(f"{c}: {col}" for col in TRIAL_HEADER) + ((f"{c}: re-plans failed",) if c == "mpc" else ())
+        for c in controls
+    ]
     return PLAN_HEADER + tuple(col for group in per for col in group)
 
 
@@ -56,29 +69,51 @@ def reasons(cell: dict) -> str:
 
 
 def _plan_cells(plan: dict) -> tuple[str, ...]:
-    return (f"{1e3 * plan['planned_mass']:g}", plan["formulation"], fmt(plan["cone_usage"]), fmt(plan["eps_plus"]),
-            fmt(plan["eps_minus"]), fmt(plan["eps_needed"]))
+    return (
+        f"{1e3 * plan['planned_mass']:g}",
+        plan["formulation"],
+        fmt(plan["cone_usage"]),
+        fmt(plan["eps_plus"]),
+        fmt(plan["eps_minus"]),
+        fmt(plan["eps_needed"]),
+    )
 
 
 def _trial_cells(cell: dict) -> tuple[str, ...]:
     """The trial columns of one controller's cell (MPC's with its failed re-plans k/n)."""
-    cells = (count(cell["pivoted"], cell["trials"], cell["pivoted_ci"]),
-             count(cell["as_planned"], cell["trials"], cell["as_planned_ci"]), str(cell["controller_successes"]),
-             fmt(cell["drive_rms_median"]), fmt(cell["drive_per_margin"]), reasons(cell))
+    cells = (
+        count(cell["pivoted"], cell["trials"], cell["pivoted_ci"]),
+        count(cell["as_planned"], cell["trials"], cell["as_planned_ci"]),
+        str(cell["controller_successes"]),
+        fmt(cell["drive_rms_median"]),
+        fmt(cell["drive_per_margin"]),
+        reasons(cell),
+    )
     return cells + ((count(cell["replans_failed"], cell["replans"]),) if "replans" in cell else ())
 
 
 def cell_row(cell: dict, plan: dict, others: tuple[dict, ...] = ()) -> tuple[str, ...]:
     """One table row of a replayed cell, with the trial columns of the same cell under the other
     controllers (`others`, in the study's order) beside its own."""
-    return (cell["finger"], cell["profile"], f"{cell['mu_noise']:g}", *_plan_cells(plan),
-            *(c for one in (cell, *others) for c in _trial_cells(one)))
+    return (
+        cell["finger"],
+        cell["profile"],
+        f"{cell['mu_noise']:g}",
+        *_plan_cells(plan),
+        *(c for one in (cell, *others) for c in _trial_cells(one)),
+    )
 
 
 def unreplayed_row(plan: dict, columns: int = len(HEADER)) -> tuple[str, ...]:
     """The row of a plan that was not replayed (not certified), `columns` wide."""
-    return ("-", "-", "-", *_plan_cells(plan), *("-",) * (columns - len(PLAN_HEADER) - 1),
-            f"not replayed: certificate {plan['certificate']}")
+    return (
+        "-",
+        "-",
+        "-",
+        *_plan_cells(plan),
+        *("-",) * (columns - len(PLAN_HEADER) - 1),
+        f"not replayed: certificate {plan['certificate']}",
+    )
 
 
 def tables(record: dict) -> list[TextTable]:
@@ -91,29 +126,45 @@ def tables(record: dict) -> list[TextTable]:
     for plan in plans:
         groups.setdefault((plan["object"], plan["family"]), [])
         if plan["certificate"] != "certified":
-            groups[(plan["object"], plan["family"])].append(((-1, plan["planned_mass"]), unreplayed_row(plan, len(columns))))
+            groups[(plan["object"], plan["family"])].append(
+                ((-1, plan["planned_mass"]), unreplayed_row(plan, len(columns)))
+            )
     # one row per (plan, finger, profile, friction error): its cells of every controller, in the study's order
     same: dict[tuple, dict[str, dict]] = {}
     for cell in record["cells"]:
-        same.setdefault((cell["plan"], cell["finger"], cell["profile"], cell["mu_noise"]), {})[cell.get("control", "open")] = cell
+        same.setdefault((cell["plan"], cell["finger"], cell["profile"], cell["mu_noise"]), {})[
+            cell.get("control", "open")
+        ] = cell
     for by_control in same.values():
         first, *others = (by_control[c] for c in controls)
         plan = plans[first["plan"]]
-        order = (cfg["fingers"].index(first["finger"]), cfg["profiles"].index(first["profile"]), first["mu_noise"],
-                 plan["planned_mass"], plan["uncertainty"] != BENCHMARK)
+        order = (
+            cfg["fingers"].index(first["finger"]),
+            cfg["profiles"].index(first["profile"]),
+            first["mu_noise"],
+            plan["planned_mass"],
+            plan["uncertainty"] != BENCHMARK,
+        )
         groups[(plan["object"], plan["family"])].append((order, cell_row(first, plan, tuple(others))))
     true_mass = {t["name"]: t["true_mass"] for t in cfg["targets"]}
-    return [TextTable(f"{obj} {fam}: plans replayed on the {1e3 * true_mass[obj]:g} g part, "
-                      f"force noise {cfg['force_noise']:g} N", [row for _, row in sorted(rows, key=lambda r: r[0])], columns)
-            for (obj, fam), rows in groups.items()]
+    return [
+        TextTable(
+            f"{obj} {fam}: plans replayed on the {1e3 * true_mass[obj]:g} g part, force noise {cfg['force_noise']:g} N",
+            [row for _, row in sorted(rows, key=lambda r: r[0])],
+            columns,
+        )
+        for (obj, fam), rows in groups.items()
+    ]
 
 
 def tests_line(record: dict) -> str:
     """What the verdicts rest on: the test, its level, and how many were run."""
     n = sum("p_value" in t for t in record["tests"])
-    return (f"verdicts: one-sided Fisher exact tests of bilevel > benchmark (pivoted), alpha = {record['config']['alpha']:g} "
-            f"each, {n} tests, uncorrected (if no plan pivots more often, at most about {n * record['config']['alpha']:.1f} "
-            "would pass by chance)")
+    return (
+        f"verdicts: one-sided Fisher exact tests of bilevel > benchmark (pivoted), alpha = {record['config']['alpha']:g} "
+        f"each, {n} tests, uncorrected (if no plan pivots more often, at most about {n * record['config']['alpha']:.1f} "
+        "would pass by chance)"
+    )
 
 
 def speed_line(speed: dict | None) -> str | None:
@@ -121,11 +172,18 @@ def speed_line(speed: dict | None) -> str | None:
     if not speed:
         return None
     mpc = speed.get("mpc")
-    resolves = "" if not mpc or not mpc["count"] else (
-        f"; MPC re-solves: {mpc['count']}, {mpc['failed']} failed, {mpc['overrun']} overrun, median {mpc['solve_time_median']:.3f} s, "
-        f"p95 {mpc['solve_time_p95']:.3f} s, max {mpc['solve_time_max']:.3f} s")
-    return (f"replay speed: {speed['sim_seconds_per_wall_second_per_core']:.2f} simulated s per wall s per core "
-            f"({speed['trials']} trials, {speed['wall_time']:.0f} s wall on {speed['workers']} processes){resolves}")
+    resolves = (
+        ""
+        if not mpc or not mpc["count"]
+        else (
+            f"; MPC re-solves: {mpc['count']}, {mpc['failed']} failed, {mpc['overrun']} overrun, median {mpc['solve_time_median']:.3f} s, "
+            f"p95 {mpc['solve_time_p95']:.3f} s, max {mpc['solve_time_max']:.3f} s"
+        )
+    )
+    return (
+        f"replay speed: {speed['sim_seconds_per_wall_second_per_core']:.2f} simulated s per wall s per core "
+        f"({speed['trials']} trials, {speed['wall_time']:.0f} s wall on {speed['workers']} processes){resolves}"
+    )
 
 
 __all__ = [

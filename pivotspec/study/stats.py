@@ -65,7 +65,9 @@ def verdict(label: str, comparisons: list[Comparison], untested: list[str]) -> s
     not_shown = [c for c in comparisons if not c.significant]
     parts = []
     if shown:
-        parts.append("bilevel > benchmark at " + ", ".join(f"{1e3 * c.planned_mass:g} g ({fmt_p(c.p_value)})" for c in shown))
+        parts.append(
+            "bilevel > benchmark at " + ", ".join(f"{1e3 * c.planned_mass:g} g ({fmt_p(c.p_value)})" for c in shown)
+        )
     if not_shown:
         head = "not shown" if shown else "bilevel > benchmark not shown"
         parts.append(f"{head} at " + ", ".join(f"{1e3 * c.planned_mass:g} g ({fmt_p(c.p_value)})" for c in not_shown))

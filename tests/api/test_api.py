@@ -81,7 +81,9 @@ def test_bad_input_is_a_clear_error(tmp_path):
     bad.write_text(f"pivotspec: 1\nextends: {PEG1}\nname: bad\nobject: {{mass: -3 g}}\n")
     with pytest.raises(ps.SpecError) as error:
         ps.load_spec(bad)
-    assert any(issue.position is not None and issue.position.line == 4 for issue in error.value.issues), str(error.value)
+    assert any(issue.position is not None and issue.position.line == 4 for issue in error.value.issues), str(
+        error.value
+    )
 
 
 def test_replay_in_memory_and_into_the_run_directory(run):
@@ -93,7 +95,8 @@ def test_replay_in_memory_and_into_the_run_directory(run):
     assert written.path == run.path / "trials.json"
     records = json.loads(written.path.read_text())["trials"]
     assert [(t.seed, t.pivoted, t.as_planned, t.reason) for t in written.trials] == [
-        (r["seed"], r["pivoted"], r["as_planned"], r["reason"]) for r in records]
+        (r["seed"], r["pivoted"], r["as_planned"], r["reason"]) for r in records
+    ]
     assert written.pivoted == sum(r["pivoted"] for r in records) == written.summary["pivoted"]
     # a trial depends on its seed only: seed 0 in memory is seed 0 written
     assert in_memory.trials[0].record["theta_max_deg"] == written.trials[0].record["theta_max_deg"]

@@ -23,12 +23,21 @@ HIDDEN_OK = {".batch.lock"}  # the batch folder's lock file; every other hidden 
 
 def batch(*args, timeout: float = 600, cwd: Path = ROOT) -> subprocess.CompletedProcess:
     """`pivotspec batch ARGS...` to completion."""
-    return subprocess.run([*PIVOTSPEC, "batch", *map(str, args)], check=False, capture_output=True, text=True, timeout=timeout, cwd=cwd)
+    return subprocess.run(
+        [*PIVOTSPEC, "batch", *map(str, args)], check=False, capture_output=True, text=True, timeout=timeout, cwd=cwd
+    )
 
 
 def start_batch(*args, cwd: Path = ROOT) -> subprocess.Popen:
     """`pivotspec batch ARGS...` in the background (its own session, so a test can clean up after it)."""
-    return subprocess.Popen([*PIVOTSPEC, "batch", *map(str, args)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=cwd, start_new_session=True)
+    return subprocess.Popen(
+        [*PIVOTSPEC, "batch", *map(str, args)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=cwd,
+        start_new_session=True,
+    )
 
 
 def summary(folder: Path) -> tuple[list[dict], dict]:

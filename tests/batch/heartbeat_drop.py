@@ -21,7 +21,9 @@ def _existing():
 
     with (
         dask.config.set({"distributed.worker.preload": ["pivotspec.batch.worker"]}),
-        LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR) as cluster,
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+        ) as cluster,
         Client(cluster, set_as_default=False) as client,
     ):
         yield client

@@ -27,13 +27,17 @@ def test_folder_without_specs(tmp_path):
 
 def test_sweep_over_unknown_field_and_every_other_error_before_anything_runs(tmp_path):
     bad_sweep = tmp_path / "bad-sweep.yaml"
-    bad_sweep.write_text(f"pivotspec: 1\nextends: {SPECS / 'base/peg1.yaml'}\nname: bad-sweep\nsweep:\n  object.colour: [red, blue]\n")
+    bad_sweep.write_text(
+        f"pivotspec: 1\nextends: {SPECS / 'base/peg1.yaml'}\nname: bad-sweep\nsweep:\n  object.colour: [red, blue]\n"
+    )
     bad_value = tmp_path / "bad-value.yaml"
     bad_value.write_text(f"pivotspec: 1\nextends: {SPECS / 'base/peg1.yaml'}\nname: bad-value\ntask: {{horizon: 1}}\n")
     out = tmp_path / "out"
     result = batch(SPECS / "peg1-benchmark.yaml", bad_sweep, bad_value, "--out", out)
     # both files' errors, with file:line:col, and the good spec was not run
-    _refused(result, out, f"{bad_sweep}:5:3: sweep.object.colour: sweep over a field that does not exist", f"{bad_value}:4:")
+    _refused(
+        result, out, f"{bad_sweep}:5:3: sweep.object.colour: sweep over a field that does not exist", f"{bad_value}:4:"
+    )
 
 
 def test_unwritable_out(tmp_path):
@@ -67,8 +71,14 @@ def test_scheduler_port_that_accepts_and_never_answers(tmp_path):
         s.listen()  # the kernel accepts connections; nobody reads or writes
         port = s.getsockname()[1]
         out = tmp_path / "out"
-        result = batch(SPECS / "peg1-benchmark.yaml", "--out", out, "--scheduler", f"tcp://127.0.0.1:{port}", timeout=60)
-    _refused(result, out, f"--scheduler tcp://127.0.0.1:{port}: no Dask scheduler answers there (TimeoutError: no answer within 5 s)")
+        result = batch(
+            SPECS / "peg1-benchmark.yaml", "--out", out, "--scheduler", f"tcp://127.0.0.1:{port}", timeout=60
+        )
+    _refused(
+        result,
+        out,
+        f"--scheduler tcp://127.0.0.1:{port}: no Dask scheduler answers there (TimeoutError: no answer within 5 s)",
+    )
 
 
 def test_missing_spec_file(tmp_path):
@@ -78,10 +88,20 @@ def test_missing_spec_file(tmp_path):
 
 def test_a_spec_name_no_file_system_takes_is_listed_with_the_other_problems(tmp_path):
     out, long = tmp_path / "out", tmp_path / ("a" * 300 + ".yaml")  # was OSError's traceback in is_dir()
-    _refused(batch(long, tmp_path / "nope.yaml", "--out", out), out, f"{long}: File name too long", "nope.yaml: no such file or folder")
+    _refused(
+        batch(long, tmp_path / "nope.yaml", "--out", out),
+        out,
+        f"{long}: File name too long",
+        "nope.yaml: no such file or folder",
+    )
 
 
 def test_help_does_not_import_dask_or_the_solver_stack():
     heavy = "('dask', 'distributed', 'pyomo', 'casadi', 'cvxpy')"
     code = f"import sys; from pivotspec.cli import app; import pivotspec.cli.batch; print(sorted(m for m in {heavy} if m in sys.modules))"
-    assert subprocess.run([*PIVOTSPEC[:1], "-c", code], capture_output=True, text=True, cwd=ROOT, check=True).stdout.strip() == "[]"
+    assert (
+        subprocess.run(
+            [*PIVOTSPEC[:1], "-c", code], capture_output=True, text=True, cwd=ROOT, check=True
+        ).stdout.strip()
+        == "[]"
+    )

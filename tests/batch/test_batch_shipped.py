@@ -62,7 +62,11 @@ def test_summary_equals_the_run_files(shipped):
         plan = json.loads((run / "plan.json").read_text())
         cert = json.loads((run / "certificate.json").read_text())
         record = json.loads((run / "run.json").read_text())
-        assert (entry["status"], entry["verdict"]) == (record["status"], cert["verdict"]) == (row["status"], row["verdict"])
+        assert (
+            (entry["status"], entry["verdict"])
+            == (record["status"], cert["verdict"])
+            == (row["status"], row["verdict"])
+        )
         for column, field, factor in MARGINS:
             value = plan["margins"]["worst"][field]["value"] * factor
             assert entry[column] == value and float(row[column]) == value, (row["name"], column)

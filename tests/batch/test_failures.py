@@ -15,7 +15,9 @@ from batch_support import SPECS, batch, leftovers, summary
 from pivotspec.rundir import run_key
 from pivotspec.spec import load_spec
 
-TIMEOUT = 0.3  # s of compile-solve: less than the benchmark stage of a peg bilevel spec (~0.25 s) and its bilevel compile
+TIMEOUT = (
+    0.3  # s of compile-solve: less than the benchmark stage of a peg bilevel spec (~0.25 s) and its bilevel compile
+)
 
 
 def _spec(folder: Path, name: str, extends: Path, extra: str) -> Path:
@@ -70,8 +72,14 @@ def test_raise_and_infeasible_each_get_a_row(tmp_path):
     second = batch(*args)
     assert second.returncode == 1, second.stdout + second.stderr
     again = {r["name"]: r for r in summary(out)[1]["rows"]}
-    assert (again["peg2-locked"]["status"], again["peg2-locked"]["verdict"], again["peg2-locked"]["reused"]) == ("optimal", "certified", False)
-    assert all(again[n]["reused"] is True for n in ("peg1-benchmark", "peg2-benchmark", "gear1-fu"))  # infeasible is a result
+    assert (again["peg2-locked"]["status"], again["peg2-locked"]["verdict"], again["peg2-locked"]["reused"]) == (
+        "optimal",
+        "certified",
+        False,
+    )
+    assert all(
+        again[n]["reused"] is True for n in ("peg1-benchmark", "peg2-benchmark", "gear1-fu")
+    )  # infeasible is a result
     assert leftovers(out) == []
 
 

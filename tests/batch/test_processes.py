@@ -23,6 +23,7 @@ TIMEOUT = 20  # s of compile-solve per spec: a peg bilevel spec needs ~2 s (well
 
 def _busy_solver(driver: int, not_in: set[int]) -> psutil.Process:
     """The driver's (one) solver process once it is new and running a spec."""
+
     def find():
         procs = [p for p in solver_processes(driver) if p.pid not in not_in]
         return procs[0] if len(procs) == 1 and busy(procs[0]) else None
@@ -57,7 +58,11 @@ def test_killed_solver_hung_solver_and_killed_worker(tmp_path):
         seen.add(hung.pid)
         hung.send_signal(signal.SIGSTOP)
         stopped_at = time.monotonic()
-        wait_for(lambda: not hung.is_running() or hung.status() == psutil.STATUS_ZOMBIE, kill_after(TIMEOUT) + 60, "the hung solver to be killed")
+        wait_for(
+            lambda: not hung.is_running() or hung.status() == psutil.STATUS_ZOMBIE,
+            kill_after(TIMEOUT) + 60,
+            "the hung solver to be killed",
+        )
         assert time.monotonic() - stopped_at <= kill_after(TIMEOUT) + 5
 
         wait_for(lambda: len(complete_runs(out)) >= 3, 240, "a run after the time-out")
@@ -66,7 +71,9 @@ def test_killed_solver_hung_solver_and_killed_worker(tmp_path):
         worker = solver.parent()
         worker.send_signal(signal.SIGKILL)
         psutil.wait_procs([solver], timeout=10)
-        assert not solver.is_running() or solver.status() == psutil.STATUS_ZOMBIE, "a solver process dies with its worker"
+        assert not solver.is_running() or solver.status() == psutil.STATUS_ZOMBIE, (
+            "a solver process dies with its worker"
+        )
 
         stdout, stderr = proc.communicate(timeout=600)
         assert proc.returncode == 1, stdout + stderr

@@ -40,7 +40,10 @@ def _sweep(folder, name: str, base: str, sweep: str, extra: str = ""):
 
 def _records(out) -> dict[str, dict]:
     """run.json of every complete run under `out`, by the spec's name."""
-    return {json.loads((d / "plan.json").read_text())["spec"]["name"]: json.loads((d / "run.json").read_text()) for d in complete_runs(out)}
+    return {
+        json.loads((d / "plan.json").read_text())["spec"]["name"]: json.loads((d / "run.json").read_text())
+        for d in complete_runs(out)
+    }
 
 
 @pytest.fixture(autouse=True)
@@ -102,7 +105,9 @@ def test_a_benchmark_mass_sweep_re_solves_to_its_fresh_plans(mass_sweep, tmp_pat
 
 
 def test_another_structure_gets_its_own_planner_and_what_a_planner_cannot_do_falls_back(tmp_path):
-    mixed = _sweep(tmp_path, "peg1-mixed", "peg1-bilevel-mass.yaml", "  contacts.finger.mu: [0.8, 0.9]\n  task.horizon: [15, 16]\n")
+    mixed = _sweep(
+        tmp_path, "peg1-mixed", "peg1-bilevel-mass.yaml", "  contacts.finger.mu: [0.8, 0.9]\n  task.horizon: [15, 16]\n"
+    )
     masses = _sweep(tmp_path, "peg1-masses", "peg1-bilevel-mass.yaml", "  object.mass: [40 g, 50 g]\n")
     paper = _sweep(tmp_path, "peg1-paper", "peg1-bilevel-mass.yaml", "  object.mass: [40 g]\n", extra="solver: paper\n")
     variants, _ = load_variants([mixed, masses, paper])
@@ -114,7 +119,10 @@ def test_another_structure_gets_its_own_planner_and_what_a_planner_cannot_do_fal
     horizon = {v.name: v.spec.task.horizon for v in variants}
     mixed_names = [v.name for v in variants if v.source == mixed]
     for n in (15, 16):  # each horizon compiles its own Planner once, then re-solves it
-        assert sorted(how[name][0] for name in mixed_names if horizon[name] == n) == [resolve.COMPILED, resolve.REUSED], how
+        assert sorted(how[name][0] for name in mixed_names if horizon[name] == n) == [
+            resolve.COMPILED,
+            resolve.REUSED,
+        ], how
     # the horizon-15 Planner was compiled at 45 g: other masses re-solve on it, rescaled to |m g|
     for name in (v.name for v in variants if v.source == masses):
         assert how[name] == (resolve.REUSED, ""), how
@@ -135,7 +143,11 @@ def test_the_batch_records_the_planner_and_resumes(tmp_path):
     assert again.returncode == 0, again.stdout + again.stderr
     rows = summary(out)[1]["rows"]
     assert [r["reused"] for r in rows] == [True, False, True]  # only the lost run is solved again
-    assert [r["planner"] for r in rows] == [resolve.COMPILED, resolve.COMPILED, resolve.REUSED]  # its new worker compiles anew
+    assert [r["planner"] for r in rows] == [
+        resolve.COMPILED,
+        resolve.COMPILED,
+        resolve.REUSED,
+    ]  # its new worker compiles anew
     assert all(r["verdict"] == "certified" for r in rows) and leftovers(out) == []
 
 

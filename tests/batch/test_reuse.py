@@ -18,7 +18,13 @@ from pivotspec.spec import load_spec
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
-    subprocess.run([*PIVOTSPEC, "compile-solve", str(SPECS / "peg1-benchmark.yaml"), "--no-figures", "-o", str(out)], check=True, cwd=ROOT, capture_output=True, timeout=300)
+    subprocess.run(
+        [*PIVOTSPEC, "compile-solve", str(SPECS / "peg1-benchmark.yaml"), "--no-figures", "-o", str(out)],
+        check=True,
+        cwd=ROOT,
+        capture_output=True,
+        timeout=300,
+    )
     (run,) = out.iterdir()
     return run
 
@@ -43,6 +49,8 @@ def test_an_unreadable_file_makes_the_run_invalid(run_dir, tmp_path, name, kind)
     assert reusable(copy, spec) is not None  # whole, it is reused
     _spoil(copy, name, kind)
     code = f"from pathlib import Path; from pivotspec.batch.runs import reusable; from pivotspec.spec import load_spec; print(reusable(Path({str(copy)!r}), load_spec({str(SPECS / 'peg1-benchmark.yaml')!r})))"
-    result = subprocess.run([sys.executable, "-c", code], check=False, capture_output=True, text=True, timeout=60, cwd=ROOT)  # a hang fails here
+    result = subprocess.run(
+        [sys.executable, "-c", code], check=False, capture_output=True, text=True, timeout=60, cwd=ROOT
+    )  # a hang fails here
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "None"

@@ -36,14 +36,22 @@ def cluster(tmp_path):
     """A scheduler and two single-threaded workers on 127.0.0.1; stopped by their pids afterwards."""
     port = _free_port()
     address = f"tcp://127.0.0.1:{port}"
-    env = {k: v for k, v in os.environ.items() if k not in THREAD_LIMITS}  # the solver processes must set them themselves
+    env = {
+        k: v for k, v in os.environ.items() if k not in THREAD_LIMITS
+    }  # the solver processes must set them themselves
     logs = open(tmp_path / "cluster.log", "w")  # noqa: SIM115 - the cluster's processes write it until the teardown closes it
     common = {"cwd": tmp_path, "env": env, "stdout": logs, "stderr": subprocess.STDOUT}
-    procs = [subprocess.Popen([DASK, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], **common)]
+    procs = [
+        subprocess.Popen([DASK, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], **common)
+    ]
     try:
         wait_for(lambda: _answers(port), 60, "the scheduler", poll=0.2)
         for _ in range(2):
-            procs.append(subprocess.Popen([DASK, "worker", address, "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard"], **common))
+            procs.append(
+                subprocess.Popen(
+                    [DASK, "worker", address, "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard"], **common
+                )
+            )
         yield address
     finally:
         for proc in reversed(procs):
@@ -82,4 +90,3 @@ def test_workers_and_scheduler_together_is_bad_input(tmp_path):
     out = tmp_path / "out"
     result = batch(PEGS[0], "--out", out, "--scheduler", "tcp://127.0.0.1:1", "--workers", 2)
     assert result.returncode == 2 and "--workers" in result.stderr and not out.exists()
-

@@ -32,6 +32,7 @@ def test_a_narrow_terminal_never_splits_a_name(names, width):
     cells = [line.split("│")[1].strip() for line in text.splitlines() if line.startswith("│")]
     assert [c for c in cells if c] == names, f"names split at width {width}:\n{text}"
 
+
 def test_the_other_columns_still_fold():
     # a wide terminal shows every header whole; a narrow one folds them, not the names
     assert "eps+* [N]" in _rendered(SHIPPED, 400) and "eps+* [N]" not in _rendered(SHIPPED, 60)

@@ -84,7 +84,9 @@ def test_closed_form_box_equals_bisection_on_solved_forces(kind):
     u = uncertainty_set(kind)
     for prob, pos, f_x, f_y in INSTANCES[:20]:  # a bisection per instance: 20 keep the test short
         _, s = u.closed_forms(prob, pos, f_x, f_y)
-        own = box_sizes(prob, kind, mechanics.Positions(*(np.atleast_1d(v) for v in pos)), np.atleast_1d(f_x), np.atleast_1d(f_y))
+        own = box_sizes(
+            prob, kind, mechanics.Positions(*(np.atleast_1d(v) for v in pos)), np.atleast_1d(f_x), np.atleast_1d(f_y)
+        )
         assert float(own[0]) == pytest.approx(float(s), rel=1e-9, abs=1e-15)
 
 

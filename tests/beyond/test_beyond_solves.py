@@ -60,7 +60,9 @@ def test_both_stages_are_in_the_solver_record(plans):
     hold = part.solver["stages"][1]["primary_hold"]
     plus, _, tol = CASES[name]
     assert hold["fraction"] == F and hold["held_at"] == pytest.approx(F * hold["first_optimum"])
-    assert hold["first_optimum"] == pytest.approx(weighted.selection.primary["plus"], abs=tol)  # stage 1 is the weighted solve
+    assert hold["first_optimum"] == pytest.approx(
+        weighted.selection.primary["plus"], abs=tol
+    )  # stage 1 is the weighted solve
     assert part.margins.worst[plus].value >= hold["held_at"] - tol
 
 
@@ -68,7 +70,8 @@ def test_the_gear1_lexicographic_spec_beats_the_paper_on_both_margins_and_is_cer
     name, _, _, part = _plans("gear1-bilevel-com")
     shipped = load_spec(ROOT / "specs/beyond/gear1-com-lexicographic.yaml")
     assert shipped.robustness == load_spec(ROOT / f"specs/{name}.yaml").robustness.model_copy(
-        update={"objective": "lexicographic", "primary_fraction": F})  # the fixture's plan is the shipped spec's
+        update={"objective": "lexicographic", "primary_fraction": F}
+    )  # the fixture's plan is the shipped spec's
     w = part.margins.worst
     assert w["r_plus"].value >= 3.43e-3 and w["r_minus"].value >= 2.70e-3  # the paper's plan: 3.43 / 2.70 mm
     assert certify_plan(part).verdict == "certified"
@@ -88,7 +91,9 @@ def test_the_gear1_mass_com_box_is_solved_and_certified(joint):
     for name in ("joint.box", "joint.grid", "joint.vertices", "joint.axes", "joint.mpec"):
         assert verdicts[name] == "pass", name
     w = plan.margins.worst
-    assert w["box_mc_r"].value > 0 and w["box_mc_eps"].value == pytest.approx(plan_problem(plan).ratios["mass+com"] * w["box_mc_r"].value)
+    assert w["box_mc_r"].value > 0 and w["box_mc_eps"].value == pytest.approx(
+        plan_problem(plan).ratios["mass+com"] * w["box_mc_r"].value
+    )
     assert plan.mpec["t_minus"] == pytest.approx(w["box_mc_r"].value, abs=1e-9)  # the MPEC's box is the plan's
 
 

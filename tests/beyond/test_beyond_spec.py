@@ -26,11 +26,15 @@ def test_a_list_of_two_kinds_is_their_joint_box(tmp_path, kinds):
     spec = load_spec(_write(tmp_path, f"robustness: {{uncertainty: {kinds}}}"))
     assert spec.robustness.uncertainty == "mass+com"
     prob = problem_from_spec(spec)
-    assert prob.ratios["mass+com"] == pytest.approx(1.3734 / 0.042)  # |mg| / c_x: equal fractions of weight and lever arm
+    assert prob.ratios["mass+com"] == pytest.approx(
+        1.3734 / 0.042
+    )  # |mg| / c_x: equal fractions of weight and lever arm
 
 
 def test_the_joint_proportions_can_be_set(tmp_path):
-    spec = with_defaults(load_spec(_write(tmp_path, "robustness: {uncertainty: [mass, friction], joint: {eps_per_delta: 2.0}}")))
+    spec = with_defaults(
+        load_spec(_write(tmp_path, "robustness: {uncertainty: [mass, friction], joint: {eps_per_delta: 2.0}}"))
+    )
     assert spec.robustness.joint.eps_per_delta == 2.0
     assert spec.robustness.joint.eps_per_mm == pytest.approx(1.3734 / 42)
 

@@ -26,7 +26,9 @@ def solve_and_certify(spec_path: str, profile_json: str, solvers: tuple[str, ...
     return plan.model_dump_json(), certify_plan(plan, solvers=solvers).model_dump_json()
 
 
-def solve_all(paths: list[Path], profile: SolverProfile, workers: int = 2, solvers: tuple[str, ...] = SOLVERS) -> dict[str, tuple[str, str]]:
+def solve_all(
+    paths: list[Path], profile: SolverProfile, workers: int = 2, solvers: tuple[str, ...] = SOLVERS
+) -> dict[str, tuple[str, str]]:
     """Spec stem -> (plan JSON, certificate JSON) for every path, ``workers`` processes in parallel."""
     # spawn, not fork: the parent has casadi/IPOPT and BLAS threads loaded
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:

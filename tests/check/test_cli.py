@@ -136,15 +136,21 @@ def test_the_certificate_never_replaces_a_device_a_fifo_a_link_or_the_run_s_own_
     link.symlink_to(target)
     (run_dir / "run.json").write_text('{"complete": true}')
     plan_bytes = (run_dir / "plan.json").read_bytes()
-    cases = {fifo: "is not a regular file", link: "is a symbolic link", other: "is a folder",
-             run_dir / "plan.json": "would replace the run directory's own plan.json",
-             run_dir / "run.json": "would replace the run directory's own run.json"}
+    cases = {
+        fifo: "is not a regular file",
+        link: "is a symbolic link",
+        other: "is a folder",
+        run_dir / "plan.json": "would replace the run directory's own plan.json",
+        run_dir / "run.json": "would replace the run directory's own run.json",
+    }
     for path, why in cases.items():
         result = run(str(run_dir), "-o", str(path))
         assert result.exit_code == 2, (path, result.output)
         assert f"cannot write the certificate {path}: {why}" in result.output, result.output
     assert stat.S_ISFIFO(os.lstat(fifo).st_mode) and link.is_symlink() and target.read_text() == "kept"
-    assert (run_dir / "plan.json").read_bytes() == plan_bytes and (run_dir / "run.json").read_text() == '{"complete": true}'
+    assert (run_dir / "plan.json").read_bytes() == plan_bytes and (
+        run_dir / "run.json"
+    ).read_text() == '{"complete": true}'
     assert not list(run_dir.glob("certificate*")) and not list(other.glob(".*.tmp"))
 
 
@@ -158,10 +164,16 @@ def test_an_atomic_write_refuses_what_is_not_a_regular_file(tmp_path):
     assert write_text_atomic(tmp_path / "new.txt", "x").read_text() == "x"
 
 
-@pytest.mark.parametrize("change", [
-    lambda d: d["knots"]["f_nP"].__setitem__(3, 1e308),  # HiGHS answered UNKNOWN: CVXPY's ValueError
-    lambda d: d["knots"].update(f_nP=[0.0] * len(d["knots"]["f_nP"]), f_tP=[0.0] * len(d["knots"]["f_tP"])),  # All-NaN slice
-], ids=["a_force_of_1e308_N", "no_finger_force_at_all"])
+@pytest.mark.parametrize(
+    "change",
+    [
+        lambda d: d["knots"]["f_nP"].__setitem__(3, 1e308),  # HiGHS answered UNKNOWN: CVXPY's ValueError
+        lambda d: d["knots"].update(
+            f_nP=[0.0] * len(d["knots"]["f_nP"]), f_tP=[0.0] * len(d["knots"]["f_tP"])
+        ),  # All-NaN slice
+    ],
+    ids=["a_force_of_1e308_N", "no_finger_force_at_all"],
+)
 def test_a_hand_edited_plan_that_crashed_the_check_is_not_certified(run_dir, change):
     edit(run_dir, change)
     result = run(str(run_dir), "--no-write")

@@ -24,7 +24,9 @@ def sweep_plan(spec_name: str) -> Plan:
         status="optimal",
         spec=spec.model_dump(mode="json"),
         knots=knots,
-        intervals=Intervals(omega=v["omega"].tolist(), p_dot_plus=v["p_dot_plus"].tolist(), p_dot_minus=v["p_dot_minus"].tolist()),
+        intervals=Intervals(
+            omega=v["omega"].tolist(), p_dot_plus=v["p_dot_plus"].tolist(), p_dot_minus=v["p_dot_minus"].tolist()
+        ),
         margins=closed_form_margins(prob, knots),
         solver={"profile": "default"},
     )
@@ -48,7 +50,11 @@ def test_minimal_literal_plan_with_spec_defaults_left_out(tmp_path):
     spec = {
         "pivotspec": 1,
         "name": "hand-peg2",
-        "object": {"shape": "peg", "mass": 0.085, "rectangles": [{"length": 0.04, "width": 0.011}, {"length": 0.028, "width": 0.01}]},
+        "object": {
+            "shape": "peg",
+            "mass": 0.085,
+            "rectangles": [{"length": 0.04, "width": 0.011}, {"length": 0.028, "width": 0.01}],
+        },
         "task": {"horizon": 15, "dt": 0.1, "goal": {"theta": np.pi / 2}},
     }
     doc = {

@@ -110,7 +110,11 @@ MIXED = [  # four rows each: bounded, infeasible, bounded, unbounded, bounded
 def test_stacked_lps_equal_the_lps_solved_alone_also_infeasible_and_unbounded_ones(solver):
     # an infeasible or unbounded block would make the whole stack so: those LPs are solved alone
     stacked, alone = solve_lps(MIXED, solver), [solve_lp(rows, solver) for rows in MIXED]
-    assert [s.status for s in stacked] == [s.status for s in alone] == ["optimal", "infeasible", "optimal", "unbounded", "optimal"]
+    assert (
+        [s.status for s in stacked]
+        == [s.status for s in alone]
+        == ["optimal", "infeasible", "optimal", "unbounded", "optimal"]
+    )
     for s, a, rows in zip(stacked, alone, MIXED):
         assert (s.value is None) == (a.value is None)
         if a.value is not None:

@@ -24,7 +24,9 @@ BASES = ("gear1-benchmark", "gear1-bilevel-mass")
 
 def _spec(folder, base: str, mass_g: int):
     path = folder / f"{base}-{mass_g}g.yaml"
-    path.write_text(f"pivotspec: 1\nextends: {ROOT / 'specs' / base}.yaml\nname: {base}-{mass_g}g\nobject: {{mass: {mass_g} g}}\n")
+    path.write_text(
+        f"pivotspec: 1\nextends: {ROOT / 'specs' / base}.yaml\nname: {base}-{mass_g}g\nobject: {{mass: {mass_g} g}}\n"
+    )
     return path
 
 
@@ -38,8 +40,11 @@ def sweep(tmp_path_factory, profile):
 
 def test_mass_sweep_every_plan_certified(sweep):
     assert len(sweep) == len(BASES) * len(MASSES_G)
-    bad = {name: (plan.status, plan.message, cert.verdict, cert.failures) for name, (plan, cert) in sweep.items()
-           if plan.status != "optimal" or cert.verdict != "certified"}
+    bad = {
+        name: (plan.status, plan.message, cert.verdict, cert.failures)
+        for name, (plan, cert) in sweep.items()
+        if plan.status != "optimal" or cert.verdict != "certified"
+    }
     assert not bad, json.dumps(bad, indent=1)
 
 

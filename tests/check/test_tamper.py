@@ -103,7 +103,9 @@ def _rebalance(plan: Plan, k: int, f_nB: float) -> None:
     """Replace knot k's forces by the static equilibrium with the given (negative) floor force."""
     prob = plan_problem(plan)
     kn = plan.knots
-    f_nA, f_nP, f_tP = mechanics.static_forces_at(prob.geom, kn.theta[k], kn.p_y[k], f_nB, prob.mu_A, prob.mu_B, prob.mg)
+    f_nA, f_nP, f_tP = mechanics.static_forces_at(
+        prob.geom, kn.theta[k], kn.p_y[k], f_nB, prob.mu_A, prob.mu_B, prob.mg
+    )
     kn.f_nA[k], kn.f_nB[k], kn.f_nP[k], kn.f_tP[k] = f_nA, f_nB, f_nP, f_tP
     kn.f_tA[k], kn.f_tB[k] = prob.mu_A * f_nA, -prob.mu_B * f_nB  # slipping law (4)
 

@@ -26,22 +26,38 @@ def test_compile_solve_prints_margins_and_writes_a_certified_run(tmp_path):
     for label in ("eps+*", "eps-*", "r+*", "r-*", "bilevel", "selection", "check: certified"):
         assert label in result.output
     run = only_run(tmp_path)
-    assert sorted(p.name for p in run.iterdir()) == ["certificate.json", "plan.json", "report-margins.png", "run.json", "spec.yaml"]
+    assert sorted(p.name for p in run.iterdir()) == [
+        "certificate.json",
+        "plan.json",
+        "report-margins.png",
+        "run.json",
+        "spec.yaml",
+    ]
     record = json.loads((run / "run.json").read_text())
     assert record["complete"] and record["status"] == "optimal" and record["verdict"] == "certified"
     plan = Plan.model_validate_json((run / "plan.json").read_text())
     n = plan.spec["task"]["horizon"]
-    assert all(len(getattr(plan.knots, f)) == n + 1 for f in ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB", "A", "P"))
+    assert all(
+        len(getattr(plan.knots, f)) == n + 1
+        for f in ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB", "A", "P")
+    )
     assert plan.versions["pyomo"].startswith("6.11") and plan.solver["backend"] == "nl"
     # the same spec and profile map to the same run directory: a rerun replaces it atomically
-    assert runner.invoke(app, ["compile-solve", str(ROOT / "specs/peg2-bilevel-mass.yaml"), "--out", str(tmp_path)]).exit_code == 0
+    assert (
+        runner.invoke(
+            app, ["compile-solve", str(ROOT / "specs/peg2-bilevel-mass.yaml"), "--out", str(tmp_path)]
+        ).exit_code
+        == 0
+    )
     assert only_run(tmp_path) == run
 
 
 def test_unsolvable_spec_is_reported_failed_not_as_a_plan(tmp_path):
     # the floor cannot carry the part near theta = pi/2 with f_nB <= 1.3 N: no equilibrium there
     spec = tmp_path / "weak.yaml"
-    spec.write_text(f"pivotspec: 1\nextends: {ROOT / 'specs/base/gear1.yaml'}\nname: weak-floor\ntask: {{limits: {{f_u: 1.3 N}}}}\n")
+    spec.write_text(
+        f"pivotspec: 1\nextends: {ROOT / 'specs/base/gear1.yaml'}\nname: weak-floor\ntask: {{limits: {{f_u: 1.3 N}}}}\n"
+    )
     result = runner.invoke(app, ["compile-solve", str(spec), "--out", str(tmp_path / "runs")])
     assert result.exit_code == 1
     assert "solve failed: status infeasible" in result.output and "eps+*" not in result.output
@@ -60,7 +76,9 @@ def test_bad_spec_and_bad_profile_exit_2(tmp_path):
 def test_unwritable_output_folder_exits_2_before_solving(tmp_path):
     blocker = tmp_path / "a-file"
     blocker.write_text("not a folder")
-    result = runner.invoke(app, ["compile-solve", str(ROOT / "specs/peg1-benchmark.yaml"), "--out", str(blocker / "runs")])
+    result = runner.invoke(
+        app, ["compile-solve", str(ROOT / "specs/peg1-benchmark.yaml"), "--out", str(blocker / "runs")]
+    )
     assert result.exit_code == 2 and "cannot create it" in result.output and "solver" not in result.output
 
 

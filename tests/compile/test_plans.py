@@ -19,7 +19,9 @@ PRIMARY = {"mass": ("eps_plus", "eps_minus"), "com": ("r_plus", "r_minus")}
 
 def arrays(plan):
     k = plan.knots
-    return {name: np.asarray(getattr(k, name)) for name in ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB")}
+    return {
+        name: np.asarray(getattr(k, name)) for name in ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB")
+    }
 
 
 @pytest.mark.parametrize("stem", [s for s in SPECS if "bilevel" in s])
@@ -50,12 +52,25 @@ def test_equilibrium_and_friction_invariants(solved, stem):
     s = solved[stem]
     prob, a = s.problem, arrays(s.plan)
     res = mechanics.equilibrium_residuals_explicit(
-        prob.geom, a["theta"], a["p_y"], a["f_nA"], a["f_tA"], a["f_nB"], a["f_tB"], a["f_nP"], a["f_tP"], prob.mu_A, prob.mu_B, prob.mg
+        prob.geom,
+        a["theta"],
+        a["p_y"],
+        a["f_nA"],
+        a["f_tA"],
+        a["f_nB"],
+        a["f_tB"],
+        a["f_nP"],
+        a["f_tP"],
+        prob.mu_A,
+        prob.mu_B,
+        prob.mg,
     )
     assert max(np.max(np.abs(r)) for r in res) < 1e-8
     assert np.all(np.diff(a["theta"]) >= -1e-10)
     assert np.all(np.abs(a["f_tP"]) <= prob.mu_P * a["f_nP"] + 1e-8)
-    assert a["theta"][0] == pytest.approx(prob.theta_start, abs=1e-12) and a["theta"][-1] == pytest.approx(prob.theta_goal, abs=1e-9)
+    assert a["theta"][0] == pytest.approx(prob.theta_start, abs=1e-12) and a["theta"][-1] == pytest.approx(
+        prob.theta_goal, abs=1e-9
+    )
 
 
 @pytest.mark.parametrize("stem", SPECS)
@@ -87,7 +102,9 @@ def test_mass_minus_margin_and_com_plus_margin_share_contact_A(solved, stem):
     capped = mechanics.cap_active(mechanics.mass_rows(pos, f_x, f_y, prob.mu_A, prob.mg, prob.caps["mass"]).minus)
     C_x, eps_minus, r_plus = pos.C_x, np.asarray(m.eps_minus, float), np.asarray(m.r_plus, float)
     free = (C_x > 1e-6) & ~capped
-    np.testing.assert_allclose(eps_minus[capped], prob.caps["mass"], rtol=1e-12)  # where the cap binds, it is the margin
+    np.testing.assert_allclose(
+        eps_minus[capped], prob.caps["mass"], rtol=1e-12
+    )  # where the cap binds, it is the margin
     assert free.any() or capped.all()
     np.testing.assert_allclose(eps_minus[free] * C_x[free], r_plus[free] * abs(prob.mg), rtol=1e-9, atol=1e-12)
 
@@ -108,8 +125,12 @@ def test_bilevel_plan_at_least_as_robust_as_benchmark(solved, obj, kind):
     primary = bilevel.selection.primary  # the bilevel optimum; the selected plan holds it (docs/selection.md)
     objective = primary["plus"] + alpha * primary["minus"]
     assert objective >= bench_obj - 1e-9
-    assert worst(bilevel, first) + alpha * worst(bilevel, second) == pytest.approx(objective, rel=2 * bilevel.selection.slack)
-    assert worst(bilevel, first) >= worst(bench, first) - alpha * abs(worst(bilevel, second) - worst(bench, second)) - 1e-9
+    assert worst(bilevel, first) + alpha * worst(bilevel, second) == pytest.approx(
+        objective, rel=2 * bilevel.selection.slack
+    )
+    assert (
+        worst(bilevel, first) >= worst(bench, first) - alpha * abs(worst(bilevel, second) - worst(bench, second)) - 1e-9
+    )
 
 
 @pytest.mark.parametrize("stem", ["gear1-bilevel-mass", "peg2-bilevel-com"])

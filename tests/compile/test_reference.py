@@ -40,5 +40,7 @@ def test_shipped_plan_matches_the_reference(solved, stem):
     assert got >= want - 1e-6 * abs(want)  # never worse
     quantities = {f: (_array(getattr(plan.knots, f)), _array(ref["knots"][f])) for f in FIELDS}
     quantities |= {f: (_array(plan.margins.of(f)), _array(ref["margins"][f])) for f in MARGINS}
-    moved = {f: float(np.nanmax(np.abs(a - b)) / (1e-6 * (1.0 + np.nanmax(np.abs(b))))) for f, (a, b) in quantities.items()}
+    moved = {
+        f: float(np.nanmax(np.abs(a - b)) / (1e-6 * (1.0 + np.nanmax(np.abs(b))))) for f, (a, b) in quantities.items()
+    }
     assert max(moved.values()) <= 1.0, moved

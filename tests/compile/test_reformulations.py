@@ -37,6 +37,8 @@ def test_aligned_reaches_the_kkt_optimum_and_plan(solved, stem):
     bilevel = aligned.plan.solver["stages"][0]
     assert bilevel["history"][-1]["eps"] > 0 and bilevel["iterations"] < 600, bilevel["history"]
     unit = UNIT[kkt.problem.uncertainty]
-    assert aligned.plan.selection.primary["plus"] * unit == pytest.approx(kkt.plan.selection.primary["plus"] * unit, abs=1e-6)
+    assert aligned.plan.selection.primary["plus"] * unit == pytest.approx(
+        kkt.plan.selection.primary["plus"] * unit, abs=1e-6
+    )
     change = moved(plan_arrays(kkt.plan), plan_arrays(aligned.plan))
     assert max(change.values()) <= 1.0, change

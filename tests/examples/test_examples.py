@@ -51,7 +51,10 @@ def test_mass_sweep_writes_a_png_and_the_margins_of_each_plan(tmp_path):
     assert len(runs) == len(masses)
     for row, run_dir in zip(rows, runs):
         worst = _plan(run_dir).margins.worst
-        assert float(row["eps_plus [N]"]) == worst["eps_plus"].value and float(row["eps_minus [N]"]) == worst["eps_minus"].value
+        assert (
+            float(row["eps_plus [N]"]) == worst["eps_plus"].value
+            and float(row["eps_minus [N]"]) == worst["eps_minus"].value
+        )
         assert _plan(run_dir).spec["object"]["mass"] == float(row["mass [kg]"]) and row["certified"] == "True"
 
 
@@ -60,8 +63,12 @@ def test_replay_trials_prints_the_trials_it_wrote(tmp_path):
     trials_file = Path(re.search(r"trials: (\S+)$", printed, re.MULTILINE).group(1))
     data = json.loads(trials_file.read_text())
     assert trials_file.parent.parent == tmp_path / "runs" and data["config"]["trials"] == 2
-    lines = re.findall(r"^seed (\d+): pivoted (\w+), as planned (\w+) \(misses: [^)]*\), reason (\w+)", printed, re.MULTILINE)
-    assert lines == [(str(r["seed"]), str(r["pivoted"]), str(r["as_planned"]), str(r["reason"])) for r in data["trials"]]
+    lines = re.findall(
+        r"^seed (\d+): pivoted (\w+), as planned (\w+) \(misses: [^)]*\), reason (\w+)", printed, re.MULTILINE
+    )
+    assert lines == [
+        (str(r["seed"]), str(r["pivoted"]), str(r["as_planned"]), str(r["reason"])) for r in data["trials"]
+    ]
     planned = Plan.model_validate_json((trials_file.parent / "plan.json").read_text()).spec["object"]["mass"]
     assert data["config"]["perturbation"]["mass"] == 1.05 * planned  # replayed heavier than planned
     summary = re.search(r"^(\d+)/2 pivoted, (\d+) as planned", printed, re.MULTILINE)

@@ -16,7 +16,13 @@ from pivotspec.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[2]
 EXEC = sorted(p.stem for p in (ROOT / "specs" / "exec").glob("*-*.yaml"))
-LIMITS = {"finger_margin": 0.25, "edge_distance": 0.003, "slide_rate_max": 0.02, "force_rate_max": 10.0, "omega_rate_max": 2.0}
+LIMITS = {
+    "finger_margin": 0.25,
+    "edge_distance": 0.003,
+    "slide_rate_max": 0.02,
+    "force_rate_max": 10.0,
+    "omega_rate_max": 2.0,
+}
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +39,9 @@ def test_the_shipped_execution_limits_are_the_documented_ones():
     spec = load_spec(ROOT / "specs/exec/gear1-bilevel-mass.yaml")
     assert spec.task.execution.model_dump() == pytest.approx(LIMITS)
     study = [f"{o}-{k}" for o in ("gear1", "peg1") for k in ("benchmark", "bilevel-com", "bilevel-mass")]
-    calibration = [f"{o}-{k}" for o in ("gear2", "peg2") for k in ("benchmark", "bilevel-mass")]  # benchmarks/calibrate_replay.py
+    calibration = [
+        f"{o}-{k}" for o in ("gear2", "peg2") for k in ("benchmark", "bilevel-mass")
+    ]  # benchmarks/calibrate_replay.py
     assert EXEC == sorted(study + calibration)
 
 
@@ -91,7 +99,9 @@ TAMPER = {  # name of the executability check -> how a hand edit violates its li
     "execution.edge_distance": lambda p, k: p.knots.p_y.__setitem__(k, 0.001),
     "execution.slide_rate": lambda p, k: p.intervals.p_dot_plus.__setitem__(k, 0.05),
     # every knot after k raised: only interval k's rate changes (a single knot would change two)
-    "execution.force_rate": lambda p, k: p.knots.f_nP.__setitem__(slice(k + 1, None), [f + 5.0 for f in p.knots.f_nP[k + 1:]]),
+    "execution.force_rate": lambda p, k: p.knots.f_nP.__setitem__(
+        slice(k + 1, None), [f + 5.0 for f in p.knots.f_nP[k + 1 :]]
+    ),
     "execution.omega_rate": lambda p, k: p.intervals.omega.__setitem__(k, p.intervals.omega[k - 1] + 0.5),
 }
 RESIDUAL = {  # the table row of eq. (13) that the same edit violates (None: a bound or no row)

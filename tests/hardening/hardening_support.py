@@ -14,7 +14,9 @@ PIVOTSPEC = [sys.executable, "-m", "pivotspec"]
 
 def run_cli(*args: str, timeout: float = 120, **kwargs) -> subprocess.CompletedProcess:
     """`pivotspec ARGS` as a user runs it: a separate process, stdout and stderr to pipes (not a terminal)."""
-    return subprocess.run([*PIVOTSPEC, *args], check=False, cwd=ROOT, capture_output=True, text=True, timeout=timeout, **kwargs)
+    return subprocess.run(
+        [*PIVOTSPEC, *args], check=False, cwd=ROOT, capture_output=True, text=True, timeout=timeout, **kwargs
+    )
 
 
 def tree_digest(folder: Path) -> dict[str, tuple[str, int]]:

@@ -69,7 +69,9 @@ def test_check_reads_plans_bounded(tmp_path):
 
 
 def test_profile_that_is_a_device():
-    result = run_cli("compile-solve", str(ROOT / "specs/gear1-benchmark.yaml"), "--profile", "/dev/zero", preexec_fn=_limit_memory)
+    result = run_cli(
+        "compile-solve", str(ROOT / "specs/gear1-benchmark.yaml"), "--profile", "/dev/zero", preexec_fn=_limit_memory
+    )
     assert result.returncode == 2 and "character device" in result.stderr, result.stderr
 
 
@@ -89,7 +91,11 @@ def test_run_directories_are_read_bounded(tmp_path, command, kind):
         plan.write_text("[" * 100_000 + "]" * 100_000)
     result = run_cli(command, str(run), preexec_fn=_limit_memory, timeout=60)
     assert result.returncode == 2, result.stderr
-    expected = {"fifo": "is a FIFO (named pipe)", "dev-zero": "is a character device", "deep-json": "nested too deeply"}[kind]
+    expected = {
+        "fifo": "is a FIFO (named pipe)",
+        "dev-zero": "is a character device",
+        "deep-json": "nested too deeply",
+    }[kind]
     assert f"{plan}: " in result.stderr and expected in result.stderr, result.stderr
     assert "Traceback" not in result.stderr
 
@@ -101,6 +107,14 @@ def test_an_alias_bomb_in_a_solver_profile_is_refused_at_once(tmp_path):
     lines += [f"{n}: &{n} [{', '.join(['*' + p] * 10)}]" for p, n in zip("abcdefg", "bcdefgh")]
     profile = tmp_path / "bomb.yaml"
     profile.write_text("\n".join(lines + ["ipopt:", "  print_level: *h", ""]))
-    result = run_cli("compile-solve", str(ROOT / "specs/peg1-benchmark.yaml"), "--profile", str(profile), "-o", str(tmp_path / "runs"), timeout=60)
+    result = run_cli(
+        "compile-solve",
+        str(ROOT / "specs/peg1-benchmark.yaml"),
+        "--profile",
+        str(profile),
+        "-o",
+        str(tmp_path / "runs"),
+        timeout=60,
+    )
     assert result.returncode == 2, result.stderr
     assert f"{profile}:" in result.stderr and "alias bomb" in result.stderr and "Traceback" not in result.stderr

@@ -25,7 +25,14 @@ def _mode(path) -> int:
 def run_dir(tmp_path_factory):
     """A real run directory of the cheapest shipped spec (peg 1 benchmark, N = 15), made under umask 022."""
     out = tmp_path_factory.mktemp("runs")
-    result = run_cli("compile-solve", str(ROOT / "specs/peg1-benchmark.yaml"), "--out", str(out), preexec_fn=_umask(0o022), timeout=600)
+    result = run_cli(
+        "compile-solve",
+        str(ROOT / "specs/peg1-benchmark.yaml"),
+        "--out",
+        str(out),
+        preexec_fn=_umask(0o022),
+        timeout=600,
+    )
     assert result.returncode == 0, result.stderr
     (path,) = out.iterdir()
     return path
@@ -37,7 +44,9 @@ def _record(run_dir) -> dict:
 
 def test_run_directory_modes_follow_the_umask(run_dir):
     assert _mode(run_dir) == 0o755
-    assert {p.name: _mode(p) for p in run_dir.iterdir()} == dict.fromkeys(["certificate.json", "plan.json", "report-margins.png", "run.json", "spec.yaml"], 0o644)
+    assert {p.name: _mode(p) for p in run_dir.iterdir()} == dict.fromkeys(
+        ["certificate.json", "plan.json", "report-margins.png", "run.json", "spec.yaml"], 0o644
+    )
 
 
 def test_check_rewrites_the_certificate_with_the_umask_mode(run_dir):

@@ -17,8 +17,12 @@ from pivotspec.spec.schema import json_schema
 
 def _launch(prelude: str, *args: str) -> subprocess.CompletedProcess:
     """`pivotspec ARGS` through `pivotspec.launch.main`, after `prelude` ran in the same process."""
-    code = f"import sys\n{prelude}\nsys.argv = ['pivotspec', *{list(args)!r}]\nfrom pivotspec.launch import main\nmain()\n"
-    return subprocess.run([sys.executable, "-c", code], check=False, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    code = (
+        f"import sys\n{prelude}\nsys.argv = ['pivotspec', *{list(args)!r}]\nfrom pivotspec.launch import main\nmain()\n"
+    )
+    return subprocess.run(
+        [sys.executable, "-c", code], check=False, capture_output=True, text=True, cwd=ROOT, timeout=120
+    )
 
 
 def test_exit_codes_are_the_commands():
@@ -36,7 +40,11 @@ def test_a_large_output_is_whole_through_a_pipe():
 
 def test_exit_handlers_run(tmp_path):
     mark = tmp_path / "atexit"
-    result = _launch(f"import atexit, pathlib\natexit.register(pathlib.Path({str(mark)!r}).write_text, 'ran')", "validate", "specs/gear1-benchmark.yaml")
+    result = _launch(
+        f"import atexit, pathlib\natexit.register(pathlib.Path({str(mark)!r}).write_text, 'ran')",
+        "validate",
+        "specs/gear1-benchmark.yaml",
+    )
     assert result.returncode == 0, result.stderr
     assert mark.read_text() == "ran"
 
@@ -56,6 +64,8 @@ def test_a_running_thread_is_waited_for(tmp_path):
 @pytest.mark.parametrize("args", [("--help",), ("schema",), ("validate", "specs/gear1-benchmark.yaml")])
 def test_output_to_a_full_disk_is_one_line_and_exit_1(args):
     with open("/dev/full", "w") as full:  # every write fails with ENOSPC, as on a full disk
-        result = subprocess.run([*PIVOTSPEC, *args], check=False, cwd=ROOT, stdout=full, stderr=subprocess.PIPE, text=True, timeout=120)
+        result = subprocess.run(
+            [*PIVOTSPEC, *args], check=False, cwd=ROOT, stdout=full, stderr=subprocess.PIPE, text=True, timeout=120
+        )
     assert result.returncode == 1
     assert result.stderr == "pivotspec: cannot write: No space left on device (errno 28)\n"  # it was a traceback

@@ -23,7 +23,9 @@ def test_a_path_with_brackets_is_printed_as_given(tmp_path):
 def test_an_output_folder_that_is_a_file_is_refused_before_planning(tmp_path):
     afile = tmp_path / "afile"
     afile.write_text("")
-    res = run_cli("study", "mass-mismatch", "specs/peg1-benchmark.yaml", "--out", str(afile), "--trials", "1", timeout=60)
+    res = run_cli(
+        "study", "mass-mismatch", "specs/peg1-benchmark.yaml", "--out", str(afile), "--trials", "1", timeout=60
+    )
     assert res.returncode == 2, res.stderr  # was FileExistsError's traceback, after planning
     assert f"--out {afile}: cannot create it ({afile} is not a folder)" in res.stderr, res.stderr
     assert list(tmp_path.iterdir()) == [afile]
@@ -33,7 +35,9 @@ def test_an_output_folder_that_is_a_file_is_refused_before_planning(tmp_path):
 def test_a_profile_that_needs_ampl_says_so_without_one(tmp_path):
     profile = tmp_path / "ampl.yaml"
     profile.write_text((ROOT / "solvers" / "pivoting.yaml").read_text().replace("backend: auto", "backend: ampl"))
-    res = run_cli("compile-solve", "specs/peg1-benchmark.yaml", "--profile", str(profile), "--out", str(tmp_path / "runs"))
+    res = run_cli(
+        "compile-solve", "specs/peg1-benchmark.yaml", "--profile", str(profile), "--out", str(tmp_path / "runs")
+    )
     assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr  # was MPECError's traceback
     assert "backend: 'ampl' needs an AMPL ipopt executable" in res.stderr, res.stderr
     assert not (tmp_path / "runs").exists() or not any((tmp_path / "runs").iterdir())

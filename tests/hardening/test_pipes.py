@@ -50,7 +50,15 @@ def _to_a_gone_reader(*args: str, both: bool) -> subprocess.CompletedProcess:
     read, write = os.pipe()
     os.close(read)
     try:
-        return subprocess.run([*PIVOTSPEC, *args], check=False, cwd=ROOT, stdout=write, stderr=write if both else subprocess.PIPE, text=True, timeout=120)
+        return subprocess.run(
+            [*PIVOTSPEC, *args],
+            check=False,
+            cwd=ROOT,
+            stdout=write,
+            stderr=write if both else subprocess.PIPE,
+            text=True,
+            timeout=120,
+        )
     finally:
         os.close(write)
 
@@ -62,7 +70,9 @@ def test_a_gone_reader_keeps_the_exit_code(spec, code):
 
 
 def test_a_gone_reader_does_not_stop_a_solve(tmp_path):
-    result = _to_a_gone_reader("compile-solve", "specs/peg1-benchmark.yaml", "--no-check", "--no-figures", "-o", str(tmp_path), both=False)
+    result = _to_a_gone_reader(
+        "compile-solve", "specs/peg1-benchmark.yaml", "--no-check", "--no-figures", "-o", str(tmp_path), both=False
+    )
     assert result.returncode == 0 and result.stderr == ""
     (run,) = tmp_path.iterdir()
     assert json.loads((run / "run.json").read_text())["status"] == "optimal"
@@ -72,6 +82,14 @@ def test_a_gone_reader_does_not_stop_a_solve(tmp_path):
 @pytest.mark.parametrize("spec, code", [("specs/gear1-benchmark.yaml", 0), ("specs/no-such-spec.yaml", 2)])
 def test_a_closed_descriptor_is_a_gone_reader(closed, spec, code):
     """`pivotspec validate SPEC >&-` (or `2>&-`): Python starts with no sys.stdout, which was a traceback and exit 1."""
-    result = subprocess.run([*PIVOTSPEC, "validate", spec], check=False, cwd=ROOT, capture_output=True, text=True, timeout=120, preexec_fn=lambda: os.close(closed))
+    result = subprocess.run(
+        [*PIVOTSPEC, "validate", spec],
+        check=False,
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        preexec_fn=lambda: os.close(closed),
+    )
     assert result.returncode == code
     assert "Traceback" not in result.stdout + result.stderr

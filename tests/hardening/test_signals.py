@@ -51,8 +51,14 @@ def interrupt_run(out, sig: int, marker: str | None, occurrence: int = 1, delay:
     `marker` (PIVOTSPEC_LOG=info; without one: for the handler, i.e. during start-up) and `delay`
     s more, send `sig`; (exit code, stderr, seconds to exit)."""
     env = {**os.environ, "PIVOTSPEC_LOG": "info"}
-    proc = subprocess.Popen([*PIVOTSPEC, "compile-solve", SPEC, "--out", str(out)], cwd=ROOT, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [*PIVOTSPEC, "compile-solve", SPEC, "--out", str(out)],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     lines: queue.Queue = queue.Queue()
     threading.Thread(target=_lines, args=(proc.stderr, lines), daemon=True).start()
     seen, stderr = 0, []
@@ -114,6 +120,7 @@ def test_uncertified_rerun_is_written_beside_the_certified_run(certified_run, tm
 
 def _starts_with_pyomo(main: psutil.Process) -> list:
     """The spawned start processes of `main` that have loaded CasADi (so Pyomo, imported first, too)."""
+
     def loaded(p: psutil.Process) -> bool:
         try:
             return "spawn_main" in " ".join(p.cmdline()) and "casadi" in Path(f"/proc/{p.pid}/maps").read_text()
@@ -126,8 +133,22 @@ def _starts_with_pyomo(main: psutil.Process) -> list:
 def test_a_signal_during_multistart_leaves_no_leaked_semaphores(tmp_path):
     # the starts are spawned processes, stopped by terminate(): a named semaphore made in them would
     # stay registered with the resource tracker, which then warns of "leaked semaphore objects"
-    proc = subprocess.Popen([*PIVOTSPEC, "compile-solve", str(ROOT / "specs/gear2-bilevel-com.yaml"), "--profile", "multistart",
-                             "--no-figures", "--out", str(tmp_path)], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            *PIVOTSPEC,
+            "compile-solve",
+            str(ROOT / "specs/gear2-bilevel-com.yaml"),
+            "--profile",
+            "multistart",
+            "--no-figures",
+            "--out",
+            str(tmp_path),
+        ],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     main = psutil.Process(proc.pid)
     deadline = time.monotonic() + 300
     while len(_starts_with_pyomo(main)) < 2:

@@ -26,8 +26,11 @@ def random_geometry(rng) -> Geometry:
     w1 = rng.uniform(8, 40)
     w2 = rng.uniform(3, w1)
     align = rng.choice(["coaxial", "bottom", "top"])
-    return peg_geometry([(rng.uniform(10, 80) * MM, w1 * MM), (rng.uniform(10, 80) * MM, w2 * MM)],
-                        align=str(align), com_weighting=str(rng.choice(["area", "volume"])))
+    return peg_geometry(
+        [(rng.uniform(10, 80) * MM, w1 * MM), (rng.uniform(10, 80) * MM, w2 * MM)],
+        align=str(align),
+        com_weighting=str(rng.choice(["area", "volume"])),
+    )
 
 
 def random_case(rng):

@@ -35,12 +35,16 @@ def _evaluate_all(g, theta, p_y, f_nA, f_nB, f_nP, f_tP, mg):
     fx, fy = finger_force(theta, f_nP, f_tP)
     out = list(pos) + [fx, fy, D(pos, MU_A)]
     out += list(equilibrium_residuals(g, theta, p_y, f_nA, f_nB, f_nP, f_tP, MU_A, MU_B, mg))
-    out += list(equilibrium_residuals_explicit(g, theta, p_y, f_nA, MU_A * f_nA, f_nB, -MU_B * f_nB,
-                                               f_nP, f_tP, MU_A, MU_B, mg))
+    out += list(
+        equilibrium_residuals_explicit(g, theta, p_y, f_nA, MU_A * f_nA, f_nB, -MU_B * f_nB, f_nP, f_tP, MU_A, MU_B, mg)
+    )
     w = world_positions(g, theta, p_y)
     out += [c for pt in w for c in pt]
-    for lp in (mass_rows(pos, fx, fy, MU_A, mg), com_rows(pos, fx, fy, MU_A, MU_B, mg),
-               friction_rows(pos, fx, fy, MU_A, mg)):
+    for lp in (
+        mass_rows(pos, fx, fy, MU_A, mg),
+        com_rows(pos, fx, fy, MU_A, MU_B, mg),
+        friction_rows(pos, fx, fy, MU_A, mg),
+    ):
         for rows in (lp.plus, lp.minus):
             out += [r.a for r in rows] + [r.b for r in rows]
             out.append(stationarity(rows, [0.5] * len(rows)))
@@ -98,9 +102,11 @@ def test_mechanics_is_a_leaf():
         text = f.read_text()
         assert "import pivotspec" not in text and "from pivotspec" not in text, f
         assert "from .." not in text, f
-    code = ("import sys, pivotspec.mechanics as m; "
-            "bad = [k for k in sys.modules if k.startswith('pivotspec.') and "
-            "not k.startswith('pivotspec.mechanics')]; "
-            "assert not bad, bad; assert 'pyomo' not in sys.modules; "
-            "m.fk(m.box_geometry(0.084, 0.02), 0.3, 0.005)")
+    code = (
+        "import sys, pivotspec.mechanics as m; "
+        "bad = [k for k in sys.modules if k.startswith('pivotspec.') and "
+        "not k.startswith('pivotspec.mechanics')]; "
+        "assert not bad, bad; assert 'pyomo' not in sys.modules; "
+        "m.fk(m.box_geometry(0.084, 0.02), 0.3, 0.005)"
+    )
     subprocess.run([sys.executable, "-c", code], check=True)

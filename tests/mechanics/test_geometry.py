@@ -36,10 +36,13 @@ def test_box_geometry_matches_model_1_3():
     assert finger_height(g, 5 * MM) == g.finger_height(5 * MM) == pytest.approx(5 * MM)
 
 
-@pytest.mark.parametrize("rects, cx_area, cy, cx_vol", [
-    (PEG1, 34.87, 14.00, 31.96),
-    (PEG2, 33.22, 5.50, 32.46),
-])
+@pytest.mark.parametrize(
+    "rects, cx_area, cy, cx_vol",
+    [
+        (PEG1, 34.87, 14.00, 31.96),
+        (PEG2, 33.22, 5.50, 32.46),
+    ],
+)
 def test_peg_centroids_match_model_1_4(rects, cx_area, cy, cx_vol):
     ga = peg_geometry(rects, "coaxial", "area")
     gv = peg_geometry(rects, "coaxial", "volume")
@@ -94,8 +97,15 @@ def test_validity_argument_of_1_3_holds_for_valid_and_fails_for_invalid(rng):
             assert abs(w.B[1]) < 1e-15 and abs(w.A[0]) < 1e-15
     # invalid shapes, built by hand (peg_geometry would refuse them)
     for align, y2 in (("coaxial", -4 * MM), ("bottom", 0.0)):
-        bad = Geometry(w_wall=20 * MM, L=76 * MM, y_F=0.0, w_F=20 * MM, c_x=0.03, c_y=0.01,
-                       rects=((0.0, 0.0, 36 * MM, 20 * MM), (36 * MM, y2, 40 * MM, 28 * MM)))
+        bad = Geometry(
+            w_wall=20 * MM,
+            L=76 * MM,
+            y_F=0.0,
+            w_F=20 * MM,
+            c_x=0.03,
+            c_y=0.01,
+            rects=((0.0, 0.0, 36 * MM, 20 * MM), (36 * MM, y2, 40 * MM, 28 * MM)),
+        )
         pts = _corners(bad)
         worst_y = min(body_to_world(bad, th, pts[:, 0], pts[:, 1])[1].min() for th in thetas)
         worst_x = min(body_to_world(bad, th, pts[:, 0], pts[:, 1])[0].min() for th in thetas)

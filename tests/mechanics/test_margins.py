@@ -63,9 +63,11 @@ def solve_forces(g, th, py, fnP, ftP, mu_A, mu_B, mg):
 
 def solve_sum_for_f_nB(g, th, py, f_nA, fnP, ftP, mu_A, mu_B, mg):
     """f_nB from the SUM (1a)+(1b) with f_nA given (model.md 1.6 item 7)."""
+
     def s(f_nB):
         r = _res(g, th, py, f_nA, f_nB, fnP, ftP, mu_A, mu_B, mg)
         return r[0] + r[1]
+
     return -s(0.0) / (s(1.0) - s(0.0))
 
 
@@ -102,8 +104,9 @@ def test_mass_rows_equal_contact_conditions_eqs_7_10(rng):
         fx, fy = finger_force(th, fnP, ftP)
         f_nA = solve_moment_for_f_nA(g, th, py, fnP, ftP, mu_A, mu_B, mg + eps)
         # eq. (7) as printed
-        assert f_nA == pytest.approx((-pos.C_x * (mg + eps) - (pos.P_x * fy - pos.P_y * fx))
-                                     / D(pos, mu_A), rel=1e-9, abs=1e-12)
+        assert f_nA == pytest.approx(
+            (-pos.C_x * (mg + eps) - (pos.P_x * fy - pos.P_y * fx)) / D(pos, mu_A), rel=1e-9, abs=1e-12
+        )
         _, f_nB = solve_forces(g, th, py, fnP, ftP, mu_A, mu_B, mg + eps)
         _b1, b2 = mass_b(pos, fx, fy, mu_A, mg)
         # (10): (1 + mu_A mu_B) f_nB^eps = b2 - eps
@@ -163,7 +166,8 @@ def test_com_rows_equal_contact_conditions_eqs_12a_12b(rng):
         f_nB = solve_sum_for_f_nB(gr, th, py, f_nA, fnP, ftP, mu_A, mu_B, mg)
         # the two force equations solved jointly do not see r at all (why the sum is used)
         assert solve_forces(gr, th, py, fnP, ftP, mu_A, mu_B, mg) == pytest.approx(
-            solve_forces(g, th, py, fnP, ftP, mu_A, mu_B, mg), abs=1e-12)
+            solve_forces(g, th, py, fnP, ftP, mu_A, mu_B, mg), abs=1e-12
+        )
         lp = com_rows(pos, fx, fy, mu_A, mu_B, mg)
         sign, y = ("+", r) if r >= 0 else ("-", -r)
         for name, f in (("A", f_nA), ("B", f_nB)):
@@ -235,7 +239,8 @@ def test_friction_rows_section_4(rng):
         # floor friction: f_nA unchanged, (1 + mu_A (mu_B + d)) f_nB = b2
         d = rng.uniform(-mu_B, 1.0)
         assert solve_moment_for_f_nA(g, th, py, fnP, ftP, mu_A, mu_B + d, mg) == pytest.approx(
-            solve_moment_for_f_nA(g, th, py, fnP, ftP, mu_A, mu_B, mg), rel=1e-12, abs=1e-14)
+            solve_moment_for_f_nA(g, th, py, fnP, ftP, mu_A, mu_B, mg), rel=1e-12, abs=1e-14
+        )
         _, fB = solve_forces(g, th, py, fnP, ftP, mu_A, mu_B + d, mg)
         assert (1 + mu_A * (mu_B + d)) * fB == pytest.approx(b2, rel=1e-9, abs=1e-12)
     assert min(checked.values()) > 30
@@ -258,8 +263,7 @@ def equilibrium_points(rng, n, theta=None):
             continue
         f_nB = rng.uniform(*iv)
         f_nA, f_nP, f_tP = static_forces_at(g, th, py, f_nB, mu_A, mu_B, mg)
-        pts.append((g, th, py, mu_A, mu_B, mg, fk(g, th, py), *finger_force(th, f_nP, f_tP),
-                    f_nA, f_nB))
+        pts.append((g, th, py, mu_A, mu_B, mg, fk(g, th, py), *finger_force(th, f_nP, f_tP), f_nA, f_nB))
     return pts
 
 
@@ -277,8 +281,11 @@ def test_nominal_identities_3_7(rng):
         _, R_B11b = com_R(pos, fx, fy, mu_A, mg, variant="11b")
         assert R_B11b == pytest.approx(-absD * f_nB / (mu_A * abs(mg)), abs=1e-9)
         # eps = 0 feasible for every LP at a feasible nominal point
-        for lp in (mass_rows(pos, fx, fy, mu_A, mg), com_rows(pos, fx, fy, mu_A, mu_B, mg),
-                   friction_rows(pos, fx, fy, mu_A, mg)):
+        for lp in (
+            mass_rows(pos, fx, fy, mu_A, mg),
+            com_rows(pos, fx, fy, mu_A, mu_B, mg),
+            friction_rows(pos, fx, fy, mu_A, mg),
+        ):
             for sign in "+-":
                 assert all(s >= -1e-12 for s in slacks(lp.rows(sign), 0.0))
         # 3.7: eps- C_x = r+ |mg| when C_x > 0 and the cap is not active
@@ -396,13 +403,19 @@ def test_closed_forms_vectorised(rng):
     f_tP = np.full_like(th, 0.5)
     pos = fk(g, th, py)
     fx, fy = finger_force(th, f_nP, f_tP)
-    vec = [mass_margins(pos, fx, fy, MU_A, mg), com_margins(pos, fx, fy, MU_A, MU_B, mg),
-           friction_margins(pos, fx, fy, MU_A, mg)]
+    vec = [
+        mass_margins(pos, fx, fy, MU_A, mg),
+        com_margins(pos, fx, fy, MU_A, MU_B, mg),
+        friction_margins(pos, fx, fy, MU_A, mg),
+    ]
     for k in range(61):
         pk = fk(g, float(th[k]), float(py[k]))
         fk_ = finger_force(float(th[k]), 1.1, 0.5)
-        sc = [mass_margins(pk, *fk_, MU_A, mg), com_margins(pk, *fk_, MU_A, MU_B, mg),
-              friction_margins(pk, *fk_, MU_A, mg)]
+        sc = [
+            mass_margins(pk, *fk_, MU_A, mg),
+            com_margins(pk, *fk_, MU_A, MU_B, mg),
+            friction_margins(pk, *fk_, MU_A, mg),
+        ]
         for v, s in zip(vec, sc):
             for vi, si in zip(v, s):
                 assert _agree(float(vi[k]), si, 1e-13)
@@ -422,7 +435,11 @@ def test_row_layout_matches_model_3_4():
     lp = mass_rows(pos, fx, fy, MU_A, mg)
     b1, b2 = mass_b(pos, fx, fy, MU_A, mg)
     assert [(r.a, r.b, r.name) for r in lp.plus] == [
-        (-pos.C_x, b1, "A"), (1.0, b2, "B"), (1.0, abs(mg), "cap"), (-1.0, 0.0, "nonneg")]
+        (-pos.C_x, b1, "A"),
+        (1.0, b2, "B"),
+        (1.0, abs(mg), "cap"),
+        (-1.0, 0.0, "nonneg"),
+    ]
     assert [(r.a, r.b) for r in lp.minus] == [(pos.C_x, b1), (-1.0, b2), (1.0, abs(mg)), (-1.0, 0.0)]
     assert lp.A_plus == (-pos.C_x, 1.0, 1.0, -1.0) and lp.b_minus == (b1, b2, abs(mg), 0.0)
     w = (0.1, 0.2, 0.3, 0.4)

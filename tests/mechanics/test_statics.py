@@ -70,6 +70,7 @@ def _world_wrench(g, th, py, f_nA, f_nB, f_nP, f_tP, mu_A, mu_B, mg):
     FP = f_nP * np.array([-c, -s]) + f_tP * np.array([-s, c])
     B = W(qB, th)
     net = FA + FB + FC + FP
+
     def cross(r, F):
         return r[0] * F[1] - r[1] * F[0]
 
@@ -90,8 +91,7 @@ def test_equilibrium_matches_independent_wrench_and_coulomb(rng):
         assert abs(vA[0]) < 1e-6 and abs(vB[1]) < 1e-6  # and they stay on the wall / floor
         assert (r.force_x, r.force_y, r.moment_B) == pytest.approx((net[0], net[1], mom), abs=1e-9)
         # the explicit form with (4) given as separate residuals agrees
-        e = equilibrium_residuals_explicit(g, th, py, f[0], mu_A * f[0], f[1], -mu_B * f[1],
-                                           f[2], f[3], mu_A, mu_B, mg)
+        e = equilibrium_residuals_explicit(g, th, py, f[0], mu_A * f[0], f[1], -mu_B * f[1], f[2], f[3], mu_A, mu_B, mg)
         assert tuple(e[:3]) == pytest.approx(tuple(r), abs=1e-15)
         assert e.slip_A == pytest.approx(0, abs=1e-15) and e.slip_B == pytest.approx(0, abs=1e-15)
         e2 = equilibrium_residuals_explicit(g, th, py, f[0], 0.0, f[1], 0.0, f[2], f[3], mu_A, mu_B, mg)
@@ -112,7 +112,8 @@ def test_static_forces_at_solves_equilibrium(rng):
     out = static_forces_at(g, th, g.w_F / 4, 0.05, MU_A, MU_B, m * G)
     for k in range(7):
         assert np.array([o[k] for o in out]) == pytest.approx(
-            static_forces_at(g, float(th[k]), g.w_F / 4, 0.05, MU_A, MU_B, m * G), abs=1e-14)
+            static_forces_at(g, float(th[k]), g.w_F / 4, 0.05, MU_A, MU_B, m * G), abs=1e-14
+        )
 
 
 def _lp_interval(g, th, py, mu_A, mu_B, mu_P, mg, f_u, f_P):
@@ -120,16 +121,13 @@ def _lp_interval(g, th, py, mu_A, mu_B, mu_P, mg, f_u, f_P):
     p = fk(g, th, py)
     c, s = math.cos(th), math.sin(th)
     Dv = mu_A * p.A_x - p.A_y
-    A_eq = np.array([[1, -mu_B, -c, -s],
-                     [mu_A, 1, -s, c],
-                     [Dv, 0, -p.P_x * s + p.P_y * c, p.P_x * c + p.P_y * s]])
+    A_eq = np.array([[1, -mu_B, -c, -s], [mu_A, 1, -s, c], [Dv, 0, -p.P_x * s + p.P_y * c, p.P_x * c + p.P_y * s]])
     b_eq = np.array([0, -mg, -p.C_x * mg])
     A_ub = np.array([[0, 0, -mu_P, 1], [0, 0, -mu_P, -1]])
     bounds = [(0, f_u), (0, f_u), (0, f_P), (-f_P, f_P)]
     ends = []
     for sign in (1, -1):
-        res = linprog([0, sign, 0, 0], A_ub=A_ub, b_ub=[0, 0], A_eq=A_eq, b_eq=b_eq,
-                      bounds=bounds, method="highs")
+        res = linprog([0, sign, 0, 0], A_ub=A_ub, b_ub=[0, 0], A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
         if res.status == 2:
             return None
         assert res.status == 0
@@ -162,14 +160,15 @@ def test_static_force_interval_equals_linprog(rng):
     assert n_feasible > 50 and n_none > 20
 
 
-@pytest.mark.parametrize("name, expected_mm, decimals", [
-    ("gear1", -1.0, 1), ("gear2", -20.8, 1), ("peg1", 5.56, 2), ("peg2", -6.86, 2)])
+@pytest.mark.parametrize(
+    "name, expected_mm, decimals", [("gear1", -1.0, 1), ("gear2", -20.8, 1), ("peg1", 5.56, 2), ("peg2", -6.86, 2)]
+)
 def test_h_min_values_and_exactness(name, expected_mm, decimals):
     """model.md 2.3: h0 >= w_wall + mu_A L - (mu_A + mu_P)(L - c_x); checked against the exact interval."""
     g, m = OBJECTS[name]
     hm = h_min(g, MU_A, MU_P)
     # model.md's numbers are rounded to the printed decimals (gear 2: exactly -20.75 mm)
-    assert abs(hm / MM - expected_mm) <= 0.5 * 10.0 ** -decimals + 1e-9
+    assert abs(hm / MM - expected_mm) <= 0.5 * 10.0**-decimals + 1e-9
     mg = m * G
     big = 100 * abs(mg)  # bounds out of the way: the criterion is about the cone only
     above = static_force_interval(g, 0.0, hm + 1e-6 - g.y_F, MU_A, MU_B, MU_P, mg, big, big)
@@ -180,12 +179,15 @@ def test_h_min_values_and_exactness(name, expected_mm, decimals):
     assert g.finger_height(g.w_F / 4) >= hm
 
 
-@pytest.mark.parametrize("name, eps_plus, r_minus_mm, tol_eps, tol_r", [
-    ("gear1", 0.14, 1.02, 0.005, 0.005),
-    ("gear2", 0.25, 1.17, 0.005, 0.005),
-    ("peg1", 0.030, 0.95, 0.0005, 0.005),
-    ("peg2", 0.165, 1.08, 0.0005, 0.005),
-])
+@pytest.mark.parametrize(
+    "name, eps_plus, r_minus_mm, tol_eps, tol_r",
+    [
+        ("gear1", 0.14, 1.02, 0.005, 0.005),
+        ("gear2", 0.25, 1.17, 0.005, 0.005),
+        ("peg1", 0.030, 0.95, 0.0005, 0.005),
+        ("peg2", 0.165, 1.08, 0.0005, 0.005),
+    ],
+)
 def test_best_initial_margins_model_3_6_item_6(name, eps_plus, r_minus_mm, tol_eps, tol_r):
     """Max f_nB at theta = 0, p_y,0 = w_F/4 gives best eps+_0 = (1 + mu_A mu_B) f_nB,max and r-_0."""
     g, m = OBJECTS[name]

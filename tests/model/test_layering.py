@@ -19,7 +19,9 @@ HEAVY = ("pyomo", "casadi", "cvxpy")
 
 def imported_modules(args: list[str], cwd: Path = ROOT) -> set[str]:
     """Modules (dotted names) a fresh interpreter imports to run `python -X importtime ARGS`."""
-    done = subprocess.run([sys.executable, "-X", "importtime", *args], check=False, capture_output=True, text=True, cwd=cwd, timeout=300)
+    done = subprocess.run(
+        [sys.executable, "-X", "importtime", *args], check=False, capture_output=True, text=True, cwd=cwd, timeout=300
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     return {m.group(1) for m in re.finditer(r"\|\s+([\w.]+)\s*$", done.stderr, re.MULTILINE)}
 
@@ -49,7 +51,9 @@ def test_spec_commands_import_no_solver(command):
 
 
 def test_compile_solve_without_check_imports_no_cvxpy(tmp_path):
-    modules = imported_modules(["-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml", "--no-check", "--out", str(tmp_path)])
+    modules = imported_modules(
+        ["-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml", "--no-check", "--out", str(tmp_path)]
+    )
     top = top_level(modules)
     assert "cvxpy" not in top and {"pyomo", "casadi"} <= top
     # pyomo.core and the one MPEC plugin used, not pyomo.environ, which loads every Pyomo package (issue 15)
@@ -60,7 +64,9 @@ def test_compile_solve_without_check_imports_no_cvxpy(tmp_path):
 def test_compile_solve_with_check_imports_no_scipy_stats(tmp_path):
     # Pyomo's post-import hook on SciPy would load scipy.stats, .spatial and .integrate with CVXPY's
     # SciPy: 170 modules the check never uses (issue 15)
-    modules = imported_modules(["-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml", "--no-figures", "--out", str(tmp_path)])
+    modules = imported_modules(
+        ["-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml", "--no-figures", "--out", str(tmp_path)]
+    )
     assert {"cvxpy", "pyomo"} <= top_level(modules)
     assert not {"scipy.stats", "scipy.spatial", "scipy.integrate"} & modules
 
@@ -122,7 +128,15 @@ def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path)
     package_file, profile_dir = where.stdout.split()
     assert str(site) in package_file and Path(profile_dir, "pivoting.yaml").is_file()
     # the study's default sweeps and the bases they extend ship too, and expand to the repository's specs
-    study = subprocess.run([str(python), "-c", DEFAULT_STUDY], check=False, capture_output=True, text=True, cwd=elsewhere, env=env, timeout=120)
+    study = subprocess.run(
+        [str(python), "-c", DEFAULT_STUDY],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=elsewhere,
+        env=env,
+        timeout=120,
+    )
     assert study.returncode == 0, study.stderr[-2000:]
     sweep_dir, installed = study.stdout.split("\n", 1)
     assert str(site) in sweep_dir
@@ -191,7 +205,9 @@ def own_imports(path: Path) -> list[tuple[str, int]]:
             module = ".".join([*base, node.module] if node.module else base)
             # `from pivotspec import api` imports the package's module `api`
             names = [f"{module}.{a.name}" for a in node.names] if module == "pivotspec" else [module]
-        elif isinstance(node, ast.Call) and getattr(node.func, "id", getattr(node.func, "attr", None)) == "import_module":
+        elif (
+            isinstance(node, ast.Call) and getattr(node.func, "id", getattr(node.func, "attr", None)) == "import_module"
+        ):
             names = [a.value for a in node.args[:1] if isinstance(a, ast.Constant) and isinstance(a.value, str)]
         else:
             continue
@@ -212,7 +228,9 @@ def upward_edges(order: dict[str, set[str]]) -> list[str]:
 
 def test_every_module_of_the_package_has_a_row_in_the_documented_order():
     rows = documented_order(ARCHITECTURE.read_text())
-    units = {_unit("pivotspec." + ".".join(p.relative_to(PACKAGE).with_suffix("").parts)) for p in PACKAGE.rglob("*.py")}
+    units = {
+        _unit("pivotspec." + ".".join(p.relative_to(PACKAGE).with_suffix("").parts)) for p in PACKAGE.rglob("*.py")
+    }
     assert units <= set(rows), f"no row in docs/architecture.md for {sorted(units - set(rows))}"
     assert set(rows) <= units, f"rows for no module of pivotspec: {sorted(set(rows) - units)}"
 
@@ -232,14 +250,21 @@ def test_the_walk_sees_deferred_and_type_checking_imports(tmp_path, monkeypatch)
                       "def f():\n    from pivotspec.compile import joint\n"
                       "    import_module('pivotspec.check')\n")  # fmt: skip
     monkeypatch.setattr(sys.modules[__name__], "ROOT", tmp_path)
-    assert sorted(own_imports(module), key=lambda edge: edge[1]) == [("spec/", 2), ("model/", 4), ("compile/", 6), ("check/", 7)]
+    assert sorted(own_imports(module), key=lambda edge: edge[1]) == [
+        ("spec/", 2),
+        ("model/", 4),
+        ("compile/", 6),
+        ("check/", 7),
+    ]
 
 
 def test_an_edge_the_order_does_not_list_is_reported():
     order = documented_order(ARCHITECTURE.read_text())
     order["solve/"] = order["solve/"] - {"spec/"}  # as if the profiles' YAML reader were not documented
     bad = upward_edges(order)
-    assert bad and all(e.startswith("pivotspec/solve/profiles.py:") and e.endswith("(solve/) -> spec/") for e in bad), bad
+    assert bad and all(e.startswith("pivotspec/solve/profiles.py:") and e.endswith("(solve/) -> spec/") for e in bad), (
+        bad
+    )
 
 
 def test_an_order_that_lists_a_row_below_is_refused():
@@ -255,4 +280,12 @@ def test_import_pivotspec_and_its_api_names_load_no_heavy_package():
     simulator or plotting library: they come with the call that needs them (PEP 562, pivotspec/__init__.py)."""
     heavy = {*HEAVY, "pybullet", "matplotlib"}
     assert not imported(["-c", "import pivotspec"]) & heavy
-    assert not imported(["-c", "import pivotspec as ps; ps.load_spec, ps.solve, ps.check, ps.replay, ps.batch, ps.report, ps.Run, ps.Plan"]) & heavy
+    assert (
+        not imported(
+            [
+                "-c",
+                "import pivotspec as ps; ps.load_spec, ps.solve, ps.check, ps.replay, ps.batch, ps.report, ps.Run, ps.Plan",
+            ]
+        )
+        & heavy
+    )

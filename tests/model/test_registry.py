@@ -91,7 +91,14 @@ def test_a_registered_kind_is_compiled_checked_and_printed(toy, tmp_path):
     cert = json.loads((run / "certificate.json").read_text())
     assert cert["verdict"] == "certified"
     checks = {c["name"]: c["verdict"] for c in cert["checks"]}
-    for name in ("lp.toy.osqp", "lp.toy.clarabel", "lp.toy.highs", "margins.toy.plan", "margins.toy.worst", "mpec.y_plus"):
+    for name in (
+        "lp.toy.osqp",
+        "lp.toy.clarabel",
+        "lp.toy.highs",
+        "margins.toy.plan",
+        "margins.toy.worst",
+        "mpec.y_plus",
+    ):
         assert checks[name] == "pass", name
     assert {r["kind"] for r in cert["lp"]} == {"mass", "com", "friction", "toy"}
 
@@ -106,7 +113,9 @@ def test_an_unregistered_kind_is_a_positioned_spec_error(tmp_path):
 
 
 def test_an_unknown_kind_is_an_error_naming_the_registered_ones():
-    with pytest.raises(KeyError, match="unknown uncertainty kind 'weight'; registered: mass, com, friction, mass[+]com"):
+    with pytest.raises(
+        KeyError, match="unknown uncertainty kind 'weight'; registered: mass, com, friction, mass[+]com"
+    ):
         uncertainty_set("weight")
 
 
@@ -152,7 +161,10 @@ def _static_knots(prob):
     forces = []
     for th, py in zip(theta, p_y):
         lo, hi = mechanics.static_force_interval(prob.geom, th, py, prob.mu_A, prob.mu_B, prob.mu_P, prob.mg)
-        forces.append(mechanics.static_forces_at(prob.geom, th, py, 0.5 * (lo + hi), prob.mu_A, prob.mu_B, prob.mg) + (0.5 * (lo + hi),))
+        forces.append(
+            mechanics.static_forces_at(prob.geom, th, py, 0.5 * (lo + hi), prob.mu_A, prob.mu_B, prob.mg)
+            + (0.5 * (lo + hi),)
+        )
     f_nA, f_nP, f_tP, f_nB = (np.array(c) for c in zip(*forces))
     return knots_from_arrays(prob, {"theta": theta, "p_y": p_y, "f_nP": f_nP, "f_tP": f_tP, "f_nA": f_nA, "f_nB": f_nB})
 
@@ -181,12 +193,21 @@ def test_margins_are_built_from_the_registry(toy, gear1):
     margins = closed_form_margins(prob, _static_knots(prob))
     lp_fields = [m.field for u in uncertainty_sets() for m in u.margins]
     assert lp_fields[-2:] == ["toy_plus", "toy_minus"]
-    assert list(type(margins).model_fields) == ["knots", *lp_fields, "finger_margin", "eps_cap_active", "capped", "worst"]
+    assert list(type(margins).model_fields) == [
+        "knots",
+        *lp_fields,
+        "finger_margin",
+        "eps_cap_active",
+        "capped",
+        "worst",
+    ]
     assert margins.worst["toy_plus"].value > 0
     text = margins.model_dump_json()
     assert margins_model("mass").model_validate_json(text).model_dump_json() == text  # read back byte for byte
     box = closed_form_margins(dataclasses.replace(prob, uncertainty="mass+com"), _static_knots(prob))
-    assert list(type(box).model_fields)[-2:] == ["box_mc_eps", "box_mc_r"] and "box_mf_eps" not in type(box).model_fields
+    assert (
+        list(type(box).model_fields)[-2:] == ["box_mc_eps", "box_mc_r"] and "box_mf_eps" not in type(box).model_fields
+    )
     unregister("toy")
     try:
         with pytest.raises(pydantic.ValidationError, match="toy_plus"):  # a kind no longer registered: refused

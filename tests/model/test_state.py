@@ -46,7 +46,9 @@ def test_the_state_is_the_trajectory_at_K_with_fk_and_the_world_finger_force():
 def test_a_plans_knots_give_the_same_state():
     prob = _problem(0, 4)
     n = prob.N + 1
-    arrays = {name: [0.01 * k for k in range(n)] for name in ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB")}
+    arrays = {
+        name: [0.01 * k for k in range(n)] for name in ("theta", "p_y", "f_nP", "f_tP", "f_nA", "f_nB", "f_tA", "f_tB")
+    }
     knots = Knots(t=[0.0] * n, **arrays, A=[(0.0, 0.0)] * n, B=[(0.0, 0.0)] * n, C=[(0.0, 0.0)] * n, P=[(0.0, 0.0)] * n)
     via_plan = knots.margin_state(prob)
     direct = margin_state(prob, arrays["theta"], arrays["p_y"], arrays["f_nP"], arrays["f_tP"])

@@ -17,7 +17,9 @@ ROOT = Path(__file__).resolve().parents[2]
 @pytest.fixture(scope="module")
 def plans():
     """Two short-horizon plans (N = 15) of different kinds."""
-    return [solve_spec(load_spec(ROOT / f"specs/{stem}.yaml")).plan for stem in ("peg2-bilevel-mass", "peg1-bilevel-com")]
+    return [
+        solve_spec(load_spec(ROOT / f"specs/{stem}.yaml")).plan for stem in ("peg2-bilevel-mass", "peg1-bilevel-com")
+    ]
 
 
 def test_eight_certifications_in_a_thread_pool_equal_the_sequential_ones(plans):

@@ -41,7 +41,9 @@ def assert_literature(problem, model, result, backend):
     assert result.status == "optimal", result.message
     assert result.backend == backend
     assert abs(result.objective - problem.objective) <= objective_tol(problem.objective), (
-        result.objective, problem.objective)
+        result.objective,
+        problem.objective,
+    )
     values = {name: pe.value(model.find_component(name)) for name in problem.solution}
     errors = [max(abs(values[k] - v) for k, v in sol.items()) for sol in problem.solutions()]
     assert min(errors) <= SOLUTION_TOL, (values, problem.solutions())

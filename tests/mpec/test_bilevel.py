@@ -20,9 +20,13 @@ def lower_lp_optimum(ll):
     d = ll.numeric_data()
     sign = -1.0 if d["sense"] == "max" else 1.0
     res = linprog(
-        sign * np.array(d["c"]), A_ub=np.array(d["A"]), b_ub=np.array(d["b"]),
-        A_eq=np.array(d["E"]) if d["E"] else None, b_eq=np.array(d["f"]) if d["f"] else None,
-        bounds=[(None, None)] * len(d["c"]), method="highs",
+        sign * np.array(d["c"]),
+        A_ub=np.array(d["A"]),
+        b_ub=np.array(d["b"]),
+        A_eq=np.array(d["E"]) if d["E"] else None,
+        b_eq=np.array(d["f"]) if d["f"] else None,
+        bounds=[(None, None)] * len(d["c"]),
+        method="highs",
     )
     assert res.status == 0, res.message
     return sign * res.fun, res

@@ -121,8 +121,7 @@ def test_certification_rejects_relaxed_point():
     from mpec_problems import ralph2
 
     m = ralph2().model
-    result = solve_mpec(m, "default", schedule={"eps_end": 1e-2, "polish": False},
-                        tolerances={"complementarity": 1e-6})
+    result = solve_mpec(m, "default", schedule={"eps_end": 1e-2, "polish": False}, tolerances={"complementarity": 1e-6})
     assert result.history[-1].return_status == "Solve_Succeeded"
     assert result.status == "failed"
     assert result.residuals.worst_pair == "compl" and "pair compl" in result.message
@@ -213,7 +212,9 @@ def test_stage_iteration_limit_caps_the_stages_before_eps_end():
     capped = solve_mpec(contact_mpec(30), "default", schedule={"stage_iter_limit": 3})
     assert all(h.iterations > 3 for h in free.history)  # so that the limit binds at every stage
     *early, last, polish = capped.history
-    assert [(h.iterations, h.return_status, h.outcome) for h in early] == [(3, "Stage_Iteration_Limit (3)", "failed")] * 9
+    assert [(h.iterations, h.return_status, h.outcome) for h in early] == [
+        (3, "Stage_Iteration_Limit (3)", "failed")
+    ] * 9
     assert last.eps == 1e-10 and last.iterations > 3 and polish.eps == 0.0 and polish.iterations > 3
     assert capped.status == "optimal", capped.message
 
@@ -237,7 +238,9 @@ def test_a_failed_last_stage_keeps_the_last_certified_point():
     of 3 all end so)."""
     from mpec_problems import contact_mpec
 
-    result = solve_mpec(contact_mpec(30), "default", schedule={"polish": False, "eps_end": 1e-11}, ipopt={"max_iter": 80})
+    result = solve_mpec(
+        contact_mpec(30), "default", schedule={"polish": False, "eps_end": 1e-11}, ipopt={"max_iter": 80}
+    )
     last = result.history[-1]
     assert (last.eps, last.iterations, last.outcome) == (1e-11, 80, "failed")
     assert result.status == "optimal" and result.final_relaxation == pytest.approx(1e-10), result.message

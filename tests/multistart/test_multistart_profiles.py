@@ -76,14 +76,23 @@ def test_start_names():
     "text, where",
     [
         ("starts: [benchmark, {p_y: 7}]\n", ":1:22: starts[1].p_y: expected a value less than or equal to 1 (got 7)"),
-        ("schedule: {eps_start: 1e-1}\nextends: default\n", ":2:1: extends: unknown field 'extends'; expected one of: name,"),
+        (
+            "schedule: {eps_start: 1e-1}\nextends: default\n",
+            ":2:1: extends: unknown field 'extends'; expected one of: name,",
+        ),
         ("starts: [benchmark, {p_y: \n", ":2:1: YAML syntax error"),
         # what IPOPT itself refuses: a misspelt name, a wrong type, a value outside its settings
         ("name: x\nipopt: {max_itr: 50}\n", ":2:1: ipopt: IPOPT refuses max_itr = 50: No such IPOPT option: max_itr"),
         ("ipopt: {max_iter: many}\n", ":1:1: ipopt: IPOPT refuses max_iter = 'many': type mismatch"),
-        ("ipopt: {mu_strategy: fast, tol: 1.0e-8}\n", ":1:1: ipopt: IPOPT refuses mu_strategy = 'fast': Setting: \"fast\" is not a valid setting"),
+        (
+            "ipopt: {mu_strategy: fast, tol: 1.0e-8}\n",
+            ":1:1: ipopt: IPOPT refuses mu_strategy = 'fast': Setting: \"fast\" is not a valid setting",
+        ),
         # a schedule whose stage list would not end (eps_factor near 1), or an eps that is no number
-        ("schedule: {eps_factor: 0.999999999999}\n", ":1:1: schedule: eps_factor 0.999999999999 takes 20723724280366 stages"),
+        (
+            "schedule: {eps_factor: 0.999999999999}\n",
+            ":1:1: schedule: eps_factor 0.999999999999 takes 20723724280366 stages",
+        ),
         ("name: x\nschedule:\n  eps_start: .inf\n", ":3:3: schedule.eps_start: expected a finite number (got inf)"),
     ],
 )
@@ -94,8 +103,19 @@ def test_a_bad_profile_file_names_its_line_and_field(tmp_path, text, where):
 
     bad = tmp_path / "bad.yaml"
     bad.write_text(text)
-    result = CliRunner().invoke(app, ["compile-solve", str(ROOT / "specs/peg1-bilevel-mass.yaml"), "--profile", str(bad),
-                                      "--no-check", "--out", str(tmp_path / "runs")], catch_exceptions=False)
+    result = CliRunner().invoke(
+        app,
+        [
+            "compile-solve",
+            str(ROOT / "specs/peg1-bilevel-mass.yaml"),
+            "--profile",
+            str(bad),
+            "--no-check",
+            "--out",
+            str(tmp_path / "runs"),
+        ],
+        catch_exceptions=False,
+    )
     flat = "".join(result.output.split())  # the console may fold a long line anywhere
     assert result.exit_code == 2 and "".join(f"{bad}{where}".split()) in flat and "Traceback" not in result.output
 
@@ -120,20 +140,43 @@ def test_a_profile_file_of_ones_own_solves_and_is_checked_with_it(tmp_path):
     mine = tmp_path / "mine.yaml"
     mine.write_text((ROOT / "pivotspec/solvers/pivoting.yaml").read_text().replace("name: pivoting", "name: mine"))
     assert load_profile(mine).name == "mine"
-    result = CliRunner().invoke(app, ["compile-solve", str(ROOT / "specs/peg2-benchmark.yaml"), "--profile", str(mine),
-                                      "--no-figures", "--out", str(tmp_path / "runs")], catch_exceptions=False)
+    result = CliRunner().invoke(
+        app,
+        [
+            "compile-solve",
+            str(ROOT / "specs/peg2-benchmark.yaml"),
+            "--profile",
+            str(mine),
+            "--no-figures",
+            "--out",
+            str(tmp_path / "runs"),
+        ],
+        catch_exceptions=False,
+    )
     assert result.exit_code == 0, result.output
     assert "check: certified" in result.output
 
 
-@pytest.mark.parametrize("name", ["a" * 300, "a" * 300 + ".yaml", "a\0b"], ids=["too-long", "too-long-yaml", "nul-byte"])
+@pytest.mark.parametrize(
+    "name", ["a" * 300, "a" * 300 + ".yaml", "a\0b"], ids=["too-long", "too-long-yaml", "nul-byte"]
+)
 def test_a_profile_name_no_file_system_takes_is_a_clear_error(tmp_path, name):
     from typer.testing import CliRunner
 
     from pivotspec.cli import app
 
-    result = CliRunner().invoke(app, ["compile-solve", str(ROOT / "specs/peg1-bilevel-mass.yaml"), "--profile", name,
-                                      "--no-check", "--out", str(tmp_path / "runs")])
+    result = CliRunner().invoke(
+        app,
+        [
+            "compile-solve",
+            str(ROOT / "specs/peg1-bilevel-mass.yaml"),
+            "--profile",
+            name,
+            "--no-check",
+            "--out",
+            str(tmp_path / "runs"),
+        ],
+    )
     assert result.exit_code == 2, result.output
     assert "error solver profile:" in result.output and "Traceback" not in result.output
     flat = "".join(result.output.split())

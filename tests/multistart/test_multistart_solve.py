@@ -84,7 +84,9 @@ def test_deterministic_in_processes_and_in_process(sequential, parallel):
     two processes or one after the other in this one."""
     assert parallel.margins.model_dump_json() == sequential.margins.model_dump_json()
     assert parallel.knots.model_dump_json() == sequential.knots.model_dump_json()
-    assert [(s.start, s.status, s.score, s.kept) for s in parallel.starts] == [(s.start, s.status, s.score, s.kept) for s in sequential.starts]
+    assert [(s.start, s.status, s.score, s.kept) for s in parallel.starts] == [
+        (s.start, s.status, s.score, s.kept) for s in sequential.starts
+    ]
 
 
 def test_plan_json_round_trip_keeps_the_starts(sequential):

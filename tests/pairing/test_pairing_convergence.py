@@ -42,7 +42,9 @@ def eps_plus():
 def test_same_time_window_at_both_dt():
     coarse, fine = (study_spec(base_spec("peg2", "mass"), N, "implicit") for N in (15, 30))
     assert coarse.task.horizon * coarse.task.dt == pytest.approx(fine.task.horizon * fine.task.dt)
-    assert coarse.robustness.margin_knots.first * coarse.task.dt == pytest.approx(fine.robustness.margin_knots.first * fine.task.dt)
+    assert coarse.robustness.margin_knots.first * coarse.task.dt == pytest.approx(
+        fine.robustness.margin_knots.first * fine.task.dt
+    )
 
 
 def test_pairings_agree_at_fine_dt(eps_plus):

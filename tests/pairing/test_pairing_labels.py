@@ -28,9 +28,15 @@ def _plan(pairing: str) -> Plan:
     prob = problem_from_spec(spec)
     v = quasi_static_sweep(prob)
     knots = knots_from_arrays(prob, v)
-    return Plan(status="optimal", spec=with_defaults(spec).model_dump(mode="json"), knots=knots,
-                intervals=Intervals(omega=v["omega"].tolist(), p_dot_plus=v["p_dot_plus"].tolist(), p_dot_minus=v["p_dot_minus"].tolist()),
-                margins=closed_form_margins(prob, knots))
+    return Plan(
+        status="optimal",
+        spec=with_defaults(spec).model_dump(mode="json"),
+        knots=knots,
+        intervals=Intervals(
+            omega=v["omega"].tolist(), p_dot_plus=v["p_dot_plus"].tolist(), p_dot_minus=v["p_dot_minus"].tolist()
+        ),
+        margins=closed_form_margins(prob, knots),
+    )
 
 
 def _text(renderable) -> str:
@@ -47,7 +53,9 @@ def test_compile_solve_margins_table_names_the_pairing(pairing, knot):
 def test_hand_written_plan_without_the_field_gets_the_default():
     from pivotspec.spec.models import Task
 
-    assert plan_pairing({"task": {}}) == plan_pairing({"task": {"finger_pairing": Task.model_fields["finger_pairing"].default}})
+    assert plan_pairing({"task": {}}) == plan_pairing(
+        {"task": {"finger_pairing": Task.model_fields["finger_pairing"].default}}
+    )
 
 
 @pytest.mark.parametrize("pairing", ["implicit", "explicit"])

@@ -100,7 +100,9 @@ def test_a_benchmark_planner_re_solves_to_the_fresh_plans():
         assert plan.status == fresh.status == "optimal"
         assert plan.solver["stages"][0]["objective"] == pytest.approx(fresh.solver["stages"][0]["objective"], rel=1e-8)
         for name in ("theta", "p_y"):
-            np.testing.assert_allclose(getattr(plan.knots, name), getattr(fresh.knots, name), rtol=0, atol=1e-6, err_msg=name)
+            np.testing.assert_allclose(
+                getattr(plan.knots, name), getattr(fresh.knots, name), rtol=0, atol=1e-6, err_msg=name
+            )
         for side in ("eps_plus", "eps_minus"):
             assert plan.margins.worst[side].value == pytest.approx(fresh.margins.worst[side].value, abs=1e-6)
     assert planner.builds == 1
@@ -111,7 +113,10 @@ def test_a_later_start_knot_holds_the_state_and_drops_the_knots_before(planner):
     first = mpc.solve()
     j = 20
     p_y = first.plan.knots.p_y[j]
-    theta, p_y = first.plan.knots.theta[j] - math.radians(1.0), p_y + (-1e-3 if p_y > mpc.problem.geom.w_F / 2 else 1e-3)
+    theta, p_y = (
+        first.plan.knots.theta[j] - math.radians(1.0),
+        p_y + (-1e-3 if p_y > mpc.problem.geom.w_F / 2 else 1e-3),
+    )
     replan = mpc.solve(PlanState(theta, p_y, j), warm=first)
     assert replan.ok, replan.message
     assert replan.state == PlanState(theta, p_y, j)
@@ -167,7 +172,10 @@ def test_the_compiled_certificate_is_pyomos(planner):
     assert isinstance(prepared.values, CompiledValues)  # built at the second solve of the stage
     for shift in (0.0, 1e-3):
         planner._stages["bilevel"].compiled.trajectory["f_nA"][5].value += shift
-        by = [certify(reform.clone, reform.pairs, tol, reform.user_rows, reform.user_vars, v) for v in (PyomoValues, prepared.values)]
+        by = [
+            certify(reform.clone, reform.pairs, tol, reform.user_rows, reform.user_vars, v)
+            for v in (PyomoValues, prepared.values)
+        ]
         assert by[0].max_constraint_violation == pytest.approx(by[1].max_constraint_violation, rel=1e-9, abs=1e-15)
         assert by[0].max_complementarity == pytest.approx(by[1].max_complementarity, rel=1e-9, abs=1e-15)
         assert (by[0].worst_constraint, by[0].ok) == (by[1].worst_constraint, by[1].ok)

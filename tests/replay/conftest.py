@@ -27,7 +27,11 @@ def _solve_once(tmp_path_factory, spec: Path = SPEC, selection: str | None = Non
 
     shared = os.environ.get("PYTEST_XDIST_WORKER")
     root = tmp_path_factory.getbasetemp().parent if shared else tmp_path_factory.getbasetemp()
-    out = root / "replay-runs" / (spec.relative_to(REPO).with_suffix("").as_posix().replace("/", "-") + (f"-{selection}" if selection else ""))
+    out = (
+        root
+        / "replay-runs"
+        / (spec.relative_to(REPO).with_suffix("").as_posix().replace("/", "-") + (f"-{selection}" if selection else ""))
+    )
     out.mkdir(parents=True, exist_ok=True)
     with open(out.with_suffix(".lock"), "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
@@ -35,7 +39,9 @@ def _solve_once(tmp_path_factory, spec: Path = SPEC, selection: str | None = Non
         if not done:
             loaded = load_spec(spec)
             if selection:
-                loaded = loaded.model_copy(update={"robustness": loaded.robustness.model_copy(update={"selection": selection})})
+                loaded = loaded.model_copy(
+                    update={"robustness": loaded.robustness.model_copy(update={"selection": selection})}
+                )
             result = run(loaded, out=out)
             assert result.certificate is not None and result.certificate.verdict == "certified"
             return result.path

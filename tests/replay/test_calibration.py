@@ -40,8 +40,11 @@ def test_more_as_planned_beats_a_smaller_drive():
 
 def test_pivoted_then_the_smallest_drive_then_the_smaller_constants_break_ties():
     shared = (cal.LEAD_KNOTS[1], cal.CONE_FRACTION[0], cal.RADIUS[-1])
-    best = {("floating", 30.0, *shared): _trials(2, 6, 0.3), ("iiwa", 60.0, *shared): _trials(2, 6, 0.2),
-            ("iiwa", 30.0, *shared): _trials(2, 6, 0.25)}
+    best = {
+        ("floating", 30.0, *shared): _trials(2, 6, 0.3),
+        ("iiwa", 60.0, *shared): _trials(2, 6, 0.2),
+        ("iiwa", 30.0, *shared): _trials(2, 6, 0.25),
+    }
     got = cal.choose(names=NAMES, grouped=_grid(best, _trials(2, 5, 0.1)))
     assert got[:2] == (shared, {"floating": 30.0, "iiwa": 60.0})
     # all equal: the smallest stiffness, lead, cone fraction and radius
@@ -57,7 +60,10 @@ def test_the_shipped_profiles_are_the_calibration_at_three_stiffness_levels(name
     factor = cal.LEVELS[name]
     for kind in cal.FINGERS:  # every registered finger has its calibrated section at this level
         k = cal.shipped_stiffness()[kind]
-        assert level.section(kind).model_dump() == default.section(kind).model_copy(update=finger(kind).calibration_fields(k, factor)).model_dump()
+        assert (
+            level.section(kind).model_dump()
+            == default.section(kind).model_copy(update=finger(kind).calibration_fields(k, factor)).model_dump()
+        )
         assert kind in text.splitlines()[2]  # the description names it
     assert level.schedule == default.schedule and level.fingertip_radius == default.fingertip_radius
     arm = level.section("iiwa")

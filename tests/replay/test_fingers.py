@@ -75,7 +75,9 @@ def test_an_unknown_finger_is_refused_with_the_registered_ones(calibration_run):
         finger("hand")
     with pytest.raises(ValueError, match="unknown finger 'hand'"):  # not the iiwa, as before the registry
         run_trial(TrialSpec(plan_json=calibration_run.plan_json, seed=0, finger="hand", profile=load_replay_profile()))
-    with pytest.raises(Exception, match=f"unknown field 'hand'; expected a setting .* or a registered finger \\({listed}\\)"):
+    with pytest.raises(
+        Exception, match=f"unknown field 'hand'; expected a setting .* or a registered finger \\({listed}\\)"
+    ):
         ReplayProfile.model_validate({"hand": {"stiffness": 1.0}})
 
 
@@ -85,8 +87,13 @@ def test_the_finger_sections_are_finger_sections():
         assert isinstance(load_replay_profile().section(name), finger(name).Section)
 
 
-@pytest.mark.parametrize("args, option", [(("replay", "{run}", "--finger", "hand"), "--finger"),
-                                          (("study", "mass-mismatch", "--fingers", "floating,hand"), "--fingers")])
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (("replay", "{run}", "--finger", "hand"), "--finger"),
+        (("study", "mass-mismatch", "--fingers", "floating,hand"), "--fingers"),
+    ],
+)
 def test_the_cli_refuses_an_unknown_finger_with_the_list(args, option, calibration_dir):
     res = CliRunner().invoke(app, [a.format(run=calibration_dir) for a in args])
     assert res.exit_code == 2, res.output

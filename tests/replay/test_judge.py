@@ -10,7 +10,11 @@ from pivotspec.replay import Perturbation, TrialSpec, run_trial
 
 
 def _trial(run, profile, **pert) -> dict:
-    return run_trial(TrialSpec(plan_json=run.plan_json, seed=0, finger="floating", profile=profile, perturbation=Perturbation(**pert)))
+    return run_trial(
+        TrialSpec(
+            plan_json=run.plan_json, seed=0, finger="floating", profile=profile, perturbation=Perturbation(**pert)
+        )
+    )
 
 
 @pytest.mark.parametrize("finger", ["floating", "iiwa"])

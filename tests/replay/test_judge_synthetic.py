@@ -79,12 +79,22 @@ def contacts_of(step: Step, part: PartState, geom) -> dict[str, ContactSum]:
     finger = ContactSum(1, max(pl.f_nP, 1e-3), step.finger_force, (tuple(at),))
     wall = ContactSum(1, pl.f_nA, (pl.f_nA, 0.0), ((0.0, 0.0, 0.01),))
     floor = ContactSum(1, pl.f_nB, (0.0, pl.f_nB), ((0.04, 0.0, 0.0),))
-    return {"wall": wall if step.wall else NO_CONTACT, "floor": floor if step.floor else NO_CONTACT,
-            "finger": finger if step.finger else NO_CONTACT}
+    return {
+        "wall": wall if step.wall else NO_CONTACT,
+        "floor": floor if step.floor else NO_CONTACT,
+        "finger": finger if step.finger else NO_CONTACT,
+    }
 
 
-def run(sched: PlanSchedule, change=None, theta=None, cfg: Judge = CFG, edge: float = EDGE, t_max: float | None = None,
-        t_end: float = 15.0) -> dict:
+def run(
+    sched: PlanSchedule,
+    change=None,
+    theta=None,
+    cfg: Judge = CFG,
+    edge: float = EDGE,
+    t_max: float | None = None,
+    t_end: float = 15.0,
+) -> dict:
     """Feed the judge step by step until it is done; its verdict."""
     geom = sched.prob.geom
     judge = ReplayJudge(cfg, geom, sched, t_max or cfg.time_factor * sched.duration + 2.0, DT, edge)
@@ -106,10 +116,12 @@ def run(sched: PlanSchedule, change=None, theta=None, cfg: Judge = CFG, edge: fl
 
 def during(t0: float, t1: float, **values):
     """A change: these Step values from t0 to t1 [s]."""
+
     def change(step: Step) -> None:
         if t0 <= step.t < t1:
             for name, value in values.items():
                 setattr(step, name, value(step) if callable(value) else value)
+
     return change
 
 
@@ -129,7 +141,9 @@ def test_a_replay_on_the_plan_s_timeline_and_forces_pivots_as_planned(sched, cle
     assert v["time_to_goal"] == pytest.approx(t_band, abs=DT)
     assert v["settled_at"] == pytest.approx(v["time_to_goal"] + CFG.hold_time, abs=DT / 2)
     assert v["timeline"]["max_lag"] < 1e-6 and v["timeline"]["max_lead"] < 1e-6 and v["timeline"]["within_tolerance"]
-    assert v["finger_force"]["within_tolerance"] and v["finger_force"]["rms_relative"] < 0.05  # the 10 ms filter's lag only
+    assert (
+        v["finger_force"]["within_tolerance"] and v["finger_force"]["rms_relative"] < 0.05
+    )  # the 10 ms filter's lag only
     assert v["drive"] == {"rms": 0.0, "peak": 0.0} and v["p_y"]["peak_error"] < 1e-12
 
 
@@ -180,6 +194,7 @@ def _dip(sched, depth_deg: float, t0: float = 1.0, width: float = 0.1):
         if t < t0 + 2 * width:
             return top - d * (1.0 - abs(t - t0 - width) / width)
         return late(t)
+
     return theta
 
 
@@ -210,7 +225,11 @@ def test_stalled_and_timeout(sched):
     assert v["reason"] == "stalled" and 1.0 + CFG.stall_time < v["time_of_failure"] <= 1.0 + CFG.stall_time + 0.013
     # the plan's own hold at 85.3 deg (3.5 s, from 2.2 s) is no stall: the time limit comes first
     v = run(sched, t_max=3.0)
-    assert v["reason"] == "timeout" and v["time_of_failure"] == pytest.approx(3.0, abs=DT) and v["events"][0]["kind"] == "timeout"
+    assert (
+        v["reason"] == "timeout"
+        and v["time_of_failure"] == pytest.approx(3.0, abs=DT)
+        and v["events"][0]["kind"] == "timeout"
+    )
 
 
 def _expect(v: dict, reason: str | None, misses: list[str] = ()) -> None:
@@ -234,7 +253,11 @@ def _min_loss_cases():
         span = (1.0, 1.0 + (steps - 0.5) * DT)
         for name in ("wall", "floor", "finger"):
             yield f"min_loss {name} {steps} steps", during(*span, **{name: False}), f"{name}_lost" if outside else None
-        yield f"min_loss slip {steps} steps", during(*span, p_y=lambda s: s.p_y + 0.005), "finger_slipped" if outside else None
+        yield (
+            f"min_loss slip {steps} steps",
+            during(*span, p_y=lambda s: s.p_y + 0.005),
+            "finger_slipped" if outside else None,
+        )
 
 
 CF = 0.01  # relative step across a threshold
@@ -246,10 +269,36 @@ EDGES = [
     ("slip down inside", during(0.5, 1.0, p_y=lambda s: s.p_y - TOL + 1e-4), None),
     ("slip down outside", during(0.5, 1.0, p_y=lambda s: s.p_y - TOL - 1e-4), "finger_slipped"),
     # the edge margin: a plan at the face's edge is followed EDGE inside it, and slip is measured from there
-    ("edge low inside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.0, p_y_span=(0.0, 0.0)), p_y=EDGE + TOL - 1e-4), None),
-    ("edge low outside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.0, p_y_span=(0.0, 0.0)), p_y=EDGE + TOL + 1e-4), "finger_slipped"),
-    ("edge high inside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.02, p_y_span=(0.02, 0.02)), p_y=0.02 - EDGE - TOL + 1e-4), None),
-    ("edge high outside", during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.02, p_y_span=(0.02, 0.02)), p_y=0.02 - EDGE - TOL - 1e-4), "finger_slipped"),
+    (
+        "edge low inside",
+        during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.0, p_y_span=(0.0, 0.0)), p_y=EDGE + TOL - 1e-4),
+        None,
+    ),
+    (
+        "edge low outside",
+        during(0.5, 1.0, planned=lambda s: replace(s.planned, p_y=0.0, p_y_span=(0.0, 0.0)), p_y=EDGE + TOL + 1e-4),
+        "finger_slipped",
+    ),
+    (
+        "edge high inside",
+        during(
+            0.5,
+            1.0,
+            planned=lambda s: replace(s.planned, p_y=0.02, p_y_span=(0.02, 0.02)),
+            p_y=0.02 - EDGE - TOL + 1e-4,
+        ),
+        None,
+    ),
+    (
+        "edge high outside",
+        during(
+            0.5,
+            1.0,
+            planned=lambda s: replace(s.planned, p_y=0.02, p_y_span=(0.02, 0.02)),
+            p_y=0.02 - EDGE - TOL - 1e-4,
+        ),
+        "finger_slipped",
+    ),
     # the finger off the face: 1 mm off its plane, 0.5 mm past its edges
     ("off face x inside", during(*WINDOW, x_off=0.0009), None),
     ("off face x outside", during(*WINDOW, x_off=-0.0011), "finger_off_face"),
@@ -275,7 +324,12 @@ def test_threshold_edges(sched, case, change, reason):
 
 THETA_EDGES = [
     # fall_deg: a dip below theta_max
-    ("fall inside", lambda s: _dip(s, CFG.fall_deg * (1 - CF)), None, []),  # the dip leaves it 0.2 s late: within tolerance
+    (
+        "fall inside",
+        lambda s: _dip(s, CFG.fall_deg * (1 - CF)),
+        None,
+        [],
+    ),  # the dip leaves it 0.2 s late: within tolerance
     ("fall outside", lambda s: _dip(s, CFG.fall_deg * (1 + CF)), "fell_back", []),
     # stall_time: theta held at 45 deg (plan time 1 s) for less or more than stall_time, then the plan that late
     ("stall_time inside", lambda s: _held(s, late=CFG.stall_time - 0.05), None, ["timeline"]),
@@ -284,8 +338,13 @@ THETA_EDGES = [
     ("stall_deg inside", lambda s: _creep(s, 1.05 * CFG.stall_deg / CFG.stall_time), None, ["timeline"]),
     ("stall_deg outside", lambda s: _creep(s, 0.95 * CFG.stall_deg / CFG.stall_time), "stalled", []),
     # goal_tolerance_deg: the highest angle just inside or outside the band
-    ("goal band inside", lambda s: (lambda t: min(on_plan(s)(t), RAD(90 - CFG.goal_tolerance_deg * (1 - CF)))), None, []),
-    ("goal band outside", lambda s: (lambda t: min(on_plan(s)(t), RAD(90 - CFG.goal_tolerance_deg * (1 + CF)))), "stalled", []),
+    ("goal band inside", lambda s: lambda t: min(on_plan(s)(t), RAD(90 - CFG.goal_tolerance_deg * (1 - CF))), None, []),
+    (
+        "goal band outside",
+        lambda s: lambda t: min(on_plan(s)(t), RAD(90 - CFG.goal_tolerance_deg * (1 + CF))),
+        "stalled",
+        [],
+    ),
 ]
 
 
@@ -294,7 +353,9 @@ def test_threshold_edges_of_the_angle(sched, case, theta, reason, misses):
     _expect(run(sched, theta=theta(sched)), reason, misses)
 
 
-@pytest.mark.parametrize("factor", [0.98, 1.02, -0.98, -1.02], ids=["lag inside", "lag outside", "lead inside", "lead outside"])
+@pytest.mark.parametrize(
+    "factor", [0.98, 1.02, -0.98, -1.02], ids=["lag inside", "lag outside", "lead inside", "lead outside"]
+)
 def test_timeline_edges(sched, factor):
     """The plan's own timeline, late (lag) or early (lead) by just less or more than the tolerance."""
     delay = factor * CFG.timeline_tolerance
@@ -341,7 +402,9 @@ def test_force_rms_edge(sched, factor, misses):
     v = run(sched, _offset(e), cfg=UNFILTERED)
     _expect(v, None, misses)
     ff = v["finger_force"]
-    assert ff["rms_error"] == pytest.approx(e, rel=1e-9) and ff["rms_relative"] == pytest.approx(factor * CFG.force_rms_tolerance, rel=1e-9)
+    assert ff["rms_error"] == pytest.approx(e, rel=1e-9) and ff["rms_relative"] == pytest.approx(
+        factor * CFG.force_rms_tolerance, rel=1e-9
+    )
     assert ff["within_tolerance"] == (not misses)
 
 

@@ -19,13 +19,38 @@ from pivotspec.replay.record import MPC_TOPIC
 PERIOD = 0.5  # s
 NOMINAL = Perturbation()
 NOISY = Perturbation(mu_noise=0.1, force_noise=0.05)
-VERDICT = ("pivoted", "as_planned", "misses", "reason", "time_of_failure", "theta_max_deg", "time_to_goal", "settled_at", "events",
-           "finger_force", "timeline", "drive", "contact_forces", "p_y", "true_params", "sim_time")
+VERDICT = (
+    "pivoted",
+    "as_planned",
+    "misses",
+    "reason",
+    "time_of_failure",
+    "theta_max_deg",
+    "time_to_goal",
+    "settled_at",
+    "events",
+    "finger_force",
+    "timeline",
+    "drive",
+    "contact_forces",
+    "p_y",
+    "true_params",
+    "sim_time",
+)
 
 
 def _trial(run, profile, control: MpcSettings | None, pert: Perturbation = NOMINAL, seed: int = 0, **extra) -> dict:
-    return run_trial(TrialSpec(plan_json=run.plan_json, seed=seed, finger="floating", profile=profile, perturbation=pert,
-                               control=control, **extra))
+    return run_trial(
+        TrialSpec(
+            plan_json=run.plan_json,
+            seed=seed,
+            finger="floating",
+            profile=profile,
+            perturbation=pert,
+            control=control,
+            **extra,
+        )
+    )
 
 
 def _mpc(**settings) -> MpcSettings:
@@ -57,7 +82,9 @@ def test_a_push_mid_pivot_replans_from_the_new_contact_position(calibration_run,
     plain = _trial(calibration_run, profile, _mpc())
     pushed = _trial(calibration_run, profile, _mpc(), Perturbation(push_at_deg=30.0, push_mm=push))
     before = [e for e in plain["mpc"]["replans"] if e["theta_measured"] < 0.5236]
-    assert before and _without_times(pushed["mpc"]["replans"][:len(before)]) == _without_times(before)  # the same until the push
+    assert before and _without_times(pushed["mpc"]["replans"][: len(before)]) == _without_times(
+        before
+    )  # the same until the push
     after, reference = pushed["mpc"]["replans"][len(before)], plain["mpc"]["replans"][len(before)]
     assert after["t"] == reference["t"]
     moved = 1e3 * (after["p_y_measured"] - reference["p_y_measured"])
@@ -70,7 +97,9 @@ def test_a_failed_resolve_keeps_the_previous_plan_and_says_so(calibration_run, p
     failed and kept the plan, so the trial is the open-loop trial of the same seed."""
     mpc = _trial(calibration_run, profile, _mpc(time_limit=1e-4))
     entries = mpc["mpc"]["replans"]
-    assert entries and all(e["status"] != "optimal" and e["outcome"] == "failed" and e["effective_at"] is None for e in entries)
+    assert entries and all(
+        e["status"] != "optimal" and e["outcome"] == "failed" and e["effective_at"] is None for e in entries
+    )
     assert all(e["t_plus"] is None and e["t_minus"] is None for e in entries)
     assert mpc["mpc"]["summary"]["failed"] == len(entries) and mpc["mpc"]["summary"]["applied"] == 0
     open_loop = _trial(calibration_run, profile, None)
@@ -103,7 +132,10 @@ def test_the_replay_command_rejects_bad_control_options(calibration_dir):
         (("--control", "mpc", "--mpc-period", "0"), "--mpc-period: expected a number of seconds > 0, got 0.0"),
         (("--control", "mpc", "--mpc-period", "-1"), "--mpc-period: expected a number of seconds > 0"),
         (("--control", "mpc", "--mpc-period", "nan"), "--mpc-period: expected a number of seconds > 0"),
-        (("--control", "mpc", "--mpc-period", "7"), "--mpc-period: expected at most the plan's duration 6 s, got 7.0 s"),
+        (
+            ("--control", "mpc", "--mpc-period", "7"),
+            "--mpc-period: expected at most the plan's duration 6 s, got 7.0 s",
+        ),
         (("--control", "mpc", "--mpc-latency", "fast"), "--mpc-latency: expected one of measured, 0, got 'fast'"),
         (("--mpc-period", "1"), "--mpc-period: only with --control mpc"),
         (("--mpc-latency", "0"), "--mpc-latency: only with --control mpc"),
@@ -131,7 +163,9 @@ def test_the_replay_command_prints_the_resolve_times_and_the_report_draws_them(c
     assert _without_times(series["mpc"]) == _without_times(data["trials"][0]["mpc"]["replans"])
     res = _cli("report", str(run_dir))
     assert res.exit_code == 0, res.output
-    assert (run_dir / "report-replay-mpc.png").is_file() and "report-replay-mpc.png" in (run_dir / "report.md").read_text()
+    assert (run_dir / "report-replay-mpc.png").is_file() and "report-replay-mpc.png" in (
+        run_dir / "report.md"
+    ).read_text()
 
 
 def test_the_study_replays_the_same_trials_open_loop_and_by_mpc(tmp_path):
@@ -139,21 +173,54 @@ def test_the_study_replays_the_same_trials_open_loop_and_by_mpc(tmp_path):
     with its intervals and its bilevel > benchmark test."""
     root = Path(__file__).resolve().parents[2]
     spec = tmp_path / "gear2-pair.yaml"  # the calibration plan and its benchmark: the trials run long enough to re-plan
-    spec.write_text(f"pivotspec: 1\nextends: {root / 'specs/exec/gear2-bilevel-mass.yaml'}\nname: gear2-pair\n"
-                    "sweep:\n  robustness.uncertainty: [none, mass]\n")
-    res = _cli("study", "mass-mismatch", str(spec), "--true-mass", "100g", "--trials", "1", "--fingers", "floating",
-               "--profiles", "default", "--friction-levels", "", "--control", "open,mpc", "--mpc-period", "1",
-               "--out", str(tmp_path / "runs"), "-j", "1")
+    spec.write_text(
+        f"pivotspec: 1\nextends: {root / 'specs/exec/gear2-bilevel-mass.yaml'}\nname: gear2-pair\n"
+        "sweep:\n  robustness.uncertainty: [none, mass]\n"
+    )
+    res = _cli(
+        "study",
+        "mass-mismatch",
+        str(spec),
+        "--true-mass",
+        "100g",
+        "--trials",
+        "1",
+        "--fingers",
+        "floating",
+        "--profiles",
+        "default",
+        "--friction-levels",
+        "",
+        "--control",
+        "open,mpc",
+        "--mpc-period",
+        "1",
+        "--out",
+        str(tmp_path / "runs"),
+        "-j",
+        "1",
+    )
     assert res.exit_code == 0, res.output
     record = json.loads((tmp_path / "runs" / "mass-mismatch.json").read_text())
     assert record["config"]["controls"] == ["open", "mpc"] and record["config"]["mpc"]["latency"] == "0"
     cells = {(c["plan"], c["control"]): c for c in record["cells"]}
     assert sorted(cells) == [(0, "mpc"), (0, "open"), (1, "mpc"), (1, "open")]
     for i in (0, 1):
-        assert [o["seed"] for o in cells[(i, "open")]["outcomes"]] == [o["seed"] for o in cells[(i, "mpc")]["outcomes"]] == [0]
+        assert (
+            [o["seed"] for o in cells[(i, "open")]["outcomes"]]
+            == [o["seed"] for o in cells[(i, "mpc")]["outcomes"]]
+            == [0]
+        )
         assert cells[(i, "mpc")]["replans"] > 0 and "replans" not in cells[(i, "open")]
     assert [t.get("control") for t in record["tests"]] == [None, "mpc"]
-    assert [v["line"].split(":")[0] for v in record["verdicts"]] == ["gear2-pair exec floating default mu error 0.1",
-                                                                     "gear2-pair exec floating default mpc mu error 0.1"]
+    assert [v["line"].split(":")[0] for v in record["verdicts"]] == [
+        "gear2-pair exec floating default mu error 0.1",
+        "gear2-pair exec floating default mpc mu error 0.1",
+    ]
     text = " ".join(res.output.split())
-    assert "open: pivoted" in text and "mpc: pivoted" in text and "mpc: re-plans failed" in text and "MPC re-solves: " in text
+    assert (
+        "open: pivoted" in text
+        and "mpc: pivoted" in text
+        and "mpc: re-plans failed" in text
+        and "MPC re-solves: " in text
+    )

@@ -19,7 +19,10 @@ def test_the_panda_pivots_with_the_force_tracked_and_its_joints_off_their_limits
     assert r["true_params"]["mass"] == calibration_run.plan.spec["object"]["mass"]  # the planned mass
     ff = r["finger_force"]
     assert ff["within_tolerance"], ff
-    assert ff["rms_relative"] <= profile.judge.force_rms_tolerance and ff["peak_error"] <= profile.judge.force_peak_tolerance
+    assert (
+        ff["rms_relative"] <= profile.judge.force_rms_tolerance
+        and ff["peak_error"] <= profile.judge.force_peak_tolerance
+    )
     margins = r["joint_margins"]
     assert sorted(margins) == [f"panda_joint{i}" for i in range(1, 8)]
     assert min(margins.values()) >= MARGIN, margins
@@ -39,9 +42,15 @@ def test_on_the_gear1_execution_plan_the_panda_does_what_the_floating_finger_doe
     both `finger_slipped` near 10 deg, where the plan slides the finger up the face and the
     reference controller's finger sticks, docs/replay.md "Fingers"), with the finger force tracked
     within the judge's tolerance and its joints off their limits: what the arm adds is not the failure."""
-    got = {f: run_trial(TrialSpec(plan_json=gear1_exec_run.plan_json, seed=0, finger=f, profile=profile)) for f in ("panda", "floating")}
+    got = {
+        f: run_trial(TrialSpec(plan_json=gear1_exec_run.plan_json, seed=0, finger=f, profile=profile))
+        for f in ("panda", "floating")
+    }
     assert got["panda"]["true_params"]["mass"] == gear1_exec_run.plan.spec["object"]["mass"]
-    assert (got["panda"]["pivoted"], got["panda"]["reason"]) == (got["floating"]["pivoted"], got["floating"]["reason"]), got["panda"]["events"]
+    assert (got["panda"]["pivoted"], got["panda"]["reason"]) == (
+        got["floating"]["pivoted"],
+        got["floating"]["reason"],
+    ), got["panda"]["events"]
     for r in got.values():
         assert r["finger_force"]["within_tolerance"], r["finger_force"]
     assert min(got["panda"]["joint_margins"].values()) >= MARGIN

@@ -29,6 +29,7 @@ def scene():
 def _slide(bc, body, push, at_contact: list[float], steps=(200, 200)) -> float:
     """mu = (F - m a) / (m g) from the acceleration along `push` while the part slides; the push acts
     in the contact plane (`at_contact`: which coordinates of the CoM to replace), so it cannot tip the part."""
+
     def point():
         com = list(bc.getBasePositionAndOrientation(body)[0])
         return [c if a is None else a for c, a in zip(com, at_contact)]

@@ -17,8 +17,24 @@ from pivotspec.outputfiles import umask_mode
 from pivotspec.replay import Perturbation, run_specs, trial_specs
 
 NOISY = Perturbation(mu_noise=0.1, force_noise=0.05)
-STABLE = ("pivoted", "as_planned", "misses", "reason", "time_of_failure", "theta_max_deg", "time_to_goal", "settled_at", "events",
-          "finger_force", "timeline", "drive", "contact_forces", "p_y", "true_params", "sim_time")
+STABLE = (
+    "pivoted",
+    "as_planned",
+    "misses",
+    "reason",
+    "time_of_failure",
+    "theta_max_deg",
+    "time_to_goal",
+    "settled_at",
+    "events",
+    "finger_force",
+    "timeline",
+    "drive",
+    "contact_forces",
+    "p_y",
+    "true_params",
+    "sim_time",
+)
 
 
 def _stable(result: dict) -> dict:
@@ -41,21 +57,47 @@ def _cli(*args: str):
 
 
 def test_replay_command_writes_trials_json(gear1_copy):
-    res = _cli("replay", str(gear1_copy), "--trials", "2", "--seed", "5", "--mu-noise", "0.05", "--force-noise", "0.02N",
-               "--workers", "2")
+    res = _cli(
+        "replay",
+        str(gear1_copy),
+        "--trials",
+        "2",
+        "--seed",
+        "5",
+        "--mu-noise",
+        "0.05",
+        "--force-noise",
+        "0.02N",
+        "--workers",
+        "2",
+    )
     assert res.exit_code == 0, res.output
     data = json.loads((gear1_copy / "trials.json").read_text())
     assert (gear1_copy / "trials.json").stat().st_mode & 0o777 == umask_mode(directory=False)  # was mkstemp's 0600
     assert data["format"] == "pivotspec-trials/2"
     assert [t["seed"] for t in data["trials"]] == [5, 6]
     for t in data["trials"]:
-        assert {"seed", "pivoted", "as_planned", "misses", "reason", "time_of_failure", "settled_at", "true_params", "finger_force",
-                "timeline", "drive", "events"} <= set(t)
+        assert {
+            "seed",
+            "pivoted",
+            "as_planned",
+            "misses",
+            "reason",
+            "time_of_failure",
+            "settled_at",
+            "true_params",
+            "finger_force",
+            "timeline",
+            "drive",
+            "events",
+        } <= set(t)
         assert isinstance(t["pivoted"], bool) and isinstance(t["as_planned"], bool) and isinstance(t["misses"], list)
     s = data["summary"]
     assert s["trials"] == 2 and s["pivoted"] == sum(t["pivoted"] for t in data["trials"])
     assert s["as_planned"] == sum(t["as_planned"] for t in data["trials"])
-    assert {"pivoted_rate", "reasons", "misses", "drive_rms_median", "drive_peak_max"} <= set(s) and "successes" not in s
+    assert {"pivoted_rate", "reasons", "misses", "drive_rms_median", "drive_peak_max"} <= set(
+        s
+    ) and "successes" not in s
     assert "pivoted" in res.output and "as planned" in res.output
     assert not list(gear1_copy.glob(".trials.*"))  # no temporary file left
 
@@ -117,7 +159,10 @@ def test_a_tampered_plan_gets_the_readers_error_in_replay_and_report(gear1_copy,
     doc = json.loads(path.read_text())
     edit(doc)
     path.write_text(json.dumps(doc))
-    for command in (("replay", str(gear1_copy), "--force", "--trials", "1", "--frames", "0"), ("report", str(gear1_copy))):
+    for command in (
+        ("replay", str(gear1_copy), "--force", "--trials", "1", "--frames", "0"),
+        ("report", str(gear1_copy)),
+    ):
         res = _cli(*command)
         output = " ".join(res.output.split())  # the console wraps long lines
         assert res.exit_code == 2 and message in output, (command, res.output)
@@ -141,10 +186,12 @@ def test_a_bad_replay_profile_names_its_lines(gear1_copy, tmp_path):
 
 
 def test_replay_does_not_import_the_solver_stack(gear1_dir):
-    code = ("import sys; import pivotspec.replay, pivotspec.replay.record, pivotspec.replay.trial; from pivotspec.replay import load_run; "
-            f"load_run(__import__('pathlib').Path({str(gear1_dir)!r})); "
-            "bad = [m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', 'pivotspec.solve', 'pivotspec.check') if m in sys.modules]; "
-            "print(bad); assert not bad")
+    code = (
+        "import sys; import pivotspec.replay, pivotspec.replay.record, pivotspec.replay.trial; from pivotspec.replay import load_run; "
+        f"load_run(__import__('pathlib').Path({str(gear1_dir)!r})); "
+        "bad = [m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', 'pivotspec.solve', 'pivotspec.check') if m in sys.modules]; "
+        "print(bad); assert not bad"
+    )
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
@@ -188,15 +235,29 @@ def test_the_summary_counts_both_verdicts_the_reasons_and_the_misses():
     from pivotspec.replay import summarize
 
     def record(pivoted, as_planned, misses, reason, rms, peak, rel=0.1):
-        return {"pivoted": pivoted, "as_planned": as_planned, "misses": misses, "reason": reason, "sim_time": 2.0, "wall_time": 1.0,
-                "finger_force": {"rms_relative": rel, "within_tolerance": rel <= 0.15}, "drive": {"rms": rms, "peak": peak}}
+        return {
+            "pivoted": pivoted,
+            "as_planned": as_planned,
+            "misses": misses,
+            "reason": reason,
+            "sim_time": 2.0,
+            "wall_time": 1.0,
+            "finger_force": {"rms_relative": rel, "within_tolerance": rel <= 0.15},
+            "drive": {"rms": rms, "peak": peak},
+        }
 
-    results = [record(True, True, [], None, 0.2, 1.0), record(True, False, ["force_peak", "timeline"], None, 0.4, 3.0),
-               record(True, False, ["timeline"], None, 0.3, 2.0), record(False, False, [], "finger_lost", float("nan"), 0.0, float("nan"))]
+    results = [
+        record(True, True, [], None, 0.2, 1.0),
+        record(True, False, ["force_peak", "timeline"], None, 0.4, 3.0),
+        record(True, False, ["timeline"], None, 0.3, 2.0),
+        record(False, False, [], "finger_lost", float("nan"), 0.0, float("nan")),
+    ]
     s = summarize(results, 5.0, 2)
     assert (s["trials"], s["pivoted"], s["as_planned"], s["pivoted_rate"]) == (4, 3, 1, 0.75)
     assert s["reasons"] == {"finger_lost": 1} and s["misses"] == {"force_peak": 1, "timeline": 2}
-    assert s["drive_rms_median"] == pytest.approx(0.3) and s["drive_peak_max"] == 3.0  # the trial without contact has no drive
+    assert (
+        s["drive_rms_median"] == pytest.approx(0.3) and s["drive_peak_max"] == 3.0
+    )  # the trial without contact has no drive
     assert s["finger_force_rms_relative_median"] == pytest.approx(0.1) and s["finger_force_within_tolerance"] == 3
     assert s["sim_seconds_per_wall_second_per_core"] == 2.0 and (s["wall_time"], s["workers"]) == (5.0, 2)
     assert not {"successes", "success_rate"} & set(s)

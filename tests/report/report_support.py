@@ -20,7 +20,9 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def cli(*args: str) -> subprocess.CompletedProcess:
     """`pivotspec ARGS` as a user runs it (a whole process), output captured."""
-    return subprocess.run([sys.executable, "-m", "pivotspec", *args], check=False, capture_output=True, text=True, cwd=ROOT, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "pivotspec", *args], check=False, capture_output=True, text=True, cwd=ROOT, timeout=300
+    )
 
 
 def solve(spec_text_or_path, out: Path, name: str = "spec.yaml") -> Path:

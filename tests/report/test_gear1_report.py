@@ -32,7 +32,9 @@ def test_a_gear1_report_has_every_file_decoding_linked_and_self_contained(gear1_
     assert {f"{n}.png" for n in RUN_FIGURES} <= set(links)
     assert_self_contained(report.html, len(RUN_FIGURES))
     md = report.markdown.read_text()
-    assert "Certificate: certified" in md and "eps+*" in md and "finger margin*" in md and "name: gear1-bilevel-mass" in md
+    assert (
+        "Certificate: certified" in md and "eps+*" in md and "finger margin*" in md and "name: gear1-bilevel-mass" in md
+    )
     assert "No replay" in md  # no trials.json: said, not drawn
 
     svg = write_report(gear1_run, "svg")
@@ -40,7 +42,6 @@ def test_a_gear1_report_has_every_file_decoding_linked_and_self_contained(gear1_
         assert_svg(path)
     assert_links_exist(svg.markdown)
     assert_self_contained(svg.html, len(RUN_FIGURES))
-
 
 
 @pytest.fixture(scope="module")
@@ -81,7 +82,12 @@ def _frames(run_dir: Path) -> list[dict]:
 def test_a_replayed_run_draws_the_trial_its_frames_and_a_gif(copy_of):
     report = write_report(copy_of, "png")
     names = [p.name for p in report.figures]
-    assert names == [f"{n}.png" for n in RUN_FIGURES] + ["report-replay.png", "report-replay-trial.png", "report-replay-filmstrip.png", GIF]
+    assert names == [f"{n}.png" for n in RUN_FIGURES] + [
+        "report-replay.png",
+        "report-replay-trial.png",
+        "report-replay-filmstrip.png",
+        GIF,
+    ]
     for name, width in REPLAY_FIGURES.items():
         assert_png(copy_of / f"{name}.png", width)
     with Image.open(copy_of / GIF) as gif:
@@ -118,7 +124,10 @@ def test_missing_series_and_frames_are_drawn_as_far_as_they_go_with_a_note(copy_
     (copy_of / "replay" / "trial-0.json").unlink()
     (copy_of / frames[2]["file"]).unlink()
     notes = " | ".join(write_report(copy_of, "png").notes)
-    assert "trial-0.json: cannot read the trial's time series" in notes and f"cannot read 1 of the 6 frames of trial seed 0, left out: {frames[2]['file']}" in notes
+    assert (
+        "trial-0.json: cannot read the trial's time series" in notes
+        and f"cannot read 1 of the 6 frames of trial seed 0, left out: {frames[2]['file']}" in notes
+    )
     assert not (copy_of / "report-replay-trial.png").exists()
     with Image.open(copy_of / GIF) as gif:
         assert gif.n_frames == 5  # the frames that are there
@@ -143,7 +152,11 @@ def test_trial_option_chooses_a_seed_and_an_unknown_one_exits_2(copy_of, gear1_r
     assert done.returncode == 0, done.stderr
     assert f"trial seed 0 (--trial 0; {_verdict(copy_of)})" in (copy_of / "report.md").read_text()
     done = cli("report", str(copy_of), "--trial", "7")
-    assert done.returncode == 2 and "--trial 7: no trial with that seed (seeds: 0)" in done.stderr and "Traceback" not in done.stderr
+    assert (
+        done.returncode == 2
+        and "--trial 7: no trial with that seed (seeds: 0)" in done.stderr
+        and "Traceback" not in done.stderr
+    )
     plain = Path(shutil.copytree(gear1_run, tmp_path / "plain"))
     done = cli("report", str(plain), "--trial", "0")
     assert done.returncode == 2 and "no trials.json" in done.stderr and "Traceback" not in done.stderr
@@ -153,7 +166,12 @@ def test_a_batch_folder_draws_the_trial_of_its_first_replayed_variant(replayed, 
     shutil.copytree(replayed, tmp_path / "batch" / replayed.name)
     report = write_report(tmp_path / "batch", "png")
     assert report.kind == "batch"
-    assert [p.name for p in report.figures] == ["report-replay.png", "report-replay-trial.png", "report-replay-filmstrip.png", GIF]
+    assert [p.name for p in report.figures] == [
+        "report-replay.png",
+        "report-replay-trial.png",
+        "report-replay-filmstrip.png",
+        GIF,
+    ]
     assert_png(report.figures[1], SINGLE)
     md = report.markdown.read_text()
     assert f"the first replayed variant, {replayed.name}" in md and _default_choice(replayed) in md

@@ -77,7 +77,11 @@ def test_a_failed_run_is_drawn_as_far_as_it_goes_and_says_it_failed(tmp_path):
     """compile-solve of an infeasible spec (f_u below what the pivot needs) draws its margin figure;
     the report draws the last iterate and says the solve failed."""
     spec = tmp_path / "infeasible.yaml"
-    spec.write_text("pivotspec: 1\nextends: " + str(ROOT / "specs/peg2-bilevel-mass.yaml") + "\nname: peg2-infeasible\ntask: {limits: {f_u: 0.8 N}}\n")
+    spec.write_text(
+        "pivotspec: 1\nextends: "
+        + str(ROOT / "specs/peg2-bilevel-mass.yaml")
+        + "\nname: peg2-infeasible\ntask: {limits: {f_u: 0.8 N}}\n"
+    )
     solved = cli("compile-solve", str(spec), "--out", str(tmp_path / "runs"), "--no-check")
     assert solved.returncode == 1 and "solve failed" in solved.stderr, solved.stdout + solved.stderr
     (path,) = (tmp_path / "runs").iterdir()
@@ -94,8 +98,26 @@ def test_a_failed_run_is_drawn_as_far_as_it_goes_and_says_it_failed(tmp_path):
 
 
 def test_compile_solve_no_figures_draws_nothing_and_loads_no_matplotlib(tmp_path):
-    done = subprocess.run([sys.executable, "-X", "importtime", "-m", "pivotspec", "compile-solve", "specs/peg2-benchmark.yaml",
-                           "--out", str(tmp_path), "--no-check", "--no-figures"], check=False, capture_output=True, text=True, cwd=ROOT, timeout=300)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-X",
+            "importtime",
+            "-m",
+            "pivotspec",
+            "compile-solve",
+            "specs/peg2-benchmark.yaml",
+            "--out",
+            str(tmp_path),
+            "--no-check",
+            "--no-figures",
+        ],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     assert "matplotlib" not in done.stderr
     (path,) = tmp_path.iterdir()
@@ -106,9 +128,18 @@ def test_the_report_and_the_cli_help_import_what_they_should():
     """pivotspec.report reads plans through pivotspec.model: no solver, compiler or checker; the
     CLI's help loads no matplotlib."""
     code = "import sys, pivotspec.report; print(sorted(m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', 'pivotspec.solve', 'pivotspec.check') if m in sys.modules))"
-    done = subprocess.run([sys.executable, "-c", code], check=False, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    done = subprocess.run(
+        [sys.executable, "-c", code], check=False, capture_output=True, text=True, cwd=ROOT, timeout=120
+    )
     assert done.stdout.strip() == "[]", done.stdout + done.stderr
-    helped = subprocess.run([sys.executable, "-X", "importtime", "-m", "pivotspec", "--help"], check=False, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    helped = subprocess.run(
+        [sys.executable, "-X", "importtime", "-m", "pivotspec", "--help"],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
     assert helped.returncode == 0 and "report" in helped.stdout and "matplotlib" not in helped.stderr
 
 
@@ -143,13 +174,35 @@ def test_bad_format_and_missing_folder_exit_2(copy_of, tmp_path):
 def trials(pivoted: int, failures: dict[str, int], as_planned: int = 0) -> dict:
     """trials.json as `pivotspec replay` writes it (the fields the report reads): `pivoted` trials,
     the first `as_planned` of them as planned, the others missing the timeline."""
-    rows = [{"seed": i, "pivoted": True, "as_planned": i < as_planned, "misses": [] if i < as_planned else ["timeline"], "reason": None,
-             "time_of_failure": None, "true_params": {"mass": 0.085}} for i in range(pivoted)]
+    rows = [
+        {
+            "seed": i,
+            "pivoted": True,
+            "as_planned": i < as_planned,
+            "misses": [] if i < as_planned else ["timeline"],
+            "reason": None,
+            "time_of_failure": None,
+            "true_params": {"mass": 0.085},
+        }
+        for i in range(pivoted)
+    ]
     for reason, n in failures.items():
-        rows += [{"seed": 100 + len(rows), "pivoted": False, "as_planned": False, "misses": [], "reason": reason, "time_of_failure": 1.0,
-                  "true_params": {"mass": 0.085}}] * n
-    return {"format": "pivotspec-trials/2", "trials": rows,
-            "summary": {"trials": len(rows), "pivoted": pivoted, "as_planned": min(as_planned, pivoted)}}
+        rows += [
+            {
+                "seed": 100 + len(rows),
+                "pivoted": False,
+                "as_planned": False,
+                "misses": [],
+                "reason": reason,
+                "time_of_failure": 1.0,
+                "true_params": {"mass": 0.085},
+            }
+        ] * n
+    return {
+        "format": "pivotspec-trials/2",
+        "trials": rows,
+        "summary": {"trials": len(rows), "pivoted": pivoted, "as_planned": min(as_planned, pivoted)},
+    }
 
 
 def test_a_replayed_run_draws_its_verdict_counts(copy_of):
@@ -210,11 +263,34 @@ def test_a_batch_summary_json_gives_the_swept_columns_and_rows(batch_dir, tmp_pa
     shutil.copytree(batch_dir, folder)
     runs = sorted(p.name for p in folder.iterdir() if (p / "plan.json").exists())
     cols = ["name", "source", "object.mass", "robustness.uncertainty", "status", "verdict", "reason", "run"]
-    rows = [{"name": "v", "source": "s.yaml", "object.mass": json.loads((folder / r / "plan.json").read_text())["spec"]["object"]["mass"],
-             "robustness.uncertainty": "mass", "status": "optimal", "verdict": "certified", "reason": "", "run": r} for r in runs]
-    rows.append({"name": "lost", "source": "s.yaml", "object.mass": 0.2, "robustness.uncertainty": "none", "status": "timeout",
-                 "verdict": None, "reason": "worker timed out", "run": "lost-0000000000"})
-    (folder / "summary.json").write_text(json.dumps({"format": "pivotspec-batch-summary/1", "columns": cols, "rows": rows}))
+    rows = [
+        {
+            "name": "v",
+            "source": "s.yaml",
+            "object.mass": json.loads((folder / r / "plan.json").read_text())["spec"]["object"]["mass"],
+            "robustness.uncertainty": "mass",
+            "status": "optimal",
+            "verdict": "certified",
+            "reason": "",
+            "run": r,
+        }
+        for r in runs
+    ]
+    rows.append(
+        {
+            "name": "lost",
+            "source": "s.yaml",
+            "object.mass": 0.2,
+            "robustness.uncertainty": "none",
+            "status": "timeout",
+            "verdict": None,
+            "reason": "worker timed out",
+            "run": "lost-0000000000",
+        }
+    )
+    (folder / "summary.json").write_text(
+        json.dumps({"format": "pivotspec-batch-summary/1", "columns": cols, "rows": rows})
+    )
     (folder / runs[0] / "trials.json").write_text(json.dumps(trials(3, {"dropped": 1}, as_planned=2)))
     report = write_report(folder, "png")
     assert [p.name for p in report.figures] == ["report-sweep-object.mass.png", "report-replay.png"]

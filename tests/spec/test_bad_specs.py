@@ -29,7 +29,11 @@ def assert_points_at(output: str, file: str, line: int, message: str, field: str
 
 def test_corpus_is_large_enough():
     assert len(CASES) >= 25
-    assert sorted(CASES) == sorted(p.name for p in BAD.glob("*.yaml") if p.name != "cases.yaml" and ".base." not in p.name and p.name != "extends-cycle-b.yaml")
+    assert sorted(CASES) == sorted(
+        p.name
+        for p in BAD.glob("*.yaml")
+        if p.name != "cases.yaml" and ".base." not in p.name and p.name != "extends-cycle-b.yaml"
+    )
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
@@ -63,7 +67,9 @@ def test_missing_file(tmp_path):
 
 
 def test_all_errors_of_all_files_are_reported():
-    result = runner.invoke(app, ["validate", str(BAD / "zero-mass.yaml"), str(BAD / "inf.yaml"), "specs/gear1-benchmark.yaml"])
+    result = runner.invoke(
+        app, ["validate", str(BAD / "zero-mass.yaml"), str(BAD / "inf.yaml"), "specs/gear1-benchmark.yaml"]
+    )
     assert result.exit_code == 2
     assert "zero-mass.yaml:6" in result.output and "inf.yaml:5" in result.output
     assert "valid specs" in result.output and "140 g" in result.output  # the valid file is still summarised
@@ -72,7 +78,9 @@ def test_all_errors_of_all_files_are_reported():
 
 def test_several_errors_in_one_file_are_collected(tmp_path):
     path = tmp_path / "many.yaml"
-    path.write_text("pivotspec: 1\nname: many\nobject: {shape: box, mass: -1 g, length: 3 kg, width: 0}\ntask: {horizon: x}\n")
+    path.write_text(
+        "pivotspec: 1\nname: many\nobject: {shape: box, mass: -1 g, length: 3 kg, width: 0}\ntask: {horizon: x}\n"
+    )
     result = validate(path)
     assert result.exit_code == 2
     for field in ("object.mass", "object.length", "object.width", "task.horizon"):
@@ -86,7 +94,12 @@ HEAD = "pivotspec: 1\nextends: {base}\nname: huge\n"
     "body, line, field, message",
     [
         ("object: {mass: 1" + "0" * 400 + "}\n", 4, "object.mass", "expected a finite mass"),
-        ("object: {mass: 1" + "0" * 5000 + "}\n", 4, "object.mass", "an integer of 5001 digits; expected a number of at most 4300 digits"),
+        (
+            "object: {mass: 1" + "0" * 5000 + "}\n",
+            4,
+            "object.mass",
+            "an integer of 5001 digits; expected a number of at most 4300 digits",
+        ),
         ("sweep:\n  object.mass: [0.1, 1" + "0" * 5000 + "]\n", 5, "sweep.object.mass[1]", "an integer of 5001 digits"),
         ("task: {horizon: 2" + "0" * 5000 + "}\n", 4, "task.horizon", "an integer of 5001 digits"),
     ],

@@ -47,7 +47,9 @@ def mutated(draw):
 # no per-example deadline: the first example builds pint's unit registry (seconds on a loaded
 # machine) and hypothesis would call that timing flaky; hangs are excluded by the loader's bounds
 # on size, depth and alias expansion, which tests/spec/test_bad_specs.py exercises
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@settings(
+    max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow]
+)
 @given(text=mutated())
 def test_mutation_is_valid_or_positioned_error(tmp_path, text):
     path = tmp_path / "mutant.yaml"

@@ -56,8 +56,13 @@ class Steps(Shape):
         lengths = [r.length for r in self.layers]
         if all(length < lengths[0] for length in lengths[1:]):
             return []
-        return [(("layers",), "a bottom layer longer than every layer above it (its far end is the finger face)",
-                 ", ".join(f"{v * 1e3:g} mm" for v in lengths))]
+        return [
+            (
+                ("layers",),
+                "a bottom layer longer than every layer above it (its far end is the finger face)",
+                ", ".join(f"{v * 1e3:g} mm" for v in lengths),
+            )
+        ]
 
 
 def _steps_yaml(tmp_path: Path, layers=LAYERS, name: str = "steps-mass") -> Path:
@@ -92,7 +97,11 @@ def test_an_unknown_shape_lists_the_registered_ones(tmp_path):
     with pytest.raises(SpecError) as exc:
         load_spec(path)
     (issue,) = exc.value.issues
-    assert issue.position.line == 3 and issue.field == "object" and issue.message == "unknown shape; expected 'box' or 'peg'"
+    assert (
+        issue.position.line == 3
+        and issue.field == "object"
+        and issue.message == "unknown shape; expected 'box' or 'peg'"
+    )
 
 
 def test_the_toy_shape_is_part_of_the_spec_language(steps, tmp_path):
@@ -114,9 +123,15 @@ def test_the_toy_shapes_own_checks_name_its_field_and_line(steps, tmp_path):
     assert issue.field == "object.layers" and issue.position.line == 7  # the `layers:` line
     assert "bottom layer longer" in issue.message and "50 mm, 60 mm, 20 mm" in str(issue)
     # a shape that words no check of its own gets its geometry's reason, at its size field
-    overhang = Steps.model_validate({"shape": "steps", "mass": 0.06, "layers": [{"length": 0.05, "width": 0.016}, {"length": 0.06, "width": 0.008}]})
+    overhang = Steps.model_validate(
+        {"shape": "steps", "mass": 0.06, "layers": [{"length": 0.05, "width": 0.016}, {"length": 0.06, "width": 0.008}]}
+    )
     ((path, why, value),) = Shape.issues(overhang)
-    assert path == ("layers",) and "the far end of rectangle 0, must be the part's far end" in why and value == "50x16 / 60x8 mm"
+    assert (
+        path == ("layers",)
+        and "the far end of rectangle 0, must be the part's far end" in why
+        and value == "50x16 / 60x8 mm"
+    )
     with pytest.raises(SpecError) as exc:
         load_spec(_steps_yaml(tmp_path, ((100, 16), (50, -8), (20, 6)), name="steps-negative"))
     (issue,) = exc.value.issues
@@ -132,7 +147,9 @@ def test_the_geometry_is_built_from_the_shapes_rectangles(steps, tmp_path):
     c_y = sum(a * (top - w / 2) for a, top, (_, w) in zip(areas, tops, LAYERS)) / sum(areas)
     assert (geom.w_wall, geom.L, geom.y_F, geom.w_F) == pytest.approx((30 * MM, 100 * MM, 0.0, 16 * MM), abs=1e-15)
     assert (geom.c_x, geom.c_y) == pytest.approx((c_x * MM, c_y * MM), rel=1e-12)
-    assert [r.y for r in geom.rects] == pytest.approx([0.0, 16 * MM, 24 * MM]) and geom.extent == pytest.approx((0, 0.1, 0, 0.03))
+    assert [r.y for r in geom.rects] == pytest.approx([0.0, 16 * MM, 24 * MM]) and geom.extent == pytest.approx(
+        (0, 0.1, 0, 0.03)
+    )
 
 
 def test_the_replay_scene_is_made_of_the_shapes_rectangles(steps, tmp_path):

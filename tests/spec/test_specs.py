@@ -22,7 +22,9 @@ runner = CliRunner()
 
 def test_twelve_shipped_specs_validate():
     names = {p.stem for p in SHIPPED}
-    assert names == {f"{o}-{v}" for o in ("gear1", "gear2", "peg1", "peg2") for v in ("benchmark", "bilevel-mass", "bilevel-com")}
+    assert names == {
+        f"{o}-{v}" for o in ("gear1", "gear2", "peg1", "peg2") for v in ("benchmark", "bilevel-mass", "bilevel-com")
+    }
     result = runner.invoke(app, ["validate", *map(str, SHIPPED), str(ROOT / "specs/sweeps/gear1-mass-mismatch.yaml")])
     assert result.exit_code == 0, result.output
 
@@ -58,12 +60,16 @@ def test_a_p_y_origin_is_folded_away_in_the_problem(tmp_path, origin, start, goa
     centre give the Problem of the bottom origin (the 20 mm face: 5 mm and 12 mm from its bottom)."""
     base = ROOT / "specs/gear1-bilevel-mass.yaml"
     written = tmp_path / f"{origin}.yaml"
-    written.write_text(f"pivotspec: 1\nextends: {base}\ntask:\n  p_y_origin: {origin}\n  start: {{p_y: {start}}}\n  goal: {{p_y: {goal}}}\n")
+    written.write_text(
+        f"pivotspec: 1\nextends: {base}\ntask:\n  p_y_origin: {origin}\n  start: {{p_y: {start}}}\n  goal: {{p_y: {goal}}}\n"
+    )
     prob = problem_from_spec(load_spec(written))
     assert (prob.p_y_start, prob.p_y_goal) == pytest.approx((0.005, 0.012), abs=1e-15)
     assert problem_from_spec(load_spec(base)).p_y_start == pytest.approx(prob.p_y_start, abs=1e-15)  # the default w_F/4
     off = tmp_path / f"{origin}-off.yaml"
-    off.write_text(f"pivotspec: 1\nextends: {base}\ntask:\n  p_y_origin: {origin}\n  start: {{p_y: {0.021 if origin == 'top' else 0.011}}}\n")
+    off.write_text(
+        f"pivotspec: 1\nextends: {base}\ntask:\n  p_y_origin: {origin}\n  start: {{p_y: {0.021 if origin == 'top' else 0.011}}}\n"
+    )
     with pytest.raises(SpecError, match="on the far face"):
         load_spec(off)
 
@@ -89,22 +95,38 @@ def write(tmp_path: Path, name: str, text: str) -> Path:
 
 
 def test_extends_deep_merges_and_child_wins(tmp_path):
-    write(tmp_path, "base.yaml", "pivotspec: 1\nobject: {shape: box, mass: 140 g, length: 84 mm, width: 20 mm}\ntask: {horizon: 30, dt: 0.2 s}\n")
-    child = write(tmp_path, "child.yaml", "pivotspec: 1\nextends: base.yaml\nname: c\ntask: {horizon: 40}\nobject: {mass: 150 g}\n")
+    write(
+        tmp_path,
+        "base.yaml",
+        "pivotspec: 1\nobject: {shape: box, mass: 140 g, length: 84 mm, width: 20 mm}\ntask: {horizon: 30, dt: 0.2 s}\n",
+    )
+    child = write(
+        tmp_path,
+        "child.yaml",
+        "pivotspec: 1\nextends: base.yaml\nname: c\ntask: {horizon: 40}\nobject: {mass: 150 g}\n",
+    )
     spec = load_spec(child)
     assert spec.task.horizon == 40 and spec.task.dt == pytest.approx(0.2)  # merged, not replaced
     assert spec.object.mass == pytest.approx(0.150) and spec.object.length == pytest.approx(0.084)
 
 
 def test_extends_list_merges_in_order(tmp_path):
-    write(tmp_path, "a.yaml", "pivotspec: 1\nobject: {shape: box, mass: 140 g, length: 84 mm, width: 20 mm}\ntask: {horizon: 30}\n")
+    write(
+        tmp_path,
+        "a.yaml",
+        "pivotspec: 1\nobject: {shape: box, mass: 140 g, length: 84 mm, width: 20 mm}\ntask: {horizon: 30}\n",
+    )
     write(tmp_path, "b.yaml", "pivotspec: 1\ntask: {horizon: 50}\n")
     spec = load_spec(write(tmp_path, "c.yaml", "pivotspec: 1\nextends: [a.yaml, b.yaml]\nname: c\n"))
     assert spec.task.horizon == 50
 
 
 def test_error_in_base_keeps_base_position(tmp_path):
-    write(tmp_path, "base.yaml", "pivotspec: 1\n\nobject: {shape: box, mass: 140 g, length: 84 mm, width: 20 mm}\ntask: {horizon: -3}\n")
+    write(
+        tmp_path,
+        "base.yaml",
+        "pivotspec: 1\n\nobject: {shape: box, mass: 140 g, length: 84 mm, width: 20 mm}\ntask: {horizon: -3}\n",
+    )
     with pytest.raises(SpecError) as exc:
         load_spec(write(tmp_path, "child.yaml", "pivotspec: 1\nextends: base.yaml\nname: c\n"))
     (issue,) = exc.value.issues
@@ -123,7 +145,11 @@ def test_sweep_expands_cartesian_product_in_order():
 
 def test_sweep_range(tmp_path):
     base = (ROOT / "specs/base/gear1.yaml").as_posix()
-    path = write(tmp_path, "s.yaml", f"pivotspec: 1\nextends: {base}\nname: r\nsweep:\n  task.dt: {{start: 50 ms, stop: 150 ms, num: 3}}\n")
+    path = write(
+        tmp_path,
+        "s.yaml",
+        f"pivotspec: 1\nextends: {base}\nname: r\nsweep:\n  task.dt: {{start: 50 ms, stop: 150 ms, num: 3}}\n",
+    )
     assert [v.task.dt for v in load_specs(path)] == pytest.approx([0.05, 0.10, 0.15])
 
 
@@ -132,13 +158,27 @@ def test_a_sweep_range_keeps_its_unit_for_the_field_to_check(tmp_path):
     1 g to 2 m was valid. Its values now reach the field with their SI unit, named by the number."""
     base = (ROOT / "specs/base/gear1.yaml").as_posix()
     head = f"pivotspec: 1\nextends: {base}\nname: r\nsweep:\n"
-    good = write(tmp_path, "good.yaml", head + "  object.mass: {start: 100 g, stop: 200 g, num: 3}\n  task.dt: {start: 0.05, stop: 0.1, num: 2}\n")
+    good = write(
+        tmp_path,
+        "good.yaml",
+        head + "  object.mass: {start: 100 g, stop: 200 g, num: 3}\n  task.dt: {start: 0.05, stop: 0.1, num: 2}\n",
+    )
     variants = load_specs(good)
-    assert [(v.object.mass, v.task.dt) for v in variants] == [(m, dt) for m in (0.1, 0.15000000000000002, 0.2) for dt in (0.05, 0.1)]
+    assert [(v.object.mass, v.task.dt) for v in variants] == [
+        (m, dt) for m in (0.1, 0.15000000000000002, 0.2) for dt in (0.05, 0.1)
+    ]
     assert variants[0].name == "r--mass=0.1--dt=0.05"  # the names of before
     for name, body, message in [
-        ("metres.yaml", "  object.mass: {start: 1 m, stop: 2 m, num: 3}\n", "object.mass: cannot read '1.0 meter'; expected a mass"),
-        ("mixed.yaml", "  object.mass: {start: 1 g, stop: 2 m, num: 3}\n", "sweep.object.mass: start '1 g' and stop '2 m' are quantities of different kinds"),
+        (
+            "metres.yaml",
+            "  object.mass: {start: 1 m, stop: 2 m, num: 3}\n",
+            "object.mass: cannot read '1.0 meter'; expected a mass",
+        ),
+        (
+            "mixed.yaml",
+            "  object.mass: {start: 1 g, stop: 2 m, num: 3}\n",
+            "sweep.object.mass: start '1 g' and stop '2 m' are quantities of different kinds",
+        ),
     ]:
         result = runner.invoke(app, ["validate", str(write(tmp_path, name, head + body))])
         assert result.exit_code == 2, result.output
@@ -175,5 +215,7 @@ def test_python_dash_m_works():
     import subprocess
     import sys
 
-    proc = subprocess.run([sys.executable, "-m", "pivotspec", "validate", str(SHIPPED[0])], check=False, capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "pivotspec", "validate", str(SHIPPED[0])], check=False, capture_output=True, text=True
+    )
     assert proc.returncode == 0, proc.stderr

@@ -15,7 +15,9 @@ EXPECTED = "0.14 0.084 0.7853981633974483"
 
 def _start(cache_home) -> subprocess.Popen:
     env = {**os.environ, "XDG_CACHE_HOME": str(cache_home)}  # platformdirs' cache root on Linux
-    return subprocess.Popen([sys.executable, "-c", READ], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-c", READ], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
 
 
 def _outputs(procs) -> list[tuple[int, str, str]]:

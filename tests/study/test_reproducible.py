@@ -28,9 +28,36 @@ def study(folder: Path, threads: int) -> subprocess.CompletedProcess:
     spec.parent.mkdir(parents=True)
     spec.write_text(SWEEP)
     env = {**os.environ, "OPENBLAS_NUM_THREADS": str(threads), "PYTHONPATH": str(ROOT)}
-    args = ["study", "mass-mismatch", str(spec), "--true-mass", "45g", "--trials", "2", "--friction-trials", "2",
-            "--fingers", "floating", "--profiles", "default", "--friction-levels", "0.3", "--out", str(folder / "runs"), "-j", "2"]
-    return subprocess.run([sys.executable, "-m", "pivotspec", *args], check=False, capture_output=True, text=True, cwd=folder, env=env, timeout=300)
+    args = [
+        "study",
+        "mass-mismatch",
+        str(spec),
+        "--true-mass",
+        "45g",
+        "--trials",
+        "2",
+        "--friction-trials",
+        "2",
+        "--fingers",
+        "floating",
+        "--profiles",
+        "default",
+        "--friction-levels",
+        "0.3",
+        "--out",
+        str(folder / "runs"),
+        "-j",
+        "2",
+    ]
+    return subprocess.run(
+        [sys.executable, "-m", "pivotspec", *args],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=folder,
+        env=env,
+        timeout=300,
+    )
 
 
 def test_the_study_record_is_the_same_bytes_with_1_and_2_blas_threads(tmp_path):
@@ -38,7 +65,9 @@ def test_the_study_record_is_the_same_bytes_with_1_and_2_blas_threads(tmp_path):
     assert one.returncode == 0 and two.returncode == 0, one.stderr[-2000:] + two.stderr[-2000:]
     text = (tmp_path / "one/runs/mass-mismatch.json").read_bytes()
     assert text == (tmp_path / "two/runs/mass-mismatch.json").read_bytes()
-    assert str(tmp_path).encode() not in text and b"wall_time" not in text and b"per_wall" not in text  # no path, no wall time
+    assert (
+        str(tmp_path).encode() not in text and b"wall_time" not in text and b"per_wall" not in text
+    )  # no path, no wall time
     record = json.loads(text)
     assert [(c["mu_noise"], c["trials"]) for c in record["cells"]] == [(0.1, 2), (0.3, 2)] * 2
     assert [t.get("untested") for t in record["tests"]] == [None, None]
@@ -46,5 +75,7 @@ def test_the_study_record_is_the_same_bytes_with_1_and_2_blas_threads(tmp_path):
     lines = one.stdout.splitlines()
     assert any(line.startswith("peg1-pair paper: plans replayed on the 45 g part") for line in lines), one.stdout
     assert sum(line.startswith("peg1-pair paper floating default mu error ") for line in lines) == 2, one.stdout
-    assert [v["line"] for v in record["verdicts"]] == [line for line in lines if line.startswith("peg1-pair paper floating")]
+    assert [v["line"] for v in record["verdicts"]] == [
+        line for line in lines if line.startswith("peg1-pair paper floating")
+    ]
     assert lines[-1].startswith("replay speed: "), one.stdout

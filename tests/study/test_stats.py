@@ -22,7 +22,9 @@ def wilson_by_hand(k: int, n: int) -> tuple[float, float]:
 def hypergeometric_tail(k_a: int, n_a: int, k_b: int, n_b: int) -> float:
     """P(A's successes >= k_a) given the margins: the one-sided Fisher p-value by hand."""
     total, hits = n_a + n_b, k_a + k_b
-    return sum(math.comb(hits, x) * math.comb(total - hits, n_a - x) for x in range(k_a, min(hits, n_a) + 1)) / math.comb(total, n_a)
+    return sum(
+        math.comb(hits, x) * math.comb(total - hits, n_a - x) for x in range(k_a, min(hits, n_a) + 1)
+    ) / math.comb(total, n_a)
 
 
 @pytest.mark.parametrize("k, n", [(6, 10), (0, 10), (10, 10), (1, 20), (17, 20)])
@@ -64,8 +66,10 @@ def test_a_verdict_follows_the_tests_at_alpha():
     near = compare(0.140, (6, 10), (2, 10))
     assert shown.significant and not near.significant and ALPHA == 0.05
     line = verdict("gear1 paper floating default mu error 0.1", [near, shown], ["100 g (no replayed benchmark plan)"])
-    assert line == ("gear1 paper floating default mu error 0.1: bilevel > benchmark at 170 g (p < 1e-4); "
-                    "not shown at 140 g (p = 0.085); untested at 100 g (no replayed benchmark plan)")
+    assert line == (
+        "gear1 paper floating default mu error 0.1: bilevel > benchmark at 170 g (p < 1e-4); "
+        "not shown at 140 g (p = 0.085); untested at 100 g (no replayed benchmark plan)"
+    )
     assert verdict("x", [near], []) == "x: bilevel > benchmark not shown at 140 g (p = 0.085)"
     assert verdict("x", [], []) == "x: nothing to compare"
 

@@ -102,18 +102,27 @@ class TorqueArm(Finger):
         # calculateJacobian answers in the base's frame (pybullet 3.2.7): this turns it into the world's
         self.base_rotation = np.asarray(p.getMatrixFromQuaternion(base)).reshape(3, 3)
         try:
-            self.body = bc.loadURDF(path, basePosition=[cfg.base_x, 0, 0], baseOrientation=base, useFixedBase=True,
-                                    flags=p.URDF_USE_INERTIA_FROM_FILE)
+            self.body = bc.loadURDF(
+                path,
+                basePosition=[cfg.base_x, 0, 0],
+                baseOrientation=base,
+                useFixedBase=True,
+                flags=p.URDF_USE_INERTIA_FROM_FILE,
+            )
         finally:
             os.unlink(path)
-        self.joints = [j for j in range(bc.getNumJoints(self.body)) if bc.getJointInfo(self.body, j)[2] == p.JOINT_REVOLUTE]
+        self.joints = [
+            j for j in range(bc.getNumJoints(self.body)) if bc.getJointInfo(self.body, j)[2] == p.JOINT_REVOLUTE
+        ]
         self.joint_names = [bc.getJointInfo(self.body, j)[1].decode() for j in self.joints]
         self.link = bc.getNumJoints(self.body) - 1  # the fingertip
         self.limits = np.array([bc.getJointInfo(self.body, j)[8:10] for j in self.joints])
         for j in range(-1, bc.getNumJoints(self.body)):
             set_contact_dynamics(bc, self.body, 1.0, link=j)
         set_contact_dynamics(bc, self.body, scene.true.mu_finger, link=self.link)
-        bc.changeVisualShape(self.body, self.link, rgbaColor=COLOURS["finger"])  # rendered frames show the tip, not the arm
+        bc.changeVisualShape(
+            self.body, self.link, rgbaColor=COLOURS["finger"]
+        )  # rendered frames show the tip, not the arm
         for other in (scene.floor, scene.wall):
             bc.setCollisionFilterPair(self.body, other, self.link, -1, 0)
         bc.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, forces=[0.0] * len(self.joints))
@@ -145,8 +154,13 @@ class TorqueArm(Finger):
     def stiffness(cls, section: FingerSection) -> Stiffness:
         """Stiff along the planned force, soft across it (replay-notes); one damping in the plane and out of it."""
         assert isinstance(section, ArmSection)
-        return Stiffness(section.stiffness_along, section.stiffness_across, section.stiffness_out_of_plane,
-                         section.damping, section.damping)
+        return Stiffness(
+            section.stiffness_along,
+            section.stiffness_across,
+            section.stiffness_out_of_plane,
+            section.damping,
+            section.damping,
+        )
 
     @classmethod
     def calibration_fields(cls, stiffness: float, factor: float) -> dict[str, float]:
@@ -161,9 +175,17 @@ class TorqueArm(Finger):
         lower, upper = self.limits[:, 0].tolist(), self.limits[:, 1].tolist()
         for j, v in zip(self.joints, self.ik_start or ()):
             bc.resetJointState(self.body, j, v, 0.0)
-        q = bc.calculateInverseKinematics(self.body, self.link, target.tolist(), orn, lowerLimits=lower, upperLimits=upper,
-                                          jointRanges=[u - l for l, u in zip(lower, upper)], restPoses=list(self.rest),
-                                          maxNumIterations=200)
+        q = bc.calculateInverseKinematics(
+            self.body,
+            self.link,
+            target.tolist(),
+            orn,
+            lowerLimits=lower,
+            upperLimits=upper,
+            jointRanges=[u - l for l, u in zip(lower, upper)],
+            restPoses=list(self.rest),
+            maxNumIterations=200,
+        )
         q = list(q[: len(self.joints)])
         for _ in range(50):
             for j, v in zip(self.joints, q):

@@ -48,11 +48,19 @@ class FloatingFinger(Finger):
         sphere = bc.createCollisionShape(p.GEOM_SPHERE, radius=profile.fingertip_radius)
         zero, ident = [0, 0, 0], [0, 0, 0, 1]
         self.body = bc.createMultiBody(
-            baseMass=0, basePosition=start.tolist(),
-            linkMasses=[m, m, m], linkCollisionShapeIndices=[-1, -1, sphere], linkVisualShapeIndices=[-1, -1, -1],
-            linkPositions=[zero] * 3, linkOrientations=[ident] * 3, linkInertialFramePositions=[zero] * 3,
-            linkInertialFrameOrientations=[ident] * 3, linkParentIndices=[0, 1, 2],
-            linkJointTypes=[p.JOINT_PRISMATIC] * 3, linkJointAxis=[[1, 0, 0], [0, 0, 1], [0, 1, 0]])
+            baseMass=0,
+            basePosition=start.tolist(),
+            linkMasses=[m, m, m],
+            linkCollisionShapeIndices=[-1, -1, sphere],
+            linkVisualShapeIndices=[-1, -1, -1],
+            linkPositions=[zero] * 3,
+            linkOrientations=[ident] * 3,
+            linkInertialFramePositions=[zero] * 3,
+            linkInertialFrameOrientations=[ident] * 3,
+            linkParentIndices=[0, 1, 2],
+            linkJointTypes=[p.JOINT_PRISMATIC] * 3,
+            linkJointAxis=[[1, 0, 0], [0, 0, 1], [0, 1, 0]],
+        )
         self.link = 2
         self.radius = profile.fingertip_radius
         self.start = np.asarray(start, dtype=float)
@@ -83,8 +91,12 @@ class FloatingFinger(Finger):
 
     def apply(self, force: np.ndarray) -> None:
         """Joint forces = the desired tip force (the axes are the world axes) + gravity compensation."""
-        self.bc.setJointMotorControlArray(self.body, [0, 1, 2], p.TORQUE_CONTROL,
-                                          forces=[float(force[0]), float(force[2]) + self._lift, float(force[1])])
+        self.bc.setJointMotorControlArray(
+            self.body,
+            [0, 1, 2],
+            p.TORQUE_CONTROL,
+            forces=[float(force[0]), float(force[2]) + self._lift, float(force[1])],
+        )
 
     def displace(self, delta: np.ndarray) -> None:
         """Move the fingertip by `delta` (PyBullet world [m]) at once, keeping its velocity (a scripted push)."""

@@ -34,13 +34,25 @@ class PandaFinger(TorqueArm):
     # URDF is the placeholder 0.1 kg m^2, which makes the hand alone weigh about 10 kg at the
     # fingertip (0.1 / 0.1^2): the force loop then knocked the finger off the part within 0.2 s
     # (docs/replay.md, "The Panda"); 0.002 kg m^2 is the size of a real hand's
-    edits = (*((pattern, "") for pattern in (
-        r'<link name="panda_leftfinger">.*?</link>', r'<link name="panda_rightfinger">.*?</link>',
-        r'<joint name="panda_finger_joint\d".*?</joint>', r'<link name="panda_grasptarget">.*?</link>',
-        r'<joint name="panda_grasptarget_hand".*?</joint>')),
-        (r'<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>',
-         '<inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/>'))
+    edits = (
+        *(
+            (pattern, "")
+            for pattern in (
+                r'<link name="panda_leftfinger">.*?</link>',
+                r'<link name="panda_rightfinger">.*?</link>',
+                r'<joint name="panda_finger_joint\d".*?</joint>',
+                r'<link name="panda_grasptarget">.*?</link>',
+                r'<joint name="panda_grasptarget_hand".*?</joint>',
+            )
+        ),
+        (
+            r'<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>',
+            '<inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/>',
+        ),
+    )
     base_yaw = math.pi  # facing the wall: the Panda's first joint cannot turn it half round
-    tool_pitch = -math.pi  # the fingertip axis straight down: 45 deg toward the wall (the iiwa's) needs joint 6 past its limit
+    tool_pitch = (
+        -math.pi
+    )  # the fingertip axis straight down: 45 deg toward the wall (the iiwa's) needs joint 6 past its limit
     rest = (0.0, 0.3, 0.0, -2.0, 0.0, 2.0, 0.8)
     ik_start = rest

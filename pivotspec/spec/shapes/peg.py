@@ -29,7 +29,9 @@ class Peg(Shape):
     rectangles: list[Rectangle] = Field(
         min_length=2, max_length=8, description="rectangles listed from the wall end to the far (finger) end"
     )
-    align: Literal["coaxial", "bottom", "top"] = Field("coaxial", description="how narrower rectangles sit on the wall-end one")
+    align: Literal["coaxial", "bottom", "top"] = Field(
+        "coaxial", description="how narrower rectangles sit on the wall-end one"
+    )
     com_weighting: Literal["area", "volume"] = Field(
         "area", description="CoM from area (planar density) or l*w^2 (coaxial cylinders) weights"
     )

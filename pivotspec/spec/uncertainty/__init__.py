@@ -35,4 +35,15 @@ from . import friction  # noqa: F401  isort: skip
 from . import joint  # noqa: F401  isort: skip
 from .joint import JointSet  # isort: skip  (the joint boxes' base class; after the kinds, whose order is the tables')
 
-__all__ = ["JointSet", "MarginInfo", "UncertaintySet", "joint_set", "joint_sets", "margin_sets", "register", "uncertainty_set", "uncertainty_sets", "unregister"]
+__all__ = [
+    "JointSet",
+    "MarginInfo",
+    "UncertaintySet",
+    "joint_set",
+    "joint_sets",
+    "margin_sets",
+    "register",
+    "uncertainty_set",
+    "uncertainty_sets",
+    "unregister",
+]

@@ -103,7 +103,9 @@ class UncertaintySet:
         lp = self.rows(prob, pos, f_x, f_y)
         return mechanics.lp1d_max(lp.plus), mechanics.lp1d_max(lp.minus)
 
-    def vertex_conditions(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, s: Any) -> list[tuple[str, Any]]:
+    def vertex_conditions(
+        self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, s: Any
+    ) -> list[tuple[str, Any]]:
         """A "vertex" kind only: (name, g) pairs, g >= 0 for every pair iff the box of size s is tolerated
         (floats, numpy or Pyomo expressions, like `rows`)."""
         raise NotImplementedError

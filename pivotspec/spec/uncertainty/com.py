@@ -30,7 +30,13 @@ class CoM(UncertaintySet):
     def spec_issues(self, spec: Spec) -> list[Issue]:
         mu_B = spec.contacts.floor.mu
         if spec.robustness.com_bound == "sum" and mu_B >= 1:
-            return [(("contacts", "floor", "mu"), "mu_B < 1 for CoM uncertainty: (12b) divides by 1 - mu_B (model.md 3.6 item 4)", mu_B)]
+            return [
+                (
+                    ("contacts", "floor", "mu"),
+                    "mu_B < 1 for CoM uncertainty: (12b) divides by 1 - mu_B (model.md 3.6 item 4)",
+                    mu_B,
+                )
+            ]
         return []
 
     def undefined(self, prob: ProblemLike) -> str | None:

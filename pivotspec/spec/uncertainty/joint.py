@@ -54,7 +54,10 @@ def _first_negative(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     sq = np.sqrt(np.maximum(disc, 0.0))
     t = -0.5 * (b + np.copysign(sq, b))
     with np.errstate(divide="ignore", invalid="ignore"):
-        roots = (np.where(c != 0, t / np.where(c != 0, c, 1.0), np.inf), np.where(t != 0, a / np.where(t != 0, t, 1.0), np.inf))
+        roots = (
+            np.where(c != 0, t / np.where(c != 0, c, 1.0), np.inf),
+            np.where(t != 0, a / np.where(t != 0, t, 1.0), np.inf),
+        )
     best = np.full(np.shape(a), np.inf)
     for r in roots:
         with np.errstate(invalid="ignore"):  # an infinite root times c = 0
@@ -110,11 +113,15 @@ class JointSet(UncertaintySet):
     def cap(self, prob: ProblemLike) -> Any:
         return prob.caps["mass"]  # eps_max: the mass LPs' cap bounds the box's eps half-width too
 
-    def vertex_conditions(self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, s: Any) -> list[tuple[str, Any]]:
+    def vertex_conditions(
+        self, prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, s: Any
+    ) -> list[tuple[str, Any]]:
         k, out = self.ratio(prob), []
         for cond in self.conditions(prob):
             for se, sz in _signs(cond.uses):
-                where = ",".join(f"{'+' if sign > 0 else '-'}{axis}" for sign, axis in ((se, "eps"), (sz, "z")) if axis in cond.uses)
+                where = ",".join(
+                    f"{'+' if sign > 0 else '-'}{axis}" for sign, axis in ((se, "eps"), (sz, "z")) if axis in cond.uses
+                )
                 out.append((f"{cond.name}({where})", cond.fn(prob, pos, f_x, f_y, se * k * s, sz * s)))
         out.append(("cap eps", self.cap(prob) - k * s))
         if self.z_cap(prob) is not None:
@@ -200,7 +207,11 @@ class MassCoM(JointSet):
         return Perturbed(prob.mg + eps, prob.mu_A, pos._replace(C_x=pos.C_x + z), com_split=True)  # weight and CoM
 
     def conditions(self, prob: ProblemLike) -> tuple[Condition, ...]:
-        return (Condition("A", "eps,z", _A_moment), Condition("B(10)", "eps", _B_forces), Condition("B(12b)", "eps,z", _B_com))
+        return (
+            Condition("A", "eps,z", _A_moment),
+            Condition("B(10)", "eps", _B_forces),
+            Condition("B(12b)", "eps,z", _B_com),
+        )
 
 
 def _A_friction(prob: ProblemLike, pos: mechanics.Positions, f_x: Any, f_y: Any, eps: Any, delta: Any) -> Any:
@@ -228,8 +239,16 @@ class MassFriction(JointSet):
     tolerance_source = "issue 5: margins agree to 1e-6 (delta); the box's eps half-width is k times it"
     extension = True
     margins = (
-        MarginInfo("box_mf_eps", "box eps* (mass+friction)", "N", 1.0, "tolerable mass error in the joint box, either sign"),
-        MarginInfo("box_mf_delta", "box delta* (mass+friction)", "-", 1.0, "tolerable wall-friction error in the joint box, either sign"),
+        MarginInfo(
+            "box_mf_eps", "box eps* (mass+friction)", "N", 1.0, "tolerable mass error in the joint box, either sign"
+        ),
+        MarginInfo(
+            "box_mf_delta",
+            "box delta* (mass+friction)",
+            "-",
+            1.0,
+            "tolerable wall-friction error in the joint box, either sign",
+        ),
     )
 
     axes = ("mass", "friction")
@@ -249,4 +268,8 @@ class MassFriction(JointSet):
         return prob.caps["friction"]  # delta_max (default mu_A): mu_A - delta stays >= 0
 
     def conditions(self, prob: ProblemLike) -> tuple[Condition, ...]:
-        return (Condition("A", "eps", _A_friction), Condition("A lever", "z", _A_lever), Condition("B", "eps,z", _B_friction))
+        return (
+            Condition("A", "eps", _A_friction),
+            Condition("A lever", "z", _A_lever),
+            Condition("B", "eps,z", _B_friction),
+        )
