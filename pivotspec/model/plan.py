@@ -96,6 +96,11 @@ class Margins(BaseModel):
         """The per-knot values of margin `field` (e.g. "eps_plus")."""
         return getattr(self, field)
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # a registry-built model is no module attribute pickle could find (a multi-start's processes
+        # send plans back): pickle its registry key and pydantic's own state, and rebuild the model
+        return (_unpickle_margins, (_KINDS[type(self)], self.__getstate__()))
+
 
 #: the fields every plan's margins have beside the kinds', after the LP kinds' (as plan.json lists them)
 _COMMON: dict[str, Any] = {
@@ -128,7 +133,20 @@ def _margins_model(kinds: tuple[tuple[str, tuple[str, ...]], ...]) -> type[Margi
     per_knot: Any = (list[float | None], ...)
     lp: dict[str, Any] = {f: per_knot for level, fields in kinds if level == "lp" for f in fields}
     box: dict[str, Any] = {f: per_knot for level, fields in kinds if level != "lp" for f in fields}
-    return create_model("Margins", __base__=Margins, knots=(list[int], ...), **lp, **_COMMON, **box)
+    model = create_model("Margins", __base__=Margins, knots=(list[int], ...), **lp, **_COMMON, **box)
+    _KINDS[model] = kinds
+    return model
+
+
+#: each registry-built Margins model -> the key `_margins_model` built it from
+_KINDS: dict[type[Margins], tuple[tuple[str, tuple[str, ...]], ...]] = {}
+
+
+def _unpickle_margins(kinds: tuple[tuple[str, tuple[str, ...]], ...], state: dict[str, Any]) -> Margins:
+    """A pickled `Margins` (`Margins.__reduce__`) back, in the model of its registry key."""
+    margins = _margins_model(kinds).__new__(_margins_model(kinds))
+    margins.__setstate__(state)
+    return margins
 
 
 class StartOutcome(_Strict):

@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import pickle
 from pathlib import Path
 
 import numpy as np
@@ -218,3 +219,13 @@ def test_margins_are_built_from_the_registry(toy, gear1):
     del missing["toy_minus"]
     with pytest.raises(pydantic.ValidationError, match="toy_minus"):  # every LP kind's margins are required
         margins_model("mass").model_validate(missing)
+
+
+def test_registry_built_margins_pickle_to_themselves(gear1):
+    """Plans cross processes (a multi-start's starts, the batch's workers): margins of a model the
+    registry built, which is no module attribute, pickle back equal, in the same model, byte for byte."""
+    prob = problem_from_spec(gear1)
+    for uncertainty in ("mass", "mass+com"):
+        margins = closed_form_margins(dataclasses.replace(prob, uncertainty=uncertainty), _static_knots(prob))
+        back = pickle.loads(pickle.dumps(margins))
+        assert type(back) is type(margins) and back.model_dump_json() == margins.model_dump_json()
