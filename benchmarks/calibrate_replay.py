@@ -2,6 +2,7 @@
 chosen constants into the shipped replay profiles (docs/replay.md, "Calibration").
 
     .venv/bin/python benchmarks/calibrate_replay.py [--out runs/calibration] [--workers N] [--dry-run]
+    .venv/bin/python benchmarks/calibrate_replay.py --fingers NAME [--field FIELD=V1,V2,...] ...  (a finger added later)
 
 Calibration plans: gear 2 and peg 2 (the study replays gear 1 and peg 1), benchmark and bilevel-mass,
 paper-faithful (specs/) and execution-limited (specs/exec/), each replayed at its own planned mass
@@ -50,19 +51,25 @@ SHARED = (LEAD_KNOTS, CONE_FRACTION, RADIUS)  # one value for both fingers
 LEVELS = {"soft": 0.5, "default": 1.0, "stiff": 2.0}  # stiffness factor of each shipped profile
 
 
-def overrides(stiffness: dict[str, float], shared: tuple, factor: float = 1.0) -> dict:
+def overrides(stiffness: dict[str, float], shared: tuple, factor: float = 1.0,
+              fields: dict[str, dict[str, float]] | None = None) -> dict:
     """The profile fields a candidate sets: each finger's section for its stiffness [N/m] at the
-    level `factor` (`Finger.calibration_fields`) and the shared (lead [knots], cone fraction,
-    fingertip radius [m])."""
+    level `factor` (`Finger.calibration_fields`; it wins, so the `stiff` level raises an arm's
+    damping) over that finger's calibrated section `fields` (`--field`, none by default), and the
+    shared (lead [knots], cone fraction, fingertip radius [m])."""
     lead, cone, radius = shared
+    extra = fields or {}
     return {"fingertip_radius": radius, "schedule": {"lead_knots": lead, "cone_fraction": cone},
-            **{f: finger(f).calibration_fields(k, factor) for f, k in stiffness.items()}}
+            **{f: extra.get(f, {}) | finger(f).calibration_fields(k, factor) for f, k in stiffness.items()}}
 
 
-def profile_for(stiffness: float, *shared, names: tuple[str, ...] = FINGERS) -> ReplayProfile:
-    """The reference profile (the code's defaults) with a candidate's constants, every finger at `stiffness`."""
+def profile_for(stiffness: float, *shared, names: tuple[str, ...] = FINGERS,
+                fields: dict[str, float] | None = None) -> ReplayProfile:
+    """The reference profile (the code's defaults) with a candidate's constants, every finger at
+    `stiffness` and its section `fields` (when given)."""
     data = ReplayProfile().model_dump()
-    for field, value in overrides(dict.fromkeys(names, stiffness), shared).items():
+    extra = dict.fromkeys(names, fields or {})
+    for field, value in overrides(dict.fromkeys(names, stiffness), shared, fields=extra).items():
         data[field] = data[field] | value if isinstance(value, dict) else value
     return ReplayProfile.model_validate(data | {"name": "candidate"})
 
@@ -80,11 +87,13 @@ def score(results: list[dict]) -> tuple:
     return (sum(r["as_planned"] for r in results), sum(r["pivoted"] for r in results), -round(drive, 4))
 
 
-def run_candidates(runs, workers: int, names: tuple[str, ...] = FINGERS, options: tuple = SHARED) -> dict[tuple, list[dict]]:
-    """Every (finger, stiffness, lead, cone, radius) candidate's trials on every calibration plan."""
+def run_candidates(runs, workers: int, names: tuple[str, ...] = FINGERS, options: tuple = SHARED,
+                   fields: dict[str, float] | None = None) -> dict[tuple, list[dict]]:
+    """Every (finger, stiffness, lead, cone, radius) candidate's trials on every calibration plan
+    (the fingers' sections with `fields` set, when given)."""
     batch, owners = [], []
     for name, k, *shared in itertools.product(names, STIFFNESS, *options):
-        prof = profile_for(k, *shared, names=names)
+        prof = profile_for(k, *shared, names=names, fields=fields)
         for run in runs:
             batch += trial_specs(run, 1, 0, name, prof, Perturbation())
             owners.append((name, k, *shared))
@@ -93,6 +102,9 @@ def run_candidates(runs, workers: int, names: tuple[str, ...] = FINGERS, options
     grouped: dict[tuple, list[dict]] = {}
     for owner, result in zip(owners, results):
         grouped.setdefault(owner, []).append(result)
+    for res in grouped.values():
+        for run, r in zip(runs, res):
+            r["plan_name"] = run.plan.spec["name"]
     return grouped
 
 
@@ -119,10 +131,11 @@ def print_table(grouped: dict[tuple, list[dict]], n_plans: int) -> None:
         print(f"{name:9} {k:6g} {lead:5g} {cone:5g} {1e3 * radius:5g} {planned:>5}/{n_plans:<5} {pivoted:>4}/{n_plans:<3} {-drive:8.3f}  {why}")
 
 
-def write_profiles(shared: tuple, stiffness: dict[str, float], why: str) -> None:
-    """The shipped profiles: the choice at three stiffness levels (an arm's damping raised when stiff)."""
+def write_profiles(shared: tuple, stiffness: dict[str, float], why: str, extra: dict[str, dict[str, float]]) -> None:
+    """The shipped profiles: the choice at three stiffness levels (an arm's damping raised when
+    stiff), each finger's calibrated section fields `extra` at every level."""
     for name, factor in LEVELS.items():
-        fields = overrides(stiffness, shared, factor)
+        fields = overrides(stiffness, shared, factor, extra)
         description = (f"{name} impedance ({factor:g} x calibrated: "
                        + ", ".join(f"{f} {factor * k:g} N/m" for f, k in stiffness.items()) + f"), drive lead {shared[0]:g} knots")
         text = yaml.safe_dump({"description": description, **fields}, sort_keys=False, default_flow_style=None, width=120)
@@ -140,6 +153,53 @@ def shipped_stiffness() -> dict[str, float]:
     return {f: float(getattr(prof.section(f), next(iter(finger(f).calibration_fields(1.0, 1.0))))) for f in FINGERS if f in given}
 
 
+def shipped_fields() -> dict[str, dict[str, float]]:
+    """Each finger's section fields that the shipped default profile sets beyond its stiffness (a
+    finger calibrated with `--field`), kept when other fingers are calibrated."""
+    prof = load_replay_profile("default")
+    out = {}
+    for f, section in (prof.model_extra or {}).items():
+        own = section.model_fields_set - set(finger(f).calibration_fields(1.0, 1.0))
+        if own:
+            out[f] = {k: getattr(section, k) for k in sorted(own)}
+    return out
+
+
+def parse_grid(texts: list[str], names: tuple[str, ...]) -> dict[str, tuple[float, ...]]:
+    """`--field NAME=V1,V2,...` options as {field: candidates}; exits naming the problem for a field
+    that a finger's section lacks or values that are not numbers."""
+    grid = {}
+    for text in texts:
+        field, _, values = text.partition("=")
+        for name in names:
+            if field not in finger(name).Section.model_fields:
+                sys.exit(f"--field {text}: {name}'s section has no field {field!r} (it has {', '.join(finger(name).Section.model_fields)})")
+        try:
+            grid[field] = tuple(float(v) for v in values.split(","))
+        except ValueError:
+            sys.exit(f"--field {text}: expected FIELD=comma-separated numbers")
+    return grid
+
+
+def calibrate(runs, workers: int, names: tuple[str, ...], options: tuple,
+              grid: dict[str, tuple[float, ...]]) -> tuple[dict[tuple, list[dict]], tuple, dict[str, float]]:
+    """The candidates' trials, the choice ((lead, cone, radius), stiffness per finger, scores) and
+    the chosen section fields: every combination of the `grid`'s values is a set of candidates of
+    its own, and the best by the same criterion (then the smaller values) wins ({} without a grid)."""
+    best = None
+    for values in itertools.product(*grid.values()):
+        fields = dict(zip(grid, values))
+        grouped = run_candidates(runs, workers, names, options, fields)
+        chosen = choose(grouped, names, options)
+        key = (tuple(sum(s[i] for s in chosen[2].values()) for i in range(3)), *(-v for v in values))
+        if grid:
+            print(", ".join(f"{k} {v:g}" for k, v in fields.items()) + ":")
+            print_table(grouped, len(runs))
+        if best is None or key > best[0]:
+            best = (key, grouped, chosen, fields)
+    return best[1], best[2], best[3]
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=ROOT / "runs" / "calibration", help="run directories of the calibration plans")
@@ -147,35 +207,42 @@ def main() -> None:
     ap.add_argument("--dry-run", action="store_true", help="print the choice without writing the profiles")
     ap.add_argument("--fingers", help="comma-separated: calibrate only these fingers' stiffness, with the shipped shared "
                     "constants and the other fingers' shipped stiffness kept (a finger added after the calibration)")
+    ap.add_argument("--field", action="append", default=[], metavar="FIELD=V1,V2,...",
+                    help="with --fingers: candidates for a field of their sections, chosen with the stiffness by the same "
+                    "criterion (repeat for several fields: every combination)")
     args = ap.parse_args()
+    if args.field and args.fingers is None:
+        sys.exit("--field: only with --fingers (the fingers whose sections it sets)")
     names = FINGERS if args.fingers is None else tuple(f.strip() for f in args.fingers.split(","))
     for name in names:
         finger(name)  # an unknown name: the registered ones
+    grid = parse_grid(args.field, names)
     options = SHARED if args.fingers is None else tuple((v,) for v in shipped_shared())
     specs = [load_spec(ROOT / "specs" / name) for name in PLANS]
     runs = [load_run(p) for p in plan_all(specs, args.out, args.workers)]
     bad = [r.plan.spec["name"] for r in runs if r.verdict != "certified"]
     if bad:
         sys.exit(f"calibration plans not certified: {', '.join(bad)}")
-    grouped = run_candidates(runs, args.workers, names, options)
-    for res in grouped.values():
-        for run, r in zip(runs, res):
-            r["plan_name"] = run.plan.spec["name"]
+    grouped, (shared, stiffness, scores), chosen = calibrate(runs, args.workers, names, options, grid)
     print("calibration plans (planned mass, no noise, seed 0): " + ", ".join(r.plan.spec["name"] for r in runs))
     print_table(grouped, len(runs))
-    shared, stiffness, scores = choose(grouped, names, options)
     lead, cone, radius = shared
+    extra = dict.fromkeys(names, chosen) if chosen else {}
     why = (f"lead {lead:g} knots, cone fraction {cone:g}, fingertip radius {1e3 * radius:g} mm, stiffness "
-           + ", ".join(f"{f} {k:g} N/m" for f, k in stiffness.items()) + f"; as planned / pivoted of {len(runs)}: "
+           + ", ".join(f"{f} {k:g} N/m" for f, k in stiffness.items())
+           + "".join(f", {f} {k} {v:g}" for f, given in extra.items() for k, v in given.items())
+           + f"; as planned / pivoted of {len(runs)}: "
            + ", ".join(f"{f} {s[0]}/{s[1]} (drive {-s[2]:.3f} N)" for f, s in scores.items()))
-    if args.fingers is not None:  # the earlier calibration's line stays, this one is added
-        earlier = (PROFILES / "default.yaml").read_text().splitlines()[0].split(": ", 1)[1]
-        why = f"{earlier}; then {why} (the shared constants kept)"
+    if args.fingers is not None:  # the earlier calibrations' line stays (but for these fingers'), this one is added
+        earlier = (PROFILES / "default.yaml").read_text().splitlines()[0].split(": ", 1)[1].split("; then ")
+        kept = [earlier[0], *(part for part in earlier[1:] if not any(f"stiffness {name} " in part for name in names))]
+        why = "; then ".join([*kept, f"{why} (the shared constants kept)"])
         stiffness = shipped_stiffness() | stiffness
+        extra = {f: given for f, given in shipped_fields().items() if f not in names} | extra
     print("criterion: most as planned, then most pivoted, then the smallest median drive, then the smaller constants")
     print(f"chosen: {why}")
     if not args.dry_run:
-        write_profiles(shared, stiffness, why)
+        write_profiles(shared, stiffness, why, extra)
 
 
 if __name__ == "__main__":

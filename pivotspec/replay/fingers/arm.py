@@ -44,6 +44,8 @@ class ArmSection(FingerSection):
     stiffness_across: float = Field(30.0, ge=0, description="across it, in the plane [N/m]")
     stiffness_out_of_plane: float = Field(300.0, ge=0, description="[N/m]")
     damping: float = Field(10.0, ge=0, description="Cartesian damping [N s/m]")
+    inner_damping: float = Field(0.0, ge=0, description="the arm's own Cartesian damping at the fingertip, below the "
+                                 "force loop (as a robot's own impedance loop): the loop corrects it in contact [N s/m]")
     orientation_stiffness: float = Field(2.0, ge=0, description="[N m/rad]")
     orientation_damping: float = Field(0.2, ge=0, description="[N m s/rad]; 2 was unstable at 1 ms")
     posture_stiffness: float = Field(2.0, ge=0, description="null-space pull to the start posture [N m/rad]")
@@ -211,6 +213,8 @@ class TorqueArm(Finger):
         omega = np.asarray(s[7])
         moment = cfg.orientation_stiffness * _quat_error(self.orientation, s[5]) - cfg.orientation_damping * omega
         tau += J[:3].T @ np.asarray(force) + J[3:].T @ moment
+        if cfg.inner_damping > 0:  # not in the command: the force loop sees it as the arm's dynamics
+            tau -= cfg.inner_damping * (J[:3].T @ (J[:3] @ np.asarray(qd)))
         # null space of the fingertip task: a soft pull to the start posture, joint damping
         N = np.eye(n) - J.T @ np.linalg.solve(J @ J.T, J)  # I - J^T (J^T)^+ for a full-rank 6 x 7 J
         tau += N @ (cfg.posture_stiffness * (np.asarray(self.q_rest) - q) - cfg.posture_damping * np.asarray(qd))
