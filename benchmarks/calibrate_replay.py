@@ -197,6 +197,7 @@ def calibrate(runs, workers: int, names: tuple[str, ...], options: tuple,
             print_table(grouped, len(runs))
         if best is None or key > best[0]:
             best = (key, grouped, chosen, fields)
+    assert best is not None  # itertools.product of no fields still yields one (empty) combination
     return best[1], best[2], best[3]
 
 
