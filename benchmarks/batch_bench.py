@@ -4,8 +4,8 @@
     .venv/bin/python benchmarks/batch_bench.py --write    # also write docs/batch-benchmark.md
 
 Every figure times a whole process as a user runs it:
-- `pivotspec batch specs/ specs/sweeps/gear1-mass-mismatch.yaml --workers 1` and `--workers 2` (fresh batch folders): the
-  wall time of each and the speed-up (target >= 1.8 on 2 cores);
+- `pivotspec batch specs/ specs/sweeps/gear1-mass-mismatch.yaml --workers 1` and `--workers 2` (fresh batch folders):
+  the wall time of each and the speed-up (target >= 1.8 on 2 cores);
 - the driver's overhead: wall time of the 1-worker batch not spent inside a spec's pipeline
   (compile, solve, check, write: the rows' `worker_time [s]`, measured in the worker); it holds
   process start, validation, cluster start, the solver process's imports and dispatch (target < 3 %);
@@ -44,7 +44,8 @@ def run_batch(workers: int, folder: Path) -> tuple[float, list[dict]]:
 
 
 def fresh_processes(folder: Path, names: tuple[str, ...] | None) -> dict[str, float]:
-    """Wall time of `pivotspec compile-solve` in a fresh process for the variants `names` (None: all), its resolved spec as a file."""
+    """Wall time of `pivotspec compile-solve` in a fresh process for the variants `names` (None: all), its resolved
+    spec as a file."""
     from pivotspec.rundir import spec_yaml
     from pivotspec.spec import load_specs
 
@@ -68,7 +69,8 @@ def tables(w1: float, rows1: list[dict], w2: float, rows2: list[dict], fresh: di
         "# Batch benchmark",
         "",
         (
-            f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; load average at the end "
+            f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; load "
+            "average at the end "
             f"{load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1 / 5 / 15 min; other jobs shared the machine)."
         ),
         "Command: `.venv/bin/python benchmarks/batch_bench.py --write`; every time is a whole process's wall time.",
@@ -93,12 +95,16 @@ def tables(w1: float, rows1: list[dict], w2: float, rows2: list[dict], fresh: di
     ]
     for r in (r for r in rows1 if r["name"] in fresh):
         lines.append(
-            f"| {r['name']} | {r['worker_time [s]']:.2f} | {fresh[r['name']]:.2f} | {r['worker_time [s]'] / fresh[r['name']]:.2f} |"
+            f"| {r['name']} | {r['worker_time [s]']:.2f} | {fresh[r['name']]:.2f} | "
+            f"{r['worker_time [s]'] / fresh[r['name']]:.2f} |"
         )
     total, warm = sum(fresh.values()), sum(r["worker_time [s]"] for r in rows1 if r["name"] in fresh)
     lines += [
         "",
-        f"Total of these: warm {warm:.1f} s against fresh {total:.1f} s ({total - warm:.1f} s of imports and first-use costs saved, ratio {warm / total:.2f}).",
+        (
+            f"Total of these: warm {warm:.1f} s against fresh {total:.1f} s ({total - warm:.1f} s of imports and "
+            f"first-use costs saved, ratio {warm / total:.2f})."
+        ),
     ]
     return "\n".join(lines) + "\n"
 

@@ -76,8 +76,14 @@ def _cases() -> list[tuple[str, str, dict]]:
 
 
 def _find(rows, obj, kind, **robustness) -> dict:
-    return next(r for r in rows if r["object"] == obj and r["kind"] == kind and all(r.get(k) == v for k, v in robustness.items())
-                and set(robustness) == set(r) - {"object", "kind", "status", "verdict", "worst", "wall"})  # fmt: skip
+    return next(
+        r
+        for r in rows
+        if r["object"] == obj
+        and r["kind"] == kind
+        and all(r.get(k) == v for k, v in robustness.items())
+        and set(robustness) == set(r) - {"object", "kind", "status", "verdict", "worst", "wall"}
+    )
 
 
 def _fmt(v: float | None, factor: float) -> str:
@@ -86,8 +92,13 @@ def _fmt(v: float | None, factor: float) -> str:
 
 def lexicographic_table(rows) -> tuple[list[str], list[str]]:
     """Part 1 as markdown lines, and the failed assertions."""
-    out = ["| spec | weighted + / - | lexicographic F = 1: + / - | lexicographic F = 0.5: + / - | unit | F = 1: + >= w, - >= w | F = 0.5: + >= 0.5 w |",
-           "| --- | --- | --- | --- | --- | --- | --- |"]  # fmt: skip
+    out = [
+        (
+            "| spec | weighted + / - | lexicographic F = 1: + / - | lexicographic F = 0.5: + / - | unit | F = 1: + "
+            ">= w, - >= w | F = 0.5: + >= 0.5 w |"
+        ),
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
     failures = []
     for obj in OBJECTS:
         for kind in KINDS:
@@ -120,16 +131,24 @@ def front_table(rows) -> tuple[list[str], list[tuple[float, float, float]]]:
 
 
 def joint_table(rows) -> list[str]:
-    out = ["| object | box | eps half-width [N] | z half-width | 1-D margins of the same plan: eps+* / eps-* [N], r+* / r-* [mm], delta+* / delta-* |",
-           "| --- | --- | --- | --- | --- |"]  # fmt: skip
+    out = [
+        (
+            "| object | box | eps half-width [N] | z half-width | 1-D margins of the same plan: eps+* / eps-* [N], "
+            "r+* / r-* [mm], delta+* / delta-* |"
+        ),
+        "| --- | --- | --- | --- | --- |",
+    ]
     for obj in OBJECTS:
         for u, (e, z, zf, zu) in (
             ("mass+com", ("box_mc_eps", "box_mc_r", 1e3, "mm")),
             ("mass+friction", ("box_mf_eps", "box_mf_delta", 1.0, "-")),
         ):
             w = _find(rows, obj, "mass", uncertainty=u)["worst"]
-            one = (f"{_fmt(w['eps_plus'], 1)} / {_fmt(w['eps_minus'], 1)}, {_fmt(w['r_plus'], 1e3)} / {_fmt(w['r_minus'], 1e3)}, "
-                   f"{_fmt(w['delta_plus'], 1)} / {_fmt(w['delta_minus'], 1)}")  # fmt: skip
+            one = (
+                f"{_fmt(w['eps_plus'], 1)} / {_fmt(w['eps_minus'], 1)}, {_fmt(w['r_plus'], 1e3)} / "
+                f"{_fmt(w['r_minus'], 1e3)}, "
+                f"{_fmt(w['delta_plus'], 1)} / {_fmt(w['delta_minus'], 1)}"
+            )
             out.append(f"| {obj} | [{u.replace('+', ', ')}] | {_fmt(w[e], 1)} | {_fmt(w[z], zf)} {zu} | {one} |")
     return out
 
@@ -172,17 +191,41 @@ def main() -> int:
     front, points = front_table(rows)
     joint = joint_table(rows)
     total = time.perf_counter() - start
-    text = "\n".join([
-        "# Margins beyond the paper: measured (generated)", "",
-        (f"Written by `.venv/bin/python benchmarks/beyond_bench.py --write` ({len(rows)} plans, every one solved and certified; "
-        f"{total:.0f} s wall with {args.workers} workers). What the numbers mean: docs/beyond.md and docs/joint-uncertainty.md."), "",
-        "## Lexicographic against weighted, all 8 bilevel specs", "",
-        "Worst-case margins '+' / '-' (the primary is '+': eps+* lighter, r+* CoM away from the wall).", "", *lex, "",
-        "## The gear-1 CoM front", "", "![gear-1 CoM front](figures/gear1-com-front.png)", "", *front, "",
-        "## Joint boxes of the four objects", "",
-        ("Box eps in [-k s, k s] x z in [-s, s] with the default proportions k (|mg| / c_x for [mass, com], |mg| / mu_A for "
-        "[mass, friction]); half-widths k s* and s* at the worst knot."), "", *joint, "",
-    ])  # fmt: skip
+    text = "\n".join(
+        [
+            "# Margins beyond the paper: measured (generated)",
+            "",
+            (
+                f"Written by `.venv/bin/python benchmarks/beyond_bench.py --write` ({len(rows)} plans, every one "
+                "solved and certified; "
+                f"{total:.0f} s wall with {args.workers} workers). What the numbers mean: docs/beyond.md and "
+                "docs/joint-uncertainty.md."
+            ),
+            "",
+            "## Lexicographic against weighted, all 8 bilevel specs",
+            "",
+            "Worst-case margins '+' / '-' (the primary is '+': eps+* lighter, r+* CoM away from the wall).",
+            "",
+            *lex,
+            "",
+            "## The gear-1 CoM front",
+            "",
+            "![gear-1 CoM front](figures/gear1-com-front.png)",
+            "",
+            *front,
+            "",
+            "## Joint boxes of the four objects",
+            "",
+            (
+                "Box eps in [-k s, k s] x z in [-s, s] with the default proportions k (|mg| / c_x for [mass, "
+                "com], |mg| / mu_A for "
+                "[mass, friction]); half-widths k s* and s* at the worst knot."
+            ),
+            "",
+            *joint,
+            "",
+        ]
+    )
     print(text)
     if args.write:
         from pivotspec.outputfiles import write_text_atomic

@@ -52,8 +52,14 @@ def heavier(spec, factor: float = 1 + 1e-9):
 def in_process_with(threads: int, spec: Path) -> dict[str, np.ndarray]:
     """The plan's arrays from a fresh process whose OpenBLAS may use `threads` threads."""
     code = CHILD.format(support=str(ROOT / "tests" / "compile"), spec=str(spec))
-    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env={**os.environ, "OPENBLAS_NUM_THREADS": str(threads)},
-                          capture_output=True, text=True, check=True)  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=ROOT,
+        env={**os.environ, "OPENBLAS_NUM_THREADS": str(threads)},
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     return {k: np.asarray(v, dtype=float) for k, v in json.loads(done.stdout.strip().splitlines()[-1]).items()}
 
 

@@ -34,8 +34,10 @@ def solve(stem: str, executable: bool) -> tuple[str, bool, str, dict]:
         if executable:
             start = f"\ntask: {{start: {{p_y: {MIDDLE[stem.split('-')[0]]}}}}}"
             spec = Path(tmp) / f"{stem}.yaml"
-            spec.write_text(f"pivotspec: 1\nextends: [{path.as_posix()}, {(ROOT / 'specs/exec/limits.yaml').as_posix()}]"
-                            f"\nname: exec-{stem}{start}\n")  # fmt: skip
+            spec.write_text(
+                f"pivotspec: 1\nextends: [{path.as_posix()}, {(ROOT / 'specs/exec/limits.yaml').as_posix()}]"
+                f"\nname: exec-{stem}{start}\n"
+            )
             path = spec
         plan = solve_spec(load_spec(path)).plan
     verdict = certify_plan(plan).verdict if plan.status == "optimal" else "-"

@@ -45,8 +45,13 @@ def run_dir(spec: Path, out: Path) -> Path:
 def replay(run: Path, trials: int, options: list[str]) -> dict:
     """One whole replay process: its wall time [s] and trials.json's summary."""
     start = time.perf_counter()
-    proc = subprocess.run(CLI + ["replay", str(run), "--trials", str(trials), "--workers", "1", "--frames", "0", *options],
-                          check=False, capture_output=True, text=True, cwd=ROOT)  # fmt: skip
+    proc = subprocess.run(
+        CLI + ["replay", str(run), "--trials", str(trials), "--workers", "1", "--frames", "0", *options],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     if proc.returncode:
         raise SystemExit(f"replay {' '.join(options)} failed: {proc.stdout[-800:]}{proc.stderr[-800:]}")
     return {"wall": time.perf_counter() - start, **json.loads((run / "trials.json").read_text())["summary"]}
@@ -58,8 +63,10 @@ def row(label: str, s: dict) -> str:
     if not m:
         return head + " - | - | - | - |"
     bad = m["failed"] + m["overrun"]
-    return head + (f" {m['count']} | {m['failed']} | {m['overrun']} ({100 * bad / m['count']:.1f} % either) |"
-                   f" {m['solve_time_median']:.3f} / {m['solve_time_p95']:.3f} / {m['solve_time_max']:.3f} |")  # fmt: skip
+    return head + (
+        f" {m['count']} | {m['failed']} | {m['overrun']} ({100 * bad / m['count']:.1f} % either) |"
+        f" {m['solve_time_median']:.3f} / {m['solve_time_p95']:.3f} / {m['solve_time_max']:.3f} |"
+    )
 
 
 def main() -> None:
@@ -71,13 +78,15 @@ def main() -> None:
         f"spec: {args.spec}; {args.trials} trials a case, seeds 0..{args.trials - 1}, floating finger, default profile"
     )
     print(
-        f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} before; Python {sys.version.split()[0]}"
+        f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} before; Python "
+        f"{sys.version.split()[0]}"
     )
     print("targets: re-solve median <= dt (0.1 s), p95 <= 2 dt (0.2 s); failed or overrun < 1 %; baseline: open loop")
     with tempfile.TemporaryDirectory(prefix="mpc-bench-") as tmp:
         run = run_dir(args.spec, Path(tmp))
         print(
-            "\n| case | pivoted | as planned | replay wall | re-plans | failed | overrun | solve time median / p95 / max [s] |"
+            "\n| case | pivoted | as planned | replay wall | re-plans | failed | overrun | solve time median / p95 / "
+            "max [s] |"
         )
         print("|---|---|---|---|---|---|---|---|")
         for label, options in CASES:

@@ -58,7 +58,10 @@ def one(spec) -> dict:
 
 def render(done: dict) -> str:
     lines = [
-        "| spec | first start (benchmark): + / - | best start | best: + / - | gain in + | certified starts | starts better than the first (> 1e-6 rel.) | wall s (8 starts, 1 process) |",
+        (
+            "| spec | first start (benchmark): + / - | best start | best: + / - | gain in + | certified starts | "
+            "starts better than the first (> 1e-6 rel.) | wall s (8 starts, 1 process) |"
+        ),
         "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for name, r in done.items():

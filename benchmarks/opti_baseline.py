@@ -29,7 +29,8 @@ starts from (pivotspec.compile.initial.quasi_static_sweep), read in the un-timed
 Run as a user would, one process, the numbers of the problem in a JSON file:
 
     .venv/bin/python benchmarks/opti_baseline.py --numbers specs/gear1-bilevel-mass.yaml > /tmp/g1.json
-    .venv/bin/python benchmarks/opti_baseline.py /tmp/g1.json [--out /tmp/g1-sol.json] [--tol 1e-10] [--selection effort] [--simple-bounds selection|both]
+    .venv/bin/python benchmarks/opti_baseline.py /tmp/g1.json [--out /tmp/g1-sol.json] [--tol 1e-10]
+        [--selection effort] [--simple-bounds selection|both]
     .venv/bin/python benchmarks/opti_baseline.py --plan specs/gear1-bilevel-mass.yaml /tmp/g1-sol.json /tmp/g1-plan.json
     .venv/bin/python -m pivotspec check /tmp/g1-plan.json
 
@@ -269,8 +270,15 @@ def solve(
     arrays = {name: np.atleast_1d(sol2.value(v2[name])).tolist() for name in KNOT_VARS + INTERVAL_VARS}
     arrays["primary"] = {name: np.atleast_1d(sol.value(v[name])).tolist() for name in KNOT_VARS + INTERVAL_VARS}
     margins = {side: np.atleast_1d(sol2.value(v2[f"y_{side}"])).tolist() for side in t_star if f"y_{side}" in v2}
-    return record, {**arrays, "t_star": t_star, "held": held, "value": selection["value"], "status": selection["status"],
-                    "rule": rule, "margins": margins}  # fmt: skip
+    return record, {
+        **arrays,
+        "t_star": t_star,
+        "held": held,
+        "value": selection["value"],
+        "status": selection["status"],
+        "rule": rule,
+        "margins": margins,
+    }
 
 
 def write_plan(spec_path: str, solution_path: str, plan_path: str) -> None:
@@ -298,15 +306,37 @@ def write_plan(spec_path: str, solution_path: str, plan_path: str) -> None:
         message=f"benchmarks/opti_baseline.py: {s['status']}",
         spec=with_defaults(spec).model_dump(mode="json"),
         knots=knots,
-        intervals=Intervals(omega=values["omega"].tolist(), p_dot_plus=values["p_dot_plus"].tolist(), p_dot_minus=values["p_dot_minus"].tolist()),
+        intervals=Intervals(
+            omega=values["omega"].tolist(),
+            p_dot_plus=values["p_dot_plus"].tolist(),
+            p_dot_minus=values["p_dot_minus"].tolist(),
+        ),
         margins=closed_form_margins(prob, knots),
-        mpec={"objective": s["value"], "stage": "selection", "uncertainty": "mass", "reformulation": "aligned",
-              "t_plus": s["held"]["plus"], "t_minus": s["held"]["minus"],
-              "y_plus": [s["held"]["plus"]] * len(K), "y_minus": [s["held"]["minus"]] * len(K)},
-        solver={"profile": "pivoting", "status": "optimal" if ok else "failed", "backend": "casadi-opti (hand-written)"},
-        selection=Selection(rule=s.get("rule", "effort"), slack=SLACK, primary=s["t_star"], held=s["held"], value=s["value"],
-                            status="optimal" if ok else "failed", message=s["status"]),
-    )  # fmt: skip
+        mpec={
+            "objective": s["value"],
+            "stage": "selection",
+            "uncertainty": "mass",
+            "reformulation": "aligned",
+            "t_plus": s["held"]["plus"],
+            "t_minus": s["held"]["minus"],
+            "y_plus": [s["held"]["plus"]] * len(K),
+            "y_minus": [s["held"]["minus"]] * len(K),
+        },
+        solver={
+            "profile": "pivoting",
+            "status": "optimal" if ok else "failed",
+            "backend": "casadi-opti (hand-written)",
+        },
+        selection=Selection(
+            rule=s.get("rule", "effort"),
+            slack=SLACK,
+            primary=s["t_star"],
+            held=s["held"],
+            value=s["value"],
+            status="optimal" if ok else "failed",
+            message=s["status"],
+        ),
+    )
     with open(plan_path, "w") as fh:
         fh.write(plan.model_dump_json(indent=1))
 

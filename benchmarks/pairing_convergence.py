@@ -100,7 +100,10 @@ def window_check() -> list[str]:
     lines = []
     for obj in ("gear1", "gear2"):
         for pairing in PAIRINGS:
-            text = f"pivotspec: 1\nextends: {base_spec(obj, 'mass').resolve()}\ntask: {{finger_pairing: {pairing}}}\nrobustness: {{margin_knots: {{first: 4}}}}\n"
+            text = (
+                f"pivotspec: 1\nextends: {base_spec(obj, 'mass').resolve()}\ntask: {{finger_pairing: "
+                f"{pairing}}}\nrobustness: {{margin_knots: {{first: 4}}}}\n"
+            )
             with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as fh:
                 fh.write(text)
             try:
@@ -190,7 +193,10 @@ def render(done: dict) -> str:
     from pivotspec.spec import load_spec, with_defaults
 
     lines = [
-        "| object | uncertainty | margin | paper N | implicit at paper dt | explicit at paper dt | fine-dt limit (N) | implicit: same as the limit from N | explicit: same as the limit from N |",
+        (
+            "| object | uncertainty | margin | paper N | implicit at paper dt | explicit at paper dt | fine-dt limit "
+            "(N) | implicit: same as the limit from N | explicit: same as the limit from N |"
+        ),
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     details = []
@@ -208,7 +214,8 @@ def render(done: dict) -> str:
                     p: "-" if d["from_N"][p] is None else str(d["from_N"][p]) + _order(d["order"][p]) for p in PAIRINGS
                 }
                 lines.append(
-                    f"| {obj} | {kind} | {f} [{unit}] | {P} | {at['implicit']} | {at['explicit']} | {lim} | {conv['implicit']} | {conv['explicit']} |"
+                    f"| {obj} | {kind} | {f} [{unit}] | {P} | {at['implicit']} | {at['explicit']} | {lim} | "
+                    f"{conv['implicit']} | {conv['explicit']} |"
                 )
             details += [f"### {obj} {kind} (paper: N = {P}, dt = {paper.task.dt:g} s)", ""]
             head = ["N", "dt [s]", "margins from t [s]"]

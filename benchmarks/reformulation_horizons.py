@@ -1,13 +1,14 @@
-"""`aligned` against `kkt` (the default) over horizons: every shipped bilevel spec at N = 30, 120, 240.
+r"""`aligned` against `kkt` (the default) over horizons: every shipped bilevel spec at N = 30, 120, 240.
 
     .venv/bin/python benchmarks/reformulation_horizons.py                 # print the table (~25 min)
     .venv/bin/python benchmarks/reformulation_horizons.py --horizons 120  # one horizon
     .venv/bin/python benchmarks/reformulation_horizons.py --jobs 1        # one solve at a time
-    .venv/bin/python benchmarks/reformulation_horizons.py --schedule '{"stage_iter_limit": 250, "polish_iter_limit": null}'
+    .venv/bin/python benchmarks/reformulation_horizons.py \
+        --schedule '{"stage_iter_limit": 250, "polish_iter_limit": null}'
 
 Compared against: the same spec with `robustness: {reformulation: kkt}`, the paper's KKT form
 (eq. 16), solved with the same profile (the spec's, `pivoting`, its schedule overridden by
-`--schedule`: the table in docs/reformulations.md was made with the line above). Each cell is one in-process
+`--schedule`: the table in docs/reformulations.md was made with the command above). Each cell is one in-process
 `pivotspec.api.solve_spec` in a fresh child process (imports excluded), `--jobs` children at a
 time; the spec is the shipped one extended with `task: {horizon: N}` (every dependent default
 follows). Printed per cell: status, IPOPT iterations, wall of the solve, the iterations of the
@@ -61,9 +62,12 @@ def child(name: str, schedule: str) -> dict:
     start = time.perf_counter()
     plan = solve_spec(spec, profile).plan
     return {
-        "status": plan.status, "wall": time.perf_counter() - start, "iterations": plan.solver["iterations"],
-        "objective": plan.mpec.get("objective"), "stages": [h["iterations"] for h in plan.solver["stages"][-1]["history"]],
-    }  # fmt: skip
+        "status": plan.status,
+        "wall": time.perf_counter() - start,
+        "iterations": plan.solver["iterations"],
+        "objective": plan.mpec.get("objective"),
+        "stages": [h["iterations"] for h in plan.solver["stages"][-1]["history"]],
+    }
 
 
 def main(horizons: list[int], jobs: int, schedule: str) -> int:
@@ -71,10 +75,12 @@ def main(horizons: list[int], jobs: int, schedule: str) -> int:
     with ThreadPoolExecutor(jobs) as pool:
         results = dict(zip(cells, pool.map(lambda c: solve(*c, schedule), cells)))
     print(
-        f"aligned against kkt (the default), same profile, schedule overrides {schedule}; {jobs} solve(s) at a time on {os.cpu_count()} cores; times in s\n"
+        f"aligned against kkt (the default), same profile, schedule overrides {schedule}; {jobs} solve(s) at a time "
+        f"on {os.cpu_count()} cores; times in s\n"
     )
     print(
-        "| spec | N | aligned | it | s | bilevel stages | kkt | it | s | bilevel stages | objective, aligned vs kkt (relative) |"
+        "| spec | N | aligned | it | s | bilevel stages | kkt | it | s | bilevel stages | objective, aligned vs kkt "
+        "(relative) |"
     )
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     failed = 0

@@ -42,7 +42,8 @@ def main() -> None:
     print(f"plan: {run_dir}")
     print(f"load average before: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     print(
-        f"{'finger':9} {'record':7} {'sim s':>7} {'wall s':>7} {'CPU s':>6} {'sim/wall':>9} {'sim/CPU':>8} {'sim/wall (trial)':>17} {'MCAP MB':>8}"
+        f"{'finger':9} {'record':7} {'sim s':>7} {'wall s':>7} {'CPU s':>6} {'sim/wall':>9} {'sim/CPU':>8} "
+        f"{'sim/wall (trial)':>17} {'MCAP MB':>8}"
     )
     for finger, record in CASES:
         args = CLI + ["replay", str(run_dir), "--trials", "1", "--workers", "1", "--finger", finger]
@@ -57,7 +58,8 @@ def main() -> None:
         size = mcap.stat().st_size / 1e6 if record else 0.0
         sim = trial["sim_time"]
         print(
-            f"{finger:9} {'yes' if record else 'no':7} {sim:7.2f} {wall:7.2f} {cpu:6.2f} {sim / wall:9.2f} {sim / cpu:8.2f} "
+            f"{finger:9} {'yes' if record else 'no':7} {sim:7.2f} {wall:7.2f} {cpu:6.2f} {sim / wall:9.2f} "
+            f"{sim / cpu:8.2f} "
             f"{sim / trial['wall_time']:17.2f} {size:8.2f}"
         )
     print("target: >= 2 simulated s per wall s per core (issue 12); probe: ~1.8 for the iiwa with logging")

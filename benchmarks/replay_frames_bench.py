@@ -51,7 +51,8 @@ def main() -> None:
         for label, values in cpu.items():
             best = min(values)
             print(
-                f"{finger:9} {label:22} {sim:6.2f} {best:12.3f} {statistics.median(values):7.3f} {sim / best:8.2f} {100 * (best / base - 1):+6.1f} %"
+                f"{finger:9} {label:22} {sim:6.2f} {best:12.3f} {statistics.median(values):7.3f} {sim / best:8.2f} "
+                f"{100 * (best / base - 1):+6.1f} %"
             )
 
 

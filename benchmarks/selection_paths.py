@@ -2,9 +2,9 @@
 
 For every shipped bilevel spec (specs/ and specs/exec/) and every path to its plan, the plan's
 primary score (t+ + alpha t-, from the closed-form margins), its selection value (the criterion
-of the spec's rule, the default `margins`, that the selection stage minimises; lower is better), the IPOPT iterations, the wall time of the
-solve in this process and the largest per-knot distance to the default path's plan (theta in rad,
-p_y in mm, f_nP in N). Paths:
+of the spec's rule, the default `margins`, that the selection stage minimises; lower is better), the IPOPT
+iterations, the wall time of the solve in this process and the largest per-knot distance to the default path's plan
+(theta in rad, p_y in mm, f_nP in N). Paths:
 
 - `kkt/sweep` (the default pipeline, profile `pivoting`): the KKT reformulation (16), solved from
   the quasi-static sweep, the selection from the same sweep;
@@ -82,7 +82,8 @@ def rows_of(path: Path) -> list[str]:
         value = plan.selection.value if plan.selection else None
         dist = distance(plan, first)
         rows.append(
-            f"| {spec.name} | {label} | {plan.status} | {'' if sc is None else f'{sc:.9g}'} | {'' if value is None else f'{value:.10g}'} "
+            f"| {spec.name} | {label} | {plan.status} | {'' if sc is None else f'{sc:.9g}'} | "
+            f"{'' if value is None else f'{value:.10g}'} "
             f"| {plan.solver.get('iterations', 0)} | {wall:.2f} | {dist[0]:.2g} | {dist[1]:.2g} | {dist[2]:.2g} |"
         )
         print(rows[-1], flush=True)
@@ -100,8 +101,13 @@ def main() -> None:
         else sorted(ROOT.glob("specs/*-bilevel-*.yaml")) + sorted(ROOT.glob("specs/exec/*-bilevel-*.yaml"))
     )
     print("compared against: the first row of each spec (kkt/sweep with selection, the default pipeline)")
-    header = ["| spec | path | status | score t+ + alpha t- | selection value | iterations | solve [s] | max dtheta [rad] | max dp_y [mm] | max df_nP [N] |",
-              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]  # fmt: skip
+    header = [
+        (
+            "| spec | path | status | score t+ + alpha t- | selection value | iterations | solve [s] | max dtheta "
+            "[rad] | max dp_y [mm] | max df_nP [N] |"
+        ),
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
     print("\n".join(header))
     rows = [row for path in specs for row in rows_of(path)]
     if args.write:

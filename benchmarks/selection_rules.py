@@ -8,7 +8,8 @@ uses gear 1 and peg 1, so the rule is not chosen on the plans the study then jud
   |omega_k+1 - omega_k| / dt [rad/s^2], and the (13a) cost;
 - the finger's worst margin 1 - |f_tP| / (mu_P f_nP) (docs/execution.md E6);
 - the replay at the planned mass, floating finger and iiwa, default replay profile, seeded trials
-  with the study's noise (friction 0.1 relative, finger force 0.05 N): trials pivoted out of --trials (`pivotspec compile-solve` then `pivotspec replay`, as a user runs them).
+  with the study's noise (friction 0.1 relative, finger force 0.05 N): trials pivoted out of --trials
+  (`pivotspec compile-solve` then `pivotspec replay`, as a user runs them).
 What it compares against: the `none` row of each spec (the plan before the selection rule).
 
     .venv/bin/python benchmarks/selection_rules.py [--trials 4] [--write]
@@ -79,8 +80,26 @@ def replayed(stem: str, rule: str, trials: int, finger: str, out: Path) -> str:
         for p in out.iterdir()
         if p.is_dir() and p.name.startswith(f"{stem}-{rule}-") and not p.name.endswith("uncertified")
     ]
-    subprocess.run([*PIVOTSPEC, "replay", str(run), "--trials", str(trials), "--finger", finger, "--frames", "0", "--force",
-                    "--mu-noise", "0.1", "--force-noise", "0.05N"], check=True, capture_output=True)  # fmt: skip
+    subprocess.run(
+        [
+            *PIVOTSPEC,
+            "replay",
+            str(run),
+            "--trials",
+            str(trials),
+            "--finger",
+            finger,
+            "--frames",
+            "0",
+            "--force",
+            "--mu-noise",
+            "0.1",
+            "--force-noise",
+            "0.05N",
+        ],
+        check=True,
+        capture_output=True,
+    )
     summary = json.loads((run / "trials.json").read_text())["summary"]
     return f"{summary['pivoted']}/{trials}"
 
@@ -92,7 +111,10 @@ def row(stem: str, rule: str, trials: int, out: Path) -> str:
     force, turn, cost = smoothness(plan, plan.spec["task"]["dt"])
     finger = plan.margins.worst["finger_margin"].value
     replays = [replayed(stem, rule, trials, f, out) for f in ("floating", "iiwa")]
-    return f"| {stem} | {rule} | {change:.3g} | {force:.3g} | {turn:.3g} | {cost:.6g} | {finger:.3g} | {replays[0]} | {replays[1]} |"
+    return (
+        f"| {stem} | {rule} | {change:.3g} | {force:.3g} | {turn:.3g} | {cost:.6g} | {finger:.3g} | {replays[0]} | "
+        f"{replays[1]} |"
+    )
 
 
 def main() -> None:
@@ -102,8 +124,14 @@ def main() -> None:
     parser.add_argument("--write", action="store_true", help=f"write the table into {DOC.relative_to(ROOT)}")
     args = parser.parse_args()
     print("compared against: the `none` row of each spec (no selection: the plan IPOPT lands on)")
-    lines = [("| spec | rule | 1e-9 mass: change / bound | max force rate [N/s] | max omega change [rad/s^2] | (13a) cost | finger margin* "
-             "| replay floating | replay iiwa |"), "|" + " --- |" * 9]  # fmt: skip
+    lines = [
+        (
+            "| spec | rule | 1e-9 mass: change / bound | max force rate [N/s] | max omega change [rad/s^2] | "
+            "(13a) cost | finger margin* "
+            "| replay floating | replay iiwa |"
+        ),
+        "|" + " --- |" * 9,
+    ]
     print("\n".join(lines))
     with tempfile.TemporaryDirectory() as tmp:
         for stem in SPECS:

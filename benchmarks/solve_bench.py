@@ -12,10 +12,10 @@ written by hand with CasADi's Opti: the bilevel problem (17) with aligned lower 
 quasi-static sweep (eps 1e-1 .. 1e-10), then the selection problem of docs/selection.md by the
 spec's rule (default `margins`: a margin variable per knot and side, at least the held worst case;
 or `effort`: the held rows and (13a); eps 1e-4 .. 1e-10, tol 1e-11), the implicit finger pairing and
-the pivoting profile's IPOPT options; run as its own process alternating with pivotspec's in the same session. Every pivotspec figure is a whole process as a
-user runs it: `pivotspec compile-solve SPEC --no-check --no-figures` and the same with the check;
-the split comes from the run's plan.json (compile = Pyomo model, NL, CasADi, both stages; IPOPT =
-time inside the solver calls) and run.json (wall of the solve). The target spec (gear1-bilevel-mass)
+the pivoting profile's IPOPT options; run as its own process alternating with pivotspec's in the same session.
+Every pivotspec figure is a whole process as a user runs it: `pivotspec compile-solve SPEC --no-check --no-figures`
+and the same with the check; the split comes from the run's plan.json (compile = Pyomo model, NL, CasADi, both
+stages; IPOPT = time inside the solver calls) and run.json (wall of the solve). The target spec (gear1-bilevel-mass)
 gets `--runs` alternating rounds (medians), every other spec one round, so that the full run stays
 under 10 minutes on an idle 2-core machine.
 """
@@ -165,11 +165,18 @@ def in_process(path: str, repeats: int) -> dict:
     for _ in range(repeats):
         start = time.perf_counter()
         plan = solve_spec(spec).plan.model_dump(mode="json")
-        out.append({
-            "status": plan["status"], "wall": time.perf_counter() - start, "compile": plan["solver"]["compile_time"],
-            "solve": plan["solver"]["solve_time"], "ipopt": _ipopt_time(plan), "iterations": plan["solver"]["iterations"],
-            "objective": plan["mpec"]["objective"], "worst": {k: v["value"] for k, v in plan["margins"]["worst"].items()},
-        })  # fmt: skip
+        out.append(
+            {
+                "status": plan["status"],
+                "wall": time.perf_counter() - start,
+                "compile": plan["solver"]["compile_time"],
+                "solve": plan["solver"]["solve_time"],
+                "ipopt": _ipopt_time(plan),
+                "iterations": plan["solver"]["iterations"],
+                "objective": plan["mpec"]["objective"],
+                "worst": {k: v["value"] for k, v in plan["margins"]["worst"].items()},
+            }
+        )
     return {"runs": out}
 
 
@@ -195,14 +202,28 @@ def targets_child() -> dict:
     aligned = solve_spec(variant(spec, "robustness", "reformulation", lambda _: "aligned")).plan
     knots = lambda p: p.knots.model_dump(mode="json")
     return {
-        "mass": {"moved": moved(plan_arrays(plan), plan_arrays(heavier)), "distance": knot_distance(knots(plan), knots(heavier)),
-                 "status": [plan.selection.status, heavier.selection.status]},
-        "aligned": {"moved": moved(plan_arrays(plan), plan_arrays(aligned)), "distance": knot_distance(knots(plan), knots(aligned)),
-                    "values": [plan.selection.value, aligned.selection.value], "status": [plan.selection.status, aligned.selection.status],
-                    "primary": [plan.selection.primary, aligned.selection.primary]},
-        "worst": {stem: {"status": p.status, "uncertainty": p.spec["robustness"]["uncertainty"], "score": score(p),
-                         "worst": {k: v.value for k, v in p.margins.worst.items()}} for stem, p in plans.items()},
-    }  # fmt: skip
+        "mass": {
+            "moved": moved(plan_arrays(plan), plan_arrays(heavier)),
+            "distance": knot_distance(knots(plan), knots(heavier)),
+            "status": [plan.selection.status, heavier.selection.status],
+        },
+        "aligned": {
+            "moved": moved(plan_arrays(plan), plan_arrays(aligned)),
+            "distance": knot_distance(knots(plan), knots(aligned)),
+            "values": [plan.selection.value, aligned.selection.value],
+            "status": [plan.selection.status, aligned.selection.status],
+            "primary": [plan.selection.primary, aligned.selection.primary],
+        },
+        "worst": {
+            stem: {
+                "status": p.status,
+                "uncertainty": p.spec["robustness"]["uncertainty"],
+                "score": score(p),
+                "worst": {k: v.value for k, v in p.margins.worst.items()},
+            }
+            for stem, p in plans.items()
+        },
+    }
 
 
 def reference_worst(revision: str = "a21b64a") -> dict:
@@ -258,13 +279,40 @@ def shipped(specs: list[Path], runs: int) -> tuple[list[str], dict]:
         rest = m["solve_spec"] - m["compile"] - m["ipopt"]
         startup = m["wall"] - m["solve_spec"]
         ratio = f"{m['wall'] / base['wall']:.2f} / {wall_check / base['wall']:.2f}" if base else "-"
-        rows.append([path.stem, ours[-1]["status"], checked[-1]["status"], fmt(m["iterations"]), fmt(m["wall"]), fmt(wall_check),
-                     fmt(startup), fmt(m["compile"]), fmt(m["ipopt"]), fmt(rest), fmt(wall_check - m["wall"]),
-                     fmt(base["wall"]) if base else "-", ratio])  # fmt: skip
+        rows.append(
+            [
+                path.stem,
+                ours[-1]["status"],
+                checked[-1]["status"],
+                fmt(m["iterations"]),
+                fmt(m["wall"]),
+                fmt(wall_check),
+                fmt(startup),
+                fmt(m["compile"]),
+                fmt(m["ipopt"]),
+                fmt(rest),
+                fmt(wall_check - m["wall"]),
+                fmt(base["wall"]) if base else "-",
+                ratio,
+            ]
+        )
         detail[path.stem] = {"ours": ours[-1], "baseline": base}
         print(" | ".join(rows[-1]), flush=True)
-    header = ["spec", "status", "checked", "IPOPT it", "wall --no-check", "wall with check", "import+load+write",
-              "compile", "IPOPT", "start, certify, plan", "check", "baseline wall", "ratio no-check / check"]  # fmt: skip
+    header = [
+        "spec",
+        "status",
+        "checked",
+        "IPOPT it",
+        "wall --no-check",
+        "wall with check",
+        "import+load+write",
+        "compile",
+        "IPOPT",
+        "start, certify, plan",
+        "check",
+        "baseline wall",
+        "ratio no-check / check",
+    ]
     return table(header, rows), detail
 
 
@@ -281,9 +329,19 @@ def margins_vs_baseline(detail: dict) -> list[str]:
         if d["baseline"]:
             ours = d["ours"]["worst"]
             b = d["baseline"]
-            rows.append([stem, f"{ours['eps_plus']:.9f}", f"{b['t_plus']:.9f}", f"{abs(ours['eps_plus'] - b['t_plus']):.1e}",
-                         f"{ours['eps_minus']:.9f}", f"{b['t_minus']:.9f}", f"{abs(ours['eps_minus'] - b['t_minus']):.1e}",
-                         fmt(b["iterations"]), fmt(b["ipopt_time"])])  # fmt: skip
+            rows.append(
+                [
+                    stem,
+                    f"{ours['eps_plus']:.9f}",
+                    f"{b['t_plus']:.9f}",
+                    f"{abs(ours['eps_plus'] - b['t_plus']):.1e}",
+                    f"{ours['eps_minus']:.9f}",
+                    f"{b['t_minus']:.9f}",
+                    f"{abs(ours['eps_minus'] - b['t_minus']):.1e}",
+                    fmt(b["iterations"]),
+                    fmt(b["ipopt_time"]),
+                ]
+            )
     return table(
         [
             "spec",
@@ -449,22 +507,62 @@ def targets(runs: int) -> list[str]:
     same_optimum = max(t["aligned"]["moved"].values()) <= 1.0
     wall = lambda rows: _spread([r["wall"] for r in rows])
     rows = [
-        ["gear1-bilevel-mass `compile-solve --no-check`, whole process / baseline whole process", BEFORE["ratio"],
-         f"{_spread(ratio, 2, 'f')}x ({wall(ours)} s / {wall(base)} s)", "<= 1.5x", "yes" if statistics.median(ratio) <= 1.5 else "no"],
-        ["the check's share: wall with check / wall without", BEFORE["check"], f"{_spread(share, 2, 'f')}x ({wall(checked)} s / {wall(ours)} s)",
-         "<= 1.3x", "yes" if statistics.median(share) <= 1.3 else "no"],
-        ["a 1e-9 relative change of the mass: largest per-knot change (gear1-bilevel-mass), in units of 1e-6 x (1 + max |q|)", BEFORE["mass"],
-         f"{t['mass']['moved'][mass_field]:.2g} ({mass_field}); {fmt_distance(t['mass']['distance'])}", "<= 1", "yes" if t["mass"]["moved"][mass_field] <= 1 else "no"],
-        ["kkt against aligned: per-knot distance of the selected plans; their selection values", BEFORE["aligned"],
-         (f"{fmt_distance(t['aligned']['distance'])} ({t['aligned']['moved'][al_field]:.2g} of the 1e-6 scale, {al_field}); "
-         f"{t['aligned']['values'][0]:.10g} / {t['aligned']['values'][1]:.10g}"), "same plan (<= 1 of the scale)", "yes" if same_optimum else "no"],
-        [f"the baseline's selected plan against pivotspec's: per-knot distance; selection values ({rule} criterion)", "-",
-         (f"{fmt_distance(to_baseline)} (knots 0..N-1: {fmt_distance(to_baseline_inner)}); {values[0]:.10g} / {values[1]:.10g}; "
-         f"`pivotspec check`: {bplan['check']} (exit {bplan['check_exit']})"),
-         "the same optimum", "yes (criterion equal to 1e-6)" if abs(values[1] - values[0]) <= 1e-6 * abs(values[0]) else "no: other optimum, no ratio"],
-        ["`compile-solve --profile paper --no-check` (benchmark, bilevel, selection) / baseline", "-",
-         f"{_spread(paper_ratio, 2, 'f')}x ({wall(paper)} s)", "-", "-"],
-    ]  # fmt: skip
+        [
+            "gear1-bilevel-mass `compile-solve --no-check`, whole process / baseline whole process",
+            BEFORE["ratio"],
+            f"{_spread(ratio, 2, 'f')}x ({wall(ours)} s / {wall(base)} s)",
+            "<= 1.5x",
+            "yes" if statistics.median(ratio) <= 1.5 else "no",
+        ],
+        [
+            "the check's share: wall with check / wall without",
+            BEFORE["check"],
+            f"{_spread(share, 2, 'f')}x ({wall(checked)} s / {wall(ours)} s)",
+            "<= 1.3x",
+            "yes" if statistics.median(share) <= 1.3 else "no",
+        ],
+        [
+            (
+                "a 1e-9 relative change of the mass: largest per-knot change (gear1-bilevel-mass), in units of 1e-6 "
+                "x (1 + max |q|)"
+            ),
+            BEFORE["mass"],
+            f"{t['mass']['moved'][mass_field]:.2g} ({mass_field}); {fmt_distance(t['mass']['distance'])}",
+            "<= 1",
+            "yes" if t["mass"]["moved"][mass_field] <= 1 else "no",
+        ],
+        [
+            "kkt against aligned: per-knot distance of the selected plans; their selection values",
+            BEFORE["aligned"],
+            (
+                f"{fmt_distance(t['aligned']['distance'])} ({t['aligned']['moved'][al_field]:.2g} of the 1e-6 "
+                f"scale, {al_field}); "
+                f"{t['aligned']['values'][0]:.10g} / {t['aligned']['values'][1]:.10g}"
+            ),
+            "same plan (<= 1 of the scale)",
+            "yes" if same_optimum else "no",
+        ],
+        [
+            f"the baseline's selected plan against pivotspec's: per-knot distance; selection values ({rule} criterion)",
+            "-",
+            (
+                f"{fmt_distance(to_baseline)} (knots 0..N-1: {fmt_distance(to_baseline_inner)}); "
+                f"{values[0]:.10g} / {values[1]:.10g}; "
+                f"`pivotspec check`: {bplan['check']} (exit {bplan['check_exit']})"
+            ),
+            "the same optimum",
+            "yes (criterion equal to 1e-6)"
+            if abs(values[1] - values[0]) <= 1e-6 * abs(values[0])
+            else "no: other optimum, no ratio",
+        ],
+        [
+            "`compile-solve --profile paper --no-check` (benchmark, bilevel, selection) / baseline",
+            "-",
+            f"{_spread(paper_ratio, 2, 'f')}x ({wall(paper)} s)",
+            "-",
+            "-",
+        ],
+    ]
     ref, worst = reference_worst(), t["worst"]
     mrows = []
     for stem in sorted(worst):
@@ -484,8 +582,17 @@ def targets(runs: int) -> list[str]:
             verdict = "worse" if min(rel.values()) < -1e-6 else "better"
         s_old, s_new = old.get("score"), worst[stem]["score"]
         s_rel = "-" if s_old is None or s_new is None else f"{(s_new - s_old) / abs(s_old):.1e}"
-        mrows.append([stem, kind, ", ".join(f"{old[n]:.9g}" for n in names[:2]), ", ".join(f"{new[n]:.9g}" for n in names[:2]),
-                      f"{largest:.1e}", s_rel, verdict])  # fmt: skip
+        mrows.append(
+            [
+                stem,
+                kind,
+                ", ".join(f"{old[n]:.9g}" for n in names[:2]),
+                ", ".join(f"{new[n]:.9g}" for n in names[:2]),
+                f"{largest:.1e}",
+                s_rel,
+                verdict,
+            ]
+        )
 
     # where the time goes (medians over the rounds)
     def med(rows, f):
@@ -494,29 +601,73 @@ def targets(runs: int) -> list[str]:
     stage = lambda r, name, key: next((s[key] for s in r.get("stages", []) if s["stage"] == name), 0.0)
     bstage = lambda r, name, key: r["stages"][name][key]
     split = [
-        ["process start, imports, spec, run directory (wall - solve)", fmt(med(ours, lambda r: r["wall"] - r["solve_spec"])),
-         fmt(med(base, lambda r: r["wall"] - r["time"])) + " (Python, casadi, numpy, the JSON)"],
-        ["primary: compile (Pyomo, NL, CasADi) / Opti build", fmt(med(ours, lambda r: stage(r, "bilevel", "compile"))), fmt(med(base, lambda r: bstage(r, "primary", "build_time")))],
-        ["primary: inside IPOPT (iterations)", f"{fmt(med(ours, lambda r: stage(r, 'bilevel', 'ipopt')))} ({med(ours, lambda r: stage(r, 'bilevel', 'iterations')):.0f})",
-         f"{fmt(med(base, lambda r: bstage(r, 'primary', 'ipopt_time')))} ({med(base, lambda r: bstage(r, 'primary', 'iterations')):.0f})"],
-        ["selection: compile / Opti build", fmt(med(ours, lambda r: stage(r, "selection", "compile"))), fmt(med(base, lambda r: bstage(r, "selection", "build_time")))],
-        ["selection: inside IPOPT (iterations)", f"{fmt(med(ours, lambda r: stage(r, 'selection', 'ipopt')))} ({med(ours, lambda r: stage(r, 'selection', 'iterations')):.0f})",
-         f"{fmt(med(base, lambda r: bstage(r, 'selection', 'ipopt_time')))} ({med(base, lambda r: bstage(r, 'selection', 'iterations')):.0f})"],
-        ["the rest of the solve (sweep, start values, certify, plan / nlpsol set-up, Opti's value copies)",
-         fmt(med(ours, lambda r: r["solve_spec"] - sum(s["compile"] + s["ipopt"] for s in r["stages"]))),
-         fmt(med(base, lambda r: r["time"] - sum(s["build_time"] + s["ipopt_time"] for s in r["stages"].values())))],
+        [
+            "process start, imports, spec, run directory (wall - solve)",
+            fmt(med(ours, lambda r: r["wall"] - r["solve_spec"])),
+            fmt(med(base, lambda r: r["wall"] - r["time"])) + " (Python, casadi, numpy, the JSON)",
+        ],
+        [
+            "primary: compile (Pyomo, NL, CasADi) / Opti build",
+            fmt(med(ours, lambda r: stage(r, "bilevel", "compile"))),
+            fmt(med(base, lambda r: bstage(r, "primary", "build_time"))),
+        ],
+        [
+            "primary: inside IPOPT (iterations)",
+            (
+                f"{fmt(med(ours, lambda r: stage(r, 'bilevel', 'ipopt')))} "
+                f"({med(ours, lambda r: stage(r, 'bilevel', 'iterations')):.0f})"
+            ),
+            (
+                f"{fmt(med(base, lambda r: bstage(r, 'primary', 'ipopt_time')))} "
+                f"({med(base, lambda r: bstage(r, 'primary', 'iterations')):.0f})"
+            ),
+        ],
+        [
+            "selection: compile / Opti build",
+            fmt(med(ours, lambda r: stage(r, "selection", "compile"))),
+            fmt(med(base, lambda r: bstage(r, "selection", "build_time"))),
+        ],
+        [
+            "selection: inside IPOPT (iterations)",
+            (
+                f"{fmt(med(ours, lambda r: stage(r, 'selection', 'ipopt')))} "
+                f"({med(ours, lambda r: stage(r, 'selection', 'iterations')):.0f})"
+            ),
+            (
+                f"{fmt(med(base, lambda r: bstage(r, 'selection', 'ipopt_time')))} "
+                f"({med(base, lambda r: bstage(r, 'selection', 'iterations')):.0f})"
+            ),
+        ],
+        [
+            "the rest of the solve (sweep, start values, certify, plan / nlpsol set-up, Opti's value copies)",
+            fmt(med(ours, lambda r: r["solve_spec"] - sum(s["compile"] + s["ipopt"] for s in r["stages"]))),
+            fmt(med(base, lambda r: r["time"] - sum(s["build_time"] + s["ipopt_time"] for s in r["stages"].values()))),
+        ],
         ["whole process", fmt(med(ours, lambda r: r["wall"])), fmt(med(base, lambda r: r["wall"]))],
-    ]  # fmt: skip
+    ]
     lines = [f"Selection rule `{rule}` (the spec's, `robustness.selection`; the baseline selects by the same rule)."]
     lines += ["", *table(["figure", "before (main a21b64a)", "now: median (min-max)", "target", "met"], rows)]
     if rule != "effort":
         e = EFFORT_RUN
-        lines += ["", (f"With the effort rule, {e['date']} earlier run (7 rounds): `--no-check` / baseline {e['ratio']}, "
-                      f"the check's share {e['check']}, `--profile paper` / baseline {e['paper']} (baseline {e['baseline']}).")]  # fmt: skip
-    lines += ["", ("Worst-case margins of the 12 shipped specs: the reference plans of a21b64a (tests/data/reference-margins.json "
-              "there) against `solve_spec` now (the planned pair; a benchmark spec plans none: all six compared, eps shown); "
-              "largest relative change (new - old) / old of those margins, and of the objective the starts are ranked by "
-              "(t+ + alpha t-; for a benchmark -(13a)):"), ""]  # fmt: skip
+        lines += [
+            "",
+            (
+                f"With the effort rule, {e['date']} earlier run (7 rounds): `--no-check` / baseline {e['ratio']}, "
+                f"the check's share {e['check']}, `--profile paper` / baseline {e['paper']} (baseline {e['baseline']})."
+            ),
+        ]
+    lines += [
+        "",
+        (
+            "Worst-case margins of the 12 shipped specs: the reference plans of a21b64a "
+            "(tests/data/reference-margins.json "
+            "there) against `solve_spec` now (the planned pair; a benchmark spec plans none: all six compared, "
+            "eps shown); "
+            "largest relative change (new - old) / old of those margins, and of the objective the starts are ranked by "
+            "(t+ + alpha t-; for a benchmark -(13a)):"
+        ),
+        "",
+    ]
     lines += table(
         [
             "spec",
@@ -552,17 +703,23 @@ def python_speed() -> float:
 def _header(runs: int, what: str) -> str:
     load = os.getloadavg()
     speed = python_speed()
-    return (f"Made by `{' '.join(['.venv/bin/python', 'benchmarks/solve_bench.py', *sys.argv[1:]])}` on "
-            f"{time.strftime('%Y-%m-%d', time.gmtime())}, {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
-            f"load average at the start {load[0]:.1f}; 10^7 pure-Python additions took {speed:.2f} s "
-            "(other processes share the cores: compare ratios from the same run, not absolute times). "
-            f"Times in s; {what}.")  # fmt: skip
+    return (
+        f"Made by `{' '.join(['.venv/bin/python', 'benchmarks/solve_bench.py', *sys.argv[1:]])}` on "
+        f"{time.strftime('%Y-%m-%d', time.gmtime())}, {platform.machine()}, {os.cpu_count()} cores, Python "
+        f"{platform.python_version()}; "
+        f"load average at the start {load[0]:.1f}; 10^7 pure-Python additions took {speed:.2f} s "
+        "(other processes share the cores: compare ratios from the same run, not absolute times). "
+        f"Times in s; {what}."
+    )
 
 
 def targets_section(runs: int) -> list[str]:
     """The section "Canonical plans: the targets (issue 25)", between its markers."""
-    head = _header(runs, f"whole processes as a user runs them, {runs} rounds, each round pivotspec `--no-check`, the baseline, "
-                         "pivotspec with the check and `--profile paper` in turn; ratios pair by pair")  # fmt: skip
+    head = _header(
+        runs,
+        f"whole processes as a user runs them, {runs} rounds, each round pivotspec `--no-check`, the baseline, "
+        "pivotspec with the check and `--profile paper` in turn; ratios pair by pair",
+    )
     return [TARGETS_BEGIN, TARGETS_TITLE, "", head, "", *targets(runs), TARGETS_END]
 
 
@@ -574,15 +731,24 @@ def main(write: bool, quick: bool, runs: int, only_targets: bool = False) -> Non
             _write_targets(ROOT / "docs" / "solve-benchmark.md", section)
         return
     specs = [ROOT / "specs" / f"{TARGET}.yaml"] if quick else SPECS
-    lines = ["# Solve benchmark", "", *targets_section(runs), "", _header(runs, f"the target spec's are medians of {runs} alternating rounds, the other specs' one round"), "",
+    lines = [
+        "# Solve benchmark",
+        "",
+        *targets_section(runs),
+        "",
+        _header(runs, f"the target spec's are medians of {runs} alternating rounds, the other specs' one round"),
+        "",
         "## Shipped specs: whole process, split, and the ratio to the hand-written baseline",
         "",
-        ("`wall` is `pivotspec compile-solve SPEC --no-figures [--no-check]` as a process; "
-        "import+load+write = wall - the solve (Python start, imports, spec, run directory); compile = "
-        "Pyomo model, NL, CasADi of every stage (bilevel, selection); IPOPT = inside the solver calls; check = wall with "
-        "check - wall without. Baseline: benchmarks/opti_baseline.py as a process (bilevel-mass specs)."),
+        (
+            "`wall` is `pivotspec compile-solve SPEC --no-figures [--no-check]` as a process; "
+            "import+load+write = wall - the solve (Python start, imports, spec, run directory); compile = "
+            "Pyomo model, NL, CasADi of every stage (bilevel, selection); IPOPT = inside the solver calls; check "
+            "= wall with "
+            "check - wall without. Baseline: benchmarks/opti_baseline.py as a process (bilevel-mass specs)."
+        ),
         "",
-    ]  # fmt: skip
+    ]
     body, detail = shipped(specs, runs)
     lines += body
     lines += ["", "### Worst-case margins [N]: pivotspec's plan vs the baseline's t", ""] + margins_vs_baseline(detail)

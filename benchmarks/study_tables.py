@@ -91,7 +91,10 @@ def drive_table(record: dict) -> list[str]:
         if c["mu_noise"] == cfg["mu_noise"]:
             groups[(plan["object"], plan["family"], c["finger"], c["profile"])].append(c)
     lines = [
-        "**The controller's drive** (mass cells; median over the cells of each cell's median RMS drive, and of drive / worst mass margin)",
+        (
+            "**The controller's drive** (mass cells; median over the cells of each cell's median RMS drive, and of "
+            "drive / worst mass margin)"
+        ),
         "",
         "| part | family | finger | profile | drive N | drive / margin | pivoted, not as planned |",
         "|---|---|---|---|---|---|---|",

@@ -11,7 +11,8 @@ In one process, as a batch solver process runs them (`pivotspec.batch.resolve`),
   of variants 2..20;
 - every variant re-solved on one Planner, cold (sweep start, whole homotopy) and warm (from the
   previous variant's solve, the final relaxation only), whatever the batch's guards say, and how
-  far those plans and the batch's move from each variant's fresh compile-solve, in this process (per knot, in units of 1e-6 x (1 + max |value|)).
+  far those plans and the batch's move from each variant's fresh compile-solve, in this process (per knot, in units
+  of 1e-6 x (1 + max |value|)).
 Against: `pivotspec compile-solve VARIANT --no-check --no-figures` as its own process (Python start
 and imports included: what a user runs today for one variant), median of `--fresh` runs after one
 not counted, and the same with the check for the whole-variant figure; and today's path in this
@@ -51,7 +52,8 @@ def sweep_file(folder: Path) -> Path:
 
 
 def in_one_process(variants, out: Path) -> dict:
-    """Per variant as the batch solves it: solve and whole-variant wall times [s], how it was solved and why, its plan."""
+    """Per variant as the batch solves it: solve and whole-variant wall times [s], how it was solved and why, its
+    plan."""
     from pivotspec.batch import resolve
     from pivotspec.solve import load_profile
 
@@ -62,8 +64,15 @@ def in_one_process(variants, out: Path) -> dict:
         solution = resolve.solve_variant(v.spec, prof)
         solved = time.perf_counter()
         resolve.write_variant(v.spec, v.profile, prof, out, solution)
-        rows.append({"resolve": solved - start, "whole": time.perf_counter() - start, "planner": solution.planner, "reason": solution.reason,
-                     "plan": solution.plan})  # fmt: skip
+        rows.append(
+            {
+                "resolve": solved - start,
+                "whole": time.perf_counter() - start,
+                "planner": solution.planner,
+                "reason": solution.reason,
+                "plan": solution.plan,
+            }
+        )
     return {"rows": rows, "builds": sum(k.planner.builds for k in resolve._planners.values())}
 
 
@@ -125,10 +134,12 @@ def main(runs: int) -> None:
     batch_solve = statistics.median(r["resolve"] for r in rows[1:])
     whole = statistics.median(r["whole"] for r in rows[1:])
     print(
-        f"machine: {platform.machine()}, Python {platform.python_version()}; {len(variants)} variants of {BASE.name}, masses {MASSES[0]} .. {MASSES[-1]}"
+        f"machine: {platform.machine()}, Python {platform.python_version()}; {len(variants)} variants of "
+        f"{BASE.name}, masses {MASSES[0]} .. {MASSES[-1]}"
     )
     print(
-        f"batch path (pivotspec.batch.resolve): planner {', '.join(r['planner'] for r in rows)}; NLPs built {measured['builds']}"
+        f"batch path (pivotspec.batch.resolve): planner {', '.join(r['planner'] for r in rows)}; NLPs built "
+        f"{measured['builds']}"
     )
     reasons = [r["reason"] for r in rows if r["reason"]]
     print(f"  fallbacks: {len(reasons)}" + (f", e.g. {reasons[0]}" if reasons else ""))
@@ -136,13 +147,17 @@ def main(runs: int) -> None:
     print(f"  whole variant in the worker (solve, check, write): median {whole:.3f} s")
     batch_gaps = [max(moved(plan_arrays(r["plan"]), plan_arrays(p)).values()) for r, p in zip(rows, plans)]
     print(
-        f"  move from each variant's fresh compile-solve: median {statistics.median(batch_gaps):.3g}, max {max(batch_gaps):.3g} x 1e-6 scale"
+        f"  move from each variant's fresh compile-solve: median {statistics.median(batch_gaps):.3g}, max "
+        f"{max(batch_gaps):.3g} x 1e-6 scale"
     )
     for name, sweep in (("cold", cold), ("warm", warm)):
         finite = [g for g in sweep["gaps"] if not math.isnan(g)]
-        print(f"Planner re-solve, {name}, every variant on one Planner (variants 2..20): {_spread(sweep['times'])}; "
-              f"{sweep['failed']} not optimal; NLPs built {sweep['builds']}; move from the fresh plan: median {statistics.median(finite):.3g}, "
-              f"max {max(finite):.3g} x 1e-6 scale")  # fmt: skip
+        print(
+            f"Planner re-solve, {name}, every variant on one Planner (variants 2..20): {_spread(sweep['times'])}; "
+            f"{sweep['failed']} not optimal; NLPs built {sweep['builds']}; move from the fresh plan: median "
+            f"{statistics.median(finite):.3g}, "
+            f"max {max(finite):.3g} x 1e-6 scale"
+        )
     apart = [
         max(moved(plan_arrays(w), plan_arrays(c)).values())
         for w, c in zip(warm["plans"][1:], cold["plans"][1:])
@@ -155,14 +170,19 @@ def main(runs: int) -> None:
         f"the batch's solve / it: {batch_solve / in_process:.3f}"
     )
     print(
-        f"fresh `compile-solve --no-check` process: median {fresh_bare:.3f} s of {runs} ({min(bare):.3f} .. {max(bare):.3f})"
+        f"fresh `compile-solve --no-check` process: median {fresh_bare:.3f} s of {runs} ({min(bare):.3f} .. "
+        f"{max(bare):.3f})"
     )
     print(
-        f"fresh `compile-solve` process (with the check): median {fresh_checked:.3f} s of {runs} ({min(checked):.3f} .. {max(checked):.3f})"
+        f"fresh `compile-solve` process (with the check): median {fresh_checked:.3f} s of {runs} ({min(checked):.3f} "
+        f".. {max(checked):.3f})"
     )
     print("ratios against the fresh --no-check process (target <= 0.3):")
-    print(f"  batch path solve {batch_solve / fresh_bare:.3f}; Planner cold {statistics.median(cold['times']) / fresh_bare:.3f}; "
-          f"Planner warm {statistics.median(warm['times']) / fresh_bare:.3f}")  # fmt: skip
+    print(
+        f"  batch path solve {batch_solve / fresh_bare:.3f}; Planner cold "
+        f"{statistics.median(cold['times']) / fresh_bare:.3f}; "
+        f"Planner warm {statistics.median(warm['times']) / fresh_bare:.3f}"
+    )
     print(f"ratio whole variant in the worker / fresh process with the check: {whole / fresh_checked:.3f}")
 
 

@@ -37,8 +37,9 @@ def main() -> None:
     for trial in replay.trials:
         when = "" if trial.time_of_failure is None else f" at {trial.time_of_failure:.2f} s"
         print(
-            f"seed {trial.seed}: pivoted {trial.pivoted}, as planned {trial.as_planned} (misses: {', '.join(trial.misses) or 'none'}), "
-            f"reason {trial.reason}{when}; finger force rms error {100 * trial.record['finger_force']['rms_relative']:.1f} %"
+            f"seed {trial.seed}: pivoted {trial.pivoted}, as planned {trial.as_planned} "
+            f"(misses: {', '.join(trial.misses) or 'none'}), reason {trial.reason}{when}; "
+            f"finger force rms error {100 * trial.record['finger_force']['rms_relative']:.1f} %"
         )
     print(f"{replay.pivoted}/{len(replay.trials)} pivoted, {replay.as_planned} as planned; trials: {replay.path}")
 

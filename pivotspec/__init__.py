@@ -35,10 +35,30 @@ _LAZY = {
     **dict.fromkeys(("Report", "ReportInputError"), "pivotspec.report"),
 }
 __all__ = [
-    "BatchInputError", "BatchInterrupted", "BatchResult", "Certificate", "MpcSettings", "Plan", "PlanInputError", "Replay",
-    "ReplayInputError", "Report", "ReportInputError", "Run", "SolveFailed", "Spec", "SpecError", "Trial", "__version__",
-    "batch", "check", "load_spec", "replay", "report", "solve",
-]  # fmt: skip
+    "BatchInputError",
+    "BatchInterrupted",
+    "BatchResult",
+    "Certificate",
+    "MpcSettings",
+    "Plan",
+    "PlanInputError",
+    "Replay",
+    "ReplayInputError",
+    "Report",
+    "ReportInputError",
+    "Run",
+    "SolveFailed",
+    "Spec",
+    "SpecError",
+    "Trial",
+    "__version__",
+    "batch",
+    "check",
+    "load_spec",
+    "replay",
+    "report",
+    "solve",
+]
 
 if TYPE_CHECKING:
     from pivotspec.api import Replay, Run, SolveFailed, Trial, batch, check, replay, report, solve

@@ -192,8 +192,10 @@ def replay(target: Run | Plan | StrPath, trials: int = 1, *, seed: int = 0, fing
         raise ReplayInputError(f"--true-com: {why}")
     if run_plan.verdict != "certified" and not force:
         where = run_plan.path if write else f"plan {run_plan.plan.spec.get('name')!r}"
-        raise ReplayInputError(f"{where}: the plan is not certified (certificate verdict: {run_plan.verdict or 'no certificate.json'}); "
-                               "run `pivotspec check` on it, or pass --force (force=True) to replay it anyway")  # fmt: skip
+        raise ReplayInputError(
+            f"{where}: the plan is not certified (certificate verdict: {run_plan.verdict or 'no certificate.json'}); "
+            "run `pivotspec check` on it, or pass --force (force=True) to replay it anyway"
+        )
     more = {} if frames is None else {"frames": frames}
     data = replay_run(run_plan, trials, seed, finger, prof, pert, None if record is None else Path(record), workers,
                       write=write, control=mpc, **more)  # fmt: skip
@@ -201,8 +203,16 @@ def replay(target: Run | Plan | StrPath, trials: int = 1, *, seed: int = 0, fing
                   run_plan.path / TRIALS_FILE if write else None)  # fmt: skip
 
 
-def batch(specs: Sequence[StrPath], out: StrPath = "runs/batch", *, workers: int | None = None, scheduler: str | None = None,
-          timeout: float | None = None, force: bool = False, console: Console | None = None) -> BatchResult:  # fmt: skip
+def batch(
+    specs: Sequence[StrPath],
+    out: StrPath = "runs/batch",
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    timeout: float | None = None,
+    force: bool = False,
+    console: Console | None = None,
+) -> BatchResult:
     """Run spec files and folders (every sweep variant) through compile-solve-check on Dask workers, as
     `pivotspec batch` does: `workers` local processes (None: one per core) or an existing cluster at
     `scheduler`; `timeout` [s] of solving per spec; reuses complete runs under `out` unless `force`;

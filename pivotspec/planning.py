@@ -64,8 +64,14 @@ class Run:
         return {field: worst.value for field, worst in self.plan.margins.worst.items()}
 
 
-def run(spec: Spec, profile: str | None = None, out: Path | None = None, check: bool = True, time_limit: float | None = None,
-        write: bool = True) -> Run:  # fmt: skip
+def run(
+    spec: Spec,
+    profile: str | None = None,
+    out: Path | None = None,
+    check: bool = True,
+    time_limit: float | None = None,
+    write: bool = True,
+) -> Run:
     """Compile, solve and (by default) check `spec`; write its run directory atomically under `out`
     (None: the spec's output.dir) unless not `write` (`time_limit`: see `solve_spec`). The profile (a
     name in solvers/ or a YAML path) is resolved here, once, and solves and checks. A failed solve is

@@ -2,8 +2,8 @@
 
 `run_batch` expands and validates every spec first, runs each variant in warm worker processes
 (`pivotspec.batch.resolve`: one compiled Planner per problem structure, re-solved per variant, or
-`pivotspec.api`'s own path where a Planner cannot express it), isolates failures (a raise, a time-out, a killed solver is a row),
-resumes from complete run directories, and writes `summary.csv` and `summary.json` (docs/batch.md).
+`pivotspec.api`'s own path where a Planner cannot express it), isolates failures (a raise, a time-out, a killed solver
+is a row), resumes from complete run directories, and writes `summary.csv` and `summary.json` (docs/batch.md).
 """
 
 from .runner import BatchInterrupted, BatchResult, run_batch

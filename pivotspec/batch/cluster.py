@@ -77,7 +77,10 @@ def batch_client(workers: int | None = None, scheduler: str | None = None, dashb
             client.close()
             raise BatchInputError(
                 [
-                    f"--scheduler {scheduler}: the scheduler has no workers (start some with `dask worker {scheduler} --nthreads 1`)"
+                    (
+                        f"--scheduler {scheduler}: the scheduler has no workers (start some with `dask worker "
+                        f"{scheduler} --nthreads 1`)"
+                    )
                 ]
             ) from None
         try:

@@ -100,11 +100,19 @@ def _future_result(future) -> dict:
 
 def _progress(console: Console) -> Progress:
     return Progress(
-        TextColumn("[bold]batch"), BarColumn(), MofNCompleteColumn(),
-        TextColumn("[green]{task.fields[certified]} certified[/] [red]{task.fields[failed]} failed[/] {task.fields[running]} running"),
-        TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
-        console=console, transient=False,
-    )  # fmt: skip
+        TextColumn("[bold]batch"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn(
+            "[green]{task.fields[certified]} certified[/] [red]{task.fields[failed]} failed[/] "
+            "{task.fields[running]} running"
+        ),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        console=console,
+        transient=False,
+    )
 
 
 def _run(

@@ -124,7 +124,8 @@ def _cell(value) -> str:
 
 
 def summary_table(rows: list[dict], title: str) -> Table:
-    """The summary for a terminal: name, status, verdict, the worst-case margins, solve time, iterations, planner, reused."""
+    """The summary for a terminal: name, status, verdict, the worst-case margins, solve time, iterations, planner,
+    reused."""
     margins = margin_columns()
     shown = [
         "name",

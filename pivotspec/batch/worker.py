@@ -28,7 +28,8 @@ THREAD_LIMITS = {
     "MKL_NUM_THREADS": "1",
     "VECLIB_MAXIMUM_THREADS": "1",
     "NUMEXPR_NUM_THREADS": "1",
-    "PIVOTSPEC_START_WORKERS": "1",  # a multi-start profile's starts run one after the other (pivotspec.pipeline.multistart)
+    # a multi-start profile's starts run one after the other (pivotspec.pipeline.multistart)
+    "PIVOTSPEC_START_WORKERS": "1",
 }
 LOCAL_WORKER = "PIVOTSPEC_LOCAL_WORKER"  # set for the workers of the driver's own LocalCluster
 READY_LIMIT = 120.0  # s for a new solver process to import pivotspec's solver stack

@@ -27,8 +27,8 @@ def certify_plan(
     """Check ``plan`` independently of the solver that made it.
 
     Tolerances come from the solver profile ``profile``, a name in ``solvers/``, a YAML path or a profile
-    (default: the one named in ``plan.solver["profile"]``, else "default"); LPs are re-solved with ``solvers`` (CVXPY names,
-    the first one is compared with every other). Verdict: ``certified`` iff no check fails
+    (default: the one named in ``plan.solver["profile"]``, else "default"); LPs are re-solved with ``solvers``
+    (CVXPY names, the first one is compared with every other). Verdict: ``certified`` iff no check fails
     (warnings do not fail). Raises `PlanInputError` for a plan that cannot be checked.
     """
     prob = plan_problem(plan, where=f"plan {plan.spec.get('name', '?')!r}")

@@ -45,8 +45,17 @@ def _check(name: str, values: np.ndarray, index, limit: float | None, tol: Toler
         else f"warning threshold ({SOURCE}); the spec sets no limit"
     )
     side = "at most" if upper else "at least"
-    return Check(name=name, value=value, tolerance=bound, unit=unit, verdict=verdict_if_beyond if beyond else "pass",
-                 knot=int(np.asarray(index)[i]), at=at, source=source, detail=f"{what}; {side} {bound:g} {unit}")  # fmt: skip
+    return Check(
+        name=name,
+        value=value,
+        tolerance=bound,
+        unit=unit,
+        verdict=verdict_if_beyond if beyond else "pass",
+        knot=int(np.asarray(index)[i]),
+        at=at,
+        source=source,
+        detail=f"{what}; {side} {bound:g} {unit}",
+    )
 
 
 def executability_checks(plan: Plan, prob: Problem, x: dict[str, np.ndarray], tol: dict[str, Tolerance]) -> list[Check]:
@@ -62,19 +71,73 @@ def executability_checks(plan: Plan, prob: Problem, x: dict[str, np.ndarray], to
     slide = np.maximum(x["p_dot_plus"], x["p_dot_minus"])
     b, c = tol["bounds"], tol["constraint"]
     checks = [
-        _check("execution.finger_cone_usage", usage, knots, margin_limit, c, "-", at="knot", upper=True,
-               what="|f_tP| / (mu_P f_nP) with the real mu_P (E1, E6)"),
-        _check("execution.edge_distance", edge, knots, prob.edge_distance, b, "m", at="knot", upper=False,
-               what="distance of the finger contact from the nearer edge of the far face (E2)"),
-        _check("execution.slide_rate", slide, intervals, prob.slide_rate_max, b, "m/s", at="interval", upper=True,
-               what="finger slide rate along the face (E3)"),
-        _check("execution.force_rate", force_rate, intervals, prob.force_rate_max, c, "N/s", at="interval", upper=True,
-               what="change of a finger force component per second (E4)"),
-        _check("execution.omega_rate", omega_rate, intervals[:-1], prob.omega_rate_max, c, "rad/s^2", at="interval",
-               upper=True, what="change of the rotation rate per second (E5)"),
-        _check("execution.terminal_step", omega_rate[-1:], intervals[-2:-1], prob.omega_rate_max, c, "rad/s^2",
-               at="interval", upper=True, what="change of the rotation rate onto the last interval, the step onto the goal (E5)"),
-    ]  # fmt: skip
+        _check(
+            "execution.finger_cone_usage",
+            usage,
+            knots,
+            margin_limit,
+            c,
+            "-",
+            at="knot",
+            upper=True,
+            what="|f_tP| / (mu_P f_nP) with the real mu_P (E1, E6)",
+        ),
+        _check(
+            "execution.edge_distance",
+            edge,
+            knots,
+            prob.edge_distance,
+            b,
+            "m",
+            at="knot",
+            upper=False,
+            what="distance of the finger contact from the nearer edge of the far face (E2)",
+        ),
+        _check(
+            "execution.slide_rate",
+            slide,
+            intervals,
+            prob.slide_rate_max,
+            b,
+            "m/s",
+            at="interval",
+            upper=True,
+            what="finger slide rate along the face (E3)",
+        ),
+        _check(
+            "execution.force_rate",
+            force_rate,
+            intervals,
+            prob.force_rate_max,
+            c,
+            "N/s",
+            at="interval",
+            upper=True,
+            what="change of a finger force component per second (E4)",
+        ),
+        _check(
+            "execution.omega_rate",
+            omega_rate,
+            intervals[:-1],
+            prob.omega_rate_max,
+            c,
+            "rad/s^2",
+            at="interval",
+            upper=True,
+            what="change of the rotation rate per second (E5)",
+        ),
+        _check(
+            "execution.terminal_step",
+            omega_rate[-1:],
+            intervals[-2:-1],
+            prob.omega_rate_max,
+            c,
+            "rad/s^2",
+            at="interval",
+            upper=True,
+            what="change of the rotation rate onto the last interval, the step onto the goal (E5)",
+        ),
+    ]
     return checks + [_stored_finger_margin(plan, prob, x, c)]
 
 
@@ -102,5 +165,10 @@ def _stored_finger_margin(plan: Plan, prob: Problem, x: dict[str, np.ndarray], t
     diff = np.where(np.isnan(exact) & np.isnan(got), 0.0, np.abs(got - exact))
     i = int(np.argmax(np.where(np.isnan(diff), np.inf, diff)))
     ok = bool(np.isfinite(diff[i]) and diff[i] <= tol.value)
-    return Check(**base, value=float(diff[i]) if np.isfinite(diff[i]) else None, verdict="pass" if ok else "fail", knot=K[i],
-                 detail="stored finger margin vs 1 - |f_tP| / (mu_P f_nP)")  # fmt: skip
+    return Check(
+        **base,
+        value=float(diff[i]) if np.isfinite(diff[i]) else None,
+        verdict="pass" if ok else "fail",
+        knot=K[i],
+        detail="stored finger margin vs 1 - |f_tP| / (mu_P f_nP)",
+    )

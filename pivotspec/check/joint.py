@@ -128,21 +128,50 @@ def joint_checks(plan: Plan, prob: Problem, table: list[LPRecord], tol: dict[str
                           detail=f"plan's box size {z_field} vs bisection on the vertex contact forces")]  # fmt: skip
     s_c = plan.margins.worst[z_field].value
     if s_c is None:
-        return checks + [Check(name="joint.grid", value=None, tolerance=force_tol.value, unit="N", verdict="fail", knot=None,
-                               at=None, source=force_tol.source, detail="the plan claims no box (a lost contact)")]  # fmt: skip
+        return checks + [
+            Check(
+                name="joint.grid",
+                value=None,
+                tolerance=force_tol.value,
+                unit="N",
+                verdict="fail",
+                knot=None,
+                at=None,
+                source=force_tol.source,
+                detail="the plan claims no box (a lost contact)",
+            )
+        ]
     s = np.full(len(K), s_c)
     grid = _onjoint_set(prob, kind, pos, f_x, f_y, s, np.linspace(-1.0, 1.0, GRID))
     vertices = _onjoint_set(prob, kind, pos, f_x, f_y, s, np.array([-1.0, 1.0]))
     half = f"eps in +-{u.ratio(prob) * s_c:.6g} N, z in +-{s_c:.6g} {u.si_unit}"
-    checks.append(worst_check("joint.grid", grid, force_tol, "N", at="knot", index=K,
-                              detail=f"most negative contact force on a {GRID}x{GRID} grid of the certified box ({half})"))  # fmt: skip
+    checks.append(
+        worst_check(
+            "joint.grid",
+            grid,
+            force_tol,
+            "N",
+            at="knot",
+            index=K,
+            detail=f"most negative contact force on a {GRID}x{GRID} grid of the certified box ({half})",
+        )
+    )
     checks.append(worst_check("joint.vertices", vertices, force_tol, "N", at="knot", index=K,
                               detail="most negative contact force at the certified box's four vertices"))  # fmt: skip
     checks.append(_axes_check(table, kind, K, (u.ratio(prob) * s_c, s_c), margin_tol))
     t = plan.mpec.get("t_minus")
     if plan.mpec.get("uncertainty") == kind and t is not None:
-        checks.append(worst_check("joint.mpec", [max(t - np.nanmin(own), 0.0)], margin_tol, u.si_unit, at="knot",
-                                  index=[K[int(np.nanargmin(own))]], detail="the MPEC's box size t- above the bisection's worst case"))  # fmt: skip
+        checks.append(
+            worst_check(
+                "joint.mpec",
+                [max(t - np.nanmin(own), 0.0)],
+                margin_tol,
+                u.si_unit,
+                at="knot",
+                index=[K[int(np.nanargmin(own))]],
+                detail="the MPEC's box size t- above the bisection's worst case",
+            )
+        )
     return checks
 
 
@@ -160,5 +189,14 @@ def _axes_check(table: list[LPRecord], kind: str, K: list[int], half: tuple[floa
             for solve in r.solvers.values():
                 value = solve.optimum if solve.status == lp.OPTIMAL else -np.inf
                 shortfall[where[r.knot]] = max(shortfall[where[r.knot]], (width - value) / scale)
-    return worst_check("joint.axes", shortfall, tol, joint_set(kind).si_unit, at="knot", index=K,
-                       detail=f"one-dimensional margins of {' and '.join(axes)} (LP re-solves) below the box's half-widths, in units of z")  # fmt: skip
+    return worst_check(
+        "joint.axes",
+        shortfall,
+        tol,
+        joint_set(kind).si_unit,
+        at="knot",
+        index=K,
+        detail=(
+            f"one-dimensional margins of {' and '.join(axes)} (LP re-solves) below the box's half-widths, in units of z"
+        ),
+    )

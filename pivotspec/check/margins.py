@@ -105,8 +105,13 @@ def agreement_check(name: str, pairs: Sequence[Pair], tol: Tolerance, unit: str,
     base = {"name": name, "tolerance": tol.value, "unit": unit, "source": tol.source, "at": "knot"}
     for k, sign, a, b in pairs:
         if not _same_status(a, b):
-            return Check(**base, value=None, verdict="fail", knot=k,
-                         detail=f"{what}: status differs at knot {k} '{sign}': {_describe(a)} vs {_describe(b)}")  # fmt: skip
+            return Check(
+                **base,
+                value=None,
+                verdict="fail",
+                knot=k,
+                detail=f"{what}: status differs at knot {k} '{sign}': {_describe(a)} vs {_describe(b)}",
+            )
     diffs = [(abs(a.optimum - b.optimum), k, sign) for k, sign, a, b in pairs if a.status == lp.OPTIMAL]
     if not diffs:
         return Check(**base, value=0.0, verdict="pass", knot=None, detail=f"{what}: no optimal LP to compare")
@@ -213,6 +218,14 @@ def mpec_checks(plan: Plan, table: Sequence[LPRecord], solvers: Sequence[str]) -
         # a selected plan's t is the held margin, a lower bound by design (docs/selection.md)
         checks.append(claim_check(f"mpec.t_{side}", t_claims, tol, unit, warn_below=not selected,
                                   what=f"MPEC t{sign} vs LP worst case over K"))  # fmt: skip
-        checks.append(claim_check(f"mpec.y_{side}", y_claims, tol, unit, warn_below=kkt,
-                                  what=f"MPEC y{sign}_k vs LP optimum ({plan.mpec.get('reformulation')} reformulation)"))  # fmt: skip
+        checks.append(
+            claim_check(
+                f"mpec.y_{side}",
+                y_claims,
+                tol,
+                unit,
+                warn_below=kkt,
+                what=f"MPEC y{sign}_k vs LP optimum ({plan.mpec.get('reformulation')} reformulation)",
+            )
+        )
     return checks

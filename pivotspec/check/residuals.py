@@ -59,8 +59,17 @@ def table_checks(x: dict, prob: Problem, tol: dict[str, Tolerance]) -> list[Chec
         for row in group.rows:
             if row.checked:
                 detail = f"{row.detail}, {pairing}" if row.sense == "perp" else row.detail
-                checks.append(worst_check(row.name, _violation(row, v, prob, k), tol[row.family], row.unit, at=group.over,
-                                          index=k, detail=detail))  # fmt: skip
+                checks.append(
+                    worst_check(
+                        row.name,
+                        _violation(row, v, prob, k),
+                        tol[row.family],
+                        row.unit,
+                        at=group.over,
+                        index=k,
+                        detail=detail,
+                    )
+                )
     return checks
 
 

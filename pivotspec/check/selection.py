@@ -55,16 +55,39 @@ def selection_checks(plan: Plan, prob: Problem) -> list[Check]:
         why = (
             "the plan records no selection" if sel is None else f"its selection solve ended {sel.status}: {sel.message}"
         )
-        return [Check(name="selection.solved", value=None, tolerance=0.0, verdict="warn", source="docs/selection.md", unit="-",
-                      knot=None, at=None, detail=f"robustness.selection is {prob.selection!r} but {why}: not the canonical plan")]  # fmt: skip
+        return [
+            Check(
+                name="selection.solved",
+                value=None,
+                tolerance=0.0,
+                verdict="warn",
+                source="docs/selection.md",
+                unit="-",
+                knot=None,
+                at=None,
+                detail=f"robustness.selection is {prob.selection!r} but {why}: not the canonical plan",
+            )
+        ]
     try:
         with _PYOMO:  # Pyomo's expression building is not thread-safe (a Dask worker certifies in threads)
             m = _selection_model(plan, prob)
             value, kkt = _value(plan, m), _stationarity(m)
         return [_primary(plan, prob), value, kkt]
     except (OverflowError, ValueError, ZeroDivisionError) as exc:  # a hand-edited 1e308 N: the criterion overflows
-        return [_primary(plan, prob), Check(name="selection.kkt", value=None, tolerance=KKT.value, unit="-", verdict="fail", knot=None,
-                                            at=None, source=KKT.source, detail=f"the selection problem cannot be evaluated at the plan: {exc}")]  # fmt: skip
+        return [
+            _primary(plan, prob),
+            Check(
+                name="selection.kkt",
+                value=None,
+                tolerance=KKT.value,
+                unit="-",
+                verdict="fail",
+                knot=None,
+                at=None,
+                source=KKT.source,
+                detail=f"the selection problem cannot be evaluated at the plan: {exc}",
+            ),
+        ]
 
 
 def _primary(plan: Plan, prob: Problem) -> Check:
@@ -79,10 +102,17 @@ def _primary(plan: Plan, prob: Problem) -> Check:
         if gap > shortfall:
             shortfall, where = gap, worst.knot
     ok = sel.slack <= MAX_SLACK and shortfall <= u.tolerance
-    return Check(name="selection.primary", value=shortfall if math.isfinite(shortfall) else None, tolerance=u.tolerance,
-                 unit=u.si_unit, verdict="pass" if ok else "fail", knot=where, at=None if where is None else "knot",
-                 source=f"docs/selection.md: margins >= (1 - slack) x the primary optimum, slack <= {MAX_SLACK:g}",
-                 detail=f"slack {sel.slack:g}; primary t+* {sel.primary['plus']:.10g}, t-* {sel.primary['minus']:.10g}")  # fmt: skip
+    return Check(
+        name="selection.primary",
+        value=shortfall if math.isfinite(shortfall) else None,
+        tolerance=u.tolerance,
+        unit=u.si_unit,
+        verdict="pass" if ok else "fail",
+        knot=where,
+        at=None if where is None else "knot",
+        source=f"docs/selection.md: margins >= (1 - slack) x the primary optimum, slack <= {MAX_SLACK:g}",
+        detail=f"slack {sel.slack:g}; primary t+* {sel.primary['plus']:.10g}, t-* {sel.primary['minus']:.10g}",
+    )
 
 
 def _value(plan: Plan, m) -> Check:
@@ -119,7 +149,8 @@ def _selection_model(plan: Plan, prob: Problem):
 
 
 def _gap(side) -> float | None:
-    """How far one complementarity side (`pivotspec.solve.reformulation.Side`) is from its bound (None for a free side)."""
+    """How far one complementarity side (`pivotspec.solve.reformulation.Side`) is from its bound (None for a free
+    side)."""
     import pyomo.core as pyo
 
     value = pyo.value(side.body)
@@ -230,6 +261,14 @@ def _stationarity(m) -> Check:
     scale = max(float(np.max(np.abs(grad))), 1e-300)
     worst = int(np.argmax(np.where(np.isnan(residual), np.inf, residual)))
     value = float(residual[worst] / scale)
-    return Check(name="selection.kkt", value=value, tolerance=KKT.value, unit="-", verdict="pass" if value <= KKT.value else "fail",
-                 knot=None, at=None, source=KKT.source,
-                 detail=f"{len(rows.rows)} active rows, worst at variable {free[worst].name}")  # fmt: skip
+    return Check(
+        name="selection.kkt",
+        value=value,
+        tolerance=KKT.value,
+        unit="-",
+        verdict="pass" if value <= KKT.value else "fail",
+        knot=None,
+        at=None,
+        source=KKT.source,
+        detail=f"{len(rows.rows)} active rows, worst at variable {free[worst].name}",
+    )

@@ -13,8 +13,16 @@ from pivotspec.model import Check
 from .tolerances import Tolerance
 
 
-def worst_check(name: str, violation: Sequence[float] | np.ndarray, tol: Tolerance, unit: str, *, at: Literal["knot", "interval"],
-                index: Sequence[int] | np.ndarray | None = None, detail: str = "") -> Check:  # fmt: skip
+def worst_check(
+    name: str,
+    violation: Sequence[float] | np.ndarray,
+    tol: Tolerance,
+    unit: str,
+    *,
+    at: Literal["knot", "interval"],
+    index: Sequence[int] | np.ndarray | None = None,
+    detail: str = "",
+) -> Check:
     """A check from non-negative violations per knot or interval: fails where the largest exceeds tol.
 
     NaN counts as the worst possible value (a residual that cannot be evaluated never passes).

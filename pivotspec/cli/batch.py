@@ -48,12 +48,13 @@ def batch_command(
         bool, typer.Option("--dashboard", help="serve the local cluster's Dask dashboard on :8787")
     ] = False,
 ) -> None:
-    """Run many specs and sweep variants on Dask workers; print the summary (exit 0 all certified, 1 some not, 2 bad input, 130 interrupted)."""
+    """Run many specs and sweep variants on Dask workers; print the summary (exit 0 all certified, 1 some not, 2 bad input, 130 interrupted)."""  # noqa: E501 (Typer help: a line break would show in the Commands panel of `pivotspec --help`)
     from pivotspec.batch import BatchInputError, BatchInterrupted, run_batch, summary_table
 
     if scheduler is not None and workers is not None:
         err.print(
-            "[bold red]error[/] --workers: sets the size of a local cluster; an existing one (--scheduler) has its own workers"
+            "[bold red]error[/] --workers: sets the size of a local cluster; an existing one (--scheduler) has its "
+            "own workers"
         )
         raise typer.Exit(EXIT_BAD_INPUT)
     try:
@@ -69,7 +70,8 @@ def batch_command(
     out.print(summary_table(result.rows, f"batch {escape(str(result.folder))}"))
     reused = sum(bool(r.get("reused")) for r in result.rows)
     out.print(
-        f"{result.certified} of {len(result.rows)} certified ({reused} reused); summary: {escape(str(result.folder / 'summary.csv'))}, summary.json"
+        f"{result.certified} of {len(result.rows)} certified ({reused} reused); summary: "
+        f"{escape(str(result.folder / 'summary.csv'))}, summary.json"
     )
     if not result.ok:
         raise typer.Exit(EXIT_FAILED)

@@ -120,7 +120,8 @@ def _write(cert, path: Path, plan_file: Path) -> None:
                 err.print(f"updated {escape(str(run_file))}: verdict {cert.verdict}")
             elif run_file.exists():  # unreadable: it keeps its old verdict, and the user should know
                 err.print(
-                    f"[yellow]warning[/] {escape(str(run_file))} is not a readable run record: its verdict was not updated"
+                    f"[yellow]warning[/] {escape(str(run_file))} is not a readable run record: its verdict was not "
+                    "updated"
                 )
     except OSError as exc:
         err.print(f"[bold red]error[/] cannot write {escape(str(path))}: {escape(exc.strerror or str(exc))}")

@@ -29,7 +29,8 @@ def _load(path: Path):
         raise typer.Exit(EXIT_BAD_INPUT) from None
     if spec.sweep:
         err.print(
-            f"[red]error[/] {escape(str(path))}: has a sweep of several specs; run it with `pivotspec batch`, or pick one with `pivotspec show`"
+            f"[red]error[/] {escape(str(path))}: has a sweep of several specs; run it with `pivotspec batch`, or "
+            "pick one with `pivotspec show`"
         )
         raise typer.Exit(EXIT_BAD_INPUT)
     return spec
@@ -45,7 +46,8 @@ def _profile(name: str):
         prof = load_profile(name)
     except (FileNotFoundError, ValueError) as exc:
         err.print(
-            f"[red]error[/] solver profile: {escape(str(positioned(name, exc) if isinstance(exc, ValidationError) else exc))}"
+            "[red]error[/] solver profile: "
+            f"{escape(str(positioned(name, exc) if isinstance(exc, ValidationError) else exc))}"
         )
         raise typer.Exit(EXIT_BAD_INPUT) from None
     if prof.backend == "ampl":  # found out before the model is built, not as the solve's traceback
@@ -91,7 +93,8 @@ def margins_table(plan) -> Table:
 
 
 def solver_table(plan) -> Table:
-    """Per solve stage: status, the relaxation eps of the point kept, backend, IPOPT iterations, compile and solve times."""
+    """Per solve stage: status, the relaxation eps of the point kept, backend, IPOPT iterations, compile and solve
+    times."""
     table = Table(title="solver", title_justify="left")
     for col in ("stage", "status", "final eps", "backend", "profile", "iterations", "compile [s]", "solve [s]"):
         table.add_column(col)
@@ -111,7 +114,8 @@ def solver_table(plan) -> Table:
 
 
 def starts_table(plan) -> Table:
-    """Per start of a multi-start solve: status, score, worst margins of the planned kind, effort; the kept one marked."""
+    """Per start of a multi-start solve: status, score, worst margins of the planned kind, effort; the kept one
+    marked."""
     from pivotspec.model import uncertainty_set
 
     kind = plan.spec["robustness"]["uncertainty"]
@@ -156,7 +160,7 @@ def compile_solve_command(
         bool, typer.Option(help="draw the margin figure into the run directory (report-margins.png)")
     ] = True,
 ) -> None:
-    """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""
+    """Compile a spec to a Pyomo MPEC, solve it with IPOPT, check it, print the margins (exit 0 certified, 1 failed, 2 bad input)."""  # noqa: E501 (Typer help: a line break would show in the Commands panel of `pivotspec --help`)
     from pivotspec.api import run
     from pivotspec.rundir import UNCERTIFIED
 
@@ -180,7 +184,8 @@ def compile_solve_command(
     if cert is not None:
         style = "green" if cert.verdict == "certified" else "bold red"
         out.print(
-            f"check: [{style}]{cert.verdict}[/] ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves with {', '.join(cert.solver_options)})"
+            f"check: [{style}]{cert.verdict}[/] ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves with "
+            f"{', '.join(cert.solver_options)})"
         )
         for line in cert.failures:
             err.print(f"[bold red]FAILED[/] {escape(line)}")
@@ -194,7 +199,8 @@ def compile_solve_command(
     if path.name.endswith(UNCERTIFIED):
         kept = path.with_name(path.name.removesuffix(UNCERTIFIED))
         err.print(
-            f"[yellow]kept[/] the certified run {escape(str(kept))}: this run ({result.status}) is not certified and was written beside it"
+            f"[yellow]kept[/] the certified run {escape(str(kept))}: this run ({result.status}) is not certified and "
+            "was written beside it"
         )
     if result.status != "optimal":
         raise typer.Exit(EXIT_FAILED)

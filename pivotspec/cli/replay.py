@@ -125,7 +125,10 @@ def _mpc_line(summary: dict, settings: dict) -> str:
     times = (
         "no re-plan ran"
         if not m["count"]
-        else f"solve time median {m['solve_time_median']:.3f} s, p95 {m['solve_time_p95']:.3f} s, max {m['solve_time_max']:.3f} s"
+        else (
+            f"solve time median {m['solve_time_median']:.3f} s, p95 {m['solve_time_p95']:.3f} s, max "
+            f"{m['solve_time_max']:.3f} s"
+        )
     )
     return (
         f"MPC: {m['count']} re-plans ({m['applied']} applied; {m['failed']} failed and {m['overrun']} overrun kept the "
@@ -194,7 +197,9 @@ def replay_command(
         str | None,
         typer.Option(
             "--mpc-latency",
-            help="measured (a re-plan takes effect after its solve time) or 0 (the simulation waits) (default: measured)",
+            help=(
+                "measured (a re-plan takes effect after its solve time) or 0 (the simulation waits) (default: measured)"
+            ),
             show_default=False,
         ),
     ] = None,
@@ -222,9 +227,23 @@ def replay_command(
                 _fail(f"--record {path}: {why} (an MCAP file path, FILE.mcap)")
         writable_folder(record.parent, "--record's folder")
     try:
-        result = replay(run_dir, trials, seed=seed, finger=finger, true_mass=mass, true_com=com, true_mu=mu, mu_noise=mu_noise,
-                        force_noise=noise, profile=profile, mpc=mpc, frames=frames, workers=workers or os.cpu_count() or 1,
-                        record=record, force=force)  # fmt: skip
+        result = replay(
+            run_dir,
+            trials,
+            seed=seed,
+            finger=finger,
+            true_mass=mass,
+            true_com=com,
+            true_mu=mu,
+            mu_noise=mu_noise,
+            force_noise=noise,
+            profile=profile,
+            mpc=mpc,
+            frames=frames,
+            workers=workers or os.cpu_count() or 1,
+            record=record,
+            force=force,
+        )
     except SpecError as exc:  # the replay profile, with the line and field of each problem
         print_spec_error(exc)
         raise typer.Exit(EXIT_BAD_INPUT) from None

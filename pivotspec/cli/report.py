@@ -27,7 +27,7 @@ def report_command(
         ),
     ] = None,
 ) -> None:
-    """Draw a run or a batch from its files alone (no re-solve): figures, report.md, self-contained report.html (exit 0, 2 unreadable input)."""
+    """Draw a run or a batch from its files alone (no re-solve): figures, report.md, self-contained report.html (exit 0, 2 unreadable input)."""  # noqa: E501 (Typer help: a line break would show in the Commands panel of `pivotspec --help`)
     from pivotspec.report import ReportInputError, write_report  # matplotlib loads here, not for --help
 
     try:

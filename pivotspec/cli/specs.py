@@ -24,10 +24,15 @@ def _summary(rows: list) -> Table:
     for path, spec, runs in rows:
         k = with_defaults(spec).robustness.margin_knots
         table.add_row(
-            spec.name if runs == 1 else str(path), f"{spec.object.shape} {spec.object.dimensions()}", f"{spec.object.mass * 1e3:g} g",
-            str(spec.task.horizon), spec.robustness.uncertainty, f"{k.first}..{k.last}", spec.solver,
+            spec.name if runs == 1 else str(path),
+            f"{spec.object.shape} {spec.object.dimensions()}",
+            f"{spec.object.mass * 1e3:g} g",
+            str(spec.task.horizon),
+            spec.robustness.uncertainty,
+            f"{k.first}..{k.last}",
+            spec.solver,
             str(runs) if runs == 1 else f"{runs} (sweep)",
-        )  # fmt: skip
+        )
     return table
 
 

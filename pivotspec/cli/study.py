@@ -64,7 +64,10 @@ def mass_mismatch_command(
     specs: Annotated[
         list[Path] | None,
         typer.Argument(
-            help="spec files (sweeps expanded), one target each; default: gear 1 and peg 1, paper and exec sweeps (package data)",
+            help=(
+                "spec files (sweeps expanded), one target each; default: gear 1 and peg 1, paper and exec sweeps "
+                "(package data)"
+            ),
             show_default=False,
         ),
     ] = None,

@@ -87,8 +87,15 @@ def selection_claims(prob: Problem, held: dict[str, float]) -> dict:
     t_held (y_k = t_held is feasible for it, as an aligned y_k is), so the worst case is at least it.
     The check holds these claims to the LP re-solves like any MPEC's (docs/certificate.md)."""
     K = list(prob.margin_knots)
-    return {"stage": "selection", "uncertainty": prob.uncertainty, "reformulation": prob.reformulation,
-            "t_plus": held["plus"], "t_minus": held["minus"], "y_plus": [held["plus"]] * len(K), "y_minus": [held["minus"]] * len(K)}  # fmt: skip
+    return {
+        "stage": "selection",
+        "uncertainty": prob.uncertainty,
+        "reformulation": prob.reformulation,
+        "t_plus": held["plus"],
+        "t_minus": held["minus"],
+        "y_plus": [held["plus"]] * len(K),
+        "y_minus": [held["minus"]] * len(K),
+    }
 
 
 def smoothness_cost(m: pyo.ConcreteModel, prob: Problem):
@@ -142,8 +149,13 @@ def _margin_variables(m: pyo.ConcreteModel, prob: Problem, held: dict[str, float
     sides = ["minus"] if uncertainty_set(prob.uncertainty).lower_level == "vertex" else list(SIGNS)
     targets = margin_targets(numbers(prob), {side: held[side] for side in sides})
     m.margin_target = {side: prob.data[f"target_{side}"] for side in sides} if isinstance(prob, DataView) else targets
-    m.margin = pyo.Var(sides, list(prob.margin_knots), initialize=lambda m, side, k: held[side],
-                       bounds=lambda m, side, k: (held[side], None), doc="margin of knot k by side, the kind's SI unit")  # fmt: skip
+    m.margin = pyo.Var(
+        sides,
+        list(prob.margin_knots),
+        initialize=lambda m, side, k: held[side],
+        bounds=lambda m, side, k: (held[side], None),
+        doc="margin of knot k by side, the kind's SI unit",
+    )
     return m.margin
 
 

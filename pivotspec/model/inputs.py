@@ -25,7 +25,8 @@ from .plan import PLAN_FILE, Plan
 from .problem import Problem, problem_from_spec
 
 M = TypeVar("M", bound=BaseModel)
-#: plan.json read cap: a horizon-60 plan is 48 kB, so a horizon-2000 one about 2 MB; 64 MiB leaves room for hand-made ones
+#: plan.json read cap: a horizon-60 plan is 48 kB, so a horizon-2000 one about 2 MB; 64 MiB leaves room for
+#: hand-made ones
 MAX_PLAN_BYTES = 64 << 20
 
 

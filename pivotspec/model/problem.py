@@ -55,7 +55,8 @@ class Problem:
     # beyond the paper (docs/beyond.md, docs/joint-uncertainty.md)
     objective: str = "weighted"  # weighted (t+ + alpha t-) | lexicographic (then t- with t+ held)
     primary_fraction: float = 1.0  # F: the lexicographic second solve holds t+ >= F x its first optimum [-]
-    # joint box -> k, its eps half-width per unit of its z half-width [N per si_unit: N/m for mass+com, N for mass+friction]
+    # joint box -> k, its eps half-width per unit of its z half-width
+    # [N per si_unit: N/m for mass+com, N for mass+friction]
     ratios: dict[str, float] = dataclasses.field(default_factory=dict)
     selection: str = "margins"  # margins | effort | smooth: which max-min plan is the plan | none (docs/selection.md)
 

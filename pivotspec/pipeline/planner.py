@@ -164,15 +164,19 @@ class Planner:
         self.structure = (structure(self.problem), self.profile.model_dump_json(), self.selection)
         if self.problem.uncertainty != "none" and uncertainty_set(self.problem.uncertainty).lower_level != "lp":
             raise ValueError(
-                f"the Planner re-solves LP uncertainty kinds and the benchmark; {self.problem.uncertainty!r} is a joint box"
+                f"the Planner re-solves LP uncertainty kinds and the benchmark; {self.problem.uncertainty!r} is a "
+                "joint box"
             )
         if self.problem.objective == "lexicographic":
             raise ValueError(
-                "the Planner re-solves the weighted objective (17); a lexicographic spec changes its model between stages"
+                "the Planner re-solves the weighted objective (17); a lexicographic spec changes its model between "
+                "stages"
             )
         if self.profile.start.kind != "sweep" or len(self.profile.starts) > 1:
-            raise ValueError(f"the Planner solves from one sweep start; profile {self.profile.name!r} starts from "
-                             f"{'several starts' if len(self.profile.starts) > 1 else 'the benchmark plan'}")  # fmt: skip
+            raise ValueError(
+                f"the Planner solves from one sweep start; profile {self.profile.name!r} starts from "
+                f"{'several starts' if len(self.profile.starts) > 1 else 'the benchmark plan'}"
+            )
         self.builds = 0
         self._stages: dict[str, _Compiled] = {}
         primary = Bilevel() if self.problem.uncertainty != "none" else Benchmark()
@@ -259,8 +263,12 @@ class Planner:
             dataclasses.replace(prob, N=prob.N - j, theta_start=state.theta, p_y_start=state.p_y), self.profile.start
         )
         assert rest is not None  # a Planner's profile starts from a sweep (__init__)
-        return {name: np.concatenate([np.repeat(v[:1], j), v]) if len(v) == prob.N - j + 1 else np.concatenate([np.zeros(j), v])
-                for name, v in rest.items()}  # fmt: skip
+        return {
+            name: np.concatenate([np.repeat(v[:1], j), v])
+            if len(v) == prob.N - j + 1
+            else np.concatenate([np.zeros(j), v])
+            for name, v in rest.items()
+        }
 
     def _set_data(self, stage: _Compiled, extra: dict[str, float] | None = None) -> None:
         """The problem's data, eq. (13) bounds and a stage's own data into the stage's NLP bounds,

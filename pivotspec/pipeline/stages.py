@@ -227,8 +227,15 @@ def chain_plan(chain: Chain, spec: dict, problem: Problem | None = None) -> Plan
     if selection is None:
         return plan
     prob, held = compiled.problem, selection.held
-    record = Selection(rule=prob.selection, slack=SLACK, primary=held["primary"], held=held["held"], status=selection.result.status,
-                       message=selection.result.message, value=selection.result.objective if selection.result.ok else None)  # fmt: skip
+    record = Selection(
+        rule=prob.selection,
+        slack=SLACK,
+        primary=held["primary"],
+        held=held["held"],
+        status=selection.result.status,
+        message=selection.result.message,
+        value=selection.result.objective if selection.result.ok else None,
+    )
     update: dict[str, Any] = {"selection": record}
     if selection.result.ok:
         update["mpec"] = {**plan.mpec, **selection_claims(prob, held["held"])}

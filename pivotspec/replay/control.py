@@ -9,7 +9,8 @@ outward normal). So the drive is a function of the plan: a part on the plan's ti
 spring, one that lags is pulled on by at most the plan's motion over `lead_knots` knots, one that
 runs ahead is held back. K is the finger's own (`Finger.stiffness`: stiff along the planned force
 and soft across it for an arm, isotropic for the floating finger, replay-notes), and f_loop an
-optional PI on the measured contact force. `FingerController.drive` is what all but the feed-forward add (docs/replay.md).
+optional PI on the measured contact force. `FingerController.drive` is what all but the feed-forward add
+(docs/replay.md).
 """
 
 from __future__ import annotations

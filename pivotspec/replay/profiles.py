@@ -42,18 +42,26 @@ class Schedule(_Strict):
     lead_knots: float = Field(
         1.0,
         ge=0,
-        description="the impedance target is the plan at the present time, kept within this many knots of the knot at the measured angle [-]",
+        description=(
+            "the impedance target is the plan at the present time, kept within this many knots of the knot at the "
+            "measured angle [-]"
+        ),
     )
     cone_fraction: float = Field(
         0.7,
         gt=0,
         le=1,
-        description="the feed-forward's tangential part is kept within this fraction of the plan's friction cone mu_P f_nP",
+        description=(
+            "the feed-forward's tangential part is kept within this fraction of the plan's friction cone mu_P f_nP"
+        ),
     )
     edge_margin: float = Field(
         0.003,
         ge=0,
-        description="the target contact point stays this far inside the far face's edges [m]; a sphere aimed at an edge rolls over it",
+        description=(
+            "the target contact point stays this far inside the far face's edges [m]; a sphere aimed at an edge "
+            "rolls over it"
+        ),
     )
 
 
@@ -84,12 +92,18 @@ class Judge(_Strict):
     slip_tolerance: float = Field(
         0.004,
         gt=0,
-        description="finger slipped: p_y this far above or below the controller's reference (the plan's p_y at the measured angle, edge_margin inside the face) [m]",
+        description=(
+            "finger slipped: p_y this far above or below the controller's reference (the plan's p_y at the measured "
+            "angle, edge_margin inside the face) [m]"
+        ),
     )
     stall_time: float = Field(
         1.5,
         gt=0,
-        description="stalled: theta gained less than stall_deg in this long more than the plan's own timeline takes to gain it [s]",
+        description=(
+            "stalled: theta gained less than stall_deg in this long more than the plan's own timeline takes to gain "
+            "it [s]"
+        ),
     )
     stall_deg: float = Field(0.5, gt=0, description="[deg]")
     dropped_window: float = Field(
@@ -186,7 +200,8 @@ def load_replay_profile(name: str | Path = "default") -> ReplayProfile:
     doc = read_yaml(
         path,
         "replay profile",
-        f"a mapping of replay settings (engine, schedule, force_loop, judge, ..., and a section per finger: {', '.join(fingers())})",
+        "a mapping of replay settings (engine, schedule, force_loop, judge, ..., and a section per finger: "
+        f"{', '.join(fingers())})",
     )
     doc.data.setdefault("name", path.stem)
     try:

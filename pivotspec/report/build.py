@@ -136,12 +136,18 @@ def _status_lines(run: RunData) -> tuple[str, list[str]]:
     """The verdict in one sentence, and the lines of failed checks and warnings."""
     cert = run.certificate
     if not run.solved:
-        head = f"SOLVE FAILED: status {run.plan.status}: {run.plan.message}. The figures show the solver's last iterate, which is not a plan."
+        head = (
+            f"SOLVE FAILED: status {run.plan.status}: {run.plan.message}. The figures show the solver's last "
+            "iterate, which is not a plan."
+        )
     else:
         head = f"Solved (status {run.plan.status})."
     if cert is None:
         return f"{head} Not checked: no certificate.json (`pivotspec check {run.path.name}` writes one).", []
-    verdict = f"{head} Certificate: {cert.verdict} ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves, profile {cert.profile})."
+    verdict = (
+        f"{head} Certificate: {cert.verdict} ({len(cert.checks)} checks, {len(cert.lp)} LP re-solves, profile "
+        f"{cert.profile})."
+    )
     return verdict, [f"FAILED {line}" for line in cert.failures] + [f"warning: {line}" for line in cert.warnings]
 
 
@@ -307,7 +313,10 @@ def write_report(folder: Path, fmt: str = "png", trial: int | None = None) -> Re
         raise ReportInputError(
             str(folder),
             [
-                f"neither a run directory (no {PLAN_FILE}) nor a batch folder (no {SUMMARY_FILE}, no run directory inside)"
+                (
+                    f"neither a run directory (no {PLAN_FILE}) nor a batch folder (no {SUMMARY_FILE}, no run "
+                    "directory inside)"
+                )
             ],
         )
     md = write_bytes_atomic(folder / MD_FILE, markdown(doc).encode())

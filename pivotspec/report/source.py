@@ -272,7 +272,8 @@ def load_batch(path: Path) -> BatchData:
         rows, swept = _summary_rows(path / SUMMARY_FILE, runs)
     else:
         notes.append(
-            f"no {SUMMARY_FILE} (not written by `pivotspec batch`): the swept fields are the spec fields that differ between the run directories"
+            f"no {SUMMARY_FILE} (not written by `pivotspec batch`): the swept fields are the spec fields that differ "
+            "between the run directories"
         )
         swept = _differing([r.plan.spec for r in runs.values()])
         rows = [_row_of_run(r, {p: _flatten(r.plan.spec).get(p) for p in swept}) for r in runs.values()]
@@ -280,7 +281,10 @@ def load_batch(path: Path) -> BatchData:
         raise ReportInputError(
             str(path),
             [
-                f"{SUMMARY_FILE} has no rows: nothing to draw (its rows, not the run directories beside it, are the batch)"
+                (
+                    f"{SUMMARY_FILE} has no rows: nothing to draw (its rows, not the run directories beside it, are "
+                    "the batch)"
+                )
             ],
         )
     parameters = [p for p in swept if p not in FORMULATION_FIELDS]

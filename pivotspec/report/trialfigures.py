@@ -99,7 +99,8 @@ def _series(run: RunData, record: dict, notes: list[str]) -> dict[str, np.ndarra
     name = record.get("series")
     if not name:
         notes.append(
-            f"trial seed {record.get('seed')} has no time series in {TRIALS_FILE} (a replay before series were stored): "
+            f"trial seed {record.get('seed')} has no time series in {TRIALS_FILE} (a replay before series were "
+            "stored): "
             "no measured-against-planned figure"
         )
         return None
@@ -109,12 +110,14 @@ def _series(run: RunData, record: dict, notes: list[str]) -> dict[str, np.ndarra
         arrays = {c: np.asarray(columns[c], dtype=float) for c in SERIES_COLUMNS}
     except (ValueError, KeyError, TypeError) as exc:  # InputFileError is a ValueError
         notes.append(
-            f"{path}: cannot read the trial's time series ({type(exc).__name__}: {exc}): no measured-against-planned figure"
+            f"{path}: cannot read the trial's time series ({type(exc).__name__}: {exc}): no measured-against-planned "
+            "figure"
         )
         return None
     if len({a.shape for a in arrays.values()}) != 1 or arrays["t"].ndim != 1 or not arrays["t"].size:
         notes.append(
-            f"{path}: the series' columns are not one-dimensional lists of one length: no measured-against-planned figure"
+            f"{path}: the series' columns are not one-dimensional lists of one length: no measured-against-planned "
+            "figure"
         )
         return None
     return arrays
@@ -132,7 +135,8 @@ def _frames(run: RunData, record: dict, notes: list[str]) -> list[tuple[dict, np
         return []
     if not frames:
         notes.append(
-            f"trial seed {record.get('seed')} has no rendered frames (replayed with --frames 0, or before frames were stored): "
+            f"trial seed {record.get('seed')} has no rendered frames (replayed with --frames 0, or before frames "
+            "were stored): "
             "no frame filmstrip or GIF"
         )
     out, bad = [], []
@@ -216,8 +220,10 @@ def tracking_figure(run: RunData, data: TrialData):
     ax_th.set_title(f"{failed_note(run)}: replay\n{data.label}", loc="left", fontsize=6.5)
     ax_th.legend(loc="best", fontsize=5.5)
     f_n, f_t = _finger_components(s["theta"], s["measured_finger_x"], s["measured_finger_y"])
-    for name, measured, planned, colour, marker in (("normal f_nP", f_n, s["planned_f_nP"], "black", "o"),
-                                                    ("tangential f_tP", f_t, s["planned_f_tP"], "#d55e00", "s")):  # fmt: skip
+    for name, measured, planned, colour, marker in (
+        ("normal f_nP", f_n, s["planned_f_nP"], "black", "o"),
+        ("tangential f_tP", f_t, s["planned_f_tP"], "#d55e00", "s"),
+    ):
         ax_f.plot(t, measured, color=colour, marker=marker, markevery=every, label=f"{name} measured", **MEASURED)
         ax_f.plot(
             t,
@@ -232,8 +238,10 @@ def tracking_figure(run: RunData, data: TrialData):
     _failure_line(ax_f, data.record)
     ax_f.set_ylabel("finger force [N]")
     ax_f.legend(loc="best", fontsize=5.5, ncol=2)
-    for name, measured, planned, colour, marker in (("wall f_nA", s["measured_wall_x"], s["planned_f_nA"], "#d55e00", "^"),
-                                                    ("floor f_nB", s["measured_floor_y"], s["planned_f_nB"], "#0072b2", "s")):  # fmt: skip
+    for name, measured, planned, colour, marker in (
+        ("wall f_nA", s["measured_wall_x"], s["planned_f_nA"], "#d55e00", "^"),
+        ("floor f_nB", s["measured_floor_y"], s["planned_f_nB"], "#0072b2", "s"),
+    ):
         ax_c.plot(t, measured, color=colour, marker=marker, markevery=every, label=f"{name} measured", **MEASURED)
         ax_c.plot(
             t,

@@ -125,7 +125,8 @@ class CompiledValues:
 
 
 def constraint_violations(model: pe.Block, rows=None, values=PyomoValues):
-    """(violation, constraint) of every active constraint (of ``rows`` if given): distance of the body to [lower, upper]."""
+    """(violation, constraint) of every active constraint (of ``rows`` if given): distance of the body to
+    [lower, upper]."""
     for con in model.component_data_objects(pe.Constraint, active=True, descend_into=True) if rows is None else rows:
         if not con.active:
             continue

@@ -268,7 +268,8 @@ class AmplEngine:
         self._warm = False
 
     def run_stage(self, eps: float, iter_limit: int | None = None) -> StageRecord:
-        """Solve at ``eps`` from the last solution and its multipliers, in at most ``iter_limit`` iterations if given."""
+        """Solve at ``eps`` from the last solution and its multipliers, in at most ``iter_limit`` iterations if
+        given."""
         model = self.reform.clone
         self.reform.set_eps(eps)
         options = dict(self.options)

@@ -82,9 +82,9 @@ def solve_mpec(
     ``profile`` is a profile name in ``solvers/``, a YAML path or a ``SolverProfile``;
     ``overrides`` replace its fields (nested dicts merge, e.g. ``schedule={"eps_end": 1e-2}``).
     The model is not transformed: a clone is, unless ``in_place`` (for a model built only to be
-    solved: it saves the deep copy; certification still checks only the model's own rows). The final point is loaded into the model's own
-    variables (presolve-eliminated ones included) whatever the status, and by default the
-    variables' current values are the start point (``warm_start=False`` starts from 0).
+    solved: it saves the deep copy; certification still checks only the model's own rows). The final point is
+    loaded into the model's own variables (presolve-eliminated ones included) whatever the status, and by default
+    the variables' current values are the start point (``warm_start=False`` starts from 0).
     """
     return PreparedMPEC(model, profile, in_place=in_place, **overrides).solve()
 
@@ -132,8 +132,14 @@ class PreparedMPEC:
             self.compile_certificate()
         start = time.perf_counter()
         polish = prof.strategy == "homotopy" and prof.schedule.polish and len(stages) > 1
-        history, outcome, kept = run_stages(built.engine, stages, prof.time_limit if time_limit is None else time_limit, polish=polish,
-                                            stage_iter_limit=prof.schedule.stage_iter_limit, polish_iter_limit=prof.schedule.polish_iter_limit)  # fmt: skip
+        history, outcome, kept = run_stages(
+            built.engine,
+            stages,
+            prof.time_limit if time_limit is None else time_limit,
+            polish=polish,
+            stage_iter_limit=prof.schedule.stage_iter_limit,
+            polish_iter_limit=prof.schedule.polish_iter_limit,
+        )
         solve_time = time.perf_counter() - start
 
         cert = _load_and_certify(built.engine, reform, model, prof, self.values)

@@ -81,7 +81,8 @@ def _list_item(annotation):
 
 
 def _walk(data, path: tuple, model: type[BaseModel] = Spec):
-    """(annotation, value) of the `model` field (a Spec's by default) at `path` for this data, or None if none is there."""
+    """(annotation, value) of the `model` field (a Spec's by default) at `path` for this data, or None if none is
+    there."""
     annotation, value = model, data
     for part in path:
         if isinstance(part, int):
@@ -143,7 +144,8 @@ def _yaml_number_hint(err: ErrorDetails) -> str:
 
 
 def validation_issues(doc: Document, exc: ValidationError, model: type[BaseModel] = Spec) -> list[SpecIssue]:
-    """Each pydantic error of `doc`'s data (validated as `model`) as a SpecIssue: its file, line, field and what was expected."""
+    """Each pydantic error of `doc`'s data (validated as `model`) as a SpecIssue: its file, line, field and what was
+    expected."""
     issues = []
     for err in exc.errors(include_url=False):
         path = _data_path(doc.data, err["loc"])

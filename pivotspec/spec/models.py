@@ -140,12 +140,18 @@ class Joint(_Model):
     eps_per_mm: float | None = Field(
         None,
         gt=0,
-        description="mass+com: the box's eps half-width per mm of its r half-width, default |mg| / c_x (equal fractions of weight and CoM lever arm) [N/mm]",
+        description=(
+            "mass+com: the box's eps half-width per mm of its r half-width, default |mg| / c_x (equal fractions of "
+            "weight and CoM lever arm) [N/mm]"
+        ),
     )
     eps_per_delta: float | None = Field(
         None,
         gt=0,
-        description="mass+friction: the box's eps half-width per unit of its delta_A half-width, default |mg| / mu_A (equal fractions of weight and wall friction) [N]",
+        description=(
+            "mass+friction: the box's eps half-width per unit of its delta_A half-width, default |mg| / mu_A (equal "
+            "fractions of weight and wall friction) [N]"
+        ),
     )
 
 
@@ -155,7 +161,8 @@ class Robustness(_Model):
     uncertainty: str = Field(
         "none",
         description="none: benchmark (13); mass, com: bilevel (17); friction: pivotspec's extension (model.md 4); "
-        "[mass, com] or [mass, friction]: a joint box (docs/joint-uncertainty.md); or any kind registered in pivotspec.spec.uncertainty",
+        "[mass, com] or [mass, friction]: a joint box (docs/joint-uncertainty.md); or any kind registered in "
+        "pivotspec.spec.uncertainty",
         json_schema_extra=lambda schema: _uncertainty_schema(schema),
     )
     alpha: float = Field(0.001, ge=0, le=1, description="weight of the '-' margin in t+ + alpha t- [-]")
@@ -171,11 +178,16 @@ class Robustness(_Model):
     )
     com_bound: Literal["sum", "11b"] = Field(
         "sum",
-        description="(12b) from the sum (11a)+(11b) as printed (needs mu_B < 1), or f_nB from (11b) alone (docs/mechanics.md)",
+        description=(
+            "(12b) from the sum (11a)+(11b) as printed (needs mu_B < 1), or f_nB from (11b) alone (docs/mechanics.md)"
+        ),
     )
     objective: Literal["weighted", "lexicographic"] = Field(
         "weighted",
-        description="weighted: max t+ + alpha t- (the paper's); lexicographic: then max t- with t+ >= primary_fraction x its optimum (docs/beyond.md)",
+        description=(
+            "weighted: max t+ + alpha t- (the paper's); lexicographic: then max t- with t+ >= primary_fraction x its "
+            "optimum (docs/beyond.md)"
+        ),
     )
     primary_fraction: float = Field(
         1.0,
@@ -186,10 +198,12 @@ class Robustness(_Model):
     joint: Joint = Joint()
     selection: Literal["margins", "effort", "smooth", "none"] = Field(
         "margins",
-        description="which of the plans with the optimal worst-case margins (held to 1e-7) is the plan (docs/selection.md): "
-        "margins: every knot's margin raised toward twice the worst case, the lowest most, with 0.1 x (13a); effort: the "
-        "least tracking and effort cost (13a); smooth: (13a) plus the changes of the finger force and rotation rate; "
-        "none: whichever the solver reaches",
+        description=(
+            "which of the plans with the optimal worst-case margins (held to 1e-7) is the plan (docs/selection.md): "
+            "margins: every knot's margin raised toward twice the worst case, the lowest most, with 0.1 x (13a); "
+            "effort: the least tracking and effort cost (13a); smooth: (13a) plus the changes of the finger force "
+            "and rotation rate; none: whichever the solver reaches"
+        ),
     )
 
     @field_validator("uncertainty", mode="before")

@@ -96,12 +96,18 @@ def _scale_issues(spec: Spec, written: Written) -> list[Issue]:
     mass, g = spec.object.mass, spec.gravity
     if abs(spec.mg) < _TINY:
         cause = ("gravity",) if written(("gravity",)) and not written(("object", "mass")) else ("object", "mass")
-        why = f"a weight m |g| of at least {_TINY:.3g} N, the least double precision holds in full (the force limits' defaults divide by it)"
+        why = (
+            f"a weight m |g| of at least {_TINY:.3g} N, the least double precision holds in full (the force limits' "
+            "defaults divide by it)"
+        )
         issues.append((cause, why, f"{mass:g} kg x {abs(g):g} m/s^2 = {abs(spec.mg):g} N"))
     c_x = _lever_arm(spec.object)
     if c_x < _TINY:
         field = ("object", spec.object.size_field)
-        why = f"a CoM at least {_TINY:.3g} m from the wall face, the least length double precision holds in full (robustness.joint.eps_per_mm's default divides by it)"
+        why = (
+            f"a CoM at least {_TINY:.3g} m from the wall face, the least length double precision holds in full "
+            "(robustness.joint.eps_per_mm's default divides by it)"
+        )
         issues.append((field, why, f"c_x = {c_x:g} m"))
     return issues
 

@@ -229,7 +229,8 @@ def _bounded(value: object, dimension: str, constraints: dict) -> float:
             continue
         if dimension == "angle" and isinstance(value, (int, float)) and name in ("lt", "le"):
             raise ValueError(
-                f"expected at most {bound:.4g} rad ({math.degrees(bound):g} deg); bare numbers are radians: write {value:g} deg"
+                f"expected at most {bound:.4g} rad ({math.degrees(bound):g} deg); bare numbers are radians: write "
+                f"{value:g} deg"
             )
         raise ValueError(f"expected a value {words} {bound:.6g} {si}")
     return si_value

@@ -161,8 +161,10 @@ def tests_line(record: dict) -> str:
     """What the verdicts rest on: the test, its level, and how many were run."""
     n = sum("p_value" in t for t in record["tests"])
     return (
-        f"verdicts: one-sided Fisher exact tests of bilevel > benchmark (pivoted), alpha = {record['config']['alpha']:g} "
-        f"each, {n} tests, uncorrected (if no plan pivots more often, at most about {n * record['config']['alpha']:.1f} "
+        "verdicts: one-sided Fisher exact tests of bilevel > benchmark (pivoted), alpha = "
+        f"{record['config']['alpha']:g} "
+        f"each, {n} tests, uncorrected (if no plan pivots more often, at most about "
+        f"{n * record['config']['alpha']:.1f} "
         "would pass by chance)"
     )
 
@@ -176,7 +178,8 @@ def speed_line(speed: dict | None) -> str | None:
         ""
         if not mpc or not mpc["count"]
         else (
-            f"; MPC re-solves: {mpc['count']}, {mpc['failed']} failed, {mpc['overrun']} overrun, median {mpc['solve_time_median']:.3f} s, "
+            f"; MPC re-solves: {mpc['count']}, {mpc['failed']} failed, {mpc['overrun']} overrun, median "
+            f"{mpc['solve_time_median']:.3f} s, "
             f"p95 {mpc['solve_time_p95']:.3f} s, max {mpc['solve_time_max']:.3f} s"
         )
     )

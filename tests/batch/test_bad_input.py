@@ -98,7 +98,10 @@ def test_a_spec_name_no_file_system_takes_is_listed_with_the_other_problems(tmp_
 
 def test_help_does_not_import_dask_or_the_solver_stack():
     heavy = "('dask', 'distributed', 'pyomo', 'casadi', 'cvxpy')"
-    code = f"import sys; from pivotspec.cli import app; import pivotspec.cli.batch; print(sorted(m for m in {heavy} if m in sys.modules))"
+    code = (
+        "import sys; from pivotspec.cli import app; import pivotspec.cli.batch; "
+        f"print(sorted(m for m in {heavy} if m in sys.modules))"
+    )
     assert (
         subprocess.run(
             [*PIVOTSPEC[:1], "-c", code], capture_output=True, text=True, cwd=ROOT, check=True

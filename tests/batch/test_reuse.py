@@ -48,7 +48,10 @@ def test_an_unreadable_file_makes_the_run_invalid(run_dir, tmp_path, name, kind)
     subprocess.run(["cp", "-a", str(run_dir), str(copy)], check=True)
     assert reusable(copy, spec) is not None  # whole, it is reused
     _spoil(copy, name, kind)
-    code = f"from pathlib import Path; from pivotspec.batch.runs import reusable; from pivotspec.spec import load_spec; print(reusable(Path({str(copy)!r}), load_spec({str(SPECS / 'peg1-benchmark.yaml')!r})))"
+    code = (
+        "from pathlib import Path; from pivotspec.batch.runs import reusable; from pivotspec.spec import load_spec; "
+        f"print(reusable(Path({str(copy)!r}), load_spec({str(SPECS / 'peg1-benchmark.yaml')!r})))"
+    )
     result = subprocess.run(
         [sys.executable, "-c", code], check=False, capture_output=True, text=True, timeout=60, cwd=ROOT
     )  # a hang fails here

@@ -17,8 +17,10 @@ SWEEP = ["gear1-mass-mismatch-exec--mass=140g--uncertainty=mass", "gear1-mass-mi
 def _rendered(names: list[str], width: int) -> str:
     """The summary table of certified rows named `names`, as a terminal `width` columns wide shows it."""
     margins = {c.name: 0.123456 for c in margin_columns()}
-    rows = [{"name": n, "status": "optimal", "verdict": "certified", **margins, "solve_time [s]": 0.7, "iterations": 367}
-            for n in names]  # fmt: skip
+    rows = [
+        {"name": n, "status": "optimal", "verdict": "certified", **margins, "solve_time [s]": 0.7, "iterations": 367}
+        for n in names
+    ]
     with open("/dev/null", "w") as sink:
         console = Console(width=width, record=True, color_system=None, file=sink)
         console.print(summary_table(rows, "batch runs/x"))

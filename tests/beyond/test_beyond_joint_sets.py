@@ -38,10 +38,18 @@ def _instances(seed: int = 13):
         f_nB = rng.uniform(*interval)
         _f_nA, f_nP, f_tP = mechanics.static_forces_at(geom, theta, p_y, f_nB, mu_A, mu_B, mg)
         prob = dataclasses.replace(
-            base, geom=geom, mu_A=mu_A, mu_B=mu_B, mu_P=mu_P, mg=mg,
+            base,
+            geom=geom,
+            mu_A=mu_A,
+            mu_B=mu_B,
+            mu_P=mu_P,
+            mg=mg,
             caps={"mass": abs(mg), "com": None, "friction": mu_A},
-            ratios={"mass+com": abs(mg) / geom.c_x * rng.uniform(0.2, 5.0), "mass+friction": abs(mg) / mu_A * rng.uniform(0.2, 5.0)},
-        )  # fmt: skip
+            ratios={
+                "mass+com": abs(mg) / geom.c_x * rng.uniform(0.2, 5.0),
+                "mass+friction": abs(mg) / mu_A * rng.uniform(0.2, 5.0),
+            },
+        )
         f_x, f_y = mechanics.finger_force(theta, f_nP, f_tP)
         out.append((prob, mechanics.fk(geom, theta, p_y), f_x, f_y))
     return out

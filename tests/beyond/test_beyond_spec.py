@@ -39,13 +39,20 @@ def test_the_joint_proportions_can_be_set(tmp_path):
     assert spec.robustness.joint.eps_per_mm == pytest.approx(1.3734 / 42)
 
 
-@pytest.mark.parametrize(("robustness", "line", "words"), [
-    ("robustness: {uncertainty: [mass, foo]}", 4, "or a joint box: [mass, com], [mass, friction]"),
-    ("robustness:\n  uncertainty: [mass, com]\n  objective: lexicographic", 6, "a '+' and a '-' margin for lexicographic"),
-    ("robustness:\n  uncertainty: com\n  primary_fraction: 0", 6, "greater than 0"),
-    ("robustness:\n  uncertainty: com\n  objective: lexi", 6, "'weighted' or 'lexicographic'"),
-    ("robustness:\n  uncertainty: [mass, com]\n  joint: {eps_per_mm: -1}", 6, "greater than 0"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    ("robustness", "line", "words"),
+    [
+        ("robustness: {uncertainty: [mass, foo]}", 4, "or a joint box: [mass, com], [mass, friction]"),
+        (
+            "robustness:\n  uncertainty: [mass, com]\n  objective: lexicographic",
+            6,
+            "a '+' and a '-' margin for lexicographic",
+        ),
+        ("robustness:\n  uncertainty: com\n  primary_fraction: 0", 6, "greater than 0"),
+        ("robustness:\n  uncertainty: com\n  objective: lexi", 6, "'weighted' or 'lexicographic'"),
+        ("robustness:\n  uncertainty: [mass, com]\n  joint: {eps_per_mm: -1}", 6, "greater than 0"),
+    ],
+)
 def test_bad_fields_are_positioned_errors(tmp_path, robustness, line, words):
     spec = _write(tmp_path, robustness)
     result = runner.invoke(app, ["validate", str(spec)])

@@ -17,8 +17,14 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def _example(name: str, *args: str, cwd: Path) -> str:
     """stdout of `python examples/NAME ARGS`, run from `cwd` (not the repository: it writes nothing there)."""
-    done = subprocess.run([sys.executable, str(ROOT / "examples" / name), *args], capture_output=True, text=True, cwd=cwd,
-                          timeout=300, check=False)  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / name), *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+        check=False,
+    )
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     return done.stdout
 

@@ -16,11 +16,39 @@ MM = 1e-3
 
 #: (w_wall, L, y_F, w_F, c_x, c_y) as float.hex, computed at commit 353cd9c (before the registry)
 BEFORE = {
-    "gear1": ("0x1.47ae147ae147bp-6", "0x1.5810624dd2f1bp-4", "0x0.0p+0", "0x1.47ae147ae147bp-6", "0x1.5810624dd2f1bp-5", "0x1.47ae147ae147bp-7"),
-    "gear2": ("0x1.374bc6a7ef9dbp-7", "0x1.ef9db22d0e560p-4", "0x0.0p+0", "0x1.374bc6a7ef9dbp-7", "0x1.ef9db22d0e560p-5", "0x1.374bc6a7ef9dbp-8"),
-    "peg1": ("0x1.cac083126e979p-6", "0x1.374bc6a7ef9dcp-4", "0x1.0624dd2f1a9fcp-8", "0x1.47ae147ae147bp-6", "0x1.1da6c747807d7p-5", "0x1.cac083126e97ap-7"),
-    "peg2": ("0x1.6872b020c49bap-7", "0x1.16872b020c49cp-4", "0x1.0624dd2f1a9f8p-11", "0x1.47ae147ae147bp-7", "0x1.10280cbe3c87bp-5", "0x1.6872b020c49bap-8"),
-}  # fmt: skip
+    "gear1": (
+        "0x1.47ae147ae147bp-6",
+        "0x1.5810624dd2f1bp-4",
+        "0x0.0p+0",
+        "0x1.47ae147ae147bp-6",
+        "0x1.5810624dd2f1bp-5",
+        "0x1.47ae147ae147bp-7",
+    ),
+    "gear2": (
+        "0x1.374bc6a7ef9dbp-7",
+        "0x1.ef9db22d0e560p-4",
+        "0x0.0p+0",
+        "0x1.374bc6a7ef9dbp-7",
+        "0x1.ef9db22d0e560p-5",
+        "0x1.374bc6a7ef9dbp-8",
+    ),
+    "peg1": (
+        "0x1.cac083126e979p-6",
+        "0x1.374bc6a7ef9dcp-4",
+        "0x1.0624dd2f1a9fcp-8",
+        "0x1.47ae147ae147bp-6",
+        "0x1.1da6c747807d7p-5",
+        "0x1.cac083126e97ap-7",
+    ),
+    "peg2": (
+        "0x1.6872b020c49bap-7",
+        "0x1.16872b020c49cp-4",
+        "0x1.0624dd2f1a9f8p-11",
+        "0x1.47ae147ae147bp-7",
+        "0x1.10280cbe3c87bp-5",
+        "0x1.6872b020c49bap-8",
+    ),
+}
 
 
 @pytest.mark.parametrize("name", sorted(BEFORE))

@@ -88,7 +88,8 @@ DEFAULT_STUDY = (
     "from pivotspec.rundir import run_key\n"
     "from pivotspec.study import FULL, SWEEP_DIR, default_targets\n"
     "print(SWEEP_DIR)\n"
-    "print(json.dumps([[t.name, t.true_mass, [run_key(s, s.solver) for s in t.specs]] for t in default_targets(FULL)]))\n"
+    "print(json.dumps([[t.name, t.true_mass, [run_key(s, s.solver) for s in t.specs]] for t in "
+    "default_targets(FULL)]))\n"
 )
 
 
@@ -117,13 +118,37 @@ def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path)
     python = scratch / "bin" / "python"
     env = {**os.environ, "PYTHONPATH": ""}  # nothing but the scratch venv and its deps.pth
     # --force-reinstall: through deps.pth pip also sees this venv's editable pivotspec of the same version
-    install = subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--no-deps",
-                              "--force-reinstall", str(wheel)], check=False, capture_output=True, text=True, env=env, timeout=600)  # fmt: skip
+    install = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "--python",
+            str(python),
+            "install",
+            "-q",
+            "--no-deps",
+            "--force-reinstall",
+            str(wheel),
+        ],
+        check=False,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
     assert install.returncode == 0, install.stderr[-2000:]
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
-    where = subprocess.run([str(python), "-c", "import pivotspec, pivotspec.paths as p; print(pivotspec.__file__); print(p.PROFILE_DIR)"],
-                           check=False, capture_output=True, text=True, cwd=elsewhere, env=env, timeout=60)  # fmt: skip
+    where = subprocess.run(
+        [str(python), "-c", "import pivotspec, pivotspec.paths as p; print(pivotspec.__file__); print(p.PROFILE_DIR)"],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=elsewhere,
+        env=env,
+        timeout=60,
+    )
     assert where.returncode == 0, where.stderr[-2000:]
     package_file, profile_dir = where.stdout.split()
     assert str(site) in package_file and Path(profile_dir, "pivoting.yaml").is_file()
@@ -141,8 +166,15 @@ def test_a_non_editable_install_runs_compile_solve_from_another_folder(tmp_path)
     sweep_dir, installed = study.stdout.split("\n", 1)
     assert str(site) in sweep_dir
     assert json.loads(installed) == json.loads(_run(["-c", DEFAULT_STUDY]).split("\n", 1)[1])
-    run = subprocess.run([str(python), "-m", "pivotspec", "compile-solve", str(ROOT / "specs/peg2-bilevel-mass.yaml"), "--out", "runs"],
-                         check=False, capture_output=True, text=True, cwd=elsewhere, env=env, timeout=600)  # fmt: skip
+    run = subprocess.run(
+        [str(python), "-m", "pivotspec", "compile-solve", str(ROOT / "specs/peg2-bilevel-mass.yaml"), "--out", "runs"],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=elsewhere,
+        env=env,
+        timeout=600,
+    )
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
     assert "check: certified" in run.stdout
     assert len(list((elsewhere / "runs").glob("peg2-bilevel-mass-*/plan.json"))) == 1
@@ -284,7 +316,10 @@ def test_import_pivotspec_and_its_api_names_load_no_heavy_package():
         not imported(
             [
                 "-c",
-                "import pivotspec as ps; ps.load_spec, ps.solve, ps.check, ps.replay, ps.batch, ps.report, ps.Run, ps.Plan",
+                (
+                    "import pivotspec as ps; ps.load_spec, ps.solve, ps.check, ps.replay, ps.batch, ps.report, "
+                    "ps.Run, ps.Plan"
+                ),
             ]
         )
         & heavy

@@ -187,9 +187,11 @@ def test_a_bad_replay_profile_names_its_lines(gear1_copy, tmp_path):
 
 def test_replay_does_not_import_the_solver_stack(gear1_dir):
     code = (
-        "import sys; import pivotspec.replay, pivotspec.replay.record, pivotspec.replay.trial; from pivotspec.replay import load_run; "
+        "import sys; import pivotspec.replay, pivotspec.replay.record, pivotspec.replay.trial; from "
+        "pivotspec.replay import load_run; "
         f"load_run(__import__('pathlib').Path({str(gear1_dir)!r})); "
-        "bad = [m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', 'pivotspec.solve', 'pivotspec.check') if m in sys.modules]; "
+        "bad = [m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', 'pivotspec.solve', "
+        "'pivotspec.check') if m in sys.modules]; "
         "print(bad); assert not bad"
     )
     subprocess.run([sys.executable, "-c", code], check=True)

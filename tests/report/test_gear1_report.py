@@ -65,7 +65,10 @@ def _verdict(run_dir: Path) -> str:
 
 def _default_choice(run_dir: Path) -> str:
     r = json.loads((run_dir / "trials.json").read_text())["trials"][0]
-    return f"trial seed 0 ({'the first trial as planned' if r['as_planned'] else 'the first pivoted trial'}; {_verdict(run_dir)})"
+    return (
+        f"trial seed 0 ({'the first trial as planned' if r['as_planned'] else 'the first pivoted trial'}; "
+        f"{_verdict(run_dir)})"
+    )
 
 
 @pytest.fixture

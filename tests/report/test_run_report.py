@@ -127,7 +127,10 @@ def test_compile_solve_no_figures_draws_nothing_and_loads_no_matplotlib(tmp_path
 def test_the_report_and_the_cli_help_import_what_they_should():
     """pivotspec.report reads plans through pivotspec.model: no solver, compiler or checker; the
     CLI's help loads no matplotlib."""
-    code = "import sys, pivotspec.report; print(sorted(m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', 'pivotspec.solve', 'pivotspec.check') if m in sys.modules))"
+    code = (
+        "import sys, pivotspec.report; print(sorted(m for m in ('pyomo', 'casadi', 'cvxpy', 'pivotspec.compile', "
+        "'pivotspec.solve', 'pivotspec.check') if m in sys.modules))"
+    )
     done = subprocess.run(
         [sys.executable, "-c", code], check=False, capture_output=True, text=True, cwd=ROOT, timeout=120
     )
@@ -143,18 +146,32 @@ def test_the_report_and_the_cli_help_import_what_they_should():
     assert helped.returncode == 0 and "report" in helped.stdout and "matplotlib" not in helped.stderr
 
 
-@pytest.mark.parametrize("damage, message", [
-    (lambda d: (d / "plan.json").unlink(), "no plan.json"),
-    (lambda d: (d / "plan.json").write_text((d / "plan.json").read_text()[:5000]), "not valid JSON"),
-    (lambda d: (d / "certificate.json").write_text("{\"verdict\": 3}"), "certificate.json"),
-    (lambda d: (d / "trials.json").write_text("[1, 2]"), "trials.json"),
-    # a replay of before the two verdicts: refused by its format, not read as if it had them
-    (lambda d: (d / "trials.json").write_text(json.dumps(trials(1, {}) | {"format": "pivotspec-trials/1"})),
-     "trials.json: format 'pivotspec-trials/1': expected 'pivotspec-trials/2'"),
-    (lambda d: (d / "trials.json").write_text(json.dumps({"format": "pivotspec-trials/2", "trials": [{"seed": 0, "success": True}]})),
-     '"pivoted": true|false'),
-    (lambda d: (d / "plan.json").write_text((d / "plan.json").read_text().replace('"theta": [', '"theta": [0.1, ', 1)), "knots.theta has"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "damage, message",
+    [
+        (lambda d: (d / "plan.json").unlink(), "no plan.json"),
+        (lambda d: (d / "plan.json").write_text((d / "plan.json").read_text()[:5000]), "not valid JSON"),
+        (lambda d: (d / "certificate.json").write_text('{"verdict": 3}'), "certificate.json"),
+        (lambda d: (d / "trials.json").write_text("[1, 2]"), "trials.json"),
+        # a replay of before the two verdicts: refused by its format, not read as if it had them
+        (
+            lambda d: (d / "trials.json").write_text(json.dumps(trials(1, {}) | {"format": "pivotspec-trials/1"})),
+            "trials.json: format 'pivotspec-trials/1': expected 'pivotspec-trials/2'",
+        ),
+        (
+            lambda d: (d / "trials.json").write_text(
+                json.dumps({"format": "pivotspec-trials/2", "trials": [{"seed": 0, "success": True}]})
+            ),
+            '"pivoted": true|false',
+        ),
+        (
+            lambda d: (d / "plan.json").write_text(
+                (d / "plan.json").read_text().replace('"theta": [', '"theta": [0.1, ', 1)
+            ),
+            "knots.theta has",
+        ),
+    ],
+)
 def test_a_run_directory_with_missing_or_broken_pieces_exits_2_with_a_clear_message(copy_of, damage, message):
     damage(copy_of)
     done = cli("report", str(copy_of))
@@ -165,8 +182,11 @@ def test_a_run_directory_with_missing_or_broken_pieces_exits_2_with_a_clear_mess
 
 def test_bad_format_and_missing_folder_exit_2(copy_of, tmp_path):
     (tmp_path / "empty").mkdir()
-    for args, message in (([str(copy_of), "--format", "gif"], "expected one of png, svg, pdf"), ([str(tmp_path / "nothing")], "no such directory"),
-                          ([str(tmp_path / "empty")], "neither a run directory")):  # fmt: skip
+    for args, message in (
+        ([str(copy_of), "--format", "gif"], "expected one of png, svg, pdf"),
+        ([str(tmp_path / "nothing")], "no such directory"),
+        ([str(tmp_path / "empty")], "neither a run directory"),
+    ):
         done = cli("report", *args)
         assert done.returncode == 2 and message in done.stderr and "Traceback" not in done.stderr
 

@@ -69,9 +69,12 @@ def _steps_yaml(tmp_path: Path, layers=LAYERS, name: str = "steps-mass") -> Path
     """A short (N = 15) execution-limited mass plan of the staircase: 60 g, the finger 10 mm up."""
     rows = "".join(f"    - {{length: {l} mm, width: {w} mm}}\n" for l, w in layers)
     path = tmp_path / f"{name}.yaml"
-    path.write_text(f"pivotspec: 1\nextends: [{(ROOT / 'specs/base/common.yaml').as_posix()}, {(ROOT / 'specs/exec/limits.yaml').as_posix()}]\n"
-                    f"name: {name}\nobject:\n  shape: steps\n  mass: 60 g\n  layers:\n{rows}  depth: 30 mm\n"
-                    "task: {horizon: 15, start: {p_y: 10 mm}}\nrobustness: {uncertainty: mass}\n")  # fmt: skip
+    path.write_text(
+        f"pivotspec: 1\nextends: [{(ROOT / 'specs/base/common.yaml').as_posix()}, "
+        f"{(ROOT / 'specs/exec/limits.yaml').as_posix()}]\n"
+        f"name: {name}\nobject:\n  shape: steps\n  mass: 60 g\n  layers:\n{rows}  depth: 30 mm\n"
+        "task: {horizon: 15, start: {p_y: 10 mm}}\nrobustness: {uncertainty: mass}\n"
+    )
     return path
 
 

@@ -61,14 +61,16 @@ def test_a_p_y_origin_is_folded_away_in_the_problem(tmp_path, origin, start, goa
     base = ROOT / "specs/gear1-bilevel-mass.yaml"
     written = tmp_path / f"{origin}.yaml"
     written.write_text(
-        f"pivotspec: 1\nextends: {base}\ntask:\n  p_y_origin: {origin}\n  start: {{p_y: {start}}}\n  goal: {{p_y: {goal}}}\n"
+        f"pivotspec: 1\nextends: {base}\ntask:\n  p_y_origin: {origin}\n  start: {{p_y: {start}}}\n"
+        f"  goal: {{p_y: {goal}}}\n"
     )
     prob = problem_from_spec(load_spec(written))
     assert (prob.p_y_start, prob.p_y_goal) == pytest.approx((0.005, 0.012), abs=1e-15)
     assert problem_from_spec(load_spec(base)).p_y_start == pytest.approx(prob.p_y_start, abs=1e-15)  # the default w_F/4
     off = tmp_path / f"{origin}-off.yaml"
     off.write_text(
-        f"pivotspec: 1\nextends: {base}\ntask:\n  p_y_origin: {origin}\n  start: {{p_y: {0.021 if origin == 'top' else 0.011}}}\n"
+        f"pivotspec: 1\nextends: {base}\ntask:\n  p_y_origin: {origin}\n"
+        f"  start: {{p_y: {0.021 if origin == 'top' else 0.011}}}\n"
     )
     with pytest.raises(SpecError, match="on the far face"):
         load_spec(off)
@@ -98,7 +100,8 @@ def test_extends_deep_merges_and_child_wins(tmp_path):
     write(
         tmp_path,
         "base.yaml",
-        "pivotspec: 1\nobject: {shape: box, mass: 140 g, length: 84 mm, width: 20 mm}\ntask: {horizon: 30, dt: 0.2 s}\n",
+        "pivotspec: 1\nobject: {shape: box, mass: 140 g, length: 84 mm, width: 20 mm}\n"
+        "task: {horizon: 30, dt: 0.2 s}\n",
     )
     child = write(
         tmp_path,

@@ -9,7 +9,10 @@ import subprocess
 import sys
 
 # every dimension of a spec, and the SI magnitude it must give
-READ = "from pivotspec.spec.units import to_si; print(to_si('140 g', 'mass'), to_si('84 mm', 'length'), to_si('45 deg/s', 'angular velocity'))"
+READ = (
+    "from pivotspec.spec.units import to_si; "
+    "print(to_si('140 g', 'mass'), to_si('84 mm', 'length'), to_si('45 deg/s', 'angular velocity'))"
+)
 EXPECTED = "0.14 0.084 0.7853981633974483"
 
 
