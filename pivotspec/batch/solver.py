@@ -63,7 +63,8 @@ def main(argv: list[str]) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the whole process group: the driver handles it
     replies = os.fdopen(os.dup(1), "w", buffering=1)
     os.dup2(2, 1)  # a library printing to stdout must not corrupt the replies
-    import pivotspec.pipeline.solving  # noqa: F401  (the warm imports every later spec reuses: Pyomo, CasADi, the compiler)
+    # the warm imports every later spec reuses: Pyomo, CasADi, the compiler
+    import pivotspec.pipeline.solving  # noqa: F401
 
     replies.write(json.dumps({"ready": os.getpid()}) + "\n")
     for line in sys.stdin:

@@ -29,7 +29,8 @@ def _import_pint():
     """pint, imported with its unused optional packages hidden (pint then treats them as absent)."""
     hidden = [name for name in _PINT_UNUSED if name not in sys.modules]
     for name in hidden:
-        sys.modules[name] = None  # type: ignore[assignment]  # None marks a module absent: `import name` raises ImportError, find_spec gives None
+        # None marks a module absent: `import name` raises ImportError, find_spec gives None
+        sys.modules[name] = None  # type: ignore[assignment]
     try:
         import pint
     finally:
@@ -135,7 +136,8 @@ def to_si(value: object, dimension: str | None = None) -> float:
         else "a number or a quantity such as '140 g'"
     )
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise ValueError(f"expected {expected}")  # noqa: TRY004 - pydantic's validators report a ValueError as the field's error
+        # TRY004: pydantic's validators report a ValueError as the field's error
+        raise ValueError(f"expected {expected}")  # noqa: TRY004
     if isinstance(value, str):
         try:
             magnitude = _parse(value, si)
@@ -206,7 +208,8 @@ def quantity(dimension: str, description: str, **constraints: float) -> tuple[Be
     si = DIMENSIONS[dimension][1]
     return (
         BeforeValidator(lambda v: _bounded(v, dimension, constraints), json_schema_input_type=float | str),
-        Field(description=f"{description} [{si}; unit strings accepted]", **constraints),  # type: ignore[call-overload]  # the bounds (gt, ge, lt, le) only; mypy cannot tell they are not the str keywords
+        # the bounds (gt, ge, lt, le) only; mypy cannot tell they are not the str keywords
+        Field(description=f"{description} [{si}; unit strings accepted]", **constraints),  # type: ignore[call-overload]
     )
 
 

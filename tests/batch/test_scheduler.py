@@ -39,7 +39,8 @@ def cluster(tmp_path):
     env = {
         k: v for k, v in os.environ.items() if k not in THREAD_LIMITS
     }  # the solver processes must set them themselves
-    logs = open(tmp_path / "cluster.log", "w")  # noqa: SIM115 - the cluster's processes write it until the teardown closes it
+    # SIM115: the cluster's processes write it until the teardown closes it
+    logs = open(tmp_path / "cluster.log", "w")  # noqa: SIM115
     common = {"cwd": tmp_path, "env": env, "stdout": logs, "stderr": subprocess.STDOUT}
     procs = [
         subprocess.Popen([DASK, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], **common)

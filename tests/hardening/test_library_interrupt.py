@@ -36,7 +36,13 @@ def test_ctrl_c_in_ipopt_raises_keyboard_interrupt(tmp_path):
     # started as a terminal starts it, with SIGINT at its default: a suite run as a background job
     # (a CI runner, `make test &`) ignores SIGINT, the child would inherit that and rightly ignore Ctrl-C
     cmd = [sys.executable, "-c", SCRIPT, str(spec)]
-    proc = subprocess.Popen(cmd, cwd=ROOT, stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint)  # noqa: PLW1509 - only signal.signal runs before exec
+    proc = subprocess.Popen(
+        cmd,
+        cwd=ROOT,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_default_sigint,  # noqa: PLW1509 - only signal.signal runs before exec
+    )
     seen, lines = 0, []
     while seen < 1 and (line := proc.stderr.readline()):
         lines.append(line)
