@@ -140,7 +140,8 @@ def choose(
 
 def print_table(grouped: dict[tuple, list[dict]], n_plans: int) -> None:
     print(
-        f"{'finger':9} {'K N/m':>6} {'lead':>5} {'cone':>5} {'r mm':>5} {'as planned':>11} {'pivoted':>8} {'drive N':>8}  failures / misses"
+        f"{'finger':9} {'K N/m':>6} {'lead':>5} {'cone':>5} {'r mm':>5} {'as planned':>11} {'pivoted':>8} "
+        f"{'drive N':>8}  failures / misses"
     )
     for (name, k, lead, cone, radius), res in sorted(grouped.items()):
         planned, pivoted, drive = score(res)
@@ -148,7 +149,8 @@ def print_table(grouped: dict[tuple, list[dict]], n_plans: int) -> None:
             sorted(f"{r['plan_name']}: {r['reason'] or '+'.join(r['misses'])}" for r in res if not r["as_planned"])
         )
         print(
-            f"{name:9} {k:6g} {lead:5g} {cone:5g} {1e3 * radius:5g} {planned:>5}/{n_plans:<5} {pivoted:>4}/{n_plans:<3} {-drive:8.3f}  {why}"
+            f"{name:9} {k:6g} {lead:5g} {cone:5g} {1e3 * radius:5g} {planned:>5}/{n_plans:<5} "
+            f"{pivoted:>4}/{n_plans:<3} {-drive:8.3f}  {why}"
         )
 
 
@@ -206,7 +208,8 @@ def parse_grid(texts: list[str], names: tuple[str, ...]) -> dict[str, tuple[floa
         for name in names:
             if field not in finger(name).Section.model_fields:
                 sys.exit(
-                    f"--field {text}: {name}'s section has no field {field!r} (it has {', '.join(finger(name).Section.model_fields)})"
+                    f"--field {text}: {name}'s section has no field {field!r} "
+                    f"(it has {', '.join(finger(name).Section.model_fields)})"
                 )
         try:
             grid[field] = tuple(float(v) for v in values.split(","))
