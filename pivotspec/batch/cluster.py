@@ -17,6 +17,7 @@ other threads, or as the block ends.
 from __future__ import annotations
 
 import logging
+import os
 import signal
 import warnings
 from collections.abc import Iterator
@@ -94,7 +95,7 @@ def batch_client(workers: int | None = None, scheduler: str | None = None, dashb
         "distributed.scheduler.worker-saturation": 1.0,
         "distributed.worker.preload": ["pivotspec.batch.worker"],  # each worker starts its solver process at once
     }
-    cluster = None
+    cluster, environ = None, dict(os.environ)
     try:
         with _sigint_held(), dask.config.set(config), warnings.catch_warnings():
             # without a dashboard the scheduler still serves its health routes: on any free port, quietly
@@ -108,6 +109,16 @@ def batch_client(workers: int | None = None, scheduler: str | None = None, dashb
     finally:
         if cluster is not None:
             cluster.close()
+        _restore_environ(environ)
+
+
+def _restore_environ(environ: dict[str, str]) -> None:
+    """The driver's environment as it was: Dask's nanny, which runs in the driver's process for a
+    LocalCluster, applies `pre-spawn-environ` to os.environ before each spawn, and a Python caller
+    (`ps.batch`) would keep the workers' thread limits (one BLAS thread, starts one at a time)."""
+    for name in set(os.environ) - set(environ):
+        del os.environ[name]
+    os.environ.update(environ)
 
 
 @contextmanager

@@ -4,6 +4,7 @@ replays, a report and a batch of small shipped specs, read back from the files t
 from __future__ import annotations
 
 import json
+import os
 import sys
 import types
 from pathlib import Path
@@ -119,7 +120,9 @@ def test_report_draws_the_run_from_its_files(run):
 
 
 def test_batch_returns_the_rows_of_its_summary(tmp_path):
+    environ = dict(os.environ)
     result = ps.batch([ROOT / "specs" / "peg2-benchmark.yaml"], out=tmp_path, workers=1)
+    assert dict(os.environ) == environ  # the workers' thread limits stay theirs (Dask's nanny sets them here)
     (row,) = result.rows
     assert result.ok and row["name"] == "peg2-benchmark" and row["verdict"] == "certified"
     plan = Plan.model_validate_json((result.folder / row["run"] / "plan.json").read_text())
