@@ -11,29 +11,12 @@ import shutil
 import numpy as np
 import pytest
 from PIL import Image
+from replay_support import STABLE
 
 from pivotspec.mechanics import finger_force
 from pivotspec.replay import Perturbation, ReplayProfile, load_run, replay_run
 from pivotspec.replay.frames import FRAME_SIZE
 from pivotspec.replay.series import SERIES_HZ, UNITS
-
-STABLE = (
-    "pivoted",
-    "as_planned",
-    "misses",
-    "reason",
-    "time_of_failure",
-    "theta_max_deg",
-    "time_to_goal",
-    "settled_at",
-    "events",
-    "finger_force",
-    "timeline",
-    "drive",
-    "contact_forces",
-    "p_y",
-    "sim_time",
-)
 
 
 @pytest.fixture(scope="module")

@@ -10,6 +10,7 @@ import json
 from pathlib import Path
 
 from mcap.reader import make_reader
+from replay_support import STABLE
 from typer.testing import CliRunner
 
 from pivotspec.cli import app
@@ -19,24 +20,6 @@ from pivotspec.replay.record import MPC_TOPIC
 PERIOD = 0.5  # s
 NOMINAL = Perturbation()
 NOISY = Perturbation(mu_noise=0.1, force_noise=0.05)
-VERDICT = (
-    "pivoted",
-    "as_planned",
-    "misses",
-    "reason",
-    "time_of_failure",
-    "theta_max_deg",
-    "time_to_goal",
-    "settled_at",
-    "events",
-    "finger_force",
-    "timeline",
-    "drive",
-    "contact_forces",
-    "p_y",
-    "true_params",
-    "sim_time",
-)
 
 
 def _trial(run, profile, control: MpcSettings | None, pert: Perturbation = NOMINAL, seed: int = 0, **extra) -> dict:
@@ -65,7 +48,7 @@ def test_an_mpc_replay_is_deterministic_per_seed_with_latency_0(calibration_run,
     """Two runs of one seed in one process (the second with the Planner already cached and warm
     from the first trial's solves) give the same trial and the same re-plans, but for wall times."""
     a, b = (_trial(calibration_run, profile, _mpc(), NOISY, seed=3) for _ in range(2))
-    assert {k: a[k] for k in VERDICT} == {k: b[k] for k in VERDICT}
+    assert {k: a[k] for k in STABLE} == {k: b[k] for k in STABLE}
     assert _without_times(a["mpc"]["replans"]) == _without_times(b["mpc"]["replans"])
     s = a["mpc"]["summary"]
     assert s["count"] >= 5 and s["count"] == s["applied"] + s["failed"] + s["overrun"] and s["overrun"] == 0
@@ -103,7 +86,7 @@ def test_a_failed_resolve_keeps_the_previous_plan_and_says_so(calibration_run, p
     assert all(e["t_plus"] is None and e["t_minus"] is None for e in entries)
     assert mpc["mpc"]["summary"]["failed"] == len(entries) and mpc["mpc"]["summary"]["applied"] == 0
     open_loop = _trial(calibration_run, profile, None)
-    assert {k: mpc[k] for k in VERDICT} == {k: open_loop[k] for k in VERDICT} and "mpc" not in open_loop
+    assert {k: mpc[k] for k in STABLE} == {k: open_loop[k] for k in STABLE} and "mpc" not in open_loop
 
 
 def test_the_recording_has_one_mpc_message_per_replan(calibration_run, profile, tmp_path):

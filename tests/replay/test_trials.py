@@ -10,6 +10,7 @@ import sys
 import typing
 
 import pytest
+from replay_support import STABLE
 from typer.testing import CliRunner
 
 from pivotspec.cli import app
@@ -17,24 +18,6 @@ from pivotspec.outputfiles import umask_mode
 from pivotspec.replay import Perturbation, run_specs, trial_specs
 
 NOISY = Perturbation(mu_noise=0.1, force_noise=0.05)
-STABLE = (
-    "pivoted",
-    "as_planned",
-    "misses",
-    "reason",
-    "time_of_failure",
-    "theta_max_deg",
-    "time_to_goal",
-    "settled_at",
-    "events",
-    "finger_force",
-    "timeline",
-    "drive",
-    "contact_forces",
-    "p_y",
-    "true_params",
-    "sim_time",
-)
 
 
 def _stable(result: dict) -> dict:
