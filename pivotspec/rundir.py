@@ -119,9 +119,8 @@ def record_verdict(run_dir: Path, verdict: str) -> bool:
 
 def remove_leftovers(path: Path) -> list[Path]:
     """Delete the temporary directories an interrupted `write_run` of `path` left beside it; return them."""
-    own = re.compile(
-        rf"\.{re.escape(path.name)}\.(old\.)?[a-z0-9_]{{8}}"
-    )  # mkdtemp's prefixes above, 8 random characters
+    # mkdtemp's prefixes above, 8 random characters
+    own = re.compile(rf"\.{re.escape(path.name)}\.(old\.)?[a-z0-9_]{{8}}")
     found = [p for p in path.parent.glob(f".{path.name}.*") if own.fullmatch(p.name)]
     for leftover in found:
         shutil.rmtree(leftover, ignore_errors=True)

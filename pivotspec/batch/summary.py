@@ -153,15 +153,14 @@ def summary_table(rows: list[dict], title: str) -> Table:
     ]
     table = Table(title=title, title_justify="left")
     for col in headers:
-        name = (
-            col == "name"
-        )  # a row is looked up by its name: never wrapped or folded, at any width (the others give way)
+        # a row is looked up by its name: never wrapped or folded, at any width (the others give way)
+        name = col == "name"
         table.add_column(
-            escape(col),
+            escape(col),  # "[mm]" is no markup
             no_wrap=name,
             overflow="ignore" if name else "fold",
             justify="left" if col in ("name", "pairing", "status", "verdict") else "right",
-        )  # "[mm]" is no markup
+        )
     for row in rows:
         style = None if row.get("verdict") == "certified" else "red"
         table.add_row(*(escape(_cell(row.get(c))) for c in shown), style=style)

@@ -85,10 +85,8 @@ class _Compiled:
         self.nlp = nlp
         self.column = {id(v): i for i, v in enumerate(nlp.variables)}
         self.row = {id(c): i for i, c in enumerate(nlp.constraints)}
-        self.lbg, self.ubg = (
-            nlp.lbg.copy(),
-            nlp.ubg.copy(),
-        )  # as compiled: the rows a start knot frees come back from here
+        # as compiled: the rows a start knot frees come back from here
+        self.lbg, self.ubg = nlp.lbg.copy(), nlp.ubg.copy()
         # every variable's value as compiled: a cold solve starts where a fresh compile starts
         self.initial = [(v, v.value) for v in compiled.model.component_data_objects(pyo.Var, descend_into=True)]
 
@@ -112,10 +110,9 @@ class _Compiled:
             )
         s = self.nlp.var_scale[i]
         self.nlp.lbx[i], self.nlp.ubx[i] = lo * s, hi * s
-        (
-            var.setlb(None if lo == -math.inf else lo),
-            var.setub(None if hi == math.inf else hi),
-        )  # the certificate checks the model's own
+        # the certificate checks the model's own bounds
+        var.setlb(None if lo == -math.inf else lo)
+        var.setub(None if hi == math.inf else hi)
 
     def rescale(self, unit: float | None) -> None:
         """Put the NLP in the margins' scale `unit` (margin_unit) as a fresh compile at these data

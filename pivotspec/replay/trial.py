@@ -189,9 +189,8 @@ def _observers(ts: TrialSpec, scene: Scene, finger, prob, judge: ReplayJudge, dt
     if ts.frames > 0:
         from .frames import FrameCapture
 
-        observers["frames"] = FrameCapture(
-            scene, prob.geom, prob.theta_start, judge.goal, ts.frames, dt
-        )  # judge.goal: the goal band's edge
+        # judge.goal: the goal band's edge
+        observers["frames"] = FrameCapture(scene, prob.geom, prob.theta_start, judge.goal, ts.frames, dt)
     return observers
 
 

@@ -28,9 +28,8 @@ from .translator import compile_translator
 def _asl_ipopt(path: str) -> bool:
     """Does ``path -v`` print an AMPL/ASL banner (and not, say, a Python wrapper's)?"""
     try:
-        out = subprocess.run(
-            [path, "-v"], capture_output=True, text=True, timeout=10, check=False
-        )  # any exit: the banner decides
+        # any exit: the banner decides
+        out = subprocess.run([path, "-v"], capture_output=True, text=True, timeout=10, check=False)
     except (OSError, subprocess.SubprocessError):
         return False
     return "ASL" in out.stdout + out.stderr

@@ -210,9 +210,8 @@ def _check_start_equilibrium(spec: Spec, geom: mechanics.Geometry, issues: list,
         mechanics.planned_finger_mu(contacts.finger.mu, task.execution.finger_margin),
     )
     weight = abs(spec.mg)
-    assert (
-        task.start.p_y is not None and task.limits.f_u is not None and task.limits.f_P_max is not None
-    )  # with_defaults filled them
+    # with_defaults filled them
+    assert task.start.p_y is not None and task.limits.f_u is not None and task.limits.f_P_max is not None
     p_y = mechanics.p_y_from_bottom(task.start.p_y, task.p_y_origin, geom.w_F)
 
     def equilibrium(at: float, f_u: float, f_P_max: float) -> bool:

@@ -78,9 +78,8 @@ class StudyConfig:
     friction_trials: int = 10  # per friction-sweep cell
     force_noise: float = 0.05  # N per axis (std)
     controls: tuple[str, ...] = ("open",)  # the controllers that replay every cell's trials (replay.mpc.CONTROLS)
-    mpc: MpcSettings = field(
-        default_factory=lambda: MpcSettings(latency="0")
-    )  # how the mpc control re-plans (latency 0: a reproducible record)
+    # how the mpc control re-plans (latency 0: a reproducible record)
+    mpc: MpcSettings = field(default_factory=lambda: MpcSettings(latency="0"))
 
     def control(self, name: str) -> MpcSettings | None:
         """The replay's control settings for the controller `name` (None: open loop)."""

@@ -126,9 +126,8 @@ class TorqueArm(Finger):
         for j in range(-1, bc.getNumJoints(self.body)):
             set_contact_dynamics(bc, self.body, 1.0, link=j)
         set_contact_dynamics(bc, self.body, scene.true.mu_finger, link=self.link)
-        bc.changeVisualShape(
-            self.body, self.link, rgbaColor=COLOURS["finger"]
-        )  # rendered frames show the tip, not the arm
+        # rendered frames show the tip, not the arm
+        bc.changeVisualShape(self.body, self.link, rgbaColor=COLOURS["finger"])
         for other in (scene.floor, scene.wall):
             bc.setCollisionFilterPair(self.body, other, self.link, -1, 0)
         bc.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, forces=[0.0] * len(self.joints))

@@ -51,8 +51,7 @@ class PandaFinger(TorqueArm):
         ),
     )
     base_yaw = math.pi  # facing the wall: the Panda's first joint cannot turn it half round
-    tool_pitch = (
-        -math.pi
-    )  # the fingertip axis straight down: 45 deg toward the wall (the iiwa's) needs joint 6 past its limit
+    # the fingertip axis straight down: 45 deg toward the wall (the iiwa's) needs joint 6 past its limit
+    tool_pitch = -math.pi
     rest = (0.0, 0.3, 0.0, -2.0, 0.0, 2.0, 0.8)
     ik_start = rest
