@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from pivotspec.model import Certificate, Plan, Problem
+from pivotspec.model import Certificate, Plan
 from pivotspec.planning import Run, run, write_solved
 from pivotspec.spec import Spec, load_spec
 
@@ -129,8 +129,8 @@ class Replay:
         return sum(t.as_planned for t in self.trials)
 
 
-def _replayed_run(target: Run | Plan | StrPath) -> tuple[RunPlan, Problem, bool]:
-    """The plan to replay, the Problem it solves (read with the model's checks) and whether its trials
+def _replayed_run(target: Run | Plan | StrPath) -> tuple[RunPlan, bool]:
+    """The plan to replay (with the Problem it solves, read with the model's checks) and whether its trials
     are written into its run directory: a run directory (read with its certificate's verdict) or a
     written Run are; an unwritten Run (its certificate's verdict) or a bare Plan (no verdict) are
     replayed in memory. ReplayInputError for a plan that is no plan or has no solution."""
@@ -141,7 +141,7 @@ def _replayed_run(target: Run | Plan | StrPath) -> tuple[RunPlan, Problem, bool]
         target = target.path
     if not isinstance(target, (Run, Plan)):
         run_plan = load_run(Path(target))  # the one reader, with its checks (model.plan_problem)
-        return run_plan, run_plan.problem, True
+        return run_plan, True
     plan = target.plan if isinstance(target, Run) else target
     verdict = target.certificate.verdict if isinstance(target, Run) and target.certificate is not None else None
     where = f"plan {plan.spec.get('name')!r}"
@@ -152,7 +152,7 @@ def _replayed_run(target: Run | Plan | StrPath) -> tuple[RunPlan, Problem, bool]
     except PlanInputError as exc:
         raise ReplayInputError(f"{where}: not a pivotspec plan: {'; '.join(exc.problems)}") from None
     # no folder: replay_run(write=False) reads none
-    return RunPlan(Path(), plan.model_dump_json(), plan, prob, verdict), prob, False
+    return RunPlan(Path(), plan.model_dump_json(), plan, prob, verdict), False
 
 
 def replay(target: Run | Plan | StrPath, trials: int = 1, *, seed: int = 0, finger: str = "floating",
@@ -185,7 +185,8 @@ def replay(target: Run | Plan | StrPath, trials: int = 1, *, seed: int = 0, fing
     pert = Perturbation(
         mass=true_mass, com=true_com, mu=dict(true_mu or {}), mu_noise=mu_noise, force_noise=force_noise
     )
-    run_plan, prob, write = _replayed_run(target)
+    run_plan, write = _replayed_run(target)
+    prob = run_plan.problem
     if mpc is not None:
         mpc.check(prob)
     if why := pert.com_problem(prob.geom):

@@ -16,6 +16,8 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
+from pivotspec.registry import Registry
+
 if TYPE_CHECKING:  # the profile validates its finger sections with this registry
     from ..profiles import ReplayProfile
     from ..scene import Scene
@@ -102,31 +104,26 @@ class Finger(ABC):
         return {}
 
 
-_REGISTRY: dict[str, type[Finger]] = {}
+_REGISTRY: Registry[type[Finger]] = Registry("finger", missing=ValueError)
 
 
 def register(cls: type[Finger]) -> type[Finger]:
     """Class decorator: make the finger `cls.name` known to the replay, the CLI, the study and the
     profiles (a name is registered once)."""
-    if cls.name in _REGISTRY:
-        raise ValueError(f"finger {cls.name!r} is already registered")
-    _REGISTRY[cls.name] = cls
+    _REGISTRY.add(cls.name, cls)
     return cls
 
 
 def unregister(name: str) -> None:
     """Forget the finger `name` (tests that register a finger of their own clean up with it)."""
-    del _REGISTRY[name]
+    _REGISTRY.remove(name)
 
 
 def fingers() -> tuple[str, ...]:
     """The registered fingers' names, in registration order (floating, iiwa, panda, then any added)."""
-    return tuple(_REGISTRY)
+    return _REGISTRY.names()
 
 
 def finger(name: str) -> type[Finger]:
     """The registered finger `name`; ValueError listing the registered ones otherwise."""
-    try:
-        return _REGISTRY[name]
-    except KeyError:
-        raise ValueError(f"unknown finger {name!r}; registered: {', '.join(_REGISTRY)}") from None
+    return _REGISTRY.get(name)

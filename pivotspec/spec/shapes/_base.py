@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any, ClassVar, Union
 from pydantic import Field
 
 from pivotspec import mechanics
+from pivotspec.registry import Registry
 
 from .._model import _Model
 from ..units import quantity
@@ -62,8 +63,7 @@ class Shape(_Model):
         return []
 
 
-_REGISTRY: dict[str, type[Shape]] = {}
-_LISTENERS: list[Callable[[], None]] = []
+_REGISTRY: Registry[type[Shape]] = Registry("shape", missing=ValueError)
 
 
 def _tag(cls: type[Shape]) -> str:
@@ -74,28 +74,23 @@ def _tag(cls: type[Shape]) -> str:
 
 def register(cls: type[Shape]) -> type[Shape]:
     """Class decorator: make the shape `cls` a value of the spec's `object` (a name is registered once)."""
-    name = _tag(cls)
-    if name in _REGISTRY:
-        raise ValueError(f"shape {name!r} is already registered")
-    _REGISTRY[name] = cls
-    _changed()
+    _REGISTRY.add(_tag(cls), cls)
     return cls
 
 
 def unregister(name: str) -> None:
     """Forget the shape `name` (tests that register a shape of their own clean up with it)."""
-    del _REGISTRY[name]
-    _changed()
+    _REGISTRY.remove(name)
 
 
 def shape_models() -> tuple[type[Shape], ...]:
     """Every registered shape's model, in registration order (box, peg, then any added)."""
-    return tuple(_REGISTRY.values())
+    return _REGISTRY.entries()
 
 
 def shape_names() -> list[str]:
     """The registered `shape:` values, in registration order."""
-    return list(_REGISTRY)
+    return list(_REGISTRY.names())
 
 
 def shape_union() -> Any:
@@ -106,9 +101,4 @@ def shape_union() -> Any:
 def on_change(listener: Callable[[], None]) -> None:
     """Call `listener` after every register and unregister: the spec rebuilds its `object` field
     with it (spec/models.py), which this package, below the spec, cannot import."""
-    _LISTENERS.append(listener)
-
-
-def _changed() -> None:
-    for listener in _LISTENERS:
-        listener()
+    _REGISTRY.listeners.append(listener)

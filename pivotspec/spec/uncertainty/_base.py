@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 import numpy as np
 
 from pivotspec import mechanics
+from pivotspec.registry import Registry
 
 if TYPE_CHECKING:  # the spec's own modules, for annotations only: models.py and physical.py import the registry
     from ..models import Spec
@@ -116,26 +117,26 @@ class UncertaintySet:
         return np.atleast_1d(mechanics.cap_active(lp.plus)), np.atleast_1d(mechanics.cap_active(lp.minus))
 
 
-_REGISTRY: dict[str, UncertaintySet] = {}
+_REGISTRY: Registry[UncertaintySet] = Registry("uncertainty kind")
 
 
 def register(cls: type[UncertaintySet]) -> type[UncertaintySet]:
     """Class decorator: make the kind `cls.name` known to every stage (a name is registered once)."""
-    if cls.name in _REGISTRY or cls.name == "none":
+    if cls.name == "none":  # the benchmark's name, which is no kind
         raise ValueError(f"uncertainty kind {cls.name!r} is already registered")
-    _REGISTRY[cls.name] = cls()
+    _REGISTRY.add(cls.name, cls())
     return cls
 
 
 def unregister(name: str) -> None:
     """Forget the kind `name` (tests that register a kind of their own clean up with it)."""
-    del _REGISTRY[name]
+    _REGISTRY.remove(name)
 
 
 def uncertainty_sets() -> tuple[UncertaintySet, ...]:
     """Every registered kind with "+" and "-" LPs, in registration order (mass, com, friction, then
     any added): the margins every plan carries, whatever its formulation."""
-    return tuple(u for u in _REGISTRY.values() if u.lower_level == "lp")
+    return tuple(u for u in _REGISTRY.entries() if u.lower_level == "lp")
 
 
 def joint_sets() -> tuple[JointSet, ...]:
@@ -143,7 +144,7 @@ def joint_sets() -> tuple[JointSet, ...]:
     margins only when it was planned for it (`margin_sets`)."""
     from .joint import JointSet  # the boxes' base class builds on this module
 
-    return tuple(u for u in _REGISTRY.values() if isinstance(u, JointSet))
+    return tuple(u for u in _REGISTRY.entries() if isinstance(u, JointSet))
 
 
 def joint_set(name: str) -> JointSet:
@@ -162,7 +163,4 @@ def margin_sets(uncertainty: str) -> tuple[UncertaintySet, ...]:
 
 def uncertainty_set(name: str) -> UncertaintySet:
     """The registered kind `name`; KeyError naming the known ones otherwise."""
-    try:
-        return _REGISTRY[name]
-    except KeyError:
-        raise KeyError(f"unknown uncertainty kind {name!r}; registered: {', '.join(_REGISTRY)}") from None
+    return _REGISTRY.get(name)
